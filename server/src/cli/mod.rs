@@ -1,0 +1,42 @@
+//! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
+//! after the subcommand.
+
+mod output;
+mod robot;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+pub use output::{CliError, Report};
+
+/// DA-MMP ring-tossing workbench.
+#[derive(Debug, Parser)]
+#[command(name = "dammp", version, about)]
+pub struct Cli {
+    /// Data directory holding the SQLite database and artifacts.
+    #[arg(long, global = true, env = "DAMMP_DATA", default_value = "data")]
+    pub data: PathBuf,
+    /// Print one JSON object (or JSON lines for streaming commands) on stdout.
+    #[arg(long, global = true)]
+    pub json: bool,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The robot model: joints and limits, forward and inverse kinematics.
+    Robot {
+        #[command(subcommand)]
+        command: robot::RobotCommand,
+    },
+}
+
+/// Runs a parsed command line and returns the process exit code.
+pub fn run(cli: Cli) -> i32 {
+    let result = match cli.command {
+        Command::Robot { command } => robot::run(command),
+    };
+    output::emit(result, cli.json)
+}

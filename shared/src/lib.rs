@@ -1,0 +1,18 @@
+//! Code both the server and the browser need: the robot model and its kinematics, the
+//! task geometry, the scene configuration and the trajectory parameterizations.
+//!
+//! This crate builds for native targets and for `wasm32-unknown-unknown`: it uses no
+//! threads, no filesystem and no clock.
+
+pub mod metrics;
+pub mod robot;
+pub mod scene;
+pub mod task;
+pub mod trajectory;
+pub mod vmp;
+pub mod waypoints;
+
+pub use robot::{JointVector, Robot, RobotError, DOF};
+pub use scene::SceneConfig;
+pub use trajectory::JointTrajectory;
+pub use vmp::{Basis, VmpParams, PARAM_LEN};
