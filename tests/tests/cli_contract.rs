@@ -1,0 +1,69 @@
+//! The JSON keys and exit codes of the robot commands that scripts rely on.
+
+use dammp_tests::run_dammp;
+use serde_json::Value;
+
+fn json(args: &[&str]) -> (i32, Value) {
+    let (code, out) = run_dammp(args);
+    (
+        code,
+        serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("{e}: {out}")),
+    )
+}
+
+#[test]
+fn robot_info_lists_joints_limits_and_tcp() {
+    let (code, v) = json(&["robot", "info", "--json"]);
+    assert_eq!(code, 0);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 6);
+    assert_eq!(joints[0]["name"], "arm_joint1");
+    assert_eq!(joints[3]["acceleration_limit"], 15.0);
+    assert_eq!(v["tcp"]["link"], "tcp");
+}
+
+#[test]
+fn fk_then_ik_round_trip_through_the_cli() {
+    // Global flags are accepted before the subcommand too.
+    let (code, fk) = json(&["--json", "robot", "fk", "--q", "0.3,1.2,-1.0,0.5,0.4,-0.2"]);
+    assert_eq!(code, 0);
+    let p: Vec<f64> = serde_json::from_value(fk["tcp"]["position"].clone()).unwrap();
+    let quat: Vec<f64> = serde_json::from_value(fk["tcp"]["quaternion_xyzw"].clone()).unwrap();
+    assert_eq!(quat.len(), 4);
+    assert!(fk["links"]["arm_seg3"]["position"].is_array());
+    let rpy: Vec<f64> = serde_json::from_value(fk["tcp"]["rpy"].clone()).unwrap();
+    let pose = format!(
+        "{},{},{},{},{},{}",
+        p[0], p[1], p[2], rpy[0], rpy[1], rpy[2]
+    );
+    let (code, ik) = json(&["robot", "ik", "--pose", &pose, "--json"]);
+    assert_eq!(code, 0, "{ik}");
+    let q: Vec<f64> = serde_json::from_value(ik["q"].clone()).unwrap();
+    let arg = q
+        .iter()
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let (_, back) = json(&["robot", "fk", "--q", &arg, "--json"]);
+    let p2: Vec<f64> = serde_json::from_value(back["tcp"]["position"].clone()).unwrap();
+    for i in 0..3 {
+        assert!((p[i] - p2[i]).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn errors_are_json_objects_with_non_zero_exit() {
+    let (code, v) = json(&["robot", "ik", "--pose", "3,0,1,0,0,0", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(v["error"]["kind"], "no_solution");
+    assert!(v["error"]["message"]
+        .as_str()
+        .unwrap()
+        .contains("no solution"));
+    let (code, v) = json(&["robot", "fk", "--q", "1,2,3", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(v["error"]["kind"], "invalid_input");
+    let (code, v) = json(&["robot", "fk", "--q", "0,5,0,0,0,0", "--json"]);
+    assert_ne!(code, 0);
+    assert!(v["error"]["message"].as_str().unwrap().contains("limits"));
+}
