@@ -28,6 +28,8 @@ fn fk_matches_the_k_crate_at_100_random_configurations() {
         "arm_joint6",
     ];
     let lower = [-2.8798, 0.0, -3.3161, -2.8798, -1.6581, -2.8798];
+    // The URDF limit of joint 2 is the figure 3.1415, not pi.
+    #[allow(clippy::approx_constant)]
     let upper = [2.8798, 3.1415, 0.0, 2.8798, 1.6581, 2.8798];
     let mut rng = ChaCha8Rng::seed_from_u64(100);
     let mut worst: f64 = 0.0;
