@@ -1,6 +1,7 @@
 //! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
 //! after the subcommand.
 
+mod datasets;
 mod output;
 mod robot;
 
@@ -31,12 +32,21 @@ pub enum Command {
         #[command(subcommand)]
         command: robot::RobotCommand,
     },
+    /// List the datasets of planned throws.
+    Datasets,
+    /// Inspect one dataset.
+    Dataset {
+        #[command(subcommand)]
+        command: datasets::DatasetCommand,
+    },
 }
 
 /// Runs a parsed command line and returns the process exit code.
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
+        Command::Datasets => datasets::list(&cli.data),
+        Command::Dataset { command } => datasets::run(&cli.data, command),
     };
     output::emit(result, cli.json)
 }

@@ -1,0 +1,77 @@
+//! `dammp datasets` and `dammp dataset show NAME`.
+
+use std::path::Path;
+
+use clap::Subcommand;
+use serde_json::json;
+
+use super::output::{CliError, Report};
+use crate::store::{DatasetSummary, Store, StoreError};
+
+#[derive(Debug, Subcommand)]
+pub enum DatasetCommand {
+    /// Summary of one dataset: counts, rejections by reason, lengths, throughput.
+    Show { name: String },
+}
+
+impl From<StoreError> for CliError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. } => {
+                CliError::new("not_found", e.to_string())
+            }
+            StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
+            other => CliError::new("storage", other.to_string()),
+        }
+    }
+}
+
+/// `dammp datasets`.
+pub fn list(data: &Path) -> Result<Report, CliError> {
+    let store = Store::open(data)?;
+    let sets = store.datasets()?;
+    let mut text = format!("{:<24} {:>9} {:>9}  created\n", "dataset", "stored", "target");
+    for d in &sets {
+        text += &format!("{:<24} {:>9} {:>9}  {}\n", d.name, d.stored, d.target_count, d.created_at);
+    }
+    if sets.is_empty() {
+        text = format!("no datasets in {}\n", store.path().display());
+    }
+    Ok(Report {
+        json: json!({ "datasets": sets }),
+        text,
+    })
+}
+
+/// `dammp dataset ...`.
+pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, CliError> {
+    match command {
+        DatasetCommand::Show { name } => {
+            let store = Store::open(data)?;
+            let summary = store.dataset_summary(&name)?;
+            Ok(Report {
+                text: summary_text(&summary),
+                json: serde_json::to_value(&summary).expect("summary serializes"),
+            })
+        }
+    }
+}
+
+fn summary_text(s: &DatasetSummary) -> String {
+    let mut text = format!(
+        "dataset {} ({} of {} throws, created {})\nsettings: {}\n",
+        s.info.name, s.accepted, s.info.target_count, s.info.created_at, s.info.settings
+    );
+    if let (Some(lo), Some(mean), Some(hi)) = (s.steps_min, s.steps_mean, s.steps_max) {
+        text += &format!("L (steps to release): min {lo}, mean {mean:.1}, max {hi}\n");
+    }
+    if let Some(rate) = s.throws_per_s {
+        text += &format!("throughput: {rate:.2} throws/s\n");
+    }
+    let total: u64 = s.rejected.values().sum();
+    text += &format!("rejected candidates: {total}\n");
+    for (reason, n) in &s.rejected {
+        text += &format!("  {reason:<24} {n}\n");
+    }
+    text
+}

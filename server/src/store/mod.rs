@@ -1,0 +1,89 @@
+//! The project's storage: one SQLite database file `dammp.sqlite` in the data
+//! directory. Datasets of planned throws live here (and, with later stages, models,
+//! trials and jobs).
+//!
+//! Writes go in batched transactions in WAL mode, so a crash loses at most the batch in
+//! flight and never leaves a half-written row.
+
+mod datasets;
+mod schema;
+
+pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
+
+use std::path::{Path, PathBuf};
+
+use rusqlite::Connection;
+
+/// Name of the database file inside the data directory.
+pub const DB_FILE: &str = "dammp.sqlite";
+
+/// Errors of the store.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("cannot create data directory {path}: {source}")]
+    CreateDir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("database: {0}")]
+    Sql(#[from] rusqlite::Error),
+    #[error("no dataset named `{0}`")]
+    UnknownDataset(String),
+    #[error("dataset `{name}` exists with different settings: {reason}")]
+    SettingsMismatch { name: String, reason: String },
+    #[error("dataset `{name}` has no throw with index {index}")]
+    UnknownThrow { name: String, index: usize },
+    #[error("stored data is corrupt: {0}")]
+    Corrupt(String),
+}
+
+/// An open database.
+pub struct Store {
+    conn: Connection,
+    path: PathBuf,
+}
+
+impl Store {
+    /// Opens (creating if needed) the database in `data_dir`.
+    pub fn open(data_dir: &Path) -> Result<Self, StoreError> {
+        std::fs::create_dir_all(data_dir).map_err(|source| StoreError::CreateDir {
+            path: data_dir.to_path_buf(),
+            source,
+        })?;
+        let path = data_dir.join(DB_FILE);
+        let conn = Connection::open(&path)?;
+        conn.busy_timeout(std::time::Duration::from_secs(10))?;
+        conn.execute_batch("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;")?;
+        schema::migrate(&conn)?;
+        Ok(Self { conn, path })
+    }
+
+    /// Path of the database file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub(crate) fn conn(&self) -> &Connection {
+        &self.conn
+    }
+
+    pub(crate) fn conn_mut(&mut self) -> &mut Connection {
+        &mut self.conn
+    }
+}
+
+/// Encodes floats as little-endian bytes (compact and exact).
+pub(crate) fn encode_f64s(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// Decodes what [`encode_f64s`] wrote.
+pub(crate) fn decode_f64s(bytes: &[u8]) -> Result<Vec<f64>, StoreError> {
+    if bytes.len() % 8 != 0 {
+        return Err(StoreError::Corrupt(format!("float blob of {} bytes", bytes.len())));
+    }
+    Ok(bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+        .collect())
+}
