@@ -210,8 +210,16 @@ impl DimtTrajectory {
         &self.joints
     }
 
-    /// Writes the positions and velocities at time `t` (clamped to [0, duration]).
+    /// Writes the positions and velocities at time `t` (clamped to [0, duration]; at
+    /// or past the end, the exact end state).
     pub fn state_into(&self, t: f64, q: &mut [f64], v: &mut [f64]) {
+        if t >= self.duration_s {
+            for (j, profile) in self.joints.iter().enumerate() {
+                q[j] = profile.q_end;
+                v[j] = profile.v_end;
+            }
+            return;
+        }
         for (j, profile) in self.joints.iter().enumerate() {
             let s = profile.state_at(t);
             q[j] = s.q;
@@ -241,13 +249,24 @@ impl DimtTrajectory {
         (q, v)
     }
 
-    /// The part between `t0` and `t1`, re-timed to start at 0.
+    /// The part between `t0` and `t1`, re-timed to start at 0. Start and end states
+    /// are exactly those `state_into` gives at `t0` and `t1` (the exact end state at
+    /// or past the duration).
     pub fn slice(&self, t0: f64, t1: f64) -> Self {
         let t0 = t0.clamp(0.0, self.duration_s);
         let t1 = t1.clamp(t0, self.duration_s);
+        let joints = if t0 >= self.duration_s {
+            self.joints.iter().map(JointProfile::at_end).collect()
+        } else {
+            let to_end = t1 >= self.duration_s;
+            self.joints
+                .iter()
+                .map(|p| p.slice(t0, t1, to_end))
+                .collect()
+        };
         Self {
             duration_s: t1 - t0,
-            joints: self.joints.iter().map(|p| p.slice(t0, t1)).collect(),
+            joints,
         }
     }
 }

@@ -140,17 +140,38 @@ impl JointProfile {
             .fold(0.0, f64::max)
     }
 
+    /// A zero-length profile resting in time at the exact end state.
+    pub(crate) fn at_end(&self) -> Self {
+        Self::new(
+            self.q_end,
+            self.v_end,
+            self.q_end,
+            self.v_end,
+            Phases::default(),
+        )
+    }
+
     /// The part of the profile between `t0` and `t1` (0 <= t0 <= t1 <= duration),
-    /// re-timed to start at 0.
-    pub fn slice(&self, t0: f64, t1: f64) -> Self {
+    /// re-timed to start at 0. With `to_end` the slice ends at the exact end state
+    /// (callers pass it when `t1` is the end of the synchronised duration, which the
+    /// phase durations may miss by rounding).
+    pub fn slice(&self, t0: f64, t1: f64, to_end: bool) -> Self {
         let start = self.state_at(t0);
-        let end = self.state_at(t1);
+        let end = if to_end {
+            JointState {
+                q: self.q_end,
+                v: self.v_end,
+                a: 0.0,
+            }
+        } else {
+            self.state_at(t1)
+        };
         let mut phases = Phases::default();
         let mut seg_start = 0.0;
         for s in self.segments() {
             let seg_end = seg_start + s.duration_s;
             let lo = seg_start.max(t0);
-            let hi = seg_end.min(t1);
+            let hi = if to_end { seg_end } else { seg_end.min(t1) };
             if hi > lo {
                 phases.push(hi - lo, s.acceleration);
             }
