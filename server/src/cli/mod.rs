@@ -3,6 +3,7 @@
 
 mod output;
 mod robot;
+mod steer;
 
 use std::path::PathBuf;
 
@@ -31,12 +32,17 @@ pub enum Command {
         #[command(subcommand)]
         command: robot::RobotCommand,
     },
+    /// DIMT steering of JSON lines on stdin ({"q0","v0","q1","v1","vmax","amax"}, any
+    /// number of joints): per line, the synchronised minimum duration and each joint's
+    /// phases (switch_times, accelerations, durations), as JSON with or without --json.
+    Steer,
 }
 
 /// Runs a parsed command line and returns the process exit code.
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
+        Command::Steer => return steer::run(std::io::stdin().lock(), std::io::stdout().lock()),
     };
     output::emit(result, cli.json)
 }

@@ -224,3 +224,86 @@ impl<V: ConfigurationValidity + ?Sized> EdgeChecker<'_, V> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_joint(q_max: f64) -> JointLimits {
+        JointLimits::new(vec![-1.0], vec![q_max], vec![2.0], vec![1.0]).unwrap()
+    }
+
+    #[test]
+    fn position_limit_is_checked_at_the_parabola_vertex() {
+        // From (0.9, +1) to (0.9, -1) with a = 1: a single braking phase whose vertex
+        // is at 0.9 + v² / (2a) = 1.4; both ends are inside [-1, 1].
+        let limits = one_joint(1.0);
+        let edge = limits.steer(&[0.9], &[1.0], &[0.9], &[-1.0]).unwrap();
+        assert!((edge.duration_s() - 2.0).abs() < 1e-12);
+        let (lo, hi) = edge.joints()[0].position_range();
+        assert!((hi - 1.4).abs() < 1e-12 && (lo - 0.9).abs() < 1e-12);
+        // A period longer than the edge samples only its end, which is inside.
+        let checker = EdgeChecker {
+            limits: &limits,
+            validity: &FreeSpace,
+            collision_dt_s: 10.0,
+        };
+        assert_eq!(checker.check(&edge), Err(EdgeRejection::PositionLimit));
+        let roomy = one_joint(1.4 + 1e-9);
+        let checker = EdgeChecker {
+            limits: &roomy,
+            ..checker
+        };
+        assert_eq!(checker.check(&edge), Ok(()));
+    }
+
+    #[test]
+    fn validity_is_sampled_every_period_and_at_the_end() {
+        // Rest to rest over 1 rad, a = 1: T = 2 s. Record the sampled times.
+        let limits = JointLimits::new(vec![-5.0], vec![5.0], vec![5.0], vec![1.0]).unwrap();
+        let edge = limits.steer(&[0.0], &[0.0], &[1.0], &[0.0]).unwrap();
+        let seen = std::cell::RefCell::new(Vec::new());
+        let record = |q: &[f64]| {
+            seen.borrow_mut().push(q[0]);
+            true
+        };
+        let checker = EdgeChecker {
+            limits: &limits,
+            validity: &record,
+            collision_dt_s: 0.3,
+        };
+        assert_eq!(checker.check(&edge), Ok(()));
+        // t = 0.3, 0.6, ..., 1.8 and the end 2.0: seven samples; q(t) = t²/2 before
+        // the switch at 1 s, 1 - (2 - t)²/2 after.
+        let seen = seen.into_inner();
+        assert_eq!(seen.len(), 7);
+        assert!((seen[0] - 0.045).abs() < 1e-12);
+        assert!((seen[5] - (1.0 - 0.02)).abs() < 1e-12);
+        assert_eq!(seen[6], 1.0);
+        // A configuration check that fails in the middle rejects the edge.
+        let wall = |q: &[f64]| q[0] < 0.4 || q[0] > 0.6;
+        let checker = EdgeChecker {
+            limits: &limits,
+            validity: &wall,
+            collision_dt_s: 0.05,
+        };
+        assert_eq!(checker.check(&edge), Err(EdgeRejection::Invalid));
+    }
+
+    #[test]
+    fn limits_are_validated() {
+        let e = JointLimits::new(vec![0.0], vec![0.0], vec![1.0], vec![1.0]).unwrap_err();
+        assert!(matches!(
+            e,
+            LimitsError::Invalid {
+                field: "q_min",
+                joint: 0,
+                ..
+            }
+        ));
+        let e = JointLimits::new(vec![0.0], vec![1.0], vec![1.0, 1.0], vec![1.0]).unwrap_err();
+        assert!(matches!(e, LimitsError::Dimension { field: "v_max", .. }));
+        let e = JointLimits::new(vec![0.0], vec![1.0], vec![1.0], vec![f64::NAN]).unwrap_err();
+        assert!(matches!(e, LimitsError::Invalid { field: "a_max", .. }));
+    }
+}

@@ -133,11 +133,10 @@ impl OneDof {
         }
         let mut best: Option<(f64, Phases)> = None;
         for f in self.frames() {
-            for candidate in [self.two_phase(&f, t), self.velocity_limited(&f, t)] {
-                if let Some((a, phases)) = candidate {
-                    if best.as_ref().is_none_or(|(b, _)| a < *b) {
-                        best = Some((a, phases));
-                    }
+            let candidates = [self.two_phase(&f, t), self.velocity_limited(&f, t)];
+            for (a, phases) in candidates.into_iter().flatten() {
+                if best.as_ref().is_none_or(|(b, _)| a < *b) {
+                    best = Some((a, phases));
                 }
             }
         }
@@ -149,7 +148,8 @@ impl OneDof {
         let b = 2.0 * t * (f.v0 + f.v1) - 4.0 * f.d;
         let c = -(f.v0 - f.v1).powi(2);
         let a = positive_root(t * t, b, c);
-        if !(a <= self.a_max * (1.0 + REL_TOL)) {
+        // NaN (degenerate input) fails this test too.
+        if a.is_nan() || a > self.a_max * (1.0 + REL_TOL) {
             return None;
         }
         let a_tiny = 1e-12 * self.a_max;
