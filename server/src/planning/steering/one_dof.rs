@@ -94,26 +94,51 @@ impl OneDof {
         }
     }
 
+    /// The valid full-acceleration roots of frame `f`: (peak velocity, duration) for
+    /// the positive root and, when valid too, the negative root.
+    fn full_accel_roots(&self, f: &Frame) -> [Option<(f64, f64)>; 2] {
+        let disc = self.a_max * f.d + 0.5 * (f.v0 * f.v0 + f.v1 * f.v1);
+        if disc < -self.vel_tol() * self.v_max {
+            return [None, None];
+        }
+        let root = disc.max(0.0).sqrt();
+        let lowest = f.v0.max(f.v1);
+        if root < lowest - self.vel_tol() {
+            return [None, None];
+        }
+        let vp = root.max(lowest);
+        let pos = Some((vp, self.full_accel_time(f, vp).max(0.0)));
+        let neg = (-root >= lowest - self.vel_tol()).then(|| {
+            let vn = (-root).max(lowest);
+            (vn, ((2.0 * vn - f.v0 - f.v1) / self.a_max).max(0.0))
+        });
+        [pos, neg]
+    }
+
+    /// The phases of the full-acceleration profile of frame `f` with peak `vp`.
+    fn full_accel_phases(&self, f: &Frame, vp: f64) -> Phases {
+        let (vm, am) = (self.v_max, self.a_max);
+        let acc = f.sigma * am;
+        if vp <= vm {
+            Phases::two((vp - f.v0) / am, acc, (vp - f.v1) / am, -acc)
+        } else {
+            let coast = (am * f.d + 0.5 * (f.v0 * f.v0 + f.v1 * f.v1) - vm * vm) / (am * vm);
+            Phases::three((vm - f.v0) / am, acc, coast, (vm - f.v1) / am, -acc)
+        }
+    }
+
     /// Minimum time and infeasible interval.
     pub fn timing(&self) -> OneDofTiming {
         let mut min_time_s = f64::INFINITY;
         let mut infeasible_s = None;
         for f in self.frames() {
-            let disc = self.a_max * f.d + 0.5 * (f.v0 * f.v0 + f.v1 * f.v1);
-            if disc < -self.vel_tol() * self.v_max {
-                continue;
-            }
-            let root = disc.max(0.0).sqrt();
-            let lowest = f.v0.max(f.v1);
-            if root < lowest - self.vel_tol() {
-                continue;
-            }
-            let t_pos = self.full_accel_time(&f, root.max(lowest)).max(0.0);
-            min_time_s = min_time_s.min(t_pos);
-            if -root >= lowest - self.vel_tol() {
-                let t_neg = ((-2.0 * root - f.v0 - f.v1) / self.a_max).max(0.0);
-                if t_pos > t_neg {
-                    infeasible_s = Some((t_neg, t_pos));
+            let [pos, neg] = self.full_accel_roots(&f);
+            if let Some((_, t_pos)) = pos {
+                min_time_s = min_time_s.min(t_pos);
+                if let Some((_, t_neg)) = neg {
+                    if t_pos > t_neg {
+                        infeasible_s = Some((t_neg, t_pos));
+                    }
                 }
             }
         }
@@ -130,6 +155,17 @@ impl OneDof {
         if t <= f64::EPSILON {
             let at_rest = self.d.abs() <= 1e-12 && (self.v0 - self.v1).abs() <= self.vel_tol();
             return at_rest.then(Phases::default);
+        }
+        // At one of its own boundary times (the usual case: the common duration is
+        // this joint's minimum or an interval end) the profile is the full-acceleration
+        // one, built from the peak velocity; solving for the acceleration from T and d
+        // would cancel catastrophically there.
+        for f in self.frames() {
+            for (vp, t_root) in self.full_accel_roots(&f).into_iter().flatten() {
+                if (t_root - t).abs() <= 1e-12 * (1.0 + t) {
+                    return Some(self.full_accel_phases(&f, vp));
+                }
+            }
         }
         let mut best: Option<(f64, Phases)> = None;
         for f in self.frames() {

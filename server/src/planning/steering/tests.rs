@@ -372,7 +372,7 @@ proptest! {
         let vm: Vec<f64> = joints.iter().map(|x| x[3]).collect();
         let am: Vec<f64> = joints.iter().map(|x| x[4]).collect();
         let p = problem(&q0, &v0, &q1, &v1, &vm, &am);
-        let traj = steer(&p).unwrap();
+        let traj = steer(&p).map_err(|e| TestCaseError::fail(format!("{e} for {joints:?}")))?;
         assert_valid(&p, &traj);
         let t = traj.duration_s();
         prop_assert!((sync_time(&p).unwrap() - t).abs() == 0.0);
@@ -385,6 +385,9 @@ proptest! {
         const GRID: usize = 500;
         for k in 0..GRID {
             let candidate = t * k as f64 / GRID as f64;
+            if candidate >= t {
+                break; // T = 0: nothing shorter to try
+            }
             let blocked = (0..n).any(|j| !joint_ok(j, candidate, 1e-10));
             prop_assert!(blocked, "T = {} but {} is feasible for every joint", t, candidate);
         }
