@@ -1,4 +1,5 @@
-//! Times DIMT steering on seeded random six-joint problems with the A1's limits.
+//! Times DIMT steering on seeded random six-joint problems with the A1's limits, and
+//! DIMT-RRT plus shortcut smoothing on a six-joint wind-up blocked by a joint-space ball.
 //!
 //! Run: `cargo run --release -p dammp-server --example steer_bench [N]`.
 
@@ -6,7 +7,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use dammp_server::config::Setup;
-use dammp_server::planning::{steer, sync_time, SteerProblem};
+use dammp_server::planning::{
+    plan_dimt_rrt, shortcut, steer, sync_time, JointLimits, JointSpaceState, RrtConfig,
+    ShortcutConfig, SteerProblem,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -66,5 +70,72 @@ fn main() -> anyhow::Result<()> {
             total / (2 * n) as f64
         );
     }
+    rrt_bench(&JointLimits::for_robot(&setup.robot, &a_max)?)
+}
+
+/// Start at rest, release at the same configuration with a throw-sized velocity; a
+/// ball of radius 0.05 rad sits on the direct wind-up's farthest point.
+fn rrt_bench(limits: &JointLimits) -> anyhow::Result<()> {
+    let q = vec![0.3, 1.2, -1.0, 0.4, 0.2, -0.3];
+    let start = JointSpaceState {
+        q: q.clone(),
+        v: vec![0.0; 6],
+    };
+    let goal = JointSpaceState {
+        q: q.clone(),
+        v: vec![2.5, -1.0, 0.8, 4.0, 0.5, -0.6],
+    };
+    let direct = limits.steer(&q, &start.v, &q, &goal.v)?;
+    let far = (0..=1000)
+        .map(|k| direct.state_at(direct.duration_s() * k as f64 / 1000.0).0)
+        .max_by(|a, b| dist2(a, &q).total_cmp(&dist2(b, &q)))
+        .unwrap();
+    let valid = |x: &[f64]| dist2(x, &far) > 0.09 * 0.09;
+    let (mut solved, mut samples, mut plan_s, mut smooth_s) = (0, 0, 0.0, 0.0);
+    let (mut before, mut after) = (0.0, 0.0);
+    let seeds = 200;
+    for seed in 0..seeds {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let clock = Instant::now();
+        let result = plan_dimt_rrt(
+            &start,
+            &goal,
+            limits,
+            &valid,
+            &RrtConfig::default(),
+            &mut rng,
+        );
+        plan_s += clock.elapsed().as_secs_f64();
+        if let Ok(sol) = result {
+            solved += 1;
+            samples += sol.stats.samples_used;
+            let clock = Instant::now();
+            let (smooth, _) = shortcut(
+                &sol.trajectory,
+                limits,
+                &valid,
+                &ShortcutConfig::default(),
+                &mut rng,
+            )?;
+            smooth_s += clock.elapsed().as_secs_f64();
+            before += sol.trajectory.duration_s();
+            after += smooth.duration_s();
+        }
+    }
+    let k = solved.max(1) as f64;
+    println!(
+        "DIMT-RRT, blocked wind-up: solved {solved}/{seeds}, {:.1} samples, {:.2} ms per attempt; \
+         smoothing {:.2} ms, duration {:.3} s -> {:.3} s (direct {:.3} s)",
+        samples as f64 / k,
+        plan_s * 1e3 / seeds as f64,
+        smooth_s * 1e3 / k,
+        before / k,
+        after / k,
+        direct.duration_s()
+    );
     Ok(())
+}
+
+fn dist2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
 }
