@@ -7,3 +7,4 @@ pub mod cli;
 pub mod config;
 pub mod kinematics;
 pub mod store;
+pub mod planning;

@@ -4,6 +4,7 @@
 mod datasets;
 mod output;
 mod robot;
+mod steer;
 
 use std::path::PathBuf;
 
@@ -39,6 +40,10 @@ pub enum Command {
         #[command(subcommand)]
         command: datasets::DatasetCommand,
     },
+    /// DIMT steering of JSON lines on stdin ({"q0","v0","q1","v1","vmax","amax"}, any
+    /// number of joints): per line, the synchronised minimum duration and each joint's
+    /// phases (switch_times, accelerations, durations), as JSON with or without --json.
+    Steer,
 }
 
 /// Runs a parsed command line and returns the process exit code.
@@ -47,6 +52,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Robot { command } => robot::run(command),
         Command::Datasets => datasets::list(&cli.data),
         Command::Dataset { command } => datasets::run(&cli.data, command),
+        Command::Steer => return steer::run(std::io::stdin().lock(), std::io::stdout().lock()),
     };
     output::emit(result, cli.json)
 }
