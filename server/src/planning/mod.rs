@@ -1,0 +1,11 @@
+//! Throw planning (the paper's section III-B): goal-manifold sampling of release
+//! states, quick rejection of infeasible ones, and the collision model every stage
+//! checks against.
+
+mod collision;
+mod goal_manifold;
+mod quick_reject;
+
+pub use collision::{
+    CollisionConfig, CollisionError, CollisionModel, ExcludedPair, ExclusionReason, RING_BODY,
+};
