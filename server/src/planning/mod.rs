@@ -9,3 +9,8 @@ mod quick_reject;
 pub use collision::{
     CollisionConfig, CollisionError, CollisionModel, ExcludedPair, ExclusionReason, RING_BODY,
 };
+pub use goal_manifold::{
+    Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, SamplingStats,
+    ThrowState, FILTER_ORDER,
+};
+pub use quick_reject::{quick_reject, QuickRejectConfig, Rejection};
