@@ -449,3 +449,7 @@ impl<'a> GoalManifold<'a> {
         })
     }
 }
+
+#[cfg(test)]
+#[path = "goal_manifold_tests.rs"]
+mod tests;
