@@ -1,9 +1,11 @@
 //! Inverse kinematics and the twist -> joint-velocity map (forward kinematics and the
 //! Jacobian are in `dammp_shared::robot`).
 
+mod analytic;
 mod ik;
 mod velocity;
 
+pub use analytic::{polish_config, AnalyticIk, AnalyticIkError};
 pub use ik::{IkConfig, IkError, IkSolution, IkSolver};
 pub use velocity::{joint_velocities_for_twist, VelocityError};
 
