@@ -23,8 +23,6 @@
 //!
 //! Every rejection has a stable snake_case name, counted in [`SamplingStats`].
 
-use std::collections::BTreeMap;
-
 use dammp_shared::task::{release_speed, target_xy, tcp_from_ring};
 use dammp_shared::{JointVector, DOF};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -32,9 +30,12 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use super::collision::CollisionModel;
-use super::quick_reject::{quick_reject, QuickRejectConfig};
+use super::quick_reject::{quick_reject, QuickRejectConfig, Rejection};
+use super::sampling_stats::{SamplingStats, FILTER_ORDER};
 use crate::config::Setup;
-use crate::kinematics::{joint_velocities_for_twist, IkConfig, IkSolver};
+use crate::kinematics::{
+    joint_velocities_for_twist, polish_config, AnalyticIk, AnalyticIkError, IkConfig, IkSolver,
+};
 
 /// Ranges of the surrogate variables and the spin.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -48,8 +49,13 @@ pub struct GoalManifoldConfig {
     pub height_above_table_m: [f64; 2],
     /// Spin w_z about the ring normal, rad/s.
     pub spin_rad_per_s: [f64; 2],
-    /// Inverse kinematics of the release pose.
+    /// Random-restart damped least squares, used only when `ik_random_fallback` is
+    /// set and no analytic branch reaches the release pose.
     pub ik: IkConfig,
+    /// Try random-restart IK when the analytic branches fail. Default off: the
+    /// branches solve ~98% of reachable poses and a failing random-restart search costs
+    /// its full budget (61 descents), which dominates sampling when it runs.
+    pub ik_random_fallback: bool,
 }
 
 impl Default for GoalManifoldConfig {
@@ -64,6 +70,7 @@ impl Default for GoalManifoldConfig {
             height_above_table_m: [0.15, 0.45],
             spin_rad_per_s: [1.5 * std::f64::consts::PI, 3.0 * std::f64::consts::PI],
             ik: IkConfig::default(),
+            ik_random_fallback: false,
         }
     }
 }
@@ -96,6 +103,8 @@ pub enum GoalManifoldError {
     TiltedBaseJoint { axis: [f64; 3] },
     #[error("target distance {r_m} m or angle {angle_rad} rad is not valid")]
     BadTarget { r_m: f64, angle_rad: f64 },
+    #[error("the arm has no analytic IK: {0}")]
+    Kinematics(#[from] AnalyticIkError),
     #[error("no feasible throw state after {candidates} candidates")]
     Exhausted { candidates: u64 },
 }
@@ -120,14 +129,17 @@ pub struct ThrowState {
 }
 
 /// Why one candidate was discarded by the sampler.
+/// With several IK branches, the rejection of the branch that passed the most
+/// filters is reported.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "reason", rename_all = "snake_case")]
+#[serde(tag = "reason", content = "detail", rename_all = "snake_case")]
 pub enum CandidateRejection {
     IkFailed,
     Singular,
     VelocityLimit { joint: usize, qd: f64, limit: f64 },
     Joint1Range { q1: f64 },
     ReleaseCollision { a: String, b: String },
+    QuickReject(Rejection),
 }
 
 impl CandidateRejection {
@@ -139,68 +151,30 @@ impl CandidateRejection {
             Self::VelocityLimit { .. } => "velocity_limit",
             Self::Joint1Range { .. } => "joint1_range",
             Self::ReleaseCollision { .. } => "release_collision",
-        }
-    }
-}
-
-/// Counters of candidates by outcome. Reasons are the stable names of
-/// [`CandidateRejection::name`] and, prefixed `qr_`, of
-/// [`super::quick_reject::Rejection::name`].
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct SamplingStats {
-    pub candidates: u64,
-    pub accepted: u64,
-    pub rejected: BTreeMap<String, u64>,
-}
-
-/// The filters in the order they run; a candidate reaches a filter only if it passed
-/// every earlier one.
-pub const FILTER_ORDER: [&str; 10] = [
-    "ik_failed",
-    "singular",
-    "velocity_limit",
-    "joint1_range",
-    "release_collision",
-    "qr_position_limit",
-    "qr_velocity_limit",
-    "qr_wind_up_room",
-    "qr_tail_position_limit",
-    "qr_tail_collision",
-];
-
-impl SamplingStats {
-    pub fn reject(&mut self, reason: &str) {
-        *self.rejected.entry(reason.to_string()).or_default() += 1;
-    }
-
-    pub fn merge(&mut self, other: &SamplingStats) {
-        self.candidates += other.candidates;
-        self.accepted += other.accepted;
-        for (k, v) in &other.rejected {
-            *self.rejected.entry(k.clone()).or_default() += v;
+            Self::QuickReject(r) => match r {
+                Rejection::PositionLimit { .. } => "qr_position_limit",
+                Rejection::VelocityLimit { .. } => "qr_velocity_limit",
+                Rejection::WindUpRoom { .. } => "qr_wind_up_room",
+                Rejection::TailPositionLimit { .. } => "qr_tail_position_limit",
+                Rejection::TailCollision { .. } => "qr_tail_collision",
+            },
         }
     }
 
-    /// Accepted over candidates.
-    pub fn acceptance_rate(&self) -> f64 {
-        self.accepted as f64 / self.candidates.max(1) as f64
+    /// Position of this rejection's filter in [`FILTER_ORDER`].
+    fn stage(&self) -> usize {
+        let name = self.name();
+        FILTER_ORDER.iter().position(|n| *n == name).unwrap_or(0)
     }
+}
 
-    /// For each filter in [`FILTER_ORDER`]: (name, candidates that reached it, fraction
-    /// of those it let through).
-    pub fn filter_pass_rates(&self) -> Vec<(&'static str, u64, f64)> {
-        let mut reached = self.candidates;
-        FILTER_ORDER
-            .iter()
-            .map(|&name| {
-                let r = self.rejected.get(name).copied().unwrap_or(0);
-                let rate = 1.0 - r as f64 / reached.max(1) as f64;
-                let row = (name, reached, rate);
-                reached -= r.min(reached);
-                row
-            })
-            .collect()
-    }
+/// The drawn release of one candidate, in the alpha = 0 frame.
+struct Release {
+    p_ring: Vector3<f64>,
+    v_ring: Vector3<f64>,
+    spin_rad_per_s: f64,
+    world_from_tcp: Isometry3<f64>,
+    v_tcp: Vector3<f64>,
 }
 
 /// A validated target and where it lies relative to joint 1's axis.
@@ -220,6 +194,8 @@ pub struct GoalManifold<'a> {
     collision: &'a CollisionModel,
     config: GoalManifoldConfig,
     ik: IkSolver<'a>,
+    polish: IkSolver<'a>,
+    analytic: AnalyticIk,
     /// World x, y of joint 1's (vertical) axis.
     pivot_xy: [f64; 2],
 }
@@ -285,6 +261,8 @@ impl<'a> GoalManifold<'a> {
             setup,
             collision,
             ik: IkSolver::new(robot, config.ik.clone()),
+            polish: IkSolver::new(robot, polish_config()),
+            analytic: AnalyticIk::new(robot)?,
             config,
             pivot_xy: [t.x, t.y],
         })
@@ -314,18 +292,33 @@ impl<'a> GoalManifold<'a> {
         })
     }
 
-    /// Draws one candidate for an aimed target and checks it (IK, velocity limits,
-    /// joint 1 range after the rotation, collision at release).
+    /// Draws one candidate for an aimed target and checks every IK branch of its
+    /// release pose (velocity limits, joint 1 range after the rotation, collision at
+    /// release, quick rejection); the first branch that passes gives the state.
     pub fn sample_candidate(
         &self,
         aim: &Aim,
+        quick: &QuickRejectConfig,
         rng: &mut impl Rng,
     ) -> Result<ThrowState, CandidateRejection> {
-        let (target, r_pivot, beta) = (
-            aim.target_xy,
-            aim.distance_from_axis_m,
-            aim.angle_about_axis_rad,
-        );
+        let release = self.draw(aim, rng);
+        let mut best: Option<CandidateRejection> = None;
+        for q in self.ik_branches(&release.world_from_tcp, rng) {
+            match self.check_branch(q, &release, aim.angle_about_axis_rad, quick) {
+                Ok((q, qd)) => return Ok(self.state(aim, &release, q, qd)),
+                Err(r) => {
+                    if best.as_ref().is_none_or(|b| r.stage() > b.stage()) {
+                        best = Some(r);
+                    }
+                }
+            }
+        }
+        Err(best.unwrap_or(CandidateRejection::IkFailed))
+    }
+
+    /// Draws the surrogate variables and the spin and derives the ring's and the
+    /// TCP's release pose and twist, aiming at c + (r', 0).
+    fn draw(&self, aim: &Aim, rng: &mut impl Rng) -> Release {
         let c = self.pivot_xy;
         let rho = uniform(rng, self.config.radius_m);
         let phi = uniform(rng, self.config.azimuth_rad);
@@ -336,19 +329,48 @@ impl<'a> GoalManifold<'a> {
             c[1] + rho * phi.sin(),
             self.setup.scene.table.height_m + h,
         );
-        let target0 = Vector3::new(c[0] + r_pivot, c[1], p_ring.z);
+        let target0 = Vector3::new(c[0] + aim.distance_from_axis_m, c[1], p_ring.z);
         let (world_from_ring, v_ring) = self.ring_release(&p_ring, &target0);
         let w = Vector3::new(0.0, 0.0, w_z);
         let world_from_tcp =
             world_from_ring * tcp_from_ring(self.setup.scene.ring.grasp_offset_m).inverse();
         let v_tcp = v_ring + w.cross(&(world_from_tcp.translation.vector - p_ring));
+        Release {
+            p_ring,
+            v_ring,
+            spin_rad_per_s: w_z,
+            world_from_tcp,
+            v_tcp,
+        }
+    }
+
+    /// Exact IK solutions of the release pose: the polished analytic branches, or one
+    /// random-restart solution when they fail and the fallback is enabled.
+    fn ik_branches(&self, world_from_tcp: &Isometry3<f64>, rng: &mut impl Rng) -> Vec<JointVector> {
+        let mut qs: Vec<JointVector> = self
+            .analytic
+            .solve_all(world_from_tcp, &self.polish, rng)
+            .into_iter()
+            .map(|s| s.q)
+            .collect();
+        if qs.is_empty() && self.config.ik_random_fallback {
+            qs.extend(self.ik.solve(world_from_tcp, None, rng).ok().map(|s| s.q));
+        }
+        qs
+    }
+
+    /// Joint velocities and the filters for one IK branch; returns the rotated
+    /// release configuration and its velocities.
+    fn check_branch(
+        &self,
+        mut q: JointVector,
+        release: &Release,
+        beta: f64,
+        quick: &QuickRejectConfig,
+    ) -> Result<(JointVector, JointVector), CandidateRejection> {
         let robot = &self.setup.robot;
-        let mut q = self
-            .ik
-            .solve(&world_from_tcp, None, rng)
-            .map_err(|_| CandidateRejection::IkFailed)?
-            .q;
-        let qd = joint_velocities_for_twist(robot, &q, &v_tcp, &w)
+        let w = Vector3::new(0.0, 0.0, release.spin_rad_per_s);
+        let qd = joint_velocities_for_twist(robot, &q, &release.v_tcp, &w)
             .map_err(|_| CandidateRejection::Singular)?;
         let limits = robot.velocity_limits();
         if let Some(j) = (0..DOF).find(|&j| qd[j].abs() > limits[j]) {
@@ -366,19 +388,28 @@ impl<'a> GoalManifold<'a> {
         if let Some((a, b)) = self.collision.first_collision(&q) {
             return Err(CandidateRejection::ReleaseCollision { a, b });
         }
+        quick_reject(self.setup, self.collision, quick, &q, &qd)
+            .map_err(CandidateRejection::QuickReject)?;
+        Ok((q, qd))
+    }
+
+    /// The accepted state, rotated from the alpha = 0 frame by beta about joint 1.
+    fn state(&self, aim: &Aim, release: &Release, q: JointVector, qd: JointVector) -> ThrowState {
+        let c = self.pivot_xy;
+        let beta = aim.angle_about_axis_rad;
         let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), beta);
         let pc = Vector3::new(c[0], c[1], 0.0);
-        let p = rot * (p_ring - pc) + pc;
-        let v = rot * v_ring;
-        Ok(ThrowState {
-            target_xy: target,
+        let p = rot * (release.p_ring - pc) + pc;
+        let v = rot * release.v_ring;
+        ThrowState {
+            target_xy: aim.target_xy,
             angle_rad: beta,
             ring_position: [p.x, p.y, p.z],
             ring_velocity: [v.x, v.y, v.z],
-            spin_rad_per_s: w_z,
+            spin_rad_per_s: release.spin_rad_per_s,
             q_release: q,
             qd_release: qd,
-        })
+        }
     }
 
     /// Ring pose (x_R towards the target, z_R up) and velocity at release for a ring
@@ -409,8 +440,8 @@ impl<'a> GoalManifold<'a> {
         )
     }
 
-    /// Draws candidates until one passes the sampler's checks and the quick rejection,
-    /// at most `max_candidates`, counting every outcome in `stats`.
+    /// Draws candidates until one passes every filter, at most `max_candidates`,
+    /// counting every outcome in `stats`. Bad targets are refused before any draw.
     pub fn sample(
         &self,
         r_m: f64,
@@ -423,25 +454,12 @@ impl<'a> GoalManifold<'a> {
         let aim = self.aim(r_m, angle_rad)?;
         for _ in 0..max_candidates {
             stats.candidates += 1;
-            let state = match self.sample_candidate(&aim, rng) {
-                Ok(s) => s,
-                Err(rejection) => {
-                    stats.reject(rejection.name());
-                    continue;
-                }
-            };
-            match quick_reject(
-                self.setup,
-                self.collision,
-                quick,
-                &state.q_release,
-                &state.qd_release,
-            ) {
-                Ok(()) => {
+            match self.sample_candidate(&aim, quick, rng) {
+                Ok(state) => {
                     stats.accepted += 1;
                     return Ok(state);
                 }
-                Err(rejection) => stats.reject(&format!("qr_{}", rejection.name())),
+                Err(rejection) => stats.reject(rejection.name()),
             }
         }
         Err(GoalManifoldError::Exhausted {

@@ -114,11 +114,18 @@ fn rotating_q1_rotates_the_release_state() {
     };
     let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), beta);
     let pivot = Vector3::new(cx, cy, 0.0);
-    let mut compared = 0;
+    let quick = QuickRejectConfig::default();
+    let (mut compared, mut other_branch) = (0, 0);
     for seed in 0..60 {
-        let a = sampler.sample_candidate(&aim0, &mut ChaCha8Rng::seed_from_u64(seed));
-        let b = sampler.sample_candidate(&aim1, &mut ChaCha8Rng::seed_from_u64(seed));
+        let a = sampler.sample_candidate(&aim0, &quick, &mut ChaCha8Rng::seed_from_u64(seed));
+        let b = sampler.sample_candidate(&aim1, &quick, &mut ChaCha8Rng::seed_from_u64(seed));
         let (Ok(a), Ok(b)) = (a, b) else { continue };
+        // The table is square, not round: a branch that passes at alpha = 0 may fail
+        // rotated, and then another branch is taken.
+        if (1..DOF).any(|j| (b.q_release[j] - a.q_release[j]).abs() > 1e-6) {
+            other_branch += 1;
+            continue;
+        }
         compared += 1;
         assert!((b.q_release[0] - a.q_release[0] - beta).abs() < 1e-12);
         for j in 1..DOF {
@@ -134,7 +141,10 @@ fn rotating_q1_rotates_the_release_state() {
         let ring = s.robot.fk_tcp(&b.q_release) * tcp_from_ring(s.scene.ring.grasp_offset_m);
         assert!((ring.translation.vector - v3(b.ring_position)).norm() < 1e-6);
     }
-    assert!(compared >= 10, "{compared}");
+    assert!(
+        compared >= 10 && other_branch <= compared,
+        "{compared} {other_branch}"
+    );
 }
 
 #[test]

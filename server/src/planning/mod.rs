@@ -5,12 +5,13 @@
 mod collision;
 mod goal_manifold;
 mod quick_reject;
+mod sampling_stats;
 
 pub use collision::{
     CollisionConfig, CollisionError, CollisionModel, ExcludedPair, ExclusionReason, RING_BODY,
 };
 pub use goal_manifold::{
-    Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, SamplingStats,
-    ThrowState, FILTER_ORDER,
+    Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, ThrowState,
 };
 pub use quick_reject::{quick_reject, QuickRejectConfig, Rejection};
+pub use sampling_stats::{SamplingStats, FILTER_ORDER};
