@@ -4,11 +4,13 @@
 //!
 //! `cargo run --release -p dammp-server --example goal_manifold -- [N] [wide]`
 //! draws N feasible throw states (default 300) for targets r ~ U[1.0, 2.5] m,
-//! alpha = 0, with the default sampling region (or the brief's wider one).
+//! alpha = 0, with the default sampling region (or the brief's wider one); with
+//! `collision`, only the collision timing runs.
 
 use std::time::Instant;
 
 use dammp_server::config::Setup;
+use dammp_server::kinematics::{polish_config, AnalyticIk, IkConfig, IkSolver};
 use dammp_server::planning::{
     CollisionConfig, CollisionModel, GoalManifold, GoalManifoldConfig, QuickRejectConfig,
     SamplingStats,
@@ -32,6 +34,11 @@ fn main() -> anyhow::Result<()> {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut stats = SamplingStats::default();
     let start = Instant::now();
+    let n = if args.iter().any(|a| a == "collision") {
+        0
+    } else {
+        n
+    };
     for _ in 0..n {
         let r = rng.random_range(1.0..2.5);
         sampler.sample(r, 0.0, &quick, 100_000, &mut rng, &mut stats)?;
@@ -55,7 +62,7 @@ fn main() -> anyhow::Result<()> {
     println!("{}", serde_json::to_string(&stats)?);
 
     let (lo, hi) = setup.robot.position_limits();
-    let qs: Vec<[f64; 6]> = (0..20_000)
+    let qs: Vec<[f64; 6]> = (0..200_000)
         .map(|_| std::array::from_fn(|i| rng.random_range(lo[i]..hi[i])))
         .collect();
     let start = Instant::now();
@@ -65,5 +72,43 @@ fn main() -> anyhow::Result<()> {
         "collision check: {ns:.0} ns per random configuration ({:.1}% colliding)",
         100.0 * hits as f64 / qs.len() as f64
     );
+    if n > 0 {
+        ik_costs(&setup, &qs[..2000]);
+    }
     Ok(())
+}
+
+/// Time per pose of the analytic branches (all of them, polished) and of one
+/// random-restart damped-least-squares solution, on poses from random configurations.
+fn ik_costs(setup: &Setup, qs: &[[f64; 6]]) {
+    let robot = &setup.robot;
+    let poses: Vec<_> = qs.iter().map(|q| robot.fk_tcp(q)).collect();
+    let analytic = AnalyticIk::new(robot).expect("spherical wrist");
+    let polish = IkSolver::new(robot, polish_config());
+    let random = IkSolver::new(robot, IkConfig::default());
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let start = Instant::now();
+    let mut solved = 0;
+    let mut branches = 0;
+    for p in &poses {
+        let sols = analytic.solve_all(p, &polish, &mut rng);
+        solved += usize::from(!sols.is_empty());
+        branches += sols.len();
+    }
+    let us = start.elapsed().as_secs_f64() * 1e6 / poses.len() as f64;
+    println!(
+        "analytic IK: {us:.1} us per pose, {:.1}% solved, {:.2} solutions per pose",
+        100.0 * solved as f64 / poses.len() as f64,
+        branches as f64 / poses.len() as f64
+    );
+    let start = Instant::now();
+    let mut solved = 0;
+    for p in &poses {
+        solved += usize::from(random.solve(p, None, &mut rng).is_ok());
+    }
+    let us = start.elapsed().as_secs_f64() * 1e6 / poses.len() as f64;
+    println!(
+        "random-restart IK: {us:.1} us per pose, {:.1}% solved (one solution)",
+        100.0 * solved as f64 / poses.len() as f64
+    );
 }

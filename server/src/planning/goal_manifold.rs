@@ -17,11 +17,16 @@
 //!    velocity |v| x_R with v_z = 0 and |v| = d_xy sqrt(g / (2 (z_R - z_peg))).
 //! 4. TCP from the fixed grasp: world_from_tcp = world_from_ring * tcp_from_ring^-1,
 //!    v_tcp = v_R + w x (p_tcp - p_R), same w.
-//! 5. q by inverse kinematics, q̇ = J(q)^-1 (v_tcp, w); reject on IK failure, a
-//!    singular Jacobian, a joint velocity above its limit, joint 1 out of range after
-//!    the rotation by beta, or a collision at the rotated release configuration.
+//! 5. q by inverse kinematics: every analytic branch ([`AnalyticIk`], up to 8,
+//!    polished by damped least squares), q̇ = J(q)^-1 (v_tcp, w) for each. A branch is
+//!    refused on a singular Jacobian, a joint velocity above its limit, joint 1 out of
+//!    range after the rotation by beta, a collision at the rotated release
+//!    configuration, or the quick rejection ([`quick_reject`]); the first branch, in
+//!    the analytic enumeration's fixed order, that passes gives the state, so one pose
+//!    always maps to the same branch.
 //!
-//! Every rejection has a stable snake_case name, counted in [`SamplingStats`].
+//! Every rejection has a stable snake_case name, counted in [`SamplingStats`]
+//! (`ik_failed` when no branch reaches the pose).
 
 use dammp_shared::task::{release_speed, target_xy, tcp_from_ring};
 use dammp_shared::{JointVector, DOF};
@@ -62,7 +67,8 @@ impl Default for GoalManifoldConfig {
     /// The sector that covers the brief's dense sampling box (x in [0.15, 0.45], y in
     /// [-0.80, -0.55], 0.15-0.45 m above the table; the lobe of feasible states lies at
     /// y < 0 for positive spin): rho 0.55-0.92 m, azimuth -80 to -50 deg. Spin range of
-    /// the paper's section IV: [1.5 pi, 3 pi] rad/s.
+    /// the paper's section IV: [1.5 pi, 3 pi] rad/s. Measured: 34% of candidates pass
+    /// every filter for r ~ U[1.0, 2.5] m (`examples/goal_manifold.rs`).
     fn default() -> Self {
         Self {
             radius_m: [0.55, 0.92],
@@ -77,7 +83,8 @@ impl Default for GoalManifoldConfig {
 
 impl GoalManifoldConfig {
     /// The brief's wider region (rho 0.5-0.95 m, azimuth -95 to -35 deg, 0.05-0.7 m
-    /// above the table), which holds most feasible states at a lower acceptance.
+    /// above the table), which holds most feasible states at a lower acceptance
+    /// (measured 15%, as the brief states).
     pub fn wide() -> Self {
         Self {
             radius_m: [0.5, 0.95],

@@ -112,7 +112,7 @@ fn check_limits(
         }
     }
     for j in 0..DOF {
-        if !(qd[j].abs() <= vmax[j]) {
+        if qd[j].is_nan() || qd[j].abs() > vmax[j] {
             return Err(Rejection::VelocityLimit {
                 joint: j,
                 qd_rad_per_s: qd[j],
