@@ -33,6 +33,7 @@ fn main() -> anyhow::Result<()> {
     let quick = QuickRejectConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut stats = SamplingStats::default();
+    let mut releases = Vec::new();
     let start = Instant::now();
     let n = if args.iter().any(|a| a == "collision") {
         0
@@ -41,7 +42,8 @@ fn main() -> anyhow::Result<()> {
     };
     for _ in 0..n {
         let r = rng.random_range(1.0..2.5);
-        sampler.sample(r, 0.0, &quick, 100_000, &mut rng, &mut stats)?;
+        let state = sampler.sample(r, 0.0, &quick, 100_000, &mut rng, &mut stats)?;
+        releases.push(state.q_release);
     }
     let secs = start.elapsed().as_secs_f64();
     println!("region: {}", if wide { "wide" } else { "default" });
@@ -61,6 +63,9 @@ fn main() -> anyhow::Result<()> {
     }
     println!("{}", serde_json::to_string(&stats)?);
 
+    if n > 0 {
+        bands(&setup, &collision, &quick);
+    }
     let (lo, hi) = setup.robot.position_limits();
     let qs: Vec<[f64; 6]> = (0..200_000)
         .map(|_| std::array::from_fn(|i| rng.random_range(lo[i]..hi[i])))
@@ -73,9 +78,48 @@ fn main() -> anyhow::Result<()> {
         100.0 * hits as f64 / qs.len() as f64
     );
     if n > 0 {
+        let start = Instant::now();
+        let reps = 200;
+        for _ in 0..reps {
+            for q in &releases {
+                assert!(!collision.config_collides(q));
+            }
+        }
+        let ns = start.elapsed().as_secs_f64() * 1e9 / (reps * releases.len()) as f64;
+        println!("collision check: {ns:.0} ns per accepted release configuration (all free)");
         ik_costs(&setup, &qs[..2000]);
     }
     Ok(())
+}
+
+/// Acceptance of single candidates by target distance and by spin (the brief's
+/// feasibility facts list the same bands).
+fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
+    let pi = std::f64::consts::PI;
+    let rate = |config: GoalManifoldConfig, r: [f64; 2]| {
+        let sampler = GoalManifold::new(setup, collision, config).expect("valid config");
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let n = 2000;
+        let ok = (0..n)
+            .filter(|_| {
+                let aim = sampler.aim(rng.random_range(r[0]..r[1]), 0.0).expect("valid");
+                sampler.sample_candidate(&aim, quick, &mut rng).is_ok()
+            })
+            .count();
+        100.0 * ok as f64 / n as f64
+    };
+    for r in [[1.0, 1.25], [1.75, 2.0], [2.25, 2.5]] {
+        let pct = rate(GoalManifoldConfig::default(), r);
+        println!("  r in [{:.2}, {:.2}] m: {pct:.1}% of candidates accepted", r[0], r[1]);
+    }
+    for w in [[1.5, 1.75], [2.75, 3.0]] {
+        let config = GoalManifoldConfig {
+            spin_rad_per_s: [w[0] * pi, w[1] * pi],
+            ..GoalManifoldConfig::default()
+        };
+        let pct = rate(config, [1.0, 2.5]);
+        println!("  w_z in [{:.2}, {:.2}] pi rad/s: {pct:.1}% accepted", w[0], w[1]);
+    }
 }
 
 /// Time per pose of the analytic branches (all of them, polished) and of one
