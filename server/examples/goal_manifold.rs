@@ -102,7 +102,9 @@ fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
         let n = 2000;
         let ok = (0..n)
             .filter(|_| {
-                let aim = sampler.aim(rng.random_range(r[0]..r[1]), 0.0).expect("valid");
+                let aim = sampler
+                    .aim(rng.random_range(r[0]..r[1]), 0.0)
+                    .expect("valid");
                 sampler.sample_candidate(&aim, quick, &mut rng).is_ok()
             })
             .count();
@@ -110,7 +112,10 @@ fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
     };
     for r in [[1.0, 1.25], [1.75, 2.0], [2.25, 2.5]] {
         let pct = rate(GoalManifoldConfig::default(), r);
-        println!("  r in [{:.2}, {:.2}] m: {pct:.1}% of candidates accepted", r[0], r[1]);
+        println!(
+            "  r in [{:.2}, {:.2}] m: {pct:.1}% of candidates accepted",
+            r[0], r[1]
+        );
     }
     for w in [[1.5, 1.75], [2.75, 3.0]] {
         let config = GoalManifoldConfig {
@@ -118,7 +123,10 @@ fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
             ..GoalManifoldConfig::default()
         };
         let pct = rate(config, [1.0, 2.5]);
-        println!("  w_z in [{:.2}, {:.2}] pi rad/s: {pct:.1}% accepted", w[0], w[1]);
+        println!(
+            "  w_z in [{:.2}, {:.2}] pi rad/s: {pct:.1}% accepted",
+            w[0], w[1]
+        );
     }
 }
 

@@ -34,6 +34,14 @@ pub enum AnalyticIkError {
 /// Largest gap between axes treated as intersecting, metres (the A1's wrist: 0.23 mm).
 const MAX_AXIS_GAP_M: f64 = 1e-3;
 
+/// Relative slack within which a subproblem without an exact solution still returns
+/// its closest (boundary) solution as a seed.
+const SEED_SLACK: f64 = 1e-2;
+
+/// Joint-limit slack for seeds, radians: a seed just outside a limit is clamped onto
+/// it and left to the polish.
+const LIMIT_SLACK_RAD: f64 = 1e-2;
+
 /// The branches' geometry for one robot.
 #[derive(Debug, Clone)]
 pub struct AnalyticIk {
@@ -93,7 +101,7 @@ fn sp2(
     let n = w1.cross(w2);
     let g2 = (u.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c)
         / n.norm_squared();
-    if g2 < -1e-9 {
+    if g2 < -SEED_SLACK * u.norm_squared() {
         return Vec::new();
     }
     let g = g2.max(0.0).sqrt();
@@ -119,7 +127,9 @@ fn sp3(w: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>, delta: f64) -> Vec<
         return Vec::new();
     }
     let cos = (nu * nu + nv * nv - dp2) / (2.0 * nu * nv);
-    if cos.abs() > 1.0 + 1e-9 {
+    // The branches are seeds for a polish: near full extension or folding, where the
+    // idealised geometry just misses, the boundary solution is still a good seed.
+    if cos.abs() > 1.0 + SEED_SLACK {
         return Vec::new();
     }
     let theta0 = sp1(w, &up, &vp);
@@ -185,7 +195,10 @@ impl AnalyticIk {
         let a = wrap(a);
         [a, a - std::f64::consts::TAU, a + std::f64::consts::TAU]
             .into_iter()
-            .find(|v| *v >= self.lower[i] && *v <= self.upper[i])
+            .find(|v| {
+                *v >= self.lower[i] - LIMIT_SLACK_RAD && *v <= self.upper[i] + LIMIT_SLACK_RAD
+            })
+            .map(|v| v.clamp(self.lower[i], self.upper[i]))
     }
 
     /// Approximate configurations (up to 8 branches, within the joint limits) that
@@ -301,6 +314,54 @@ mod tests {
         }
     }
 
+    fn unit(v: [f64; 3]) -> Vector3<f64> {
+        Vector3::from(v).normalize()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config::with_cases(200))]
+
+        /// Subproblem 2 on u = rot(w2, t2)^-1 rot(w1, t1)^-1 v built from known angles:
+        /// every returned pair maps u onto v, and one of them is (t1, t2) itself.
+        #[test]
+        fn subproblem_2_recovers_the_generating_angles(
+            a in proptest::array::uniform3(-1.0f64..1.0),
+            b in proptest::array::uniform3(-1.0f64..1.0),
+            u in proptest::array::uniform3(-1.0f64..1.0),
+            t1 in -3.0f64..3.0,
+            t2 in -3.0f64..3.0,
+        ) {
+            let (w1, w2, u) = (unit(a), unit(b), Vector3::from(u));
+            proptest::prop_assume!(w1.cross(&w2).norm() > 0.2 && u.norm() > 0.1);
+            let rot = |w: &Vector3<f64>, t: f64| UnitQuaternion::from_scaled_axis(w * t);
+            let v = rot(&w1, t1) * (rot(&w2, t2) * u);
+            let sols = sp2(&w1, &w2, &u, &v);
+            proptest::prop_assert!(!sols.is_empty());
+            for &(s1, s2) in &sols {
+                proptest::prop_assert!((rot(&w1, s1) * (rot(&w2, s2) * u) - v).norm() < 1e-9);
+            }
+            let hit = sols.iter().any(|&(s1, s2)| wrap(s1 - t1).abs() < 1e-6 && wrap(s2 - t2).abs() < 1e-6);
+            // Generic u off both axes: the pair is unique up to the second branch.
+            proptest::prop_assert!(hit || (w2.cross(&u).norm() < 1e-3));
+        }
+
+        /// Subproblem 3 returns the angle that produced the distance.
+        #[test]
+        fn subproblem_3_recovers_the_generating_angle(
+            a in proptest::array::uniform3(-1.0f64..1.0),
+            u in proptest::array::uniform3(-1.0f64..1.0),
+            v in proptest::array::uniform3(-1.0f64..1.0),
+            t in -3.0f64..3.0,
+        ) {
+            let (w, u, v) = (unit(a), Vector3::from(u), Vector3::from(v));
+            proptest::prop_assume!(w.cross(&u).norm() > 0.1 && w.cross(&v).norm() > 0.1);
+            let rotated = UnitQuaternion::from_scaled_axis(w * t) * u;
+            let delta = (rotated - v).norm();
+            let sols = sp3(&w, &u, &v, delta);
+            proptest::prop_assert!(sols.iter().any(|s| wrap(s - t).abs() < 1e-5), "{sols:?} vs {t}");
+        }
+    }
+
     #[test]
     fn branches_recover_random_reachable_poses() {
         let setup = Setup::load_default().unwrap();
@@ -309,19 +370,26 @@ mod tests {
         let polish = IkSolver::new(robot, polish_config());
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let (lo, hi) = robot.position_limits();
-        let (mut found, mut branches, n) = (0, 0, 200);
+        let (mut found, mut branches, mut original, n) = (0, 0, 0, 200);
         for _ in 0..n {
             let q: JointVector = std::array::from_fn(|i| rng.random_range(lo[i]..hi[i]));
             let target = robot.fk_tcp(&q);
-            // Raw branches are within a few millimetres of the pose.
+            // Raw branches are seeds within a few centimetres of the pose.
             for b in ik.branches(&target) {
                 let (dp, dr) = pose_error(&target, &robot.fk_tcp(&b));
-                assert!(dp < 5e-3 && dr < 5e-3, "{dp} {dr}");
+                assert!(dp < 5e-2 && dr < 5e-2, "{dp} {dr}");
             }
             let sols = ik.solve_all(&target, &polish, &mut rng);
             branches += sols.len();
             if !sols.is_empty() {
                 found += 1;
+            }
+            // The configuration that produced the pose is one of the branches.
+            if sols
+                .iter()
+                .any(|s| (0..DOF).all(|i| (s.q[i] - q[i]).abs() < 1e-5))
+            {
+                original += 1;
             }
             for s in &sols {
                 let (dp, dr) = pose_error(&target, &robot.fk_tcp(&s.q));
@@ -329,7 +397,11 @@ mod tests {
                 assert!(robot.within_limits(&s.q, 0.0));
             }
         }
-        println!("analytic IK: {found} of {n} random poses solved, {branches} solutions");
+        println!(
+            "analytic IK: {found} of {n} random poses solved, {branches} solutions, \
+             the generating configuration among them {original} times"
+        );
         assert!(found as f64 >= 0.95 * n as f64, "{found}");
+        assert!(original as f64 >= 0.95 * n as f64, "{original}");
     }
 }
