@@ -96,6 +96,13 @@ pub struct ExcludedPair {
     pub reason: ExclusionReason,
 }
 
+/// Whether the ring is in the gripper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ring {
+    Held,
+    Gone,
+}
+
 /// Name of the ring body in collision reports.
 pub const RING_BODY: &str = "ring";
 
@@ -516,6 +523,16 @@ impl CollisionModel {
     /// None when the configuration is free. A configuration with a non-finite value is
     /// reported as colliding with the pair ("configuration", "not finite").
     pub fn first_collision(&self, q: &JointVector) -> Option<(String, String)> {
+        self.first_collision_of(q, Ring::Held)
+    }
+
+    /// As [`CollisionModel::first_collision`] for the arm alone, after the ring has
+    /// left the gripper.
+    pub fn first_collision_without_ring(&self, q: &JointVector) -> Option<(String, String)> {
+        self.first_collision_of(q, Ring::Gone)
+    }
+
+    fn first_collision_of(&self, q: &JointVector, ring: Ring) -> Option<(String, String)> {
         if q.iter().any(|v| !v.is_finite()) {
             return Some(("configuration".into(), "not finite".into()));
         }
@@ -527,8 +544,9 @@ impl CollisionModel {
                 placed[i] = Some(place_parts(&self.bodies[i], &links[i]));
             }
         };
+        let skip = |i: usize| ring == Ring::Gone && self.bodies[i].name == RING_BODY;
         for i in 0..self.bodies.len() {
-            if !self.sphere_near_environment(i, &links[i]) {
+            if skip(i) || !self.sphere_near_environment(i, &links[i]) {
                 continue;
             }
             place(i, &mut placed);
@@ -537,6 +555,9 @@ impl CollisionModel {
             }
         }
         for &(a, b) in &self.self_pairs {
+            if skip(a) || skip(b) {
+                continue;
+            }
             let (ca, ra) = self.sphere_world(a, &links[a]);
             let (cb, rb) = self.sphere_world(b, &links[b]);
             if (ca - cb).length() > ra + rb {

@@ -170,6 +170,8 @@ fn ring_folded_into_the_table_is_a_collision_of_the_ring() {
     assert!(s.robot.fk_tcp(&q).translation.z > s.scene.table.height_m);
     assert_eq!(m.first_collision(&q), Some(("ring".into(), "table".into())));
     assert!(brute_force_collides(&s, &m, &q));
+    // Without the ring the arm is clear of the table there.
+    assert_eq!(m.first_collision_without_ring(&q), None);
 }
 
 #[test]

@@ -14,7 +14,9 @@
 //! - the motion after release (release velocities held for `scene.control.settle_s`,
 //!   then braking at the acceleration limits: [`dammp_shared::trajectory::release_tail`])
 //!   leaves the joint's range (`tail_position_limit`) or collides when checked every
-//!   [`QuickRejectConfig::collision_dt_s`] and at rest (`tail_collision`).
+//!   [`QuickRejectConfig::collision_dt_s`] and at rest (`tail_collision`). The ring
+//!   counts as held during the settling horizon (it leaves between the opening
+//!   fingers) and as gone while the arm brakes; the fingers keep their closed shape.
 //!
 //! These conditions are necessary, not sufficient: the planner still has to find a
 //! collision-free wind-up within the velocity limits.
@@ -182,7 +184,15 @@ fn check_tail(
         if (k + 1) % stride != 0 && k != last {
             continue;
         }
-        if let Some((a, b)) = collision.first_collision(qk) {
+        // The ring rides between the opening fingers while the release velocities are
+        // held, and has left once the arm brakes.
+        let time_s = (k + 1) as f64 / rate;
+        let hit = if time_s <= scene.control.settle_s + 1e-12 {
+            collision.first_collision(qk)
+        } else {
+            collision.first_collision_without_ring(qk)
+        };
+        if let Some((a, b)) = hit {
             return Err(Rejection::TailCollision {
                 time_s: (k + 1) as f64 / rate,
                 a,
