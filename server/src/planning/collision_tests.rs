@@ -162,12 +162,16 @@ fn rest_and_hand_chosen_configurations_are_free() {
 
 #[test]
 fn ring_folded_into_the_table_is_a_collision_of_the_ring() {
-    // Upper arm up, forearm straight down: the TCP is 2.5 cm above the table top
-    // and the held ring hangs below it (FK: tcp z = 0.7755 m, ring centre 8.5 cm lower).
+    // Upper arm up, forearm hanging down: the TCP stays above the table top and the
+    // held ring, 8.5 cm further along the approach axis, dips into it.
     let s = setup();
     let m = model(&s);
-    let q = [0.0, 1.5, 0.0, 0.0, 0.0, 0.0];
+    let q = [0.0, 1.4, -0.2, 0.0, 0.0, 0.0];
     assert!(s.robot.fk_tcp(&q).translation.z > s.scene.table.height_m);
+    let links = s.robot.fk_links(&q, &[0.0, 0.0]);
+    assert!(body_points(&s, &links, RING_BODY)
+        .iter()
+        .any(|x| inside_table(&s, x)));
     assert_eq!(m.first_collision(&q), Some(("ring".into(), "table".into())));
     assert!(brute_force_collides(&s, &m, &q));
     // Without the ring the arm is clear of the table there.
