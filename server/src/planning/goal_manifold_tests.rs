@@ -263,3 +263,25 @@ fn acceptance_rates_are_reported() {
         .unwrap();
     assert!((survivors - stats.accepted as f64).abs() < 1e-6);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(12))]
+
+    /// Any seed, distance and angle: the state lies on the goal manifold.
+    #[test]
+    fn any_target_gives_states_on_the_manifold(
+        seed in 0u64..10_000,
+        r in 1.0f64..2.5,
+        alpha in -1.0f64..1.0,
+    ) {
+        let (s, m) = fixture();
+        let cfg = GoalManifoldConfig::default();
+        let sampler = GoalManifold::new(&s, &m, cfg.clone()).unwrap();
+        let quick = QuickRejectConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut stats = SamplingStats::default();
+        let st = sampler.sample(r, alpha, &quick, 10_000, &mut rng, &mut stats).unwrap();
+        assert_on_manifold(&s, &m, &cfg, &st);
+        proptest::prop_assert_eq!(quick_reject(&s, &m, &quick, &st.q_release, &st.qd_release), Ok(()));
+    }
+}
