@@ -241,11 +241,13 @@ impl<'a> GoalManifold<'a> {
     ) -> Result<Self, GoalManifoldError> {
         check_range("radius_m", config.radius_m, 0.0, " and lo >= 0")?;
         check_range("azimuth_rad", config.azimuth_rad, f64::NEG_INFINITY, "")?;
+        // The release must be above the peg top for the projectile speed to exist.
+        let scene = &setup.scene;
         check_range(
             "height_above_table_m",
             config.height_above_table_m,
-            f64::NEG_INFINITY,
-            "",
+            scene.peg.height_m - scene.table.height_m + 1e-3,
+            " and the release at least 1 mm above the peg top",
         )?;
         check_range(
             "spin_rad_per_s",

@@ -148,6 +148,14 @@ fn rotating_q1_rotates_the_release_state() {
 }
 
 #[test]
+fn the_sampler_can_be_shared_across_threads() {
+    fn shared<T: Sync>(_: &T) {}
+    let (s, m) = fixture();
+    let sampler = GoalManifold::new(&s, &m, GoalManifoldConfig::default()).unwrap();
+    shared(&sampler);
+}
+
+#[test]
 fn aim_accounts_for_the_offset_of_joint_1() {
     let (s, m) = fixture();
     let sampler = GoalManifold::new(&s, &m, GoalManifoldConfig::default()).unwrap();
@@ -203,6 +211,17 @@ fn bad_input_is_refused() {
         ..GoalManifoldConfig::default()
     };
     assert!(GoalManifold::new(&s, &m, bad).is_err());
+    let low = GoalManifoldConfig {
+        height_above_table_m: [-0.7, 0.1],
+        ..GoalManifoldConfig::default()
+    };
+    assert!(matches!(
+        GoalManifold::new(&s, &m, low),
+        Err(GoalManifoldError::BadRange {
+            field: "height_above_table_m",
+            ..
+        })
+    ));
     let sampler = GoalManifold::new(&s, &m, GoalManifoldConfig::default()).unwrap();
     let quick = QuickRejectConfig::default();
     let mut rng = ChaCha8Rng::seed_from_u64(0);
