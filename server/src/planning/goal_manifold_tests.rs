@@ -304,3 +304,28 @@ proptest::proptest! {
         proptest::prop_assert_eq!(quick_reject(&s, &m, &quick, &st.q_release, &st.qd_release), Ok(()));
     }
 }
+
+#[test]
+fn the_opposite_spin_sign_is_infeasible_for_this_grasp() {
+    // The brief's feasibility facts: with negative spin the lobe is empty.
+    let (s, m) = fixture();
+    let pi = std::f64::consts::PI;
+    let rate = |spin: [f64; 2]| {
+        let cfg = GoalManifoldConfig {
+            spin_rad_per_s: spin,
+            ..GoalManifoldConfig::default()
+        };
+        let sampler = GoalManifold::new(&s, &m, cfg).unwrap();
+        let quick = QuickRejectConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let aim = sampler.aim(1.75, 0.0).unwrap();
+        (0..300)
+            .filter(|_| sampler.sample_candidate(&aim, &quick, &mut rng).is_ok())
+            .count()
+    };
+    let positive = rate([1.5 * pi, 3.0 * pi]);
+    let negative = rate([-3.0 * pi, -1.5 * pi]);
+    println!("accepted of 300: positive spin {positive}, negative spin {negative}");
+    assert!(positive > 60, "{positive}");
+    assert!(negative <= 3, "{negative}");
+}
