@@ -1,10 +1,10 @@
 //! The DA-MMP workbench behind the `dammp` binary.
 //!
-//! Domain modules (kinematics, and with later stages planning, simulation and
-//! learning) never import the command-line, HTTP or job layers.
+//! Domain modules (kinematics, planning, and with later stages simulation and learning)
+//! never import the command-line, HTTP or job layers; `store` holds plain records.
 
 pub mod cli;
 pub mod config;
 pub mod kinematics;
-pub mod store;
 pub mod planning;
+pub mod store;

@@ -1,19 +1,34 @@
-//! Kinodynamic planning of the throw motion (the paper's section III-B): DIMT steering,
-//! DIMT-RRT in (q, q̇) space and bounded-acceleration shortcut smoothing.
+//! Throw planning (the paper's section III-B): goal-manifold sampling of release
+//! states, quick rejection of infeasible ones, the collision model every stage checks
+//! against, DIMT steering, DIMT-RRT in (q, q̇) space and bounded-acceleration shortcut
+//! smoothing.
 //!
 //! Layers: [`steering`](steer) knows only the double integrator; [`JointLimits`],
 //! [`ConfigurationValidity`] and [`EdgeChecker`] say what a motion must satisfy;
 //! [`plan_dimt_rrt`] and [`shortcut`] build and shorten [`PiecewiseTrajectory`]s from
-//! steering pieces. Collision checking comes in through [`ConfigurationValidity`].
+//! steering pieces. Collision checking comes in through [`ConfigurationValidity`],
+//! implemented by [`CollisionModel`].
 
+mod collision;
+mod goal_manifold;
 mod path;
+mod quick_reject;
 mod rrt;
+mod sampling_stats;
 mod shortcut;
 mod steering;
 mod validity;
 
+pub use collision::{
+    CollisionConfig, CollisionError, CollisionModel, ExcludedPair, ExclusionReason, RING_BODY,
+};
+pub use goal_manifold::{
+    Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, ThrowState,
+};
 pub use path::PiecewiseTrajectory;
+pub use quick_reject::{quick_reject, QuickRejectConfig, Rejection};
 pub use rrt::{plan_dimt_rrt, JointSpaceState, RrtConfig, RrtError, RrtSolution, RrtStats};
+pub use sampling_stats::{SamplingStats, FILTER_ORDER};
 pub use shortcut::{shortcut, ShortcutConfig, ShortcutError, ShortcutStats};
 pub use steering::{
     steer, sync_time, DimtTrajectory, JointProfile, JointState, OneDofTiming, Segment, SteerError,
