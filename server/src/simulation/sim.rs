@@ -1,0 +1,587 @@
+//! The `sim` backend: the throw played in rapier3d at the control rate.
+//!
+//! The arm is a multibody built from the URDF (`sim_arm`): its joints are driven by
+//! force-based spring-damper motors towards the planned (q, q̇) of the next control
+//! step, each capped at the joint's URDF effort limit (the control gap). The ring is a
+//! dynamic torus of capsules fixed to the TCP body in the grasp until step L; then the
+//! fixed joint is removed and both prismatic fingers are driven open at the finger
+//! speed limit, so the ring leaves through contact with the finger pads (the contact
+//! gap). The ring is held as a fixed link of the arm's multibody; when it is let go
+//! it starts with the grasp point's velocity at the arm's (q, q̇) of that moment
+//! (rapier's stored velocity of a multibody link lags the motion by part of a step,
+//! about 0.1 m/s at the centripetal accelerations of a throw). The arm goes on through the settle and brake tail; after its last sample it
+//! holds the final pose.
+//!
+//! The ring's gravity and air drag are applied by this module around each rapier step
+//! (drag h/2 + gravity kick h/2, step, gravity kick h/2 + drag h/2; see `ring`), so
+//! free flight is exact for a parabola and drag follows the brief's law exactly.
+//!
+//! Every contact and solver parameter comes from `assets/config/sim.toml`
+//! ([`SimConfig`]); nothing is random, so a call is deterministic (the seed is only
+//! recorded).
+
+use std::path::Path;
+
+use dammp_shared::{task, JointTrajectory, JointVector, Robot, SceneConfig, DOF};
+use ::nalgebra::Vector3;
+use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::kinematic::{flight_config, ring_state_in_grasp};
+use super::ring::{find_landing, DragLaw, RingState};
+use super::sim_arm::{
+    add_arm, add_environment, add_peg, add_ring, empty_world, grasp, pose_from_rapier,
+    vec_from_rapier, vec_to_rapier, ArmHandles, RingHandles,
+};
+use super::{
+    finish, to_array, Drag, Execution, ExecutionBackend, ExecutionParts, ReleaseState,
+    SimulationError, ThrowRequest,
+};
+
+/// Solver settings (rapier `IntegrationParameters`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverConfig {
+    /// rapier `num_solver_iterations`: substeps per control step.
+    pub substeps: usize,
+    /// rapier `num_internal_pgs_iterations`: velocity iterations per substep.
+    pub pgs_iterations: usize,
+    /// rapier `num_internal_stabilization_iterations`.
+    pub stabilization_iterations: usize,
+    /// rapier `warmstart_joints`.
+    pub warmstart_joints: bool,
+}
+
+/// Arm joint motors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    /// Position gain of each arm joint motor, N m/rad.
+    pub stiffness_n_m_per_rad: JointVector,
+    /// Velocity gain of each arm joint motor, N m s/rad.
+    pub damping_n_m_s_per_rad: JointVector,
+    /// Viscous joint friction (rapier multibody damping), N m s/rad, every dof.
+    pub joint_viscous_friction_n_m_s: f64,
+}
+
+/// The two prismatic fingers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FingerConfig {
+    /// Position gain holding the fingers closed, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Velocity gain of the finger motors, N s/m.
+    pub damping_n_s_per_m: f64,
+    /// Opening speed at release, m/s (the URDF's finger velocity limit).
+    pub open_speed_m_per_s: f64,
+}
+
+/// Friction and restitution coefficients.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactConfig {
+    pub ring_friction: f64,
+    pub ring_restitution: f64,
+    pub finger_friction: f64,
+    pub arm_friction: f64,
+    pub arm_restitution: f64,
+    pub environment_friction: f64,
+    pub environment_restitution: f64,
+}
+
+/// The ring body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RingBodyConfig {
+    /// Capsules approximating the torus.
+    pub capsule_segments: usize,
+    /// Continuous collision detection on the ring.
+    pub ccd: bool,
+}
+
+/// Air and flight.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirConfig {
+    /// The brief's d in dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
+    pub drag_d: f64,
+    /// Longest flight simulated after release, s.
+    pub max_flight_s: f64,
+}
+
+/// Every parameter of the `sim` backend (`assets/config/sim.toml` documents values).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    pub solver: SolverConfig,
+    pub motor: MotorConfig,
+    pub finger: FingerConfig,
+    pub contact: ContactConfig,
+    pub ring: RingBodyConfig,
+    pub air: AirConfig,
+}
+
+/// Errors loading the `sim` configuration.
+#[derive(Debug, thiserror::Error)]
+pub enum SimConfigError {
+    #[error("cannot read {path}: {message}")]
+    Read { path: String, message: String },
+    #[error("{path}: {message}")]
+    Toml { path: String, message: String },
+    #[error("sim config: `{field}` {reason}")]
+    Invalid { field: String, reason: String },
+}
+
+impl SimConfig {
+    /// Reads and validates `config/sim.toml` of an assets directory.
+    pub fn load(assets_dir: &Path) -> Result<Self, SimConfigError> {
+        let path = assets_dir.join("config/sim.toml");
+        let text = std::fs::read_to_string(&path).map_err(|e| SimConfigError::Read {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let config: SimConfig = toml::from_str(&text).map_err(|e| SimConfigError::Toml {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn validate(&self) -> Result<(), SimConfigError> {
+        let bad = |field: &str, reason: &str| SimConfigError::Invalid {
+            field: field.into(),
+            reason: reason.into(),
+        };
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        if self.solver.substeps == 0 || self.solver.pgs_iterations == 0 {
+            return Err(bad("solver", "substeps and pgs_iterations must be >= 1"));
+        }
+        let gains = self.motor.stiffness_n_m_per_rad.iter();
+        if !gains.chain(&self.motor.damping_n_m_s_per_rad).all(|&v| nonneg(v)) {
+            return Err(bad("motor", "gains must be finite and >= 0"));
+        }
+        let c = &self.contact;
+        let coefficients = [
+            c.ring_friction,
+            c.ring_restitution,
+            c.finger_friction,
+            c.arm_friction,
+            c.arm_restitution,
+            c.environment_friction,
+            c.environment_restitution,
+            self.finger.stiffness_n_per_m,
+            self.finger.damping_n_s_per_m,
+            self.motor.joint_viscous_friction_n_m_s,
+            self.air.drag_d,
+        ];
+        if !coefficients.iter().all(|&v| nonneg(v)) {
+            return Err(bad("contact/finger/air", "coefficients must be finite and >= 0"));
+        }
+        if !(self.finger.open_speed_m_per_s > 0.0 && self.air.max_flight_s > 0.0) {
+            return Err(bad("finger/air", "speeds and durations must be positive"));
+        }
+        if self.ring.capsule_segments < 3 {
+            return Err(bad("ring.capsule_segments", "must be at least 3"));
+        }
+        Ok(())
+    }
+}
+
+/// Departures from the nominal model for one call (the `reality` backend's gaps;
+/// nominal for `sim`).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Gaps {
+    pub stiffness_scale: JointVector,
+    pub damping_scale: JointVector,
+    pub joint_viscous_friction_n_m_s: f64,
+    /// Control steps between step L and the fingers starting to open.
+    pub release_delay_steps: usize,
+    pub finger_friction: f64,
+    pub air: DragLaw,
+}
+
+impl Gaps {
+    pub fn nominal(config: &SimConfig, drag: Drag) -> Self {
+        Self {
+            stiffness_scale: [1.0; DOF],
+            damping_scale: [1.0; DOF],
+            joint_viscous_friction_n_m_s: config.motor.joint_viscous_friction_n_m_s,
+            release_delay_steps: 0,
+            finger_friction: config.contact.finger_friction,
+            air: match drag {
+                Drag::Off => DragLaw::NONE,
+                Drag::On => DragLaw::brief(config.air.drag_d),
+            },
+        }
+    }
+}
+
+/// Counters of one simulated throw.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct SimStats {
+    /// rapier steps taken (control steps).
+    pub steps: usize,
+}
+
+/// rapier3d execution.
+#[derive(Debug, Clone)]
+pub struct SimBackend {
+    pub(crate) scene: SceneConfig,
+    pub(crate) robot: Robot,
+    pub(crate) config: SimConfig,
+}
+
+impl SimBackend {
+    pub fn new(scene: SceneConfig, robot: Robot, config: SimConfig) -> Self {
+        Self {
+            scene,
+            robot,
+            config,
+        }
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Runs one throw with explicit gaps; returns the parts and counters.
+    pub(crate) fn run(
+        &self,
+        request: &ThrowRequest,
+        gaps: &Gaps,
+    ) -> Result<(RunOutput, SimStats), SimulationError> {
+        request.check(&self.scene)?;
+        Run::new(self, request, gaps).go()
+    }
+}
+
+impl ExecutionBackend for SimBackend {
+    fn name(&self) -> &'static str {
+        "sim"
+    }
+
+    fn execute(
+        &self,
+        request: &ThrowRequest,
+        seed: u64,
+        drag: Drag,
+    ) -> Result<Execution, SimulationError> {
+        let gaps = Gaps::nominal(&self.config, drag);
+        let (out, _) = self.run(request, &gaps)?;
+        let parts = out.into_parts("sim", seed, drag);
+        Ok(finish(&self.scene, parts, request))
+    }
+}
+
+/// What a simulated throw produced.
+pub(crate) struct RunOutput {
+    pub executed: JointTrajectory,
+    pub flight_path: Vec<[f64; 3]>,
+    pub release: ReleaseState,
+    pub landing: super::Landing,
+}
+
+impl RunOutput {
+    pub fn into_parts(self, backend: &'static str, seed: u64, drag: Drag) -> ExecutionParts {
+        ExecutionParts {
+            backend,
+            seed,
+            drag,
+            executed: self.executed,
+            flight_path: self.flight_path,
+            release: self.release,
+            landing: self.landing,
+        }
+    }
+}
+
+/// The state of one simulated throw.
+struct Run<'a> {
+    backend: &'a SimBackend,
+    request: &'a ThrowRequest,
+    gaps: &'a Gaps,
+    world: PhysicsWorld,
+    arm: ArmHandles,
+    ring: RingHandles,
+    grasp: Option<MultibodyJointHandle>,
+}
+
+impl<'a> Run<'a> {
+    fn new(backend: &'a SimBackend, request: &'a ThrowRequest, gaps: &'a Gaps) -> Self {
+        let (scene, config) = (&backend.scene, &backend.config);
+        let q0 = request.trajectory.q[0];
+        let mut world = empty_world(scene, config);
+        add_environment(&mut world, scene, config);
+        add_peg(&mut world, scene, config, request.target);
+        let arm = add_arm(&mut world, &backend.robot, config, &q0);
+        set_configuration(&mut world, &arm, &q0);
+        if let Some((mb, _)) = world.multibody_joints.get_mut(arm.arm[0]) {
+            mb.damping_mut().fill(gaps.joint_viscous_friction_n_m_s as f32);
+        }
+        for &c in &arm.finger_colliders {
+            world.colliders[c].set_friction(gaps.finger_friction as f32);
+        }
+        let tcp_body = pose_from_rapier(world.bodies[arm.tcp_body].position());
+        let world_from_ring =
+            tcp_body * arm.body_from_tcp * task::tcp_from_ring(scene.ring.grasp_offset_m);
+        let ring = add_ring(&mut world, scene, config, &world_from_ring, true);
+        let grasp = grasp(&mut world, scene, &arm, &ring);
+        Self {
+            backend,
+            request,
+            gaps,
+            world,
+            arm,
+            ring,
+            grasp,
+        }
+    }
+
+    fn go(mut self) -> Result<(RunOutput, SimStats), SimulationError> {
+        let scene = &self.backend.scene;
+        let traj = &self.request.trajectory;
+        let n = traj.len();
+        let open_at = self.request.release_step + self.gaps.release_delay_steps;
+        let flight = flight_config(scene, 1);
+        let max_steps = open_at + (self.backend.config.air.max_flight_s / flight.dt_s) as usize;
+        let mut executed = JointTrajectory::with_capacity(traj.rate_hz, n);
+        executed.push(traj.q[0], traj.qd[0]);
+        let mut path = Vec::new();
+        let mut release = None;
+        let mut steps = 0;
+        for k in 0..max_steps {
+            let (q_t, qd_t) = setpoint(traj, k);
+            self.command_arm(&q_t, &qd_t);
+            if k == open_at {
+                self.open_gripper();
+                let ring = self.ring_state();
+                path.push(to_array(&ring.position));
+                release = Some(ReleaseState {
+                    position_m: to_array(&ring.position),
+                    velocity_m_per_s: to_array(&ring.velocity),
+                    angular_velocity_rad_per_s: to_array(&ring.angular_velocity),
+                    time_s: k as f64 * flight.dt_s,
+                });
+            }
+            self.step_with_air();
+            steps += 1;
+            let (q, qd) = self.joint_state();
+            if !(q.iter().chain(&qd).all(|v| v.is_finite())) {
+                return Err(SimulationError::Diverged {
+                    step: k + 1,
+                    what: "joint state".into(),
+                });
+            }
+            if k + 1 < n {
+                executed.push(q, qd);
+            }
+            if k >= open_at {
+                path.push(to_array(&self.ring_state().position));
+                if k + 1 >= n && landed(&path, &flight) {
+                    break;
+                }
+            }
+        }
+        let landing = find_landing(&path, flight.dt_s, flight.plane_z_m, flight.floor_contact_z_m)
+            .filter(|l| l.kind != super::LandingKind::LastPoint || !path.is_empty())
+            .ok_or(SimulationError::NoLanding {
+                flight_s: self.backend.config.air.max_flight_s,
+            })?;
+        let release = release.ok_or(SimulationError::NoLanding { flight_s: 0.0 })?;
+        Ok((
+            RunOutput {
+                executed,
+                flight_path: path,
+                release,
+                landing,
+            },
+            SimStats { steps },
+        ))
+    }
+
+    fn command_arm(&mut self, q: &JointVector, qd: &JointVector) {
+        let m = &self.backend.config.motor;
+        for i in 0..DOF {
+            let kp = m.stiffness_n_m_per_rad[i] * self.gaps.stiffness_scale[i];
+            let kd = m.damping_n_m_s_per_rad[i] * self.gaps.damping_scale[i];
+            if let Some((mb, id)) = self.world.multibody_joints.get_mut(self.arm.arm[i]) {
+                if let Some(link) = mb.link_mut(id) {
+                    link.joint.data.set_motor(
+                        JointAxis::AngX,
+                        q[i] as f32,
+                        qd[i] as f32,
+                        kp as f32,
+                        kd as f32,
+                    );
+                }
+            }
+        }
+    }
+
+    fn open_gripper(&mut self) {
+        if let Some(h) = self.grasp.take() {
+            // rapier's rigid-body velocity of a multibody link lags the generalized
+            // velocity the link moves with by part of a step; the free ring starts
+            // with the grasp point's velocity at the arm's current (q, q̇).
+            let (q, qd) = self.joint_state();
+            let state = ring_state_in_grasp(&self.backend.robot, &self.backend.scene, &q, &qd);
+            self.world.remove_multibody_joint(h);
+            let body = &mut self.world.bodies[self.ring.body];
+            body.set_gravity_scale(0.0, true);
+            body.set_linvel(vec_to_rapier(&state.velocity), true);
+            body.set_angvel(vec_to_rapier(&state.angular_velocity), true);
+        }
+        let f = &self.backend.config.finger;
+        for &h in &self.arm.fingers {
+            if let Some((mb, id)) = self.world.multibody_joints.get_mut(h) {
+                if let Some(link) = mb.link_mut(id) {
+                    link.joint.data.set_motor(
+                        JointAxis::LinX,
+                        0.0,
+                        f.open_speed_m_per_s as f32,
+                        0.0,
+                        f.damping_n_s_per_m as f32,
+                    );
+                }
+            }
+        }
+    }
+
+    /// One rapier step with the ring's gravity and drag split around it.
+    fn step_with_air(&mut self) {
+        if self.grasp.is_some() {
+            self.world.step();
+            return;
+        }
+        let dt = self.backend.scene.dt();
+        let g = self.backend.scene.world.gravity_m_per_s2;
+        let kick = Vector3::new(0.0, 0.0, -g * dt * 0.5);
+        let law = self.gaps.air;
+        let body = &mut self.world.bodies[self.ring.body];
+        let v = law.decay_linear(vec_from_rapier(body.linvel()), dt * 0.5) + kick;
+        let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
+        body.set_linvel(vec_to_rapier(&v), true);
+        body.set_angvel(vec_to_rapier(&w), true);
+        self.world.step();
+        let body = &mut self.world.bodies[self.ring.body];
+        let v = law.decay_linear(vec_from_rapier(body.linvel()) + kick, dt * 0.5);
+        let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
+        body.set_linvel(vec_to_rapier(&v), true);
+        body.set_angvel(vec_to_rapier(&w), true);
+    }
+
+    fn ring_state(&self) -> RingState {
+        let body = &self.world.bodies[self.ring.body];
+        RingState {
+            position: vec_from_rapier(body.translation()),
+            velocity: vec_from_rapier(body.linvel()),
+            angular_velocity: vec_from_rapier(body.angvel()),
+        }
+    }
+
+    fn joint_state(&self) -> (JointVector, JointVector) {
+        joint_state(&self.world, &self.arm)
+    }
+}
+
+/// The motor setpoint of the step k -> k + 1: the planned position at step k and the
+/// secant velocity to step k + 1. rapier's motor compares its target position with
+/// the position at the start of the step and drives the velocity over the step, so
+/// this pair reproduces the planned positions exactly when tracking is perfect
+/// (targeting q[k + 1] instead would lead the plan by one step). After the last
+/// sample the arm holds its final pose.
+fn setpoint(traj: &JointTrajectory, k: usize) -> (JointVector, JointVector) {
+    let n = traj.len();
+    if k + 1 < n {
+        let v = std::array::from_fn(|j| (traj.q[k + 1][j] - traj.q[k][j]) * traj.rate_hz);
+        (traj.q[k], v)
+    } else {
+        (traj.q[n - 1], [0.0; DOF])
+    }
+}
+
+/// Whether the path has crossed the landing plane going down or touched the floor.
+fn landed(path: &[[f64; 3]], flight: &super::FlightConfig) -> bool {
+    let n = path.len();
+    n >= 2
+        && ((path[n - 2][2] >= flight.plane_z_m && path[n - 1][2] < flight.plane_z_m)
+            || path[n - 1][2] < flight.floor_contact_z_m)
+}
+
+/// Arm joint positions and velocities of the multibody.
+pub(crate) fn joint_state(world: &PhysicsWorld, arm: &ArmHandles) -> (JointVector, JointVector) {
+    let mut q = [0.0; DOF];
+    let mut qd = [0.0; DOF];
+    for i in 0..DOF {
+        if let Some((mb, id)) = world.multibody_joints.get(arm.arm[i]) {
+            if let Some(link) = mb.link(id) {
+                q[i] = link.joint.coords()[3] as f64;
+                qd[i] = mb.joint_velocity(link)[0] as f64;
+            }
+        }
+    }
+    (q, qd)
+}
+
+/// Puts the arm joints at `q` (at rest) and moves the link bodies there.
+pub(crate) fn set_configuration(world: &mut PhysicsWorld, arm: &ArmHandles, q: &JointVector) {
+    let Some((mb, _)) = world.multibody_joints.get(arm.arm[0]) else {
+        return;
+    };
+    let mut disp = vec![0.0f32; mb.ndofs()];
+    for i in 0..DOF {
+        if let Some((mb, id)) = world.multibody_joints.get(arm.arm[i]) {
+            if let Some(link) = mb.link(id) {
+                disp[link.assembly_id()] = q[i] as f32 - link.joint.coords()[3];
+            }
+        }
+    }
+    if let Some((mb, _)) = world.multibody_joints.get_mut(arm.arm[0]) {
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&world.bodies, true);
+        mb.update_rigid_bodies(&mut world.bodies, true);
+    }
+}
+
+/// Flies the ring alone (no arm) in rapier from `start`, ring normal up, with the
+/// given air law, until it crosses the peg-top plane going down. Returns the centre
+/// positions at every control step, starting with `start`.
+pub fn fly_ring_only(
+    scene: &SceneConfig,
+    config: &SimConfig,
+    start: &RingState,
+    law: &DragLaw,
+) -> Vec<[f64; 3]> {
+    let mut world = empty_world(scene, config);
+    add_environment(&mut world, scene, config);
+    let pose = ::nalgebra::Isometry3::translation(start.position.x, start.position.y, start.position.z);
+    let ring = add_ring(&mut world, scene, config, &pose, false);
+    let body = &mut world.bodies[ring.body];
+    body.set_linvel(vec_to_rapier(&start.velocity), true);
+    body.set_angvel(vec_to_rapier(&start.angular_velocity), true);
+    let flight = flight_config(scene, 1);
+    let dt = flight.dt_s;
+    let g = flight.gravity_m_per_s2;
+    let kick = Vector3::new(0.0, 0.0, -g * dt * 0.5);
+    let mut path = vec![to_array(&start.position)];
+    for _ in 0..(config.air.max_flight_s / dt) as usize {
+        let body = &mut world.bodies[ring.body];
+        let v = law.decay_linear(vec_from_rapier(body.linvel()), dt * 0.5) + kick;
+        let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
+        body.set_linvel(vec_to_rapier(&v), true);
+        body.set_angvel(vec_to_rapier(&w), true);
+        world.step();
+        let body = &mut world.bodies[ring.body];
+        let v = law.decay_linear(vec_from_rapier(body.linvel()) + kick, dt * 0.5);
+        let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
+        body.set_linvel(vec_to_rapier(&v), true);
+        body.set_angvel(vec_to_rapier(&w), true);
+        path.push(to_array(&vec_from_rapier(world.bodies[ring.body].translation())));
+        if landed(&path, &flight) {
+            break;
+        }
+    }
+    path
+}
+
