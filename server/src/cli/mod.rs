@@ -1,6 +1,7 @@
 //! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
 //! after the subcommand.
 
+mod execute;
 mod output;
 mod robot;
 
@@ -31,12 +32,56 @@ pub enum Command {
         #[command(subcommand)]
         command: robot::RobotCommand,
     },
+    /// Execute a `dammp.joint_trajectory.v1` throw on a backend and report the landing.
+    Execute {
+        /// The throw file (`dammp.joint_trajectory.v1` JSON).
+        #[arg(long)]
+        trajectory: PathBuf,
+        #[arg(long, value_enum)]
+        backend: execute::BackendArg,
+        /// Air drag (the brief's rule). Default on: a single execution is an
+        /// evaluation; data collection passes off. `reality` always has its air.
+        #[arg(long, value_enum, default_value = "on")]
+        drag: execute::DragArg,
+        /// Seed of the backend's randomness.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Write a built (unplanned) test throw as a `dammp.joint_trajectory.v1` file.
+    TestThrow {
+        /// Target distance on the x axis, m.
+        #[arg(long, default_value_t = 1.8)]
+        r: f64,
+        /// Which of the seeded candidates (0-based).
+        #[arg(long, default_value_t = 0)]
+        index: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output file (stdout when absent).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Benchmarks.
+    Bench {
+        #[command(subcommand)]
+        command: execute::BenchCommand,
+    },
 }
 
 /// Runs a parsed command line and returns the process exit code.
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
+        Command::Execute {
+            trajectory,
+            backend,
+            drag,
+            seed,
+        } => execute::execute(&trajectory, backend, drag, seed),
+        Command::TestThrow { r, index, seed, out } => {
+            execute::test_throw(r, index, seed, out.as_ref())
+        }
+        Command::Bench { command } => execute::bench(command),
     };
     output::emit(result, cli.json)
 }

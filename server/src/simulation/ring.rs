@@ -276,7 +276,9 @@ mod tests {
                 .unwrap();
         assert_eq!(landing.kind, LandingKind::PegPlane);
         let err = ((landing.xy[0] - exact[0]).powi(2) + (landing.xy[1] - exact[1]).powi(2)).sqrt();
-        assert!(err < 1e-5, "interpolated crossing off by {err} m");
+        // The chord between two samples sags at most g dt^2 / 8 = 21 µm below the
+        // parabola; horizontally that is |v_xy| / |v_z| (about 0.7 here) times as much.
+        assert!(err < 2e-5, "interpolated crossing off by {err} m");
     }
 
     #[test]

@@ -256,6 +256,21 @@ impl SimBackend {
     }
 }
 
+impl SimBackend {
+    /// [`ExecutionBackend::execute`] plus the step counters.
+    pub fn execute_with_stats(
+        &self,
+        request: &ThrowRequest,
+        seed: u64,
+        drag: Drag,
+    ) -> Result<(Execution, SimStats), SimulationError> {
+        let gaps = Gaps::nominal(&self.config, drag);
+        let (out, stats) = self.run(request, &gaps)?;
+        let parts = out.into_parts("sim", seed, drag);
+        Ok((finish(&self.scene, parts, request), stats))
+    }
+}
+
 impl ExecutionBackend for SimBackend {
     fn name(&self) -> &'static str {
         "sim"
@@ -267,10 +282,7 @@ impl ExecutionBackend for SimBackend {
         seed: u64,
         drag: Drag,
     ) -> Result<Execution, SimulationError> {
-        let gaps = Gaps::nominal(&self.config, drag);
-        let (out, _) = self.run(request, &gaps)?;
-        let parts = out.into_parts("sim", seed, drag);
-        Ok(finish(&self.scene, parts, request))
+        self.execute_with_stats(request, seed, drag).map(|(e, _)| e)
     }
 }
 

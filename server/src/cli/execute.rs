@@ -1,0 +1,241 @@
+//! `dammp execute`, `dammp test-throw` and `dammp bench sim`: playing exported throws
+//! on the execution backends and timing the simulator.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Subcommand, ValueEnum};
+use serde_json::json;
+
+use super::output::{CliError, Report};
+use crate::config::Setup;
+use crate::simulation::test_throws::{build_throws, BuiltThrow};
+use crate::simulation::{
+    fly_ring_only, Drag, ExecutionBackend, ExportedThrow, KinematicBackend, RealityBackend,
+    RingState, SimBackend, SimConfig, ThrowRequest,
+};
+
+/// The execution backends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    Kinematic,
+    Sim,
+    Reality,
+}
+
+/// Air drag switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DragArg {
+    On,
+    Off,
+}
+
+impl From<DragArg> for Drag {
+    fn from(d: DragArg) -> Self {
+        match d {
+            DragArg::On => Drag::On,
+            DragArg::Off => Drag::Off,
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Simulated throws per second and steps per second of the `sim` backend.
+    Sim {
+        /// Number of built throws to time (targets spread over 1.5-2.0 m).
+        #[arg(long, default_value_t = 20)]
+        throws: usize,
+        /// Seed of the throw builder.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+}
+
+fn drag_name(d: Drag) -> &'static str {
+    match d {
+        Drag::On => "on",
+        Drag::Off => "off",
+    }
+}
+
+/// Builds the backend of a name.
+pub fn backend(setup: &Setup, which: BackendArg) -> Result<Box<dyn ExecutionBackend>, CliError> {
+    let config = || {
+        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))
+    };
+    let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
+    Ok(match which {
+        BackendArg::Kinematic => {
+            let d = config()?.air.drag_d;
+            Box::new(KinematicBackend::new(scene, robot, d))
+        }
+        BackendArg::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
+        BackendArg::Reality => Box::new(
+            RealityBackend::load(SimBackend::new(scene, robot, config()?), &setup.assets_dir)
+                .map_err(|e| CliError::new("config", e.to_string()))?,
+        ),
+    })
+}
+
+/// Reads and validates a `dammp.joint_trajectory.v1` file.
+pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::invalid(format!("cannot read {}: {e}", path.display())))?;
+    ExportedThrow::from_json(&text, &setup.robot, &setup.scene)
+        .map_err(|e| CliError::invalid(format!("{}: {e}", path.display())))
+}
+
+/// `dammp execute`.
+pub fn execute(
+    trajectory: &Path,
+    which: BackendArg,
+    drag: DragArg,
+    seed: u64,
+) -> Result<Report, CliError> {
+    let setup = Setup::load_default()?;
+    let throw = read_throw(&setup, trajectory)?;
+    let backend = backend(&setup, which)?;
+    let e = backend
+        .execute(&throw.to_request(), seed, drag.into())
+        .map_err(|e| CliError::new("execution", e.to_string()))?;
+    let json = json!({
+        "landing": e.landing.xy,
+        "target": e.target,
+        "error_m": e.error_m,
+        "success": e.success,
+        "backend": e.backend,
+        "seed": e.seed,
+        "drag": drag_name(e.drag),
+        "landing_kind": e.landing.kind,
+        "flight_time_s": e.landing.time_after_release_s,
+        "release": e.release,
+        "max_tracking_error_rad": e.max_tracking_error_rad,
+    });
+    let text = format!(
+        "{} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {}\nmax tracking error {:.5} rad",
+        e.backend,
+        drag_name(e.drag),
+        e.seed,
+        e.landing.xy[0],
+        e.landing.xy[1],
+        e.target[0],
+        e.target[1],
+        e.error_m,
+        if e.success { "success" } else { "miss" },
+        e.max_tracking_error_rad
+    );
+    Ok(Report { json, text })
+}
+
+/// `dammp test-throw`: a built (not planned) throw as a `dammp.joint_trajectory.v1`
+/// file, for trying the backends and cross-checking simulators.
+pub fn test_throw(r_m: f64, index: usize, seed: u64, out: Option<&PathBuf>) -> Result<Report, CliError> {
+    if !(r_m.is_finite() && (0.5..=3.0).contains(&r_m)) {
+        return Err(CliError::invalid(format!("--r {r_m} m is outside 0.5..3.0 m")));
+    }
+    if index >= 100 {
+        return Err(CliError::invalid("--index must be below 100"));
+    }
+    let setup = Setup::load_default()?;
+    let throws = build_throws(&setup.robot, &setup.scene, r_m, index + 1, seed);
+    let t = throws
+        .get(index)
+        .ok_or_else(|| CliError::new("no_solution", "not enough feasible release states"))?;
+    let exported = ExportedThrow::new(&setup.robot, &setup.scene, &t.request, &t.planned_release);
+    let text = exported.to_json_pretty();
+    match out {
+        Some(path) => {
+            std::fs::write(path, &text)
+                .map_err(|e| CliError::new("io", format!("cannot write {}: {e}", path.display())))?;
+            Ok(Report {
+                json: json!({"written": path, "release_step": t.request.release_step, "steps": t.request.trajectory.len()}),
+                text: format!("wrote {} ({} steps, release at {})", path.display(), t.request.trajectory.len(), t.request.release_step),
+            })
+        }
+        None => Ok(Report {
+            json: serde_json::to_value(&exported).expect("plain data"),
+            text,
+        }),
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// `dammp bench sim`.
+pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
+    let BenchCommand::Sim { throws, seed } = command;
+    if throws == 0 || throws > 1000 {
+        return Err(CliError::invalid("--throws must be in 1..=1000"));
+    }
+    let setup = Setup::load_default()?;
+    let config =
+        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?;
+    let built: Vec<BuiltThrow> = (0..throws)
+        .map(|i| 1.5 + 0.5 * (i as f64 + 0.5) / throws as f64)
+        .enumerate()
+        .filter_map(|(i, r)| {
+            build_throws(&setup.robot, &setup.scene, r, 1, seed + i as u64).pop()
+        })
+        .collect();
+    let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), config.clone());
+    let requests: Vec<&ThrowRequest> = built.iter().map(|t| &t.request).collect();
+    // Warm-up (allocations, caches), then the timed runs.
+    if let Some(r) = requests.first() {
+        sim.execute(r, 0, Drag::Off).map_err(|e| CliError::new("execution", e.to_string()))?;
+    }
+    let mut ms = Vec::new();
+    let mut steps = 0usize;
+    let mut tracking = Vec::new();
+    let start = Instant::now();
+    for r in &requests {
+        let t0 = Instant::now();
+        let (e, stats) = sim
+            .execute_with_stats(r, 0, Drag::Off)
+            .map_err(|e| CliError::new("execution", e.to_string()))?;
+        ms.push(t0.elapsed().as_secs_f64() * 1e3);
+        steps += stats.steps;
+        tracking.push(e.max_tracking_error_rad);
+    }
+    let total_s = start.elapsed().as_secs_f64();
+    // Ring-only flight of the same releases, to split arm phase and flight phase.
+    let t0 = Instant::now();
+    for t in &built {
+        let p = t.planned_release;
+        let state = RingState {
+            position: p.position_m.into(),
+            velocity: p.velocity_m_per_s.into(),
+            angular_velocity: p.angular_velocity_rad_per_s.into(),
+        };
+        fly_ring_only(&setup.scene, &config, &state, &crate::simulation::DragLaw::NONE);
+    }
+    let flight_ms = t0.elapsed().as_secs_f64() * 1e3 / built.len().max(1) as f64;
+    let n = requests.len() as f64;
+    let json = json!({
+        "throws": requests.len(),
+        "throws_per_s": n / total_s,
+        "steps_per_s": steps as f64 / total_s,
+        "ms_per_throw_median": median(ms.clone()),
+        "ms_per_throw_mean": total_s * 1e3 / n,
+        "steps_per_throw_mean": steps as f64 / n,
+        "ring_only_flight_ms": flight_ms,
+        "max_tracking_error_rad": tracking.iter().copied().fold(0.0, f64::max),
+        "median_tracking_error_rad": median(tracking.clone()),
+        "solver": {"substeps": config.solver.substeps, "pgs_iterations": config.solver.pgs_iterations},
+    });
+    let text = format!(
+        "sim: {} throws, {:.1} throws/s, {:.0} steps/s, {:.2} ms/throw median ({:.0} steps/throw), ring-only flight {:.2} ms\ntracking error max {:.5} rad, median {:.5} rad",
+        requests.len(),
+        n / total_s,
+        steps as f64 / total_s,
+        median(ms),
+        steps as f64 / n,
+        flight_ms,
+        tracking.iter().copied().fold(0.0, f64::max),
+        median(tracking)
+    );
+    Ok(Report { json, text })
+}
