@@ -7,4 +7,5 @@ pub mod cli;
 pub mod config;
 pub mod kinematics;
 pub mod planning;
+pub mod simulation;
 pub mod store;

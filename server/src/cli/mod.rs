@@ -2,6 +2,7 @@
 //! after the subcommand.
 
 mod datasets;
+mod execute;
 mod output;
 mod robot;
 mod steer;
@@ -44,6 +45,40 @@ pub enum Command {
     /// number of joints): per line, the synchronised minimum duration and each joint's
     /// phases (switch_times, accelerations, durations), as JSON with or without --json.
     Steer,
+    /// Execute a `dammp.joint_trajectory.v1` throw on a backend and report the landing.
+    Execute {
+        /// The throw file (`dammp.joint_trajectory.v1` JSON).
+        #[arg(long)]
+        trajectory: PathBuf,
+        #[arg(long, value_enum)]
+        backend: execute::BackendArg,
+        /// Air drag (the brief's rule). Default on: a single execution is an
+        /// evaluation; data collection passes off. `reality` always has its air.
+        #[arg(long, value_enum, default_value = "on")]
+        drag: execute::DragArg,
+        /// Seed of the backend's randomness.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Write a built (unplanned) test throw as a `dammp.joint_trajectory.v1` file.
+    TestThrow {
+        /// Target distance on the x axis, m.
+        #[arg(long, default_value_t = 1.8)]
+        r: f64,
+        /// Which of the seeded candidates (0-based).
+        #[arg(long, default_value_t = 0)]
+        index: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output file (stdout when absent).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Benchmarks.
+    Bench {
+        #[command(subcommand)]
+        command: execute::BenchCommand,
+    },
 }
 
 /// Runs a parsed command line and returns the process exit code.
@@ -53,6 +88,16 @@ pub fn run(cli: Cli) -> i32 {
         Command::Datasets => datasets::list(&cli.data),
         Command::Dataset { command } => datasets::run(&cli.data, command),
         Command::Steer => return steer::run(std::io::stdin().lock(), std::io::stdout().lock()),
+        Command::Execute {
+            trajectory,
+            backend,
+            drag,
+            seed,
+        } => execute::execute(&trajectory, backend, drag, seed),
+        Command::TestThrow { r, index, seed, out } => {
+            execute::test_throw(r, index, seed, out.as_ref())
+        }
+        Command::Bench { command } => execute::bench(command),
     };
     output::emit(result, cli.json)
 }
