@@ -46,8 +46,9 @@ fn main() -> anyhow::Result<()> {
         releases.push(state.q_release);
     }
     let secs = start.elapsed().as_secs_f64();
-    println!("region: {}", if wide { "wide" } else { "default" });
-    println!(
+    if n > 0 {
+        println!("region: {}", if wide { "wide" } else { "default" });
+        println!(
         "{} accepted of {} candidates ({:.1}%), {:.1} accepted/s, {:.1} candidates/s on one core",
         stats.accepted,
         stats.candidates,
@@ -55,13 +56,14 @@ fn main() -> anyhow::Result<()> {
         stats.accepted as f64 / secs,
         stats.candidates as f64 / secs
     );
-    for (name, reached, rate) in stats.filter_pass_rates() {
-        println!(
-            "  {name:<24} reached by {reached:>7}  passes {:>5.1}%",
-            100.0 * rate
-        );
+        for (name, reached, rate) in stats.filter_pass_rates() {
+            println!(
+                "  {name:<24} reached by {reached:>7}  passes {:>5.1}%",
+                100.0 * rate
+            );
+        }
+        println!("{}", serde_json::to_string(&stats)?);
     }
-    println!("{}", serde_json::to_string(&stats)?);
 
     if n > 0 {
         bands(&setup, &collision, &quick);

@@ -28,11 +28,13 @@
 //!
 //! # Speed
 //! All shapes are built once (parry3d's f32 shapes; poses are converted from the f64
-//! kinematics at the boundary). A check runs forward kinematics once, then tests each
+//! kinematics at the boundary). A check runs forward kinematics once (a parent-first
+//! walk of the joint tree, `collision_fk`), then tests each
 //! body's bounding sphere against the floor, the table's AABB and the other bodies'
 //! spheres; only bodies that pass are placed part by part (closed-form AABBs), and only
 //! parts whose AABBs overlap reach parry's GJK intersection test. Measured in release:
-//! ~1.8 us per check on uniformly random configurations.
+//! ~1-2 us per check (uniformly random configurations and accepted release
+//! configurations alike; `examples/goal_manifold.rs`).
 
 use dammp_shared::robot::Primitive;
 use dammp_shared::task::tcp_from_ring;
@@ -44,6 +46,7 @@ use parry3d::query::intersection_test;
 use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
+use super::collision_fk::LinkChain;
 use crate::config::Setup;
 
 /// Tunables of the collision model.
@@ -138,6 +141,7 @@ struct Placed {
 /// The collision model of arm, held ring and environment.
 pub struct CollisionModel {
     robot: Robot,
+    chain: LinkChain,
     bodies: Vec<Body>,
     /// Table; the floor is handled by `floor_z_m`.
     obstacles: Vec<Obstacle>,
@@ -330,6 +334,7 @@ impl CollisionModel {
         );
         bodies.push(ring);
         let mut model = Self {
+            chain: LinkChain::new(&robot),
             robot,
             bodies,
             obstacles: vec![table_obstacle(setup, margin as f32)],
@@ -451,7 +456,7 @@ impl CollisionModel {
 
     /// World pose of each body's link for configuration `q`.
     fn link_poses(&self, q: &JointVector) -> Vec<Pose> {
-        let all_links = self.robot.fk_links(q, &[0.0, 0.0]);
+        let all_links = self.chain.poses(q);
         self.bodies
             .iter()
             .map(|b| pose_from_isometry(&all_links[b.link]))
@@ -554,12 +559,14 @@ impl CollisionModel {
                 return Some((self.bodies[i].name.clone(), env.to_string()));
             }
         }
+        let spheres: Vec<(Vector, f32)> = (0..self.bodies.len())
+            .map(|i| self.sphere_world(i, &links[i]))
+            .collect();
         for &(a, b) in &self.self_pairs {
             if skip(a) || skip(b) {
                 continue;
             }
-            let (ca, ra) = self.sphere_world(a, &links[a]);
-            let (cb, rb) = self.sphere_world(b, &links[b]);
+            let ((ca, ra), (cb, rb)) = (spheres[a], spheres[b]);
             if (ca - cb).length() > ra + rb {
                 continue;
             }

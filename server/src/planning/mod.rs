@@ -3,6 +3,7 @@
 //! checks against.
 
 mod collision;
+mod collision_fk;
 mod goal_manifold;
 mod quick_reject;
 mod sampling_stats;
