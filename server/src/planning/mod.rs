@@ -10,6 +10,7 @@
 //! implemented by [`CollisionModel`].
 
 mod collision;
+mod collision_fk;
 mod goal_manifold;
 mod path;
 mod quick_reject;
