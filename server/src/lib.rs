@@ -7,5 +7,6 @@ pub mod cli;
 pub mod config;
 pub mod kinematics;
 pub mod planning;
+pub mod safety;
 pub mod simulation;
 pub mod store;

@@ -4,6 +4,7 @@
 mod datasets;
 mod execute;
 mod output;
+mod plan;
 mod robot;
 mod steer;
 
@@ -34,6 +35,8 @@ pub enum Command {
         #[command(subcommand)]
         command: robot::RobotCommand,
     },
+    /// Plan a dataset of throws (resumes an interrupted one).
+    Plan(plan::PlanArgs),
     /// List the datasets of planned throws.
     Datasets,
     /// Inspect one dataset.
@@ -85,6 +88,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
+        Command::Plan(args) => plan::run(&cli.data, cli.json, args),
         Command::Datasets => datasets::list(&cli.data),
         Command::Dataset { command } => datasets::run(&cli.data, command),
         Command::Steer => return steer::run(std::io::stdin().lock(), std::io::stdout().lock()),

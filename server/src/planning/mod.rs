@@ -13,6 +13,7 @@ mod collision;
 mod collision_fk;
 mod goal_manifold;
 mod path;
+mod pipeline;
 mod quick_reject;
 mod rrt;
 mod sampling_stats;
@@ -27,6 +28,10 @@ pub use goal_manifold::{
     Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, ThrowState,
 };
 pub use path::PiecewiseTrajectory;
+pub use pipeline::{
+    resample_to_release, with_tail, PipelineConfig, PipelineError, PlanStats, PlannedThrow, Planner,
+    StabilityCheck, StabilityConfig, StageSeconds, TargetRange,
+};
 pub use quick_reject::{quick_reject, QuickRejectConfig, Rejection};
 pub use rrt::{plan_dimt_rrt, JointSpaceState, RrtConfig, RrtError, RrtSolution, RrtStats};
 pub use sampling_stats::{SamplingStats, FILTER_ORDER};

@@ -22,6 +22,7 @@ mod reality;
 mod ring;
 mod sim;
 mod sim_arm;
+mod stability;
 pub mod test_throws;
 
 
@@ -31,6 +32,7 @@ pub use kinematic::{ring_state_in_grasp, KinematicBackend};
 pub use reality::{RealityBackend, RealityConfigError};
 pub use ring::{find_landing, fly_point, DragLaw, FlightConfig, Landing, LandingKind, RingState};
 pub use sim::{fly_ring_only, SimBackend, SimConfig, SimConfigError, SimStats};
+pub use stability::SimStability;
 
 use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
 use nalgebra::Vector3;
