@@ -61,9 +61,8 @@ fn drag_name(d: Drag) -> &'static str {
 
 /// Builds the backend of a name.
 pub fn backend(setup: &Setup, which: BackendArg) -> Result<Box<dyn ExecutionBackend>, CliError> {
-    let config = || {
-        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))
-    };
+    let config =
+        || SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()));
     let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
     Ok(match which {
         BackendArg::Kinematic => {
@@ -130,9 +129,16 @@ pub fn execute(
 
 /// `dammp test-throw`: a built (not planned) throw as a `dammp.joint_trajectory.v1`
 /// file, for trying the backends and cross-checking simulators.
-pub fn test_throw(r_m: f64, index: usize, seed: u64, out: Option<&PathBuf>) -> Result<Report, CliError> {
+pub fn test_throw(
+    r_m: f64,
+    index: usize,
+    seed: u64,
+    out: Option<&PathBuf>,
+) -> Result<Report, CliError> {
     if !(r_m.is_finite() && (0.5..=3.0).contains(&r_m)) {
-        return Err(CliError::invalid(format!("--r {r_m} m is outside 0.5..3.0 m")));
+        return Err(CliError::invalid(format!(
+            "--r {r_m} m is outside 0.5..3.0 m"
+        )));
     }
     if index >= 100 {
         return Err(CliError::invalid("--index must be below 100"));
@@ -146,11 +152,17 @@ pub fn test_throw(r_m: f64, index: usize, seed: u64, out: Option<&PathBuf>) -> R
     let text = exported.to_json_pretty();
     match out {
         Some(path) => {
-            std::fs::write(path, &text)
-                .map_err(|e| CliError::new("io", format!("cannot write {}: {e}", path.display())))?;
+            std::fs::write(path, &text).map_err(|e| {
+                CliError::new("io", format!("cannot write {}: {e}", path.display()))
+            })?;
             Ok(Report {
                 json: json!({"written": path, "release_step": t.request.release_step, "steps": t.request.trajectory.len()}),
-                text: format!("wrote {} ({} steps, release at {})", path.display(), t.request.trajectory.len(), t.request.release_step),
+                text: format!(
+                    "wrote {} ({} steps, release at {})",
+                    path.display(),
+                    t.request.trajectory.len(),
+                    t.request.release_step
+                ),
             })
         }
         None => Ok(Report {
@@ -177,19 +189,19 @@ pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
     let built: Vec<BuiltThrow> = (0..throws)
         .map(|i| 1.5 + 0.5 * (i as f64 + 0.5) / throws as f64)
         .enumerate()
-        .filter_map(|(i, r)| {
-            build_throws(&setup.robot, &setup.scene, r, 1, seed + i as u64).pop()
-        })
+        .filter_map(|(i, r)| build_throws(&setup.robot, &setup.scene, r, 1, seed + i as u64).pop())
         .collect();
     let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), config.clone());
     let requests: Vec<&ThrowRequest> = built.iter().map(|t| &t.request).collect();
     // Warm-up (allocations, caches), then the timed runs.
     if let Some(r) = requests.first() {
-        sim.execute(r, 0, Drag::Off).map_err(|e| CliError::new("execution", e.to_string()))?;
+        sim.execute(r, 0, Drag::Off)
+            .map_err(|e| CliError::new("execution", e.to_string()))?;
     }
     let mut ms = Vec::new();
     let mut steps = 0usize;
     let mut tracking = Vec::new();
+    let mut successes = 0usize;
     let start = Instant::now();
     for r in &requests {
         let t0 = Instant::now();
@@ -199,6 +211,7 @@ pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
         ms.push(t0.elapsed().as_secs_f64() * 1e3);
         steps += stats.steps;
         tracking.push(e.max_tracking_error_rad);
+        successes += usize::from(e.success);
     }
     let total_s = start.elapsed().as_secs_f64();
     // Ring-only flight of the same releases, to split arm phase and flight phase.
@@ -210,7 +223,12 @@ pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
             velocity: p.velocity_m_per_s.into(),
             angular_velocity: p.angular_velocity_rad_per_s.into(),
         };
-        fly_ring_only(&setup.scene, &config, &state, &crate::simulation::DragLaw::NONE);
+        fly_ring_only(
+            &setup.scene,
+            &config,
+            &state,
+            &crate::simulation::DragLaw::NONE,
+        );
     }
     let flight_ms = t0.elapsed().as_secs_f64() * 1e3 / built.len().max(1) as f64;
     let n = requests.len() as f64;
@@ -224,10 +242,11 @@ pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
         "ring_only_flight_ms": flight_ms,
         "max_tracking_error_rad": tracking.iter().copied().fold(0.0, f64::max),
         "median_tracking_error_rad": median(tracking.clone()),
+        "success_rate_no_drag": successes as f64 / n,
         "solver": {"substeps": config.solver.substeps, "pgs_iterations": config.solver.pgs_iterations},
     });
     let text = format!(
-        "sim: {} throws, {:.1} throws/s, {:.0} steps/s, {:.2} ms/throw median ({:.0} steps/throw), ring-only flight {:.2} ms\ntracking error max {:.5} rad, median {:.5} rad",
+        "sim: {} throws, {:.1} throws/s, {:.0} steps/s, {:.2} ms/throw median ({:.0} steps/throw), ring-only flight {:.2} ms\ntracking error max {:.5} rad, median {:.5} rad; {}/{} land within the success radius (no drag)",
         requests.len(),
         n / total_s,
         steps as f64 / total_s,
@@ -235,7 +254,9 @@ pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
         steps as f64 / n,
         flight_ms,
         tracking.iter().copied().fold(0.0, f64::max),
-        median(tracking)
+        median(tracking),
+        successes,
+        requests.len()
     );
     Ok(Report { json, text })
 }

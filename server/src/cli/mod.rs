@@ -78,9 +78,12 @@ pub fn run(cli: Cli) -> i32 {
             drag,
             seed,
         } => execute::execute(&trajectory, backend, drag, seed),
-        Command::TestThrow { r, index, seed, out } => {
-            execute::test_throw(r, index, seed, out.as_ref())
-        }
+        Command::TestThrow {
+            r,
+            index,
+            seed,
+            out,
+        } => execute::test_throw(r, index, seed, out.as_ref()),
         Command::Bench { command } => execute::bench(command),
     };
     output::emit(result, cli.json)

@@ -64,7 +64,11 @@ impl Pose {
     pub fn to_isometry(&self) -> Option<Isometry3<f64>> {
         let [x, y, z, w] = self.quaternion_xyzw;
         let q = Quaternion::new(w, x, y, z);
-        let finite = self.xyz.iter().chain(&self.quaternion_xyzw).all(|v| v.is_finite());
+        let finite = self
+            .xyz
+            .iter()
+            .chain(&self.quaternion_xyzw)
+            .all(|v| v.is_finite());
         if !finite || q.norm() < 1e-9 {
             return None;
         }
@@ -244,7 +248,11 @@ impl ExportedThrow {
         }
         let names: Vec<String> = (0..DOF).map(|i| robot.arm_joint(i).name.clone()).collect();
         if self.joint_names != names {
-            return Err(mismatch("joint_names", self.joint_names.join(","), names.join(",")));
+            return Err(mismatch(
+                "joint_names",
+                self.joint_names.join(","),
+                names.join(","),
+            ));
         }
         if (self.rate_hz - scene.control.rate_hz).abs() > 1e-9 {
             return Err(mismatch("rate_hz", self.rate_hz, scene.control.rate_hz));
@@ -263,7 +271,11 @@ impl ExportedThrow {
             return Err(mismatch("tcp.pose", "another pose", "identity"));
         }
         if !close(&self.base_in_world, &robot.world_from_base) {
-            return Err(mismatch("base_in_world", "another pose", "the scene's base pose"));
+            return Err(mismatch(
+                "base_in_world",
+                "another pose",
+                "the scene's base pose",
+            ));
         }
         let grasp = task::tcp_from_ring(scene.ring.grasp_offset_m);
         if !close(&self.ring_in_tcp, &grasp) {
@@ -274,11 +286,19 @@ impl ExportedThrow {
             && (self.ring.tube_radius - r.tube_radius_m).abs() < 1e-9
             && (self.ring.mass - r.mass_kg).abs() < 1e-9;
         if !same {
-            return Err(mismatch("ring", format!("{:?}", self.ring), "the scene's ring"));
+            return Err(mismatch(
+                "ring",
+                format!("{:?}", self.ring),
+                "the scene's ring",
+            ));
         }
         let p = &self.planned_release;
         let finite = self.target.iter().all(|v| v.is_finite())
-            && p.position.iter().chain(&p.velocity).chain(&p.angular_velocity).all(|v| v.is_finite());
+            && p.position
+                .iter()
+                .chain(&p.velocity)
+                .chain(&p.angular_velocity)
+                .all(|v| v.is_finite());
         if !finite {
             return Err(ExportError::NotFinite {
                 field: "target/planned_release",
@@ -302,13 +322,17 @@ impl ExportedThrow {
                 rows: np,
             });
         }
-        for (field, rows) in [("positions", &self.positions), ("velocities", &self.velocities)] {
+        for (field, rows) in [
+            ("positions", &self.positions),
+            ("velocities", &self.velocities),
+        ] {
             if let Some(row) = rows.iter().position(|r| !r.iter().all(|v| v.is_finite())) {
                 return Err(ExportError::NotFinite { field, row });
             }
         }
         for (end, row) in [("the start", 0), ("the end", nv - 1)] {
-            if let Some(joint) = (0..DOF).find(|&j| self.velocities[row][j].abs() > REST_TOLERANCE) {
+            if let Some(joint) = (0..DOF).find(|&j| self.velocities[row][j].abs() > REST_TOLERANCE)
+            {
                 return Err(ExportError::NotAtRest {
                     end,
                     joint,
@@ -341,7 +365,14 @@ impl ExportedThrow {
         for k in 0..self.positions.len() {
             for j in 0..DOF {
                 check(k, j, "position (rad)", self.positions[k][j], lo[j], hi[j])?;
-                check(k, j, "velocity (rad/s)", self.velocities[k][j], -vmax[j], vmax[j])?;
+                check(
+                    k,
+                    j,
+                    "velocity (rad/s)",
+                    self.velocities[k][j],
+                    -vmax[j],
+                    vmax[j],
+                )?;
                 if k > 0 {
                     let a = (self.velocities[k][j] - self.velocities[k - 1][j]) * self.rate_hz;
                     check(k, j, "acceleration (rad/s^2)", a, -amax[j], amax[j])?;

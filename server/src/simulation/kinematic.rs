@@ -11,8 +11,8 @@ use dammp_shared::{task, Robot, SceneConfig};
 
 use super::ring::{find_landing, fly_point, DragLaw, FlightConfig, Landing, LandingKind};
 use super::{
-    finish, to_array, Drag, Execution, ExecutionBackend, ExecutionParts, ReleaseState,
-    RingState, SimulationError, ThrowRequest,
+    finish, to_array, Drag, Execution, ExecutionBackend, ExecutionParts, ReleaseState, RingState,
+    SimulationError, ThrowRequest,
 };
 
 /// Exact tracking, exact release.
@@ -131,4 +131,3 @@ fn exact_landing(ring: &RingState, scene: &SceneConfig) -> Option<Landing> {
         time_after_release_s: t,
     })
 }
-

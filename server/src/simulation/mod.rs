@@ -24,8 +24,9 @@ mod sim;
 mod sim_arm;
 pub mod test_throws;
 
-
-pub use export::{ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF};
+pub use export::{
+    ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
+};
 pub use kinematic::{ring_state_in_grasp, KinematicBackend};
 
 pub use reality::{RealityBackend, RealityConfigError};
@@ -102,7 +103,9 @@ pub struct Execution {
 /// Errors of the execution backends.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SimulationError {
-    #[error("trajectory has {samples} samples, release step {release_step} needs at least {needed}")]
+    #[error(
+        "trajectory has {samples} samples, release step {release_step} needs at least {needed}"
+    )]
     TooShort {
         samples: usize,
         release_step: usize,

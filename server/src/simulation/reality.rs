@@ -23,8 +23,7 @@ use serde::Deserialize;
 use super::ring::DragLaw;
 use super::sim::Gaps;
 use super::{
-    finish, Drag, Execution, ExecutionBackend, Landing, SimBackend, SimulationError,
-    ThrowRequest,
+    finish, Drag, Execution, ExecutionBackend, Landing, SimBackend, SimulationError, ThrowRequest,
 };
 
 /// Errors loading the hidden configuration (they name the file and the field, never
@@ -102,12 +101,17 @@ impl RealityConfig {
             ("version", self.version >= 1),
             (
                 "actuator",
-                self.actuator.stiffness_scale.iter().chain(&self.actuator.damping_scale).all(|&v| nonneg(v))
+                self.actuator
+                    .stiffness_scale
+                    .iter()
+                    .chain(&self.actuator.damping_scale)
+                    .all(|&v| nonneg(v))
                     && nonneg(self.actuator.joint_viscous_friction_n_m_s),
             ),
             (
                 "gripper.latency",
-                nonneg(self.gripper.latency_min_s) && self.gripper.latency_max_s >= self.gripper.latency_min_s,
+                nonneg(self.gripper.latency_min_s)
+                    && self.gripper.latency_max_s >= self.gripper.latency_min_s,
             ),
             (
                 "gripper.finger_friction",
@@ -121,7 +125,10 @@ impl RealityConfig {
                     && nonneg(self.air.angular_quadratic_per_rad)
                     && nonneg(self.air.wind_sigma_m_per_s),
             ),
-            ("camera.offset_xy_m", self.camera.offset_xy_m.iter().all(|v| v.is_finite())),
+            (
+                "camera.offset_xy_m",
+                self.camera.offset_xy_m.iter().all(|v| v.is_finite()),
+            ),
             ("camera.noise_sigma_m", nonneg(self.camera.noise_sigma_m)),
         ];
         match checks.iter().find(|(_, ok)| !ok) {

@@ -22,15 +22,15 @@
 
 use std::path::Path;
 
-use dammp_shared::{task, JointTrajectory, JointVector, Robot, SceneConfig, DOF};
 use ::nalgebra::Vector3;
+use dammp_shared::{task, JointTrajectory, JointVector, Robot, SceneConfig, DOF};
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::kinematic::{flight_config, ring_state_in_grasp};
 use super::ring::{find_landing, DragLaw, RingState};
 use super::sim_arm::{
-    add_arm, add_environment, add_peg, add_ring, empty_world, grasp, pose_from_rapier,
+    add_arm, add_environment, add_peg, add_ring, empty_world, grasp, pose_from_rapier, ring_groups,
     vec_from_rapier, vec_to_rapier, ArmHandles, RingHandles,
 };
 use super::{
@@ -158,7 +158,10 @@ impl SimConfig {
             return Err(bad("solver", "substeps and pgs_iterations must be >= 1"));
         }
         let gains = self.motor.stiffness_n_m_per_rad.iter();
-        if !gains.chain(&self.motor.damping_n_m_s_per_rad).all(|&v| nonneg(v)) {
+        if !gains
+            .chain(&self.motor.damping_n_m_s_per_rad)
+            .all(|&v| nonneg(v))
+        {
             return Err(bad("motor", "gains must be finite and >= 0"));
         }
         let c = &self.contact;
@@ -176,7 +179,10 @@ impl SimConfig {
             self.air.drag_d,
         ];
         if !coefficients.iter().all(|&v| nonneg(v)) {
-            return Err(bad("contact/finger/air", "coefficients must be finite and >= 0"));
+            return Err(bad(
+                "contact/finger/air",
+                "coefficients must be finite and >= 0",
+            ));
         }
         if !(self.finger.open_speed_m_per_s > 0.0 && self.air.max_flight_s > 0.0) {
             return Err(bad("finger/air", "speeds and durations must be positive"));
@@ -329,7 +335,8 @@ impl<'a> Run<'a> {
         let arm = add_arm(&mut world, &backend.robot, config, &q0);
         set_configuration(&mut world, &arm, &q0);
         if let Some((mb, _)) = world.multibody_joints.get_mut(arm.arm[0]) {
-            mb.damping_mut().fill(gaps.joint_viscous_friction_n_m_s as f32);
+            mb.damping_mut()
+                .fill(gaps.joint_viscous_friction_n_m_s as f32);
         }
         for &c in &arm.finger_colliders {
             world.colliders[c].set_friction(gaps.finger_friction as f32);
@@ -395,12 +402,19 @@ impl<'a> Run<'a> {
                 }
             }
         }
-        let landing = find_landing(&path, flight.dt_s, flight.plane_z_m, flight.floor_contact_z_m)
-            .filter(|l| l.kind != super::LandingKind::LastPoint || !path.is_empty())
-            .ok_or(SimulationError::NoLanding {
-                flight_s: self.backend.config.air.max_flight_s,
-            })?;
-        let release = release.ok_or(SimulationError::NoLanding { flight_s: 0.0 })?;
+        let landing = find_landing(
+            &path,
+            flight.dt_s,
+            flight.plane_z_m,
+            flight.floor_contact_z_m,
+        )
+        .ok_or(SimulationError::NoLanding {
+            flight_s: self.backend.config.air.max_flight_s,
+        })?;
+        let release = release.ok_or(SimulationError::Diverged {
+            step: steps,
+            what: "the gripper never opened".into(),
+        })?;
         Ok((
             RunOutput {
                 executed,
@@ -439,6 +453,8 @@ impl<'a> Run<'a> {
             let (q, qd) = self.joint_state();
             let state = ring_state_in_grasp(&self.backend.robot, &self.backend.scene, &q, &qd);
             self.world.remove_multibody_joint(h);
+            let collider = self.world.bodies[self.ring.body].colliders()[0];
+            self.world.colliders[collider].set_collision_groups(ring_groups(false));
             let body = &mut self.world.bodies[self.ring.body];
             body.set_gravity_scale(0.0, true);
             body.set_linvel(vec_to_rapier(&state.velocity), true);
@@ -567,7 +583,8 @@ pub fn fly_ring_only(
 ) -> Vec<[f64; 3]> {
     let mut world = empty_world(scene, config);
     add_environment(&mut world, scene, config);
-    let pose = ::nalgebra::Isometry3::translation(start.position.x, start.position.y, start.position.z);
+    let pose =
+        ::nalgebra::Isometry3::translation(start.position.x, start.position.y, start.position.z);
     let ring = add_ring(&mut world, scene, config, &pose, false);
     let body = &mut world.bodies[ring.body];
     body.set_linvel(vec_to_rapier(&start.velocity), true);
@@ -589,11 +606,12 @@ pub fn fly_ring_only(
         let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
         body.set_linvel(vec_to_rapier(&v), true);
         body.set_angvel(vec_to_rapier(&w), true);
-        path.push(to_array(&vec_from_rapier(world.bodies[ring.body].translation())));
+        path.push(to_array(&vec_from_rapier(
+            world.bodies[ring.body].translation(),
+        )));
         if landed(&path, &flight) {
             break;
         }
     }
     path
 }
-

@@ -15,9 +15,9 @@
 //! the ring (plans are collision-checked before execution; arm contacts would only
 //! cost time); the ring collides with everything.
 
+use ::nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use dammp_shared::robot::{JointKind, Primitive};
 use dammp_shared::{task, Robot, SceneConfig, DOF};
-use ::nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use super::sim::SimConfig;
@@ -114,7 +114,6 @@ pub(crate) fn add_environment(world: &mut PhysicsWorld, scene: &SceneConfig, con
         t.height_m as f32 / 2.0,
     ));
     world.insert_collider(env(table), None);
-    let _ = scene.peg.radius_m;
 }
 
 /// Adds a peg standing at `target` (world x, y).
@@ -157,7 +156,9 @@ fn collider_for(primitive: &Primitive) -> (ColliderBuilder, Isometry3<f64>) {
             ),
             Isometry3::identity(),
         ),
-        Primitive::Sphere { radius } => (ColliderBuilder::ball(radius as f32), Isometry3::identity()),
+        Primitive::Sphere { radius } => {
+            (ColliderBuilder::ball(radius as f32), Isometry3::identity())
+        }
         Primitive::Capsule { radius, length } => (
             ColliderBuilder::capsule_z(length as f32 / 2.0, radius as f32),
             Isometry3::identity(),
@@ -294,7 +295,8 @@ fn fixed_ancestor(robot: &Robot, mut link: usize) -> (usize, Isometry3<f64>) {
 
 fn urdf_joint(j: &dammp_shared::robot::Joint, config: &SimConfig) -> GenericJoint {
     let r_a = x_to(&j.axis.into_inner());
-    let frame1 = j.parent_from_joint * Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
+    let frame1 =
+        j.parent_from_joint * Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
     let frame2 = Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
     let (locked, axis) = match j.kind {
         JointKind::Revolute => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
@@ -326,9 +328,26 @@ fn urdf_joint(j: &dammp_shared::robot::Joint, config: &SimConfig) -> GenericJoin
 
 /// Replaces rapier's default joint damping (0.1 per angular dof) by the configured
 /// viscous friction (zero nominal).
-fn set_zero_joint_damping(world: &mut PhysicsWorld, arm: &[MultibodyJointHandle; DOF], config: &SimConfig) {
+fn set_zero_joint_damping(
+    world: &mut PhysicsWorld,
+    arm: &[MultibodyJointHandle; DOF],
+    config: &SimConfig,
+) {
     if let Some((mb, _)) = world.multibody_joints.get_mut(arm[0]) {
-        mb.damping_mut().fill(config.motor.joint_viscous_friction_n_m_s as f32);
+        mb.damping_mut()
+            .fill(config.motor.joint_viscous_friction_n_m_s as f32);
+    }
+}
+
+/// Collision groups of the ring: while held it is part of the arm and touches only
+/// the environment (arm-ring contacts would be internal forces of one rigid grasp, and
+/// computing them every step of the wind-up costs more than the rest of the step);
+/// once let go it collides with the fingers and the arm too.
+pub(crate) fn ring_groups(held: bool) -> InteractionGroups {
+    if held {
+        groups(RING, ENV)
+    } else {
+        groups(RING, ENV | ARM | FINGER)
     }
 }
 
@@ -355,7 +374,10 @@ pub(crate) fn add_ring(
             let a0 = i as f64 / n as f64 * std::f64::consts::TAU;
             let a1 = (i + 1) as f64 / n as f64 * std::f64::consts::TAU;
             let p = |a: f64| Vec3::new((big * a.cos()) as f32, (big * a.sin()) as f32, 0.0);
-            (Pose::IDENTITY, SharedShape::capsule(p(a0), p(a1), small as f32))
+            (
+                Pose::IDENTITY,
+                SharedShape::capsule(p(a0), p(a1), small as f32),
+            )
         })
         .collect();
     let i_z = m * (big * big + 0.75 * small * small);
@@ -376,7 +398,7 @@ pub(crate) fn add_ring(
         .density(0.0)
         .friction(config.contact.ring_friction as f32)
         .restitution(config.contact.ring_restitution as f32)
-        .collision_groups(groups(RING, ENV | ARM | FINGER));
+        .collision_groups(ring_groups(held));
     world.insert_collider(collider, Some(body));
     RingHandles { body }
 }

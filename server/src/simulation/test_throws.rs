@@ -72,10 +72,11 @@ pub fn build_throw(
     let z_r = Vector3::z();
     let y_r = z_r.cross(&x_r);
     let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x_r, y_r, z_r]));
-    let world_from_ring =
-        Isometry3::from_parts(Translation3::from(p), UnitQuaternion::from_rotation_matrix(&rot));
-    let world_from_tcp =
-        world_from_ring * task::tcp_from_ring(scene.ring.grasp_offset_m).inverse();
+    let world_from_ring = Isometry3::from_parts(
+        Translation3::from(p),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    );
+    let world_from_tcp = world_from_ring * task::tcp_from_ring(scene.ring.grasp_offset_m).inverse();
     let solver = IkSolver::new(robot, IkConfig::default());
     let mut rng = ChaCha8Rng::seed_from_u64(ik_seed);
     let q = solver.solve(&world_from_tcp, None, &mut rng).ok()?.q;
