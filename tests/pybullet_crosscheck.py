@@ -12,8 +12,16 @@ zero), so the landing compares with `dammp execute --backend sim --drag off`.
 The landing is where the ring centre crosses z = peg height (0.1 m) going down,
 interpolated linearly between the two bracketing steps.
 
+PyBullet's own C++ warnings go to stdout too: with --json, read each result from the
+first `{` of its line.
+
+Agreement with `sim` (no drag), measured on eight built throws to 1.6 and 1.8 m
+(`dammp test-throw`): 0.027-0.032 m, mean 0.030 m; PyBullet lands about 2 cm further
+and 2.5 cm to the left (its position control targets the next sample, i.e. leads the
+plan by one step, and its fixed constraint is soft).
+
 Usage:
-    pip install pybullet
+    pip install pybullet numpy
     python3 tests/pybullet_crosscheck.py THROW.json [THROW2.json ...] [--json]
 """
 

@@ -461,19 +461,20 @@ impl<'a> Run<'a> {
             body.set_angvel(vec_to_rapier(&state.angular_velocity), true);
         }
         let f = &self.backend.config.finger;
-        for &h in &self.arm.fingers {
-            if let Some((mb, id)) = self.world.multibody_joints.get_mut(h) {
-                if let Some(link) = mb.link_mut(id) {
-                    link.joint.data.set_motor(
-                        JointAxis::LinX,
-                        0.0,
-                        f.open_speed_m_per_s as f32,
-                        0.0,
-                        f.damping_n_s_per_m as f32,
-                    );
-                }
-            }
+        let mut handles = Vec::new();
+        for (i, (parent, finger, joint)) in self.arm.finger_prismatic.iter().enumerate() {
+            self.world.remove_multibody_joint(self.arm.fingers[i]);
+            let mut joint = *joint;
+            joint.set_motor(
+                JointAxis::LinX,
+                0.0,
+                f.open_speed_m_per_s as f32,
+                0.0,
+                f.damping_n_s_per_m as f32,
+            );
+            handles.extend(self.world.insert_multibody_joint(*parent, *finger, joint));
         }
+        self.arm.fingers = handles;
     }
 
     /// One rapier step with the ring's gravity and drag split around it.

@@ -61,8 +61,11 @@ pub(crate) fn vec_to_rapier(v: &Vector3<f64>) -> Vec3 {
 pub(crate) struct ArmHandles {
     /// Multibody joint of each arm joint, base to wrist.
     pub arm: [MultibodyJointHandle; DOF],
-    /// Multibody joints of the fingers (URDF order).
+    /// Multibody joints of the fingers (URDF order): fixed while the ring is held.
     pub fingers: Vec<MultibodyJointHandle>,
+    /// (parent body, finger body, prismatic joint) of each finger, inserted when the
+    /// gripper opens.
+    pub finger_prismatic: Vec<(RigidBodyHandle, RigidBodyHandle, GenericJoint)>,
     pub finger_colliders: Vec<ColliderHandle>,
     /// The body the TCP is fixed to (arm_seg6) and the TCP's pose in it.
     pub tcp_body: RigidBodyHandle,
@@ -199,6 +202,7 @@ pub(crate) fn add_arm(
     let mut bodies: Vec<Option<RigidBodyHandle>> = vec![None; robot.links.len()];
     let mut finger_colliders = Vec::new();
     let mut joint_of = vec![None; robot.joints.len()];
+    let mut finger_prismatic = Vec::new();
     // Links in URDF order have their parents first in this URDF; insert in tree order.
     let order = tree_order(robot);
     for &li in &order {
@@ -242,7 +246,13 @@ pub(crate) fn add_arm(
         if let Some(ji) = link.parent_joint {
             let j = &robot.joints[ji];
             let parent = bodies[j.parent_link].expect("parents come first");
-            joint_of[ji] = world.insert_multibody_joint(parent, handle, urdf_joint(j, config));
+            let joint = urdf_joint(j, config);
+            if j.kind == JointKind::Prismatic {
+                finger_prismatic.push((parent, handle, joint));
+                joint_of[ji] = world.insert_multibody_joint(parent, handle, closed(&joint));
+            } else {
+                joint_of[ji] = world.insert_multibody_joint(parent, handle, joint);
+            }
         }
     }
     let arm = std::array::from_fn(|i| joint_of[robot.arm_joints[i]].expect("arm joint inserted"));
@@ -257,6 +267,7 @@ pub(crate) fn add_arm(
     ArmHandles {
         arm,
         fingers,
+        finger_prismatic,
         finger_colliders,
         tcp_body: bodies[tcp_body_link].expect("tcp parent body"),
         body_from_tcp,
@@ -291,6 +302,17 @@ fn fixed_ancestor(robot: &Robot, mut link: usize) -> (usize, Isometry3<f64>) {
         link = j.parent_link;
     }
     (link, acc)
+}
+
+/// The same joint with every axis locked: a closed finger is a fixed part of the hand
+/// until the gripper opens, which keeps the multibody at six degrees of freedom (its
+/// mass matrix costs grow with the square of the count) for the whole wind-up.
+fn closed(joint: &GenericJoint) -> GenericJoint {
+    GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+        .local_frame1(joint.local_frame1)
+        .local_frame2(joint.local_frame2)
+        .contacts_enabled(false)
+        .build()
 }
 
 fn urdf_joint(j: &dammp_shared::robot::Joint, config: &SimConfig) -> GenericJoint {

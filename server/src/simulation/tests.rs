@@ -277,7 +277,7 @@ fn golden_determinism_hash_of_a_simulated_throw() {
     assert_eq!(h, GOLDEN);
 }
 
-const GOLDEN: u64 = 0x97dd_befd_b7c9_6c4b;
+const GOLDEN: u64 = 0x00bb_2af1_e0e2_c4a9;
 
 #[test]
 fn reality_spreads_with_the_seed_and_matches_the_calibration_targets() {
