@@ -18,7 +18,7 @@ first `{` of its line.
 Agreement with `sim` (no drag), measured on eight built throws to 1.6 and 1.8 m
 (`dammp test-throw`): 0.027-0.032 m, mean 0.030 m; PyBullet lands about 2 cm further
 and 2.5 cm to the left (its position control targets the next sample, i.e. leads the
-plan by one step, and its fixed constraint is soft).
+plan by one step, while `sim` targets the current one; its fixed constraint is soft).
 
 Usage:
     pip install pybullet numpy

@@ -22,16 +22,20 @@ mod reality;
 mod ring;
 mod sim;
 mod sim_arm;
+mod sim_config;
 pub mod test_throws;
 
 pub use export::{
     ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
 };
 pub use kinematic::{ring_state_in_grasp, KinematicBackend};
-
 pub use reality::{RealityBackend, RealityConfigError};
 pub use ring::{find_landing, fly_point, DragLaw, FlightConfig, Landing, LandingKind, RingState};
-pub use sim::{fly_ring_only, SimBackend, SimConfig, SimConfigError, SimStats};
+pub use sim::{fly_ring_only, SimBackend, SimStats};
+pub use sim_config::{
+    AirConfig, ContactConfig, FingerConfig, MotorConfig, RingBodyConfig, SimConfig, SimConfigError,
+    SolverConfig,
+};
 
 use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
 use nalgebra::Vector3;

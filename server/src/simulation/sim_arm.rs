@@ -20,7 +20,7 @@ use dammp_shared::robot::{JointKind, Primitive};
 use dammp_shared::{task, Robot, SceneConfig, DOF};
 use rapier3d::prelude::*;
 
-use super::sim::SimConfig;
+use super::sim_config::SimConfig;
 
 const ENV: Group = Group::GROUP_1;
 const ARM: Group = Group::GROUP_2;
