@@ -22,16 +22,21 @@ mod reality;
 mod ring;
 mod sim;
 mod sim_arm;
+mod sim_config;
 mod stability;
 pub mod test_throws;
 
-
-pub use export::{ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF};
+pub use export::{
+    ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
+};
 pub use kinematic::{ring_state_in_grasp, KinematicBackend};
-
 pub use reality::{RealityBackend, RealityConfigError};
 pub use ring::{find_landing, fly_point, DragLaw, FlightConfig, Landing, LandingKind, RingState};
-pub use sim::{fly_ring_only, SimBackend, SimConfig, SimConfigError, SimStats};
+pub use sim::{fly_ring_only, SimBackend, SimStats};
+pub use sim_config::{
+    AirConfig, ContactConfig, FingerConfig, MotorConfig, RingBodyConfig, SimConfig, SimConfigError,
+    SolverConfig,
+};
 pub use stability::SimStability;
 
 use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
@@ -104,7 +109,9 @@ pub struct Execution {
 /// Errors of the execution backends.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SimulationError {
-    #[error("trajectory has {samples} samples, release step {release_step} needs at least {needed}")]
+    #[error(
+        "trajectory has {samples} samples, release step {release_step} needs at least {needed}"
+    )]
     TooShort {
         samples: usize,
         release_step: usize,

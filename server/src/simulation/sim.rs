@@ -20,173 +20,23 @@
 //! ([`SimConfig`]); nothing is random, so a call is deterministic (the seed is only
 //! recorded).
 
-use std::path::Path;
-
-use dammp_shared::{task, JointTrajectory, JointVector, Robot, SceneConfig, DOF};
 use ::nalgebra::Vector3;
+use dammp_shared::{task, JointTrajectory, JointVector, Robot, SceneConfig, DOF};
 use rapier3d::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+
+use super::sim_config::SimConfig;
 
 use super::kinematic::{flight_config, ring_state_in_grasp};
 use super::ring::{find_landing, DragLaw, RingState};
 use super::sim_arm::{
-    add_arm, add_environment, add_peg, add_ring, empty_world, grasp, pose_from_rapier,
+    add_arm, add_environment, add_peg, add_ring, empty_world, grasp, pose_from_rapier, ring_groups,
     vec_from_rapier, vec_to_rapier, ArmHandles, RingHandles,
 };
 use super::{
     finish, to_array, Drag, Execution, ExecutionBackend, ExecutionParts, ReleaseState,
     SimulationError, ThrowRequest,
 };
-
-/// Solver settings (rapier `IntegrationParameters`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SolverConfig {
-    /// rapier `num_solver_iterations`: substeps per control step.
-    pub substeps: usize,
-    /// rapier `num_internal_pgs_iterations`: velocity iterations per substep.
-    pub pgs_iterations: usize,
-    /// rapier `num_internal_stabilization_iterations`.
-    pub stabilization_iterations: usize,
-    /// rapier `warmstart_joints`.
-    pub warmstart_joints: bool,
-}
-
-/// Arm joint motors.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MotorConfig {
-    /// Position gain of each arm joint motor, N m/rad.
-    pub stiffness_n_m_per_rad: JointVector,
-    /// Velocity gain of each arm joint motor, N m s/rad.
-    pub damping_n_m_s_per_rad: JointVector,
-    /// Viscous joint friction (rapier multibody damping), N m s/rad, every dof.
-    pub joint_viscous_friction_n_m_s: f64,
-}
-
-/// The two prismatic fingers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FingerConfig {
-    /// Position gain holding the fingers closed, N/m.
-    pub stiffness_n_per_m: f64,
-    /// Velocity gain of the finger motors, N s/m.
-    pub damping_n_s_per_m: f64,
-    /// Opening speed at release, m/s (the URDF's finger velocity limit).
-    pub open_speed_m_per_s: f64,
-}
-
-/// Friction and restitution coefficients.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ContactConfig {
-    pub ring_friction: f64,
-    pub ring_restitution: f64,
-    pub finger_friction: f64,
-    pub arm_friction: f64,
-    pub arm_restitution: f64,
-    pub environment_friction: f64,
-    pub environment_restitution: f64,
-}
-
-/// The ring body.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RingBodyConfig {
-    /// Capsules approximating the torus.
-    pub capsule_segments: usize,
-    /// Continuous collision detection on the ring.
-    pub ccd: bool,
-}
-
-/// Air and flight.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AirConfig {
-    /// The brief's d in dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
-    pub drag_d: f64,
-    /// Longest flight simulated after release, s.
-    pub max_flight_s: f64,
-}
-
-/// Every parameter of the `sim` backend (`assets/config/sim.toml` documents values).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SimConfig {
-    pub solver: SolverConfig,
-    pub motor: MotorConfig,
-    pub finger: FingerConfig,
-    pub contact: ContactConfig,
-    pub ring: RingBodyConfig,
-    pub air: AirConfig,
-}
-
-/// Errors loading the `sim` configuration.
-#[derive(Debug, thiserror::Error)]
-pub enum SimConfigError {
-    #[error("cannot read {path}: {message}")]
-    Read { path: String, message: String },
-    #[error("{path}: {message}")]
-    Toml { path: String, message: String },
-    #[error("sim config: `{field}` {reason}")]
-    Invalid { field: String, reason: String },
-}
-
-impl SimConfig {
-    /// Reads and validates `config/sim.toml` of an assets directory.
-    pub fn load(assets_dir: &Path) -> Result<Self, SimConfigError> {
-        let path = assets_dir.join("config/sim.toml");
-        let text = std::fs::read_to_string(&path).map_err(|e| SimConfigError::Read {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let config: SimConfig = toml::from_str(&text).map_err(|e| SimConfigError::Toml {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    pub fn validate(&self) -> Result<(), SimConfigError> {
-        let bad = |field: &str, reason: &str| SimConfigError::Invalid {
-            field: field.into(),
-            reason: reason.into(),
-        };
-        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
-        if self.solver.substeps == 0 || self.solver.pgs_iterations == 0 {
-            return Err(bad("solver", "substeps and pgs_iterations must be >= 1"));
-        }
-        let gains = self.motor.stiffness_n_m_per_rad.iter();
-        if !gains.chain(&self.motor.damping_n_m_s_per_rad).all(|&v| nonneg(v)) {
-            return Err(bad("motor", "gains must be finite and >= 0"));
-        }
-        let c = &self.contact;
-        let coefficients = [
-            c.ring_friction,
-            c.ring_restitution,
-            c.finger_friction,
-            c.arm_friction,
-            c.arm_restitution,
-            c.environment_friction,
-            c.environment_restitution,
-            self.finger.stiffness_n_per_m,
-            self.finger.damping_n_s_per_m,
-            self.motor.joint_viscous_friction_n_m_s,
-            self.air.drag_d,
-        ];
-        if !coefficients.iter().all(|&v| nonneg(v)) {
-            return Err(bad("contact/finger/air", "coefficients must be finite and >= 0"));
-        }
-        if !(self.finger.open_speed_m_per_s > 0.0 && self.air.max_flight_s > 0.0) {
-            return Err(bad("finger/air", "speeds and durations must be positive"));
-        }
-        if self.ring.capsule_segments < 3 {
-            return Err(bad("ring.capsule_segments", "must be at least 3"));
-        }
-        Ok(())
-    }
-}
 
 /// Departures from the nominal model for one call (the `reality` backend's gaps;
 /// nominal for `sim`).
@@ -329,7 +179,8 @@ impl<'a> Run<'a> {
         let arm = add_arm(&mut world, &backend.robot, config, &q0);
         set_configuration(&mut world, &arm, &q0);
         if let Some((mb, _)) = world.multibody_joints.get_mut(arm.arm[0]) {
-            mb.damping_mut().fill(gaps.joint_viscous_friction_n_m_s as f32);
+            mb.damping_mut()
+                .fill(gaps.joint_viscous_friction_n_m_s as f32);
         }
         for &c in &arm.finger_colliders {
             world.colliders[c].set_friction(gaps.finger_friction as f32);
@@ -395,12 +246,19 @@ impl<'a> Run<'a> {
                 }
             }
         }
-        let landing = find_landing(&path, flight.dt_s, flight.plane_z_m, flight.floor_contact_z_m)
-            .filter(|l| l.kind != super::LandingKind::LastPoint || !path.is_empty())
-            .ok_or(SimulationError::NoLanding {
-                flight_s: self.backend.config.air.max_flight_s,
-            })?;
-        let release = release.ok_or(SimulationError::NoLanding { flight_s: 0.0 })?;
+        let landing = find_landing(
+            &path,
+            flight.dt_s,
+            flight.plane_z_m,
+            flight.floor_contact_z_m,
+        )
+        .ok_or(SimulationError::NoLanding {
+            flight_s: self.backend.config.air.max_flight_s,
+        })?;
+        let release = release.ok_or(SimulationError::Diverged {
+            step: steps,
+            what: "the gripper never opened".into(),
+        })?;
         Ok((
             RunOutput {
                 executed,
@@ -439,25 +297,28 @@ impl<'a> Run<'a> {
             let (q, qd) = self.joint_state();
             let state = ring_state_in_grasp(&self.backend.robot, &self.backend.scene, &q, &qd);
             self.world.remove_multibody_joint(h);
+            let collider = self.world.bodies[self.ring.body].colliders()[0];
+            self.world.colliders[collider].set_collision_groups(ring_groups(false));
             let body = &mut self.world.bodies[self.ring.body];
             body.set_gravity_scale(0.0, true);
             body.set_linvel(vec_to_rapier(&state.velocity), true);
             body.set_angvel(vec_to_rapier(&state.angular_velocity), true);
         }
         let f = &self.backend.config.finger;
-        for &h in &self.arm.fingers {
-            if let Some((mb, id)) = self.world.multibody_joints.get_mut(h) {
-                if let Some(link) = mb.link_mut(id) {
-                    link.joint.data.set_motor(
-                        JointAxis::LinX,
-                        0.0,
-                        f.open_speed_m_per_s as f32,
-                        0.0,
-                        f.damping_n_s_per_m as f32,
-                    );
-                }
-            }
+        let mut handles = Vec::new();
+        for (i, (parent, finger, joint)) in self.arm.finger_prismatic.iter().enumerate() {
+            self.world.remove_multibody_joint(self.arm.fingers[i]);
+            let mut joint = *joint;
+            joint.set_motor(
+                JointAxis::LinX,
+                0.0,
+                f.open_speed_m_per_s as f32,
+                0.0,
+                f.damping_n_s_per_m as f32,
+            );
+            handles.extend(self.world.insert_multibody_joint(*parent, *finger, joint));
         }
+        self.arm.fingers = handles;
     }
 
     /// One rapier step with the ring's gravity and drag split around it.
@@ -567,7 +428,8 @@ pub fn fly_ring_only(
 ) -> Vec<[f64; 3]> {
     let mut world = empty_world(scene, config);
     add_environment(&mut world, scene, config);
-    let pose = ::nalgebra::Isometry3::translation(start.position.x, start.position.y, start.position.z);
+    let pose =
+        ::nalgebra::Isometry3::translation(start.position.x, start.position.y, start.position.z);
     let ring = add_ring(&mut world, scene, config, &pose, false);
     let body = &mut world.bodies[ring.body];
     body.set_linvel(vec_to_rapier(&start.velocity), true);
@@ -589,11 +451,12 @@ pub fn fly_ring_only(
         let w = law.decay_angular(vec_from_rapier(body.angvel()), dt * 0.5);
         body.set_linvel(vec_to_rapier(&v), true);
         body.set_angvel(vec_to_rapier(&w), true);
-        path.push(to_array(&vec_from_rapier(world.bodies[ring.body].translation())));
+        path.push(to_array(&vec_from_rapier(
+            world.bodies[ring.body].translation(),
+        )));
         if landed(&path, &flight) {
             break;
         }
     }
     path
 }
-

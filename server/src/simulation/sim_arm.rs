@@ -15,12 +15,12 @@
 //! the ring (plans are collision-checked before execution; arm contacts would only
 //! cost time); the ring collides with everything.
 
+use ::nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use dammp_shared::robot::{JointKind, Primitive};
 use dammp_shared::{task, Robot, SceneConfig, DOF};
-use ::nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use super::sim::SimConfig;
+use super::sim_config::SimConfig;
 
 const ENV: Group = Group::GROUP_1;
 const ARM: Group = Group::GROUP_2;
@@ -61,8 +61,11 @@ pub(crate) fn vec_to_rapier(v: &Vector3<f64>) -> Vec3 {
 pub(crate) struct ArmHandles {
     /// Multibody joint of each arm joint, base to wrist.
     pub arm: [MultibodyJointHandle; DOF],
-    /// Multibody joints of the fingers (URDF order).
+    /// Multibody joints of the fingers (URDF order): fixed while the ring is held.
     pub fingers: Vec<MultibodyJointHandle>,
+    /// (parent body, finger body, prismatic joint) of each finger, inserted when the
+    /// gripper opens.
+    pub finger_prismatic: Vec<(RigidBodyHandle, RigidBodyHandle, GenericJoint)>,
     pub finger_colliders: Vec<ColliderHandle>,
     /// The body the TCP is fixed to (arm_seg6) and the TCP's pose in it.
     pub tcp_body: RigidBodyHandle,
@@ -114,7 +117,6 @@ pub(crate) fn add_environment(world: &mut PhysicsWorld, scene: &SceneConfig, con
         t.height_m as f32 / 2.0,
     ));
     world.insert_collider(env(table), None);
-    let _ = scene.peg.radius_m;
 }
 
 /// Adds a peg standing at `target` (world x, y).
@@ -157,7 +159,9 @@ fn collider_for(primitive: &Primitive) -> (ColliderBuilder, Isometry3<f64>) {
             ),
             Isometry3::identity(),
         ),
-        Primitive::Sphere { radius } => (ColliderBuilder::ball(radius as f32), Isometry3::identity()),
+        Primitive::Sphere { radius } => {
+            (ColliderBuilder::ball(radius as f32), Isometry3::identity())
+        }
         Primitive::Capsule { radius, length } => (
             ColliderBuilder::capsule_z(length as f32 / 2.0, radius as f32),
             Isometry3::identity(),
@@ -198,6 +202,7 @@ pub(crate) fn add_arm(
     let mut bodies: Vec<Option<RigidBodyHandle>> = vec![None; robot.links.len()];
     let mut finger_colliders = Vec::new();
     let mut joint_of = vec![None; robot.joints.len()];
+    let mut finger_prismatic = Vec::new();
     // Links in URDF order have their parents first in this URDF; insert in tree order.
     let order = tree_order(robot);
     for &li in &order {
@@ -241,7 +246,13 @@ pub(crate) fn add_arm(
         if let Some(ji) = link.parent_joint {
             let j = &robot.joints[ji];
             let parent = bodies[j.parent_link].expect("parents come first");
-            joint_of[ji] = world.insert_multibody_joint(parent, handle, urdf_joint(j, config));
+            let joint = urdf_joint(j, config);
+            if j.kind == JointKind::Prismatic {
+                finger_prismatic.push((parent, handle, joint));
+                joint_of[ji] = world.insert_multibody_joint(parent, handle, closed(&joint));
+            } else {
+                joint_of[ji] = world.insert_multibody_joint(parent, handle, joint);
+            }
         }
     }
     let arm = std::array::from_fn(|i| joint_of[robot.arm_joints[i]].expect("arm joint inserted"));
@@ -256,6 +267,7 @@ pub(crate) fn add_arm(
     ArmHandles {
         arm,
         fingers,
+        finger_prismatic,
         finger_colliders,
         tcp_body: bodies[tcp_body_link].expect("tcp parent body"),
         body_from_tcp,
@@ -292,9 +304,21 @@ fn fixed_ancestor(robot: &Robot, mut link: usize) -> (usize, Isometry3<f64>) {
     (link, acc)
 }
 
+/// The same joint with every axis locked: a closed finger is a fixed part of the hand
+/// until the gripper opens, which keeps the multibody at six degrees of freedom (its
+/// mass matrix costs grow with the square of the count) for the whole wind-up.
+fn closed(joint: &GenericJoint) -> GenericJoint {
+    GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
+        .local_frame1(joint.local_frame1)
+        .local_frame2(joint.local_frame2)
+        .contacts_enabled(false)
+        .build()
+}
+
 fn urdf_joint(j: &dammp_shared::robot::Joint, config: &SimConfig) -> GenericJoint {
     let r_a = x_to(&j.axis.into_inner());
-    let frame1 = j.parent_from_joint * Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
+    let frame1 =
+        j.parent_from_joint * Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
     let frame2 = Isometry3::from_parts(::nalgebra::Translation3::identity(), r_a);
     let (locked, axis) = match j.kind {
         JointKind::Revolute => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
@@ -326,9 +350,26 @@ fn urdf_joint(j: &dammp_shared::robot::Joint, config: &SimConfig) -> GenericJoin
 
 /// Replaces rapier's default joint damping (0.1 per angular dof) by the configured
 /// viscous friction (zero nominal).
-fn set_zero_joint_damping(world: &mut PhysicsWorld, arm: &[MultibodyJointHandle; DOF], config: &SimConfig) {
+fn set_zero_joint_damping(
+    world: &mut PhysicsWorld,
+    arm: &[MultibodyJointHandle; DOF],
+    config: &SimConfig,
+) {
     if let Some((mb, _)) = world.multibody_joints.get_mut(arm[0]) {
-        mb.damping_mut().fill(config.motor.joint_viscous_friction_n_m_s as f32);
+        mb.damping_mut()
+            .fill(config.motor.joint_viscous_friction_n_m_s as f32);
+    }
+}
+
+/// Collision groups of the ring: while held it is part of the arm and touches only
+/// the environment (arm-ring contacts would be internal forces of one rigid grasp, and
+/// computing them every step of the wind-up costs more than the rest of the step);
+/// once let go it collides with the fingers and the arm too.
+pub(crate) fn ring_groups(held: bool) -> InteractionGroups {
+    if held {
+        groups(RING, ENV)
+    } else {
+        groups(RING, ENV | ARM | FINGER)
     }
 }
 
@@ -355,7 +396,10 @@ pub(crate) fn add_ring(
             let a0 = i as f64 / n as f64 * std::f64::consts::TAU;
             let a1 = (i + 1) as f64 / n as f64 * std::f64::consts::TAU;
             let p = |a: f64| Vec3::new((big * a.cos()) as f32, (big * a.sin()) as f32, 0.0);
-            (Pose::IDENTITY, SharedShape::capsule(p(a0), p(a1), small as f32))
+            (
+                Pose::IDENTITY,
+                SharedShape::capsule(p(a0), p(a1), small as f32),
+            )
         })
         .collect();
     let i_z = m * (big * big + 0.75 * small * small);
@@ -376,7 +420,7 @@ pub(crate) fn add_ring(
         .density(0.0)
         .friction(config.contact.ring_friction as f32)
         .restitution(config.contact.ring_restitution as f32)
-        .collision_groups(groups(RING, ENV | ARM | FINGER));
+        .collision_groups(ring_groups(held));
     world.insert_collider(collider, Some(body));
     RingHandles { body }
 }
