@@ -21,7 +21,9 @@ pub enum SafetyViolation {
     Shape,
     #[error("non-finite value at step {step}")]
     NotFinite { step: usize },
-    #[error("joint {joint} position {value:.4} rad at step {step} is outside [{lower:.4}, {upper:.4}]")]
+    #[error(
+        "joint {joint} position {value:.4} rad at step {step} is outside [{lower:.4}, {upper:.4}]"
+    )]
     Position {
         step: usize,
         joint: usize,
@@ -36,7 +38,9 @@ pub enum SafetyViolation {
         value: f64,
         limit: f64,
     },
-    #[error("joint {joint} acceleration {value:.2} rad/s² at step {step} exceeds the limit {limit:.2}")]
+    #[error(
+        "joint {joint} acceleration {value:.2} rad/s² at step {step} exceeds the limit {limit:.2}"
+    )]
     Acceleration {
         step: usize,
         joint: usize,

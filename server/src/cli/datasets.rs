@@ -12,6 +12,14 @@ use crate::store::{DatasetSummary, Store, StoreError};
 pub enum DatasetCommand {
     /// Summary of one dataset: counts, rejections by reason, lengths, throughput.
     Show { name: String },
+    /// The stored throws (index, target, L, 193 parameters, throw state, statistics).
+    Throws {
+        name: String,
+        #[arg(long, default_value_t = 0)]
+        offset: usize,
+        #[arg(long, default_value_t = 100)]
+        limit: usize,
+    },
 }
 
 impl From<StoreError> for CliError {
@@ -30,9 +38,15 @@ impl From<StoreError> for CliError {
 pub fn list(data: &Path) -> Result<Report, CliError> {
     let store = Store::open(data)?;
     let sets = store.datasets()?;
-    let mut text = format!("{:<24} {:>9} {:>9}  created\n", "dataset", "stored", "target");
+    let mut text = format!(
+        "{:<24} {:>9} {:>9}  created\n",
+        "dataset", "stored", "target"
+    );
     for d in &sets {
-        text += &format!("{:<24} {:>9} {:>9}  {}\n", d.name, d.stored, d.target_count, d.created_at);
+        text += &format!(
+            "{:<24} {:>9} {:>9}  {}\n",
+            d.name, d.stored, d.target_count, d.created_at
+        );
     }
     if sets.is_empty() {
         text = format!("no datasets in {}\n", store.path().display());
@@ -52,6 +66,31 @@ pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, CliError> {
             Ok(Report {
                 text: summary_text(&summary),
                 json: serde_json::to_value(&summary).expect("summary serializes"),
+            })
+        }
+        DatasetCommand::Throws {
+            name,
+            offset,
+            limit,
+        } => {
+            if limit == 0 || limit > 100_000 {
+                return Err(CliError::invalid("--limit must be in 1..=100000"));
+            }
+            let store = Store::open(data)?;
+            let throws = store.throws(&name, offset, limit)?;
+            let mut text = format!(
+                "{:>7} {:>9} {:>9} {:>6} {:>7}\n",
+                "index", "target_x", "target_y", "L", "stable"
+            );
+            for t in &throws {
+                text += &format!(
+                    "{:>7} {:>9.4} {:>9.4} {:>6} {:>7}\n",
+                    t.index, t.target[0], t.target[1], t.steps, t.stable
+                );
+            }
+            Ok(Report {
+                json: json!({ "dataset": name, "offset": offset, "throws": throws }),
+                text,
             })
         }
     }

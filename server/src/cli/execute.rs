@@ -41,6 +41,8 @@ impl From<DragArg> for Drag {
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
+    /// Planned throws per second per core and the time split between the stages.
+    Plan(super::bench_plan::BenchPlanArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -179,7 +181,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// `dammp bench sim`.
 pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
-    let BenchCommand::Sim { throws, seed } = command;
+    let (throws, seed) = match command {
+        BenchCommand::Sim { throws, seed } => (throws, seed),
+        BenchCommand::Plan(args) => return super::bench_plan::run(args),
+    };
     if throws == 0 || throws > 1000 {
         return Err(CliError::invalid("--throws must be in 1..=1000"));
     }

@@ -1,8 +1,10 @@
 //! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
 //! after the subcommand.
 
+mod bench_plan;
 mod datasets;
 mod execute;
+mod export;
 mod output;
 mod plan;
 mod robot;
@@ -35,6 +37,8 @@ pub enum Command {
         #[command(subcommand)]
         command: robot::RobotCommand,
     },
+    /// Write a stored throw as a `dammp.joint_trajectory.v1` JSON file.
+    ExportTrajectory(export::ExportArgs),
     /// Plan a dataset of throws (resumes an interrupted one).
     Plan(plan::PlanArgs),
     /// List the datasets of planned throws.
@@ -88,6 +92,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
+        Command::ExportTrajectory(args) => export::run(&cli.data, args),
         Command::Plan(args) => plan::run(&cli.data, cli.json, args),
         Command::Datasets => datasets::list(&cli.data),
         Command::Dataset { command } => datasets::run(&cli.data, command),

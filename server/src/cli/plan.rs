@@ -16,7 +16,9 @@ use serde_json::json;
 
 use super::output::{CliError, Report};
 use crate::config::Setup;
-use crate::planning::{CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, TargetRange};
+use crate::planning::{
+    CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, TargetRange,
+};
 use crate::simulation::{SimBackend, SimConfig, SimStability};
 use crate::store::{Store, StoredThrow};
 
@@ -82,8 +84,11 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
     config.stability.enabled = !args.no_stability_filter;
     let collision = CollisionModel::new(&setup, &CollisionConfig::default())
         .map_err(|e| CliError::new("config", e.to_string()))?;
-    let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), SimConfig::load(&setup.assets_dir)
-        .map_err(|e| CliError::new("config", e.to_string()))?);
+    let sim = SimBackend::new(
+        setup.scene.clone(),
+        setup.robot.clone(),
+        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?,
+    );
     let stability = SimStability { backend: &sim };
     let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
         .map_err(|e| CliError::new("config", e.to_string()))?;
@@ -132,7 +137,11 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
         let total_rejected: u64 = rejected.values().sum();
         bar.set_message(format!(
             "accepted {added}, rejected {total_rejected} ({})",
-            rejected.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ")
+            rejected
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
         if as_json {
             println!(

@@ -29,8 +29,8 @@ pub use goal_manifold::{
 };
 pub use path::PiecewiseTrajectory;
 pub use pipeline::{
-    resample_to_release, with_tail, PipelineConfig, PipelineError, PlanStats, PlannedThrow, Planner,
-    StabilityCheck, StabilityConfig, StageSeconds, TargetRange,
+    resample_to_release, with_tail, PipelineConfig, PipelineError, PlanStats, PlannedThrow,
+    Planner, StabilityCheck, StabilityConfig, StageSeconds, TargetRange,
 };
 pub use quick_reject::{quick_reject, QuickRejectConfig, Rejection};
 pub use rrt::{plan_dimt_rrt, JointSpaceState, RrtConfig, RrtError, RrtSolution, RrtStats};

@@ -23,9 +23,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    plan_dimt_rrt, shortcut, CollisionModel, GoalManifold, GoalManifoldConfig,
-    GoalManifoldError, JointLimits, JointSpaceState, PiecewiseTrajectory, QuickRejectConfig,
-    RrtConfig, SamplingStats, ShortcutConfig, ThrowState,
+    plan_dimt_rrt, shortcut, CollisionModel, GoalManifold, GoalManifoldConfig, GoalManifoldError,
+    JointLimits, JointSpaceState, PiecewiseTrajectory, QuickRejectConfig, RrtConfig, SamplingStats,
+    ShortcutConfig, ThrowState,
 };
 use crate::config::Setup;
 use crate::safety::{check_trajectory, peak_acceleration_ratio};
@@ -100,7 +100,9 @@ pub struct TargetRange {
 /// Errors of the pipeline.
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
-    #[error("target range [{r_min_m}, {r_max_m}] m is not valid (finite, 0.3 <= r_min <= r_max <= 5)")]
+    #[error(
+        "target range [{r_min_m}, {r_max_m}] m is not valid (finite, 0.3 <= r_min <= r_max <= 5)"
+    )]
     BadRange { r_min_m: f64, r_max_m: f64 },
     #[error("angle {0} rad is not finite")]
     BadAngle(f64),
@@ -260,7 +262,12 @@ impl<'a> Planner<'a> {
 
     /// Plans throw `index` of a dataset: draws its target from `range`, then candidates
     /// until one passes every stage.
-    pub fn plan(&self, seed: u64, index: u64, range: &TargetRange) -> Result<PlannedThrow, PipelineError> {
+    pub fn plan(
+        &self,
+        seed: u64,
+        index: u64,
+        range: &TargetRange,
+    ) -> Result<PlannedThrow, PipelineError> {
         let mut rng = Self::rng_for(seed, index);
         let r = if range.r_max_m > range.r_min_m {
             rng.random_range(range.r_min_m..=range.r_max_m)
@@ -334,7 +341,14 @@ impl<'a> Planner<'a> {
         let t0 = Instant::now();
         let mut solution = None;
         for _ in 0..self.config.planning_attempts.max(1) {
-            match plan_dimt_rrt(&start, &goal, &self.limits, &validity, &self.config.rrt, rng) {
+            match plan_dimt_rrt(
+                &start,
+                &goal,
+                &self.limits,
+                &validity,
+                &self.config.rrt,
+                rng,
+            ) {
                 Ok(s) => {
                     stats.rrt_samples += s.stats.samples_used;
                     solution = Some(s);
@@ -368,8 +382,15 @@ impl<'a> Planner<'a> {
         let steps = trajectory.len() - 1;
         let motion = with_tail(&trajectory, scene);
         let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
-        if check_trajectory(&self.setup.robot, scene, Some(self.collision), stride, Some(steps), &motion)
-            .is_err()
+        if check_trajectory(
+            &self.setup.robot,
+            scene,
+            Some(self.collision),
+            stride,
+            Some(steps),
+            &motion,
+        )
+        .is_err()
         {
             reject(stats, "resampled_unsafe");
             stats.seconds.filtering += t0.elapsed().as_secs_f64();
@@ -444,7 +465,10 @@ pub fn resample_to_release(plan: &PiecewiseTrajectory, rate_hz: f64) -> JointTra
 
 /// The motion to execute: the trajectory up to release followed by the settle and
 /// brake tail.
-pub fn with_tail(trajectory: &JointTrajectory, scene: &dammp_shared::SceneConfig) -> JointTrajectory {
+pub fn with_tail(
+    trajectory: &JointTrajectory,
+    scene: &dammp_shared::SceneConfig,
+) -> JointTrajectory {
     let last = trajectory.len() - 1;
     let tail = release_tail(
         &trajectory.q[last],

@@ -62,7 +62,12 @@ impl Store {
         settings: &Value,
         target_count: usize,
     ) -> Result<DatasetInfo, StoreError> {
-        if let Some(info) = self.dataset(name).ok() {
+        let existing = match self.dataset(name) {
+            Ok(info) => Some(info),
+            Err(StoreError::UnknownDataset(_)) => None,
+            Err(e) => return Err(e),
+        };
+        if let Some(info) = existing {
             if info.settings != *settings {
                 return Err(StoreError::SettingsMismatch {
                     name: name.to_string(),
@@ -108,7 +113,8 @@ impl Store {
         Ok(DatasetInfo {
             name: row.0,
             created_at: row.1,
-            settings: serde_json::from_str(&row.2).map_err(|e| StoreError::Corrupt(e.to_string()))?,
+            settings: serde_json::from_str(&row.2)
+                .map_err(|e| StoreError::Corrupt(e.to_string()))?,
             target_count: row.3 as usize,
             stored: row.4 as usize,
         })
@@ -116,16 +122,23 @@ impl Store {
 
     /// All datasets, by name.
     pub fn datasets(&self) -> Result<Vec<DatasetInfo>, StoreError> {
-        let mut stmt = self.conn().prepare("SELECT name FROM datasets ORDER BY name")?;
-        let names: Vec<String> = stmt.query_map([], |r| r.get(0))?.collect::<Result<_, _>>()?;
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT name FROM datasets ORDER BY name")?;
+        let names: Vec<String> = stmt
+            .query_map([], |r| r.get(0))?
+            .collect::<Result<_, _>>()?;
         names.iter().map(|n| self.dataset(n)).collect()
     }
 
     /// Indices of the throws already stored.
     pub fn stored_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
-        let mut stmt = self.conn().prepare("SELECT idx FROM throws WHERE dataset = ?1")?;
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT idx FROM throws WHERE dataset = ?1")?;
         let rows = stmt.query_map([name], |r| r.get::<_, i64>(0))?;
-        rows.map(|r| r.map(|v| v as usize).map_err(StoreError::from)).collect()
+        rows.map(|r| r.map(|v| v as usize).map_err(StoreError::from))
+            .collect()
     }
 
     /// Stores a batch of throws in one transaction (all or nothing).
@@ -171,7 +184,12 @@ impl Store {
     }
 
     /// Throws of a dataset in index order, `offset` and `limit` for paging.
-    pub fn throws(&self, name: &str, offset: usize, limit: usize) -> Result<Vec<StoredThrow>, StoreError> {
+    pub fn throws(
+        &self,
+        name: &str,
+        offset: usize,
+        limit: usize,
+    ) -> Result<Vec<StoredThrow>, StoreError> {
         self.dataset(name)?;
         let mut stmt = self.conn().prepare(
             "SELECT idx, target_x, target_y, steps, params, throw_state_json, stats_json, stable
@@ -192,7 +210,8 @@ impl Store {
         let mut out = Vec::new();
         for row in rows {
             let (idx, x, y, steps, params, state, stats, stable) = row?;
-            let parse = |s: &str| serde_json::from_str(s).map_err(|e| StoreError::Corrupt(e.to_string()));
+            let parse =
+                |s: &str| serde_json::from_str(s).map_err(|e| StoreError::Corrupt(e.to_string()));
             out.push(StoredThrow {
                 index: idx as usize,
                 target: [x, y],
@@ -225,20 +244,24 @@ impl Store {
     pub fn dataset_summary(&self, name: &str) -> Result<DatasetSummary, StoreError> {
         let info = self.dataset(name)?;
         let mut rejected = BTreeMap::new();
-        let mut stmt = self.conn().prepare("SELECT stats_json FROM throws WHERE dataset = ?1")?;
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT stats_json FROM throws WHERE dataset = ?1")?;
         for stats in stmt.query_map([name], |r| r.get::<_, String>(0))? {
-            let stats: Value = serde_json::from_str(&stats?).map_err(|e| StoreError::Corrupt(e.to_string()))?;
+            let stats: Value =
+                serde_json::from_str(&stats?).map_err(|e| StoreError::Corrupt(e.to_string()))?;
             if let Some(map) = stats.get("rejected").and_then(Value::as_object) {
                 for (reason, count) in map {
                     *rejected.entry(reason.clone()).or_insert(0) += count.as_u64().unwrap_or(0);
                 }
             }
         }
-        let (steps_min, steps_mean, steps_max): (Option<i64>, Option<f64>, Option<i64>) = self.conn().query_row(
-            "SELECT MIN(steps), AVG(steps), MAX(steps) FROM throws WHERE dataset = ?1",
-            [name],
-            |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
-        )?;
+        let (steps_min, steps_mean, steps_max): (Option<i64>, Option<f64>, Option<i64>) =
+            self.conn().query_row(
+                "SELECT MIN(steps), AVG(steps), MAX(steps) FROM throws WHERE dataset = ?1",
+                [name],
+                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+            )?;
         let (added, wall): (Option<i64>, Option<f64>) = self.conn().query_row(
             "SELECT SUM(throws_added), SUM(wall_s) FROM dataset_runs WHERE dataset = ?1",
             [name],
@@ -286,7 +309,10 @@ mod tests {
         store.insert_throws("a", &[throw(0), throw(2)]).unwrap();
         assert_eq!(store.stored_indices("a").unwrap(), HashSet::from([0, 2]));
         assert_eq!(store.throw("a", 2).unwrap(), throw(2));
-        assert!(matches!(store.throw("a", 1), Err(StoreError::UnknownThrow { .. })));
+        assert!(matches!(
+            store.throw("a", 1),
+            Err(StoreError::UnknownThrow { .. })
+        ));
         // A duplicate index is refused and the batch leaves nothing behind.
         assert!(store.insert_throws("a", &[throw(1), throw(2)]).is_err());
         assert_eq!(store.dataset("a").unwrap().stored, 2);
@@ -301,7 +327,12 @@ mod tests {
         drop(store);
         let mut store = Store::open(dir.path()).unwrap();
         assert_eq!(store.throws("a", 0, 10).unwrap().len(), 2);
-        assert!(store.create_or_resume_dataset("a", &json!({"seed": 2}), 3).is_err());
-        assert!(matches!(store.dataset("b"), Err(StoreError::UnknownDataset(_))));
+        assert!(store
+            .create_or_resume_dataset("a", &json!({"seed": 2}), 3)
+            .is_err());
+        assert!(matches!(
+            store.dataset("b"),
+            Err(StoreError::UnknownDataset(_))
+        ));
     }
 }

@@ -53,7 +53,9 @@ impl Store {
         let path = data_dir.join(DB_FILE);
         let conn = Connection::open(&path)?;
         conn.busy_timeout(std::time::Duration::from_secs(10))?;
-        conn.execute_batch("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;")?;
+        conn.execute_batch(
+            "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;",
+        )?;
         schema::migrate(&conn)?;
         Ok(Self { conn, path })
     }
@@ -79,8 +81,11 @@ pub(crate) fn encode_f64s(values: &[f64]) -> Vec<u8> {
 
 /// Decodes what [`encode_f64s`] wrote.
 pub(crate) fn decode_f64s(bytes: &[u8]) -> Result<Vec<f64>, StoreError> {
-    if bytes.len() % 8 != 0 {
-        return Err(StoreError::Corrupt(format!("float blob of {} bytes", bytes.len())));
+    if !bytes.len().is_multiple_of(8) {
+        return Err(StoreError::Corrupt(format!(
+            "float blob of {} bytes",
+            bytes.len()
+        )));
     }
     Ok(bytes
         .chunks_exact(8)

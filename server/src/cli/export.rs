@@ -1,0 +1,69 @@
+//! `dammp export-trajectory`: one stored throw as a `dammp.joint_trajectory.v1` file for
+//! another controller (a lab's real A1, an independent simulator).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde_json::json;
+
+use super::output::{CliError, Report};
+use crate::config::Setup;
+use crate::motion::request_from_vector;
+use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use crate::store::{Store, StoredThrow};
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    #[arg(long)]
+    pub dataset: String,
+    /// Index of the throw in the dataset.
+    #[arg(long)]
+    pub index: usize,
+    /// Output file (standard output when absent).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn stored_request(
+    setup: &Setup,
+    throw: &StoredThrow,
+) -> Result<(ThrowRequest, ReleaseState), CliError> {
+    request_from_vector(setup, &throw.params, throw.target)
+        .map_err(|e| CliError::new("storage", format!("stored parameters: {e}")))
+}
+
+pub fn run(data: &Path, args: ExportArgs) -> Result<Report, CliError> {
+    let setup = Setup::load_default()?;
+    let store = Store::open(data)?;
+    let throw = store.throw(&args.dataset, args.index)?;
+    let (request, release) = stored_request(&setup, &throw)?;
+    let exported = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
+    exported.validate(&setup.robot, &setup.scene).map_err(|e| {
+        CliError::new(
+            "unsafe_trajectory",
+            format!("stored throw fails the checks: {e}"),
+        )
+    })?;
+    let text = exported.to_json_pretty();
+    match args.out {
+        Some(path) => {
+            std::fs::write(&path, &text).map_err(|e| {
+                CliError::new("io", format!("cannot write {}: {e}", path.display()))
+            })?;
+            Ok(Report {
+                json: json!({"written": path, "steps": request.trajectory.len(), "release_step": request.release_step}),
+                text: format!(
+                    "wrote {} ({} steps, release at step {})",
+                    path.display(),
+                    request.trajectory.len(),
+                    request.release_step
+                ),
+            })
+        }
+        // The file itself is the output, with or without --json.
+        None => Ok(Report {
+            json: serde_json::from_str(&text).expect("exported JSON parses"),
+            text,
+        }),
+    }
+}
