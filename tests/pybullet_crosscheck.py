@@ -20,6 +20,10 @@ Agreement with `sim` (no drag), measured on eight built throws to 1.6 and 1.8 m
 and 2.5 cm to the left (its position control targets the next sample, i.e. leads the
 plan by one step, while `sim` targets the current one; its fixed constraint is soft).
 
+On planned throws (ten throws of a `dammp plan` dataset, r = 1.09-2.31 m, exported with
+`dammp export-trajectory`): 10 of 10 within 0.10 m of `sim` without drag, mean 0.029 m,
+largest 0.040 m.
+
 Usage:
     pip install pybullet numpy
     python3 tests/pybullet_crosscheck.py THROW.json [THROW2.json ...] [--json]
