@@ -21,7 +21,8 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
     let sim_config = SimConfig::load(&setup.assets_dir).unwrap();
     let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), sim_config.clone());
     let check = SimStability { backend: &sim };
-    let planner = Planner::new(&setup, &collision, PipelineConfig::default(), Some(&check)).unwrap();
+    let planner =
+        Planner::new(&setup, &collision, PipelineConfig::default(), Some(&check)).unwrap();
     let requests: Vec<ThrowRequest> = (0..10)
         .map(|i| {
             let mut rng = Planner::rng_for(CALIBRATION_SEED, i);
@@ -38,7 +39,11 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
         let e = reality.execute(r, seed, Drag::On).unwrap();
         [e.landing.xy[0] - e.target[0], e.landing.xy[1] - e.target[1]]
     };
-    let plans: Vec<[f64; 2]> = requests.iter().enumerate().map(|(i, r)| err(r, i as u64)).collect();
+    let plans: Vec<[f64; 2]> = requests
+        .iter()
+        .enumerate()
+        .map(|(i, r)| err(r, i as u64))
+        .collect();
     let repeats: Vec<[f64; 2]> = (0..10).map(|s| err(&requests[0], 100 + s)).collect();
     let (bias, plan_spread) = bias_and_spread(&plans);
     let (_, repeat_spread) = bias_and_spread(&repeats);
@@ -46,6 +51,12 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
         "reality with planned throws: bias {bias:.3} m, spread across plans {plan_spread:.3} m, same plan repeated {repeat_spread:.3} m"
     );
     assert!((0.05..=0.15).contains(&bias), "bias {bias}");
-    assert!((0.05..=0.10).contains(&plan_spread), "plan spread {plan_spread}");
-    assert!((0.02..=0.04).contains(&repeat_spread), "repeat spread {repeat_spread}");
+    assert!(
+        (0.05..=0.10).contains(&plan_spread),
+        "plan spread {plan_spread}"
+    );
+    assert!(
+        (0.02..=0.04).contains(&repeat_spread),
+        "repeat spread {repeat_spread}"
+    );
 }
