@@ -6,6 +6,7 @@
 pub mod cli;
 pub mod config;
 pub mod kinematics;
+pub mod learning;
 pub mod planning;
 pub mod safety;
 pub mod simulation;

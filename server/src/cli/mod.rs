@@ -1,12 +1,15 @@
 //! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
 //! after the subcommand.
 
+mod bench_learn;
 mod datasets;
 mod execute;
+mod learn;
 mod output;
 mod plan;
 mod robot;
 mod steer;
+mod throw;
 
 use std::path::PathBuf;
 
@@ -82,6 +85,16 @@ pub enum Command {
         #[command(subcommand)]
         command: execute::BenchCommand,
     },
+    /// Train the manifold autoencoder on a dataset of planned throws (resumes).
+    TrainAe(learn::TrainAeArgs),
+    /// Plan throws, execute them on a backend and store the trials for the flow.
+    Collect(throw::CollectArgs),
+    /// Train the latent conditional flow of a model on a trial set (resumes).
+    TrainFm(learn::TrainFmArgs),
+    /// Throw at a target with DA-MMP or the motion-planning baseline.
+    Throw(throw::ThrowArgs),
+    /// Timings of autoencoder training, flow training and sampling (candle CPU).
+    BenchLearn(bench_learn::BenchLearnArgs),
 }
 
 /// Runs a parsed command line and returns the process exit code.
@@ -105,6 +118,11 @@ pub fn run(cli: Cli) -> i32 {
             out,
         } => execute::test_throw(r, index, seed, out.as_ref()),
         Command::Bench { command } => execute::bench(command),
+        Command::TrainAe(args) => learn::train_ae(&cli.data, cli.json, args),
+        Command::Collect(args) => throw::collect(&cli.data, cli.json, args),
+        Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
+        Command::Throw(args) => throw::throw(&cli.data, args),
+        Command::BenchLearn(args) => bench_learn::run(args),
     };
     output::emit(result, cli.json)
 }

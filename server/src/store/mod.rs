@@ -6,9 +6,13 @@
 //! flight and never leaves a half-written row.
 
 mod datasets;
+mod models;
 mod schema;
+mod trials;
 
 pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
+pub use models::{EpochRow, FlowRecord, ModelRecord};
+pub use trials::{StoredTrial, TrialSetInfo};
 
 use std::path::{Path, PathBuf};
 

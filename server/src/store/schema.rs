@@ -30,6 +30,60 @@ const MIGRATIONS: &[&str] = &[
         wall_s REAL NOT NULL,
         threads INTEGER NOT NULL
     );",
+    // 2: trained models (autoencoder + the flow that belongs to it), their loss curves,
+    // and executed trials for the flow.
+    "CREATE TABLE models (
+        name TEXT PRIMARY KEY,
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+        dataset TEXT NOT NULL,
+        seed INTEGER NOT NULL,
+        config_json TEXT NOT NULL,
+        normalization_json TEXT NOT NULL,
+        metrics_json TEXT,
+        status TEXT NOT NULL,
+        dir TEXT NOT NULL
+    );
+    CREATE TABLE model_flows (
+        model TEXT PRIMARY KEY REFERENCES models(name) ON DELETE CASCADE,
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+        trials TEXT NOT NULL,
+        seed INTEGER NOT NULL,
+        config_json TEXT NOT NULL,
+        normalization_json TEXT NOT NULL,
+        metrics_json TEXT,
+        status TEXT NOT NULL
+    );
+    CREATE TABLE loss_curves (
+        model TEXT NOT NULL REFERENCES models(name) ON DELETE CASCADE,
+        stage TEXT NOT NULL,
+        epoch INTEGER NOT NULL,
+        train_loss REAL NOT NULL,
+        val_loss REAL,
+        seconds REAL NOT NULL,
+        PRIMARY KEY (model, stage, epoch)
+    );
+    CREATE TABLE trial_sets (
+        name TEXT PRIMARY KEY,
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+        settings_json TEXT NOT NULL,
+        target_count INTEGER NOT NULL
+    );
+    CREATE TABLE trials (
+        trial_set TEXT NOT NULL REFERENCES trial_sets(name) ON DELETE CASCADE,
+        idx INTEGER NOT NULL,
+        backend TEXT NOT NULL,
+        seed INTEGER NOT NULL,
+        drag TEXT NOT NULL,
+        target_x REAL NOT NULL,
+        target_y REAL NOT NULL,
+        landing_x REAL NOT NULL,
+        landing_y REAL NOT NULL,
+        error_m REAL NOT NULL,
+        success INTEGER NOT NULL,
+        steps INTEGER NOT NULL,
+        params BLOB NOT NULL,
+        PRIMARY KEY (trial_set, idx)
+    );",
 ];
 
 pub fn migrate(conn: &Connection) -> rusqlite::Result<()> {

@@ -1,0 +1,381 @@
+//! `dammp train-ae` and `dammp train-fm`: training the manifold autoencoder on a
+//! dataset of planned throws and the latent flow on a set of executed trials.
+//!
+//! Both resume: the model's record in the database fixes its settings, checkpoints live
+//! in `DATA/models/MODEL/{autoencoder,flow}/`, and rerunning the same command after an
+//! interruption continues from the last checkpoint (`--stop-after N` ends a run after
+//! N epochs, as an interruption would). Every epoch's losses go to the `loss_curves`
+//! table.
+
+use std::path::{Path, PathBuf};
+
+use candle_core::DType;
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use super::output::{CliError, Report};
+use crate::learning::policy::encode_latents;
+use crate::learning::{
+    split_rows, train, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, CheckpointDir, FlowConfig,
+    FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig, TrainConfig, VelocityNet,
+};
+use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
+
+/// Scale of a training run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// Small budgets so the whole pipeline runs in minutes.
+    Quick,
+    /// The paper's sizes and budgets (section IV-A).
+    Paper,
+}
+
+/// Autoencoder settings of a preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AeSettings {
+    pub autoencoder: AutoencoderConfig,
+    pub training: TrainConfig,
+    /// Fraction of the dataset held out for early stopping and the metrics.
+    pub val_fraction: f64,
+}
+
+impl AeSettings {
+    /// paper: [256, 512, 256], d_z 64, Adam lr 1e-4 wd 1e-5, batch 256, up to 30 000
+    /// epochs; patience 300 epochs (the paper gives none). quick: the same network with
+    /// lr 1e-3 and at most 400 epochs, patience 50.
+    pub fn preset(preset: Preset, seed: u64) -> Self {
+        let (max_epochs, lr, patience) = match preset {
+            Preset::Paper => (30_000, 1e-4, 300),
+            Preset::Quick => (400, 1e-3, 50),
+        };
+        Self {
+            autoencoder: AutoencoderConfig::default(),
+            training: TrainConfig {
+                max_epochs,
+                batch_size: 256,
+                adam: AdamConfig::new(lr, 1e-5),
+                patience: Some(patience),
+                checkpoint_every: 10,
+                seed,
+            },
+            val_fraction: 0.1,
+        }
+    }
+}
+
+/// Flow settings of a preset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlowSettings {
+    pub flow: FlowConfig,
+    pub training: TrainConfig,
+    pub sampler: SamplerConfig,
+}
+
+impl FlowSettings {
+    /// paper: [256, 512, 1024, 1024, 512, 256] Swish, Adam lr 3e-4 wd 1e-6, batch 450,
+    /// 20 000 epochs. quick: [256, 512, 512, 256], lr 1e-3, 1500 epochs.
+    pub fn preset(preset: Preset, latent_dim: usize, seed: u64) -> Self {
+        let (hidden, lr, max_epochs) = match preset {
+            Preset::Paper => (FlowConfig::default().hidden, 3e-4, 20_000),
+            Preset::Quick => (vec![256, 512, 512, 256], 1e-3, 1500),
+        };
+        Self {
+            flow: FlowConfig {
+                latent_dim,
+                hidden,
+                ..FlowConfig::default()
+            },
+            training: TrainConfig {
+                max_epochs,
+                batch_size: 450,
+                adam: AdamConfig::new(lr, 1e-6),
+                patience: None,
+                checkpoint_every: 100,
+                seed,
+            },
+            sampler: SamplerConfig::default(),
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct TrainAeArgs {
+    /// Dataset of planned throws to learn from.
+    #[arg(long)]
+    pub dataset: String,
+    /// Name of the model (created, or resumed with the same settings).
+    #[arg(long)]
+    pub model: String,
+    #[arg(long, value_enum, default_value = "quick")]
+    pub preset: Preset,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Use only the first N throws of the dataset (dataset-size studies).
+    #[arg(long)]
+    pub rows: Option<usize>,
+    /// Override the preset's epoch budget.
+    #[arg(long)]
+    pub max_epochs: Option<usize>,
+    /// End this run after N epochs (resume later with the same command).
+    #[arg(long)]
+    pub stop_after: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct TrainFmArgs {
+    /// Model whose autoencoder defines the latent space (the flow is stored with it).
+    #[arg(long)]
+    pub model: String,
+    /// Trial set of executed throws.
+    #[arg(long)]
+    pub trials: String,
+    #[arg(long, value_enum, default_value = "quick")]
+    pub preset: Preset,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Guidance weight recorded for sampling (v_null + w (v_cond - v_null)).
+    #[arg(long, default_value_t = SamplerConfig::default().guidance_weight)]
+    pub guidance: f64,
+    /// Midpoint step recorded for sampling (the paper: 0.001).
+    #[arg(long, default_value_t = SamplerConfig::default().step_size)]
+    pub step_size: f64,
+    #[arg(long)]
+    pub max_epochs: Option<usize>,
+    #[arg(long)]
+    pub stop_after: Option<usize>,
+}
+
+pub(super) fn store_err(e: StoreError) -> CliError {
+    match e {
+        StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
+        _ => CliError::new("store", e.to_string()),
+    }
+}
+
+pub(super) fn learn_err(e: LearningError) -> CliError {
+    match e {
+        LearningError::Setting(_) | LearningError::Architecture(_) => CliError::invalid(e.to_string()),
+        _ => CliError::new("learning", e.to_string()),
+    }
+}
+
+/// Model names become directory names: 1-64 of [A-Za-z0-9_.-], not starting with a dot.
+pub(super) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
+    let ok = !name.is_empty()
+        && name.len() <= 64
+        && !name.starts_with('.')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
+    if ok {
+        Ok(())
+    } else {
+        Err(CliError::invalid(format!("--{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)")))
+    }
+}
+
+pub(super) fn model_dir(data: &Path, model: &str) -> PathBuf {
+    data.join("models").join(model)
+}
+
+fn bar(len: usize, hidden: bool, what: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+    if hidden {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let template = format!("{what} {{bar:30}} {{pos}}/{{len}} epochs  eta {{eta}}  {{msg}}");
+    bar.set_style(ProgressStyle::with_template(&template).expect("valid template"));
+    bar
+}
+
+/// Runs the training loop with a progress bar and the loss curve going to the store.
+fn run_loop(
+    store: &mut Store,
+    model: &str,
+    stage: &str,
+    objective: &dyn crate::learning::training::Objective,
+    config: &TrainConfig,
+    dir: &CheckpointDir,
+    stop_after: Option<usize>,
+    as_json: bool,
+) -> Result<crate::learning::TrainOutcome, CliError> {
+    let done = dir.load_state().map_err(learn_err)?.map_or(0, |s| s.epochs_done);
+    let progress = bar(config.max_epochs, as_json, stage);
+    progress.set_position(done as u64);
+    let mut on_epoch = |r: &crate::learning::EpochRecord, s: &crate::learning::TrainState| {
+        let row = EpochRow {
+            epoch: r.epoch,
+            train_loss: r.train_loss,
+            val_loss: r.val_loss,
+            seconds: r.seconds,
+        };
+        store.record_epochs(model, stage, &[row]).map_err(|e| LearningError::Io {
+            path: PathBuf::from(store.path()),
+            reason: e.to_string(),
+        })?;
+        progress.set_position(r.epoch as u64);
+        progress.set_message(match r.val_loss {
+            Some(v) => format!("train {:.3e}  held-out {:.3e}  best {:.3e}", r.train_loss, v, s.best_val.unwrap_or(v)),
+            None => format!("loss {:.3e}", r.train_loss),
+        });
+        if as_json && (r.epoch % config.checkpoint_every == 0) {
+            println!("{}", json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss}));
+        }
+        Ok(())
+    };
+    let out = train(objective, config, dir, stop_after, &mut on_epoch).map_err(learn_err)?;
+    progress.finish_and_clear();
+    Ok(out)
+}
+
+/// `dammp train-ae`.
+pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report, CliError> {
+    check_name("model", &args.model)?;
+    let mut settings = AeSettings::preset(args.preset, args.seed);
+    if let Some(n) = args.max_epochs {
+        settings.training.max_epochs = n;
+    }
+    let mut store = Store::open(data).map_err(store_err)?;
+    let info = store.dataset(&args.dataset).map_err(|e| match e {
+        StoreError::UnknownDataset(_) => CliError::new("not_found", e.to_string()),
+        e => store_err(e),
+    })?;
+    let limit = args.rows.unwrap_or(info.stored);
+    let rows: Vec<Vec<f64>> = store
+        .throws(&args.dataset, 0, limit)
+        .map_err(store_err)?
+        .into_iter()
+        .map(|t| t.params)
+        .collect();
+    if rows.len() < 4 {
+        return Err(CliError::invalid(format!("dataset `{}` holds {} throws; at least 4 are needed", args.dataset, rows.len())));
+    }
+    let (train_idx, val_idx) = split_rows(rows.len(), settings.val_fraction, args.seed).map_err(learn_err)?;
+    let pick = |idx: &[usize]| idx.iter().map(|&i| rows[i].clone()).collect::<Vec<_>>();
+    let (train_rows, val_rows) = (pick(&train_idx), pick(&val_idx));
+    let norm = Normalizer::fit(&train_rows).map_err(learn_err)?;
+    let dir_rel = format!("models/{}", args.model);
+    let record = store
+        .create_or_resume_model(&ModelRecord {
+            name: args.model.clone(),
+            created_at: String::new(),
+            dataset: args.dataset.clone(),
+            seed: args.seed,
+            config: json!({"preset": args.preset, "rows": rows.len(), "settings": settings}),
+            normalization: serde_json::to_value(&norm).expect("plain data"),
+            metrics: None,
+            status: String::new(),
+            dir: dir_rel,
+        })
+        .map_err(store_err)?;
+    let ae = Autoencoder::new(&settings.autoencoder, args.seed, DType::F32).map_err(learn_err)?;
+    let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows).map_err(learn_err)?;
+    let dir = CheckpointDir(model_dir(data, &args.model).join("autoencoder"));
+    let out = run_loop(&mut store, &args.model, "autoencoder", &objective, &settings.training, &dir, args.stop_after, as_json)?;
+    let finished = out.state.stopped_early || out.state.epochs_done >= settings.training.max_epochs;
+    let held_out = ReconstructionMetrics::measure(&ae, &norm, &val_rows).map_err(learn_err)?;
+    let training = ReconstructionMetrics::measure(&ae, &norm, &train_rows).map_err(learn_err)?;
+    let metrics = json!({
+        "held_out": held_out, "training": training, "train_rows": train_rows.len(),
+        "epochs": out.state.epochs_done, "best_epoch": out.state.best_epoch,
+        "best_val_loss": out.state.best_val, "stopped_early": out.state.stopped_early,
+        "seconds_this_run": out.seconds,
+    });
+    if finished {
+        ae.params.save(&model_dir(data, &args.model).join("autoencoder.safetensors")).map_err(learn_err)?;
+        store.finish_model(&args.model, &metrics).map_err(store_err)?;
+    }
+    let status = if finished { "ready" } else { "interrupted" };
+    let text = format!(
+        "model {} ({}): {} epochs ({} this run, {:.1} s), best epoch {}; held-out ({} rows) normalized RMSE {:.4}, LRE {:.2} %",
+        args.model, status, out.state.epochs_done, out.epochs_run, out.seconds, out.state.best_epoch,
+        held_out.rows, held_out.rmse_normalized, held_out.lre_percent
+    );
+    let _ = record;
+    Ok(Report {
+        json: json!({"event": "done", "model": args.model, "status": status, "metrics": metrics}),
+        text,
+    })
+}
+
+/// Loads a ready model's autoencoder and normalizer.
+pub(super) fn load_autoencoder(data: &Path, store: &Store, model: &str) -> Result<(ModelRecord, Autoencoder, Normalizer), CliError> {
+    let rec = store
+        .model(model)
+        .map_err(store_err)?
+        .ok_or_else(|| CliError::new("not_found", format!("no model named `{model}`")))?;
+    if rec.status != "ready" {
+        return Err(CliError::invalid(format!("model `{model}` has not finished training (rerun train-ae to resume)")));
+    }
+    let settings: AeSettings = serde_json::from_value(rec.config["settings"].clone())
+        .map_err(|e| CliError::new("store", format!("model `{model}` settings: {e}")))?;
+    let norm: Normalizer = serde_json::from_value(rec.normalization.clone())
+        .map_err(|e| CliError::new("store", format!("model `{model}` normalization: {e}")))?;
+    let ae = Autoencoder::load(&settings.autoencoder, &model_dir(data, model).join("autoencoder.safetensors")).map_err(learn_err)?;
+    Ok((rec, ae, norm))
+}
+
+/// `dammp train-fm`.
+pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report, CliError> {
+    check_name("model", &args.model)?;
+    let mut store = Store::open(data).map_err(store_err)?;
+    let (_, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
+    let trials = store
+        .trials(&args.trials)
+        .map_err(store_err)?
+        .ok_or_else(|| CliError::new("not_found", format!("no trial set named `{}`", args.trials)))?;
+    if trials.len() < 2 {
+        return Err(CliError::invalid(format!("trial set `{}` holds {} trials; at least 2 are needed", args.trials, trials.len())));
+    }
+    let mut settings = FlowSettings::preset(args.preset, ae.config.latent_dim, args.seed);
+    settings.sampler = SamplerConfig {
+        step_size: args.step_size,
+        guidance_weight: args.guidance,
+    };
+    settings.sampler.steps().map_err(learn_err)?;
+    if let Some(n) = args.max_epochs {
+        settings.training.max_epochs = n;
+    }
+    let params: Vec<Vec<f64>> = trials.iter().map(|t| t.params.clone()).collect();
+    let landings: Vec<Vec<f64>> = trials.iter().map(|t| t.landing.to_vec()).collect();
+    let latents = encode_latents(&ae, &p_norm, &params).map_err(learn_err)?;
+    let z_norm = Normalizer::fit(&latents).map_err(learn_err)?;
+    let c_norm = Normalizer::fit(&landings).map_err(learn_err)?;
+    let (_, resumed) = store
+        .create_or_resume_flow(&FlowRecord {
+            model: args.model.clone(),
+            trials: args.trials.clone(),
+            seed: args.seed,
+            config: json!({"preset": args.preset, "trials": trials.len(), "settings": settings}),
+            normalization: json!({"latent": z_norm, "landing": c_norm}),
+            metrics: None,
+            status: String::new(),
+        })
+        .map_err(store_err)?;
+    let dir = CheckpointDir(model_dir(data, &args.model).join("flow"));
+    if !resumed && dir.0.exists() {
+        std::fs::remove_dir_all(&dir.0).map_err(|e| CliError::new("io", format!("{}: {e}", dir.0.display())))?;
+    }
+    let net = VelocityNet::new(&settings.flow, args.seed, DType::F32).map_err(learn_err)?;
+    let objective = FlowObjective::new(&net, &z_norm, &c_norm, &latents, &landings).map_err(learn_err)?;
+    let out = run_loop(&mut store, &args.model, "flow", &objective, &settings.training, &dir, args.stop_after, as_json)?;
+    let finished = out.state.epochs_done >= settings.training.max_epochs;
+    let curve = store.loss_curve(&args.model, "flow").map_err(store_err)?;
+    let tail: Vec<f64> = curve.iter().rev().take(50).map(|r| r.train_loss).collect();
+    let final_loss = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
+    let metrics = json!({"epochs": out.state.epochs_done, "final_loss_mean_last_50": final_loss,
+                         "trials": trials.len(), "seconds_this_run": out.seconds});
+    if finished {
+        net.params.save(&model_dir(data, &args.model).join("flow.safetensors")).map_err(learn_err)?;
+        store.finish_flow(&args.model, &metrics).map_err(store_err)?;
+    }
+    let status = if finished { "ready" } else { "interrupted" };
+    Ok(Report {
+        text: format!(
+            "flow of model {} on trials {} ({}): {} epochs ({} this run, {:.1} s), loss {:.4} (mean of the last 50 epochs)",
+            args.model, args.trials, status, out.state.epochs_done, out.epochs_run, out.seconds, final_loss
+        ),
+        json: json!({"event": "done", "model": args.model, "status": status, "metrics": metrics}),
+    })
+}

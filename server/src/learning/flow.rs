@@ -1,0 +1,217 @@
+//! Conditional flow matching in the latent space (paper III-C, brief step 10) with
+//! classifier-free guidance and a midpoint sampler.
+//!
+//! Training pairs a data latent z_tau with Gaussian noise z_noise and a time u ~ U[0, 1]:
+//! z(u) = (1 - u) z_noise + u z_tau, and the velocity network v(z(u), u, c) regresses the
+//! target velocity z_tau - z_noise. The network's input is (z(u), u, c, m): c is the
+//! normalized landing (x, y) and m a presence flag. With probability
+//! `cond_dropout` a training row has its condition dropped (c = 0, m = 0), which trains
+//! the unconditional field in the same network; the flag keeps "no condition" apart from
+//! a condition that happens to equal the mean landing.
+//!
+//! Sampling integrates dz/du = v from u = 0 (noise) to 1 with the explicit midpoint
+//! method, z_{k+1} = z_k + h v(z_k + h/2 v(z_k, u_k), u_k + h/2), using the guided
+//! velocity v_null + w (v_cond - v_null) (Ho & Salimans' classifier-free guidance; w = 1
+//! is the plain conditional field). Conditional and unconditional rows are evaluated in
+//! one batched pass, except for a single sample, where two one-row passes are faster
+//! (matrix-vector kernels; measured in `dammp bench-learn`).
+
+use candle_core::{DType, Device, Tensor};
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::mlp::{Activation, Mlp, ParamSet};
+use super::LearningError;
+
+/// Architecture of the velocity network and its training-time condition dropout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlowConfig {
+    /// Width of the latent (the autoencoder's d_z).
+    pub latent_dim: usize,
+    /// Width of the condition (landing x, y).
+    pub cond_dim: usize,
+    /// Hidden widths; the paper uses [256, 512, 1024, 1024, 512, 256].
+    pub hidden: Vec<usize>,
+    /// Probability of dropping a training row's condition (classifier-free guidance;
+    /// 0.1 is Ho & Salimans' usual choice, the paper gives no figure).
+    pub cond_dropout: f64,
+}
+
+impl Default for FlowConfig {
+    /// The paper's velocity network (section IV-A).
+    fn default() -> Self {
+        Self {
+            latent_dim: 64,
+            cond_dim: 2,
+            hidden: vec![256, 512, 1024, 1024, 512, 256],
+            cond_dropout: 0.1,
+        }
+    }
+}
+
+/// How samples are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SamplerConfig {
+    /// Midpoint step in flow time; the paper uses 0.001 (1000 steps).
+    pub step_size: f64,
+    /// Guidance weight w in v_null + w (v_cond - v_null); 1 is unguided conditional
+    /// sampling. Default 1.5: mild guidance (the paper gives no figure).
+    pub guidance_weight: f64,
+}
+
+impl Default for SamplerConfig {
+    fn default() -> Self {
+        Self {
+            step_size: 0.001,
+            guidance_weight: 1.5,
+        }
+    }
+}
+
+impl SamplerConfig {
+    /// Number of midpoint steps covering u in [0, 1].
+    pub fn steps(&self) -> Result<usize, LearningError> {
+        if !(self.step_size.is_finite() && self.step_size > 0.0 && self.step_size <= 1.0) {
+            return Err(LearningError::Setting(format!("step size {} must be in (0, 1]", self.step_size)));
+        }
+        if !self.guidance_weight.is_finite() || self.guidance_weight.abs() > 100.0 {
+            return Err(LearningError::Setting(format!("guidance weight {} must be finite and |w| <= 100", self.guidance_weight)));
+        }
+        Ok((1.0 / self.step_size).round().max(1.0) as usize)
+    }
+}
+
+/// The velocity network with its variables.
+pub struct VelocityNet {
+    pub config: FlowConfig,
+    pub params: ParamSet,
+    net: Mlp,
+}
+
+impl VelocityNet {
+    pub fn new(config: &FlowConfig, seed: u64, dtype: DType) -> Result<Self, LearningError> {
+        if config.latent_dim == 0 || !(0.0..1.0).contains(&config.cond_dropout) {
+            return Err(LearningError::Architecture("latent width must be positive and dropout in [0, 1)".into()));
+        }
+        let mut params = ParamSet::new(seed, dtype);
+        let mut dims = vec![config.latent_dim + 1 + config.cond_dim + 1];
+        dims.extend(&config.hidden);
+        dims.push(config.latent_dim);
+        let net = Mlp::new(&mut params, "velocity", &dims, Activation::Swish)?;
+        Ok(Self {
+            config: config.clone(),
+            params,
+            net,
+        })
+    }
+
+    /// The network on detached weights, for sampling.
+    pub fn inference(&self) -> Mlp {
+        self.net.detached()
+    }
+
+    /// Flow-matching loss on one batch of data latents `z_tau` (n x d) and conditions
+    /// `cond` (n x cond_dim), drawing noise, times and dropout from `rng`.
+    pub fn loss(&self, z_tau: &Tensor, cond: &[f32], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
+        let (n, d) = z_tau.dims2()?;
+        let k = self.config.cond_dim;
+        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
+        let u: Vec<f32> = (0..n).map(|_| rng.random::<f32>()).collect();
+        let mut cm = Vec::with_capacity(n * (k + 1));
+        for i in 0..n {
+            let keep = !rng.random_bool(self.config.cond_dropout);
+            for j in 0..k {
+                cm.push(if keep { cond[i * k + j] } else { 0.0 });
+            }
+            cm.push(if keep { 1.0 } else { 0.0 });
+        }
+        let dev = Device::Cpu;
+        let dt = self.params.dtype;
+        let z0 = Tensor::from_vec(noise, (n, d), &dev)?.to_dtype(dt)?;
+        let ut = Tensor::from_vec(u, (n, 1), &dev)?.to_dtype(dt)?;
+        let cm = Tensor::from_vec(cm, (n, k + 1), &dev)?.to_dtype(dt)?;
+        let zu = (z0.broadcast_mul(&ut.affine(-1.0, 1.0)?)? + z_tau.broadcast_mul(&ut)?)?;
+        let target = (z_tau - &z0)?;
+        let input = Tensor::cat(&[&zu, &ut, &cm], 1)?;
+        let v = self.net.forward(&input)?;
+        Ok((v - target)?.sqr()?.mean_all()?)
+    }
+}
+
+/// Integrates dz/du = velocity(z, u) from u = 0 to 1 with `steps` midpoint steps.
+pub fn midpoint_integrate<F>(z0: Tensor, steps: usize, mut velocity: F) -> Result<Tensor, LearningError>
+where
+    F: FnMut(&Tensor, f64) -> Result<Tensor, LearningError>,
+{
+    let h = 1.0 / steps as f64;
+    let mut z = z0;
+    for k in 0..steps {
+        let u = k as f64 * h;
+        let v1 = velocity(&z, u)?;
+        let mid = (&z + v1.affine(0.5 * h, 0.0)?)?;
+        let v2 = velocity(&mid, u + 0.5 * h)?;
+        z = (z + v2.affine(h, 0.0)?)?;
+    }
+    Ok(z)
+}
+
+/// Guided sampling with a detached velocity network.
+pub struct GuidedSampler<'a> {
+    pub net: &'a Mlp,
+    pub latent_dim: usize,
+    pub config: SamplerConfig,
+}
+
+impl GuidedSampler<'_> {
+    /// Draws one latent per row of `cond` (n x cond_dim, normalized), starting from
+    /// noise drawn from `rng`. Returns the normalized latents, n x latent_dim.
+    pub fn sample(&self, cond: &[[f32; 2]], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
+        let steps = self.config.steps()?;
+        let n = cond.len();
+        if n == 0 {
+            return Err(LearningError::EmptyData);
+        }
+        let d = self.latent_dim;
+        let dev = Device::Cpu;
+        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
+        let z0 = Tensor::from_vec(noise, (n, d), &dev)?;
+        let with_flag: Vec<f32> = cond.iter().flat_map(|c| [c[0], c[1], 1.0]).collect();
+        let c_cond = Tensor::from_vec(with_flag, (n, 3), &dev)?;
+        let c_null = Tensor::zeros((n, 3), DType::F32, &dev)?;
+        let w = self.config.guidance_weight;
+        let guided = w != 1.0;
+        let batched = guided && n > 1;
+        // Batched rows: [cond rows; null rows] share one pass through the network.
+        let c_both = Tensor::cat(&[&c_cond, &c_null], 0)?;
+        let net = self.net;
+        midpoint_integrate(z0, steps, |z, u| {
+            let rows = if batched { 2 * n } else { n };
+            let ut = Tensor::full(u as f32, (rows, 1), &dev)?;
+            if batched {
+                let zz = Tensor::cat(&[z, z], 0)?;
+                let v = net.forward(&Tensor::cat(&[&zz, &ut, &c_both], 1)?)?;
+                let (vc, vn) = (v.narrow(0, 0, n)?, v.narrow(0, n, n)?);
+                return Ok(guide(&vc, &vn, w)?);
+            }
+            let vc = net.forward(&Tensor::cat(&[z, &ut, &c_cond], 1)?)?;
+            if !guided {
+                return Ok(vc);
+            }
+            let vn = net.forward(&Tensor::cat(&[z, &ut, &c_null], 1)?)?;
+            Ok(guide(&vc, &vn, w)?)
+        })
+    }
+}
+
+/// v_null + w (v_cond - v_null).
+fn guide(v_cond: &Tensor, v_null: &Tensor, w: f64) -> candle_core::Result<Tensor> {
+    v_null + (v_cond - v_null)?.affine(w, 0.0)?
+}
+
+/// One draw of N(0, 1) (Box-Muller on two uniforms in (0, 1]).
+pub fn standard_normal(rng: &mut ChaCha8Rng) -> f32 {
+    let u1 = 1.0 - rng.random::<f64>();
+    let u2 = rng.random::<f64>();
+    ((-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()) as f32
+}

@@ -1,0 +1,120 @@
+//! Training data and evaluation of the manifold autoencoder: the seeded held-out split,
+//! the mini-batch objective and the paper's Table II metrics.
+//!
+//! - RMSE: root mean square of p̂ - p over all 193 entries of the held-out rows, in the
+//!   normalized space.
+//! - LRE: mean over held-out rows of |L - L̂| / L x 100 %, with L the number of control
+//!   steps up to release (the last entry of p, denormalized, not rounded).
+
+use candle_core::{Device, Tensor};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::autoencoder::{rows_tensor, Autoencoder};
+use super::normalization::Normalizer;
+use super::training::Objective;
+use super::{LearningError, ParamSet};
+
+/// Splits row indices 0..n into (training, held-out) with `val_fraction` of them held
+/// out (at least one when n >= 2 and the fraction is positive), shuffled by `seed`.
+pub fn split_rows(n: usize, val_fraction: f64, seed: u64) -> Result<(Vec<usize>, Vec<usize>), LearningError> {
+    if !(0.0..0.9).contains(&val_fraction) {
+        return Err(LearningError::Setting(format!("held-out fraction {val_fraction} must be in [0, 0.9)")));
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+    let mut n_val = (n as f64 * val_fraction).round() as usize;
+    if val_fraction > 0.0 && n >= 2 {
+        n_val = n_val.max(1);
+    }
+    let val = order.split_off(n - n_val);
+    Ok((order, val))
+}
+
+/// Mini-batches of normalized parameter vectors for [`super::train`].
+pub struct AeObjective<'a> {
+    pub ae: &'a Autoencoder,
+    pub train: Tensor,
+    pub val: Option<Tensor>,
+}
+
+impl<'a> AeObjective<'a> {
+    /// Normalizes the training and held-out rows with `norm`.
+    pub fn new(ae: &'a Autoencoder, norm: &Normalizer, train: &[Vec<f64>], val: &[Vec<f64>]) -> Result<Self, LearningError> {
+        let width = norm.width();
+        let dtype = ae.params.dtype;
+        let train = rows_tensor(norm.normalize_rows(train)?, width)?.to_dtype(dtype)?;
+        let val = if val.is_empty() {
+            None
+        } else {
+            Some(rows_tensor(norm.normalize_rows(val)?, width)?.to_dtype(dtype)?)
+        };
+        Ok(Self { ae, train, val })
+    }
+}
+
+impl Objective for AeObjective<'_> {
+    fn params(&self) -> &ParamSet {
+        &self.ae.params
+    }
+
+    fn rows(&self) -> usize {
+        self.train.dims()[0]
+    }
+
+    fn batch_loss(&self, batch: &[usize], _rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
+        let idx: Vec<u32> = batch.iter().map(|&i| i as u32).collect();
+        let idx = Tensor::from_vec(idx, batch.len(), &Device::Cpu)?;
+        Ok(self.ae.loss(&self.train.index_select(&idx, 0)?)?)
+    }
+
+    fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
+        let Some(val) = &self.val else { return Ok(None) };
+        let (enc, dec) = self.ae.inference();
+        let rec = dec.forward(&enc.forward(val)?)?;
+        let mse = (rec - val)?.sqr()?.mean_all()?.to_dtype(candle_core::DType::F64)?;
+        Ok(Some(mse.to_scalar::<f64>()?))
+    }
+}
+
+/// Reconstruction quality on a set of rows (paper Table II).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReconstructionMetrics {
+    pub rows: usize,
+    pub rmse_normalized: f64,
+    pub lre_percent: f64,
+    /// Largest |L - L̂| in control steps.
+    pub max_length_error_steps: f64,
+}
+
+impl ReconstructionMetrics {
+    /// Encodes and decodes `rows` (raw parameter vectors) and compares.
+    pub fn measure(ae: &Autoencoder, norm: &Normalizer, rows: &[Vec<f64>]) -> Result<Self, LearningError> {
+        if rows.is_empty() {
+            return Err(LearningError::EmptyData);
+        }
+        let width = norm.width();
+        let x = rows_tensor(norm.normalize_rows(rows)?, width)?;
+        let (enc, dec) = ae.inference();
+        let rec = dec.forward(&enc.forward(&x)?)?.to_dtype(candle_core::DType::F32)?;
+        let rec: Vec<Vec<f32>> = rec.to_vec2()?;
+        let xs: Vec<Vec<f32>> = x.to_vec2()?;
+        let last = width - 1;
+        let (mut sq, mut lre, mut worst) = (0.0f64, 0.0f64, 0.0f64);
+        for ((r, x), raw) in rec.iter().zip(&xs).zip(rows) {
+            sq += r.iter().zip(x).map(|(a, b)| (*a as f64 - *b as f64).powi(2)).sum::<f64>();
+            let l_hat = norm.denormalize(r)?[last];
+            let err = (l_hat - raw[last]).abs();
+            lre += err / raw[last];
+            worst = worst.max(err);
+        }
+        Ok(Self {
+            rows: rows.len(),
+            rmse_normalized: (sq / (rows.len() * width) as f64).sqrt(),
+            lre_percent: 100.0 * lre / rows.len() as f64,
+            max_length_error_steps: worst,
+        })
+    }
+}

@@ -1,0 +1,121 @@
+//! The DA-MMP policy: the flow trained on executed trials in the autoencoder's latent
+//! space, and target -> throw parameters at inference (brief step 12).
+//!
+//! Training data: each trial's parameter vector p is normalized with the autoencoder's
+//! normalizer and encoded to z; latents are standardised with their own [`Normalizer`]
+//! ("the (normalized) latent space") and the measured landings (x, y) with another.
+//! Inference: the target (x, y) is standardised with the landing normalizer, a latent is
+//! sampled by guided midpoint integration, de-standardised, decoded and de-normalized
+//! back to a 193-number p.
+
+use candle_core::{Device, Tensor};
+use rand_chacha::ChaCha8Rng;
+
+use super::autoencoder::{rows_tensor, Autoencoder};
+use super::flow::{GuidedSampler, SamplerConfig, VelocityNet};
+use super::normalization::Normalizer;
+use super::training::Objective;
+use super::{LearningError, Mlp, ParamSet};
+
+/// Encodes raw parameter vectors to raw (un-standardised) latents.
+pub fn encode_latents(ae: &Autoencoder, p_norm: &Normalizer, rows: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, LearningError> {
+    if rows.is_empty() {
+        return Err(LearningError::EmptyData);
+    }
+    let x = rows_tensor(p_norm.normalize_rows(rows)?, p_norm.width())?;
+    let (enc, _) = ae.inference();
+    let z: Vec<Vec<f32>> = enc.forward(&x)?.to_dtype(candle_core::DType::F32)?.to_vec2()?;
+    Ok(z.into_iter().map(|r| r.into_iter().map(f64::from).collect()).collect())
+}
+
+/// Mini-batches of (standardised latent, standardised landing) for [`super::train`].
+pub struct FlowObjective<'a> {
+    pub net: &'a VelocityNet,
+    pub latents: Tensor,
+    pub cond: Vec<f32>,
+}
+
+impl<'a> FlowObjective<'a> {
+    pub fn new(net: &'a VelocityNet, z_norm: &Normalizer, c_norm: &Normalizer, latents: &[Vec<f64>], landings: &[Vec<f64>]) -> Result<Self, LearningError> {
+        if latents.len() != landings.len() {
+            return Err(LearningError::Setting(format!("{} latents but {} landings", latents.len(), landings.len())));
+        }
+        let z = rows_tensor(z_norm.normalize_rows(latents)?, z_norm.width())?.to_dtype(net.params.dtype)?;
+        Ok(Self {
+            net,
+            latents: z,
+            cond: c_norm.normalize_rows(landings)?,
+        })
+    }
+}
+
+impl Objective for FlowObjective<'_> {
+    fn params(&self) -> &ParamSet {
+        &self.net.params
+    }
+
+    fn rows(&self) -> usize {
+        self.latents.dims()[0]
+    }
+
+    fn batch_loss(&self, batch: &[usize], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
+        let k = self.net.config.cond_dim;
+        let idx: Vec<u32> = batch.iter().map(|&i| i as u32).collect();
+        let idx = Tensor::from_vec(idx, batch.len(), &Device::Cpu)?;
+        let z = self.latents.index_select(&idx, 0)?;
+        let cond: Vec<f32> = batch.iter().flat_map(|&i| self.cond[i * k..(i + 1) * k].iter().copied()).collect();
+        self.net.loss(&z, &cond, rng)
+    }
+
+    fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
+        Ok(None)
+    }
+}
+
+/// Everything a throw needs, on detached weights.
+pub struct LatentPolicy {
+    pub p_norm: Normalizer,
+    pub z_norm: Normalizer,
+    pub c_norm: Normalizer,
+    pub sampler: SamplerConfig,
+    decoder: Mlp,
+    velocity: Mlp,
+    latent_dim: usize,
+}
+
+impl LatentPolicy {
+    pub fn new(ae: &Autoencoder, p_norm: Normalizer, flow: &VelocityNet, z_norm: Normalizer, c_norm: Normalizer, sampler: SamplerConfig) -> Result<Self, LearningError> {
+        if flow.config.latent_dim != ae.config.latent_dim || z_norm.width() != ae.config.latent_dim || c_norm.width() != 2 {
+            return Err(LearningError::Architecture("flow, latent normalizer and autoencoder widths disagree".into()));
+        }
+        Ok(Self {
+            p_norm,
+            z_norm,
+            c_norm,
+            sampler,
+            decoder: ae.inference().1,
+            velocity: flow.inference(),
+            latent_dim: ae.config.latent_dim,
+        })
+    }
+
+    /// `count` parameter vectors for a landing at `target` (world x, y, m), in the order
+    /// sampled (batched in one integration).
+    pub fn sample_params(&self, target: [f64; 2], count: usize, rng: &mut ChaCha8Rng) -> Result<Vec<Vec<f64>>, LearningError> {
+        let c = self.c_norm.normalize(&target)?;
+        let cond = vec![[c[0], c[1]]; count];
+        let sampler = GuidedSampler {
+            net: &self.velocity,
+            latent_dim: self.latent_dim,
+            config: self.sampler,
+        };
+        let z: Vec<Vec<f32>> = sampler.sample(&cond, rng)?.to_vec2()?;
+        let mut z_raw = Vec::with_capacity(count);
+        for row in &z {
+            z_raw.extend(self.z_norm.denormalize(row)?.into_iter().map(|v| v as f32));
+        }
+        let p = self.decoder.forward(&rows_tensor(z_raw, self.latent_dim)?)?;
+        let p: Vec<Vec<f32>> = p.to_vec2()?;
+        p.iter().map(|r| self.p_norm.denormalize(r)).collect()
+    }
+}

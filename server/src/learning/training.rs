@@ -1,0 +1,243 @@
+//! The training loop shared by the autoencoder and the flow: seeded mini-batch epochs
+//! with [`Adam`], optional early stopping on a held-out loss, checkpoints and resume.
+//!
+//! Epoch e shuffles the training rows (and draws any noise) from the ChaCha stream
+//! (seed, e), so an interrupted run resumed from its last checkpoint computes exactly
+//! what the uninterrupted run would have. A checkpoint directory holds:
+//! - `weights.safetensors`: the variables after the last finished checkpointed epoch,
+//! - `adam.safetensors`: the optimizer moments at that point,
+//! - `best.safetensors`: the variables at the best held-out loss so far (when there is a
+//!   held-out split),
+//! - `state.json`: [`TrainState`] (epochs done, optimizer steps, best loss, patience).
+//!
+//! Each finished epoch is reported to a callback (the CLI writes it to the database and
+//! the progress bar), so loss curves are complete even for epochs after the last
+//! checkpoint; resuming replays those epochs and overwrites their records.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use candle_core::Tensor;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::adam::{Adam, AdamConfig};
+use super::mlp::ParamSet;
+use super::LearningError;
+
+/// Loop settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainConfig {
+    pub max_epochs: usize,
+    pub batch_size: usize,
+    pub adam: AdamConfig,
+    /// Stop after this many epochs without a better held-out loss (None: never).
+    pub patience: Option<usize>,
+    /// Write a checkpoint every this many epochs (and at the end).
+    pub checkpoint_every: usize,
+    /// Seed of the shuffles and the noise (the weights have their own seed).
+    pub seed: u64,
+}
+
+/// One finished epoch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpochRecord {
+    /// 1-based.
+    pub epoch: usize,
+    /// Mean of the batch losses.
+    pub train_loss: f64,
+    pub val_loss: Option<f64>,
+    pub seconds: f64,
+}
+
+/// What `state.json` holds.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TrainState {
+    pub epochs_done: usize,
+    pub steps: u64,
+    pub best_val: Option<f64>,
+    pub best_epoch: usize,
+    pub epochs_since_best: usize,
+    pub stopped_early: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainOutcome {
+    pub state: TrainState,
+    /// Epochs this call ran (0 when the checkpoint was already finished).
+    pub epochs_run: usize,
+    pub resumed_from_epoch: usize,
+    pub seconds: f64,
+}
+
+/// A model and its data, as the loop sees them.
+pub trait Objective {
+    fn params(&self) -> &ParamSet;
+    /// Number of training rows.
+    fn rows(&self) -> usize;
+    /// Loss of the rows `batch` (a graph on the variables), drawing any noise from `rng`.
+    fn batch_loss(&self, batch: &[usize], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError>;
+    /// Held-out loss with the current variables, if there is a held-out split.
+    fn validation_loss(&self) -> Result<Option<f64>, LearningError>;
+}
+
+/// Files of a checkpoint directory.
+#[derive(Debug, Clone)]
+pub struct CheckpointDir(pub PathBuf);
+
+impl CheckpointDir {
+    pub fn weights(&self) -> PathBuf {
+        self.0.join("weights.safetensors")
+    }
+    pub fn best(&self) -> PathBuf {
+        self.0.join("best.safetensors")
+    }
+    fn adam(&self) -> PathBuf {
+        self.0.join("adam.safetensors")
+    }
+    fn state(&self) -> PathBuf {
+        self.0.join("state.json")
+    }
+
+    /// The saved state, if a checkpoint exists.
+    pub fn load_state(&self) -> Result<Option<TrainState>, LearningError> {
+        let path = self.state();
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| io(&path, e))?;
+        serde_json::from_str(&text).map(Some).map_err(|e| LearningError::Checkpoint {
+            path,
+            reason: e.to_string(),
+        })
+    }
+
+    fn save(&self, params: &ParamSet, adam: &Adam, state: &TrainState) -> Result<(), LearningError> {
+        params.save(&self.weights())?;
+        adam.save(params, &self.adam())?;
+        let path = self.state();
+        let tmp = path.with_extension("json.tmp");
+        let text = serde_json::to_string_pretty(state).expect("plain data");
+        std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
+        std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))
+    }
+}
+
+fn io(path: &Path, e: std::io::Error) -> LearningError {
+    LearningError::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+/// The random stream of epoch `epoch` (1-based) of a run with `seed`.
+pub fn epoch_rng(seed: u64, epoch: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(epoch as u64);
+    rng
+}
+
+/// Trains `objective` from the checkpoint in `dir` (or from scratch) until
+/// `config.max_epochs`, early stopping, or `stop_after` epochs of this call. At the end
+/// the variables hold the best held-out weights when there is a held-out split.
+pub fn train(
+    objective: &dyn Objective,
+    config: &TrainConfig,
+    dir: &CheckpointDir,
+    stop_after: Option<usize>,
+    on_epoch: &mut dyn FnMut(&EpochRecord, &TrainState) -> Result<(), LearningError>,
+) -> Result<TrainOutcome, LearningError> {
+    validate(config, objective.rows())?;
+    std::fs::create_dir_all(&dir.0).map_err(|e| io(&dir.0, e))?;
+    let params = objective.params();
+    let mut adam = Adam::new(params, config.adam)?;
+    let mut state = dir.load_state()?.unwrap_or_default();
+    if state.epochs_done > 0 {
+        params.load(&dir.weights())?;
+        adam.load(params, &dir.adam(), state.steps)?;
+    }
+    let resumed_from_epoch = state.epochs_done;
+    let start = Instant::now();
+    let mut epochs_run = 0;
+    let finished = |s: &TrainState| s.stopped_early || s.epochs_done >= config.max_epochs;
+    while !finished(&state) && stop_after.is_none_or(|n| epochs_run < n) {
+        let record = run_epoch(objective, config, &mut adam, state.epochs_done + 1)?;
+        state.epochs_done = record.epoch;
+        state.steps = adam.step;
+        epochs_run += 1;
+        if let Some(val) = record.val_loss {
+            if state.best_val.is_none_or(|b| val < b) {
+                state.best_val = Some(val);
+                state.best_epoch = record.epoch;
+                state.epochs_since_best = 0;
+                params.save(&dir.best())?;
+            } else {
+                state.epochs_since_best += 1;
+            }
+            if config.patience.is_some_and(|p| state.epochs_since_best >= p) {
+                state.stopped_early = true;
+            }
+        }
+        on_epoch(&record, &state)?;
+        let last = finished(&state) || stop_after.is_some_and(|n| epochs_run >= n);
+        if last || record.epoch % config.checkpoint_every == 0 {
+            dir.save(params, &adam, &state)?;
+        }
+    }
+    if state.best_val.is_some() && finished(&state) {
+        params.load(&dir.best())?;
+    }
+    Ok(TrainOutcome {
+        state,
+        epochs_run,
+        resumed_from_epoch,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn validate(config: &TrainConfig, rows: usize) -> Result<(), LearningError> {
+    if rows == 0 {
+        return Err(LearningError::EmptyData);
+    }
+    if config.batch_size == 0 || config.checkpoint_every == 0 || config.max_epochs == 0 {
+        return Err(LearningError::Setting("batch size, checkpoint interval and epochs must be positive".into()));
+    }
+    let a = config.adam;
+    if !(a.lr > 0.0 && a.lr.is_finite() && a.weight_decay >= 0.0 && a.weight_decay.is_finite()) {
+        return Err(LearningError::Setting(format!("learning rate {} / weight decay {} out of range", a.lr, a.weight_decay)));
+    }
+    Ok(())
+}
+
+fn run_epoch(
+    objective: &dyn Objective,
+    config: &TrainConfig,
+    adam: &mut Adam,
+    epoch: usize,
+) -> Result<EpochRecord, LearningError> {
+    let t0 = Instant::now();
+    let mut rng = epoch_rng(config.seed, epoch);
+    let mut order: Vec<usize> = (0..objective.rows()).collect();
+    order.shuffle(&mut rng);
+    let (mut sum, mut batches) = (0.0, 0usize);
+    for batch in order.chunks(config.batch_size) {
+        let loss = objective.batch_loss(batch, &mut rng)?;
+        let grads = loss.backward()?;
+        adam.step(objective.params(), &grads)?;
+        sum += loss.to_dtype(candle_core::DType::F64)?.to_scalar::<f64>()?;
+        batches += 1;
+    }
+    let train_loss = sum / batches as f64;
+    if !train_loss.is_finite() {
+        return Err(LearningError::Diverged { epoch });
+    }
+    Ok(EpochRecord {
+        epoch,
+        train_loss,
+        val_loss: objective.validation_loss()?,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}

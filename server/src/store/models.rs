@@ -1,0 +1,219 @@
+//! Trained models: one row per autoencoder (its dataset, seed, configuration,
+//! normalization, metrics and checkpoint directory), at most one flow per model, and
+//! the loss curve of every training stage by epoch.
+
+use rusqlite::{params, OptionalExtension};
+use serde::Serialize;
+use serde_json::Value;
+
+use super::{Store, StoreError};
+
+/// An autoencoder's record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelRecord {
+    pub name: String,
+    pub created_at: String,
+    pub dataset: String,
+    pub seed: u64,
+    /// Architecture, training settings and preset.
+    pub config: Value,
+    pub normalization: Value,
+    /// None until training finished.
+    pub metrics: Option<Value>,
+    /// `training` or `ready`.
+    pub status: String,
+    /// Checkpoint directory, relative to the data directory.
+    pub dir: String,
+}
+
+/// The flow that belongs to a model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlowRecord {
+    pub model: String,
+    pub trials: String,
+    pub seed: u64,
+    pub config: Value,
+    /// Latent and landing normalizers.
+    pub normalization: Value,
+    pub metrics: Option<Value>,
+    pub status: String,
+}
+
+/// One epoch of a loss curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EpochRow {
+    pub epoch: usize,
+    pub train_loss: f64,
+    pub val_loss: Option<f64>,
+    pub seconds: f64,
+}
+
+fn parse(text: &str) -> Result<Value, StoreError> {
+    serde_json::from_str(text).map_err(|e| StoreError::Corrupt(e.to_string()))
+}
+
+impl Store {
+    /// Registers a model in `training` state, or returns the stored record if one with
+    /// this name exists for the same dataset, seed and configuration (a resume).
+    pub fn create_or_resume_model(&self, rec: &ModelRecord) -> Result<ModelRecord, StoreError> {
+        if let Some(old) = self.model(&rec.name)? {
+            if old.dataset != rec.dataset || old.seed != rec.seed || old.config != rec.config {
+                return Err(StoreError::SettingsMismatch {
+                    name: rec.name.clone(),
+                    reason: format!(
+                        "stored: dataset {}, seed {}, config {}; requested: dataset {}, seed {}, config {}",
+                        old.dataset, old.seed, old.config, rec.dataset, rec.seed, rec.config
+                    ),
+                });
+            }
+            return Ok(old);
+        }
+        self.conn().execute(
+            "INSERT INTO models (name, dataset, seed, config_json, normalization_json, status, dir)
+             VALUES (?1, ?2, ?3, ?4, ?5, 'training', ?6)",
+            params![rec.name, rec.dataset, rec.seed as i64, rec.config.to_string(), rec.normalization.to_string(), rec.dir],
+        )?;
+        Ok(self.model(&rec.name)?.expect("just inserted"))
+    }
+
+    /// A model by name.
+    pub fn model(&self, name: &str) -> Result<Option<ModelRecord>, StoreError> {
+        let row = self
+            .conn()
+            .query_row(
+                "SELECT name, created_at, dataset, seed, config_json, normalization_json,
+                        metrics_json, status, dir FROM models WHERE name = ?1",
+                [name],
+                |r| {
+                    Ok((
+                        r.get::<_, String>(0)?,
+                        r.get::<_, String>(1)?,
+                        r.get::<_, String>(2)?,
+                        r.get::<_, i64>(3)?,
+                        r.get::<_, String>(4)?,
+                        r.get::<_, String>(5)?,
+                        r.get::<_, Option<String>>(6)?,
+                        r.get::<_, String>(7)?,
+                        r.get::<_, String>(8)?,
+                    ))
+                },
+            )
+            .optional()?;
+        let Some(r) = row else { return Ok(None) };
+        Ok(Some(ModelRecord {
+            name: r.0,
+            created_at: r.1,
+            dataset: r.2,
+            seed: r.3 as u64,
+            config: parse(&r.4)?,
+            normalization: parse(&r.5)?,
+            metrics: r.6.as_deref().map(parse).transpose()?,
+            status: r.7,
+            dir: r.8,
+        }))
+    }
+
+    /// Marks a model ready with its metrics.
+    pub fn finish_model(&self, name: &str, metrics: &Value) -> Result<(), StoreError> {
+        self.conn().execute(
+            "UPDATE models SET metrics_json = ?1, status = 'ready' WHERE name = ?2",
+            params![metrics.to_string(), name],
+        )?;
+        Ok(())
+    }
+
+    /// Registers (or replaces, when trials, seed or configuration differ) the flow of a
+    /// model; an identical one is returned as is (a resume).
+    pub fn create_or_resume_flow(&self, rec: &FlowRecord) -> Result<(FlowRecord, bool), StoreError> {
+        if let Some(old) = self.flow(&rec.model)? {
+            if old.trials == rec.trials && old.seed == rec.seed && old.config == rec.config {
+                return Ok((old, true));
+            }
+        }
+        let tx = self.conn().unchecked_transaction()?;
+        tx.execute("DELETE FROM model_flows WHERE model = ?1", [&rec.model])?;
+        tx.execute("DELETE FROM loss_curves WHERE model = ?1 AND stage = 'flow'", [&rec.model])?;
+        tx.execute(
+            "INSERT INTO model_flows (model, trials, seed, config_json, normalization_json, status)
+             VALUES (?1, ?2, ?3, ?4, ?5, 'training')",
+            params![rec.model, rec.trials, rec.seed as i64, rec.config.to_string(), rec.normalization.to_string()],
+        )?;
+        tx.commit()?;
+        Ok((self.flow(&rec.model)?.expect("just inserted"), false))
+    }
+
+    /// The flow of a model, if one was trained.
+    pub fn flow(&self, model: &str) -> Result<Option<FlowRecord>, StoreError> {
+        let row = self
+            .conn()
+            .query_row(
+                "SELECT model, trials, seed, config_json, normalization_json, metrics_json, status
+                 FROM model_flows WHERE model = ?1",
+                [model],
+                |r| {
+                    Ok((
+                        r.get::<_, String>(0)?,
+                        r.get::<_, String>(1)?,
+                        r.get::<_, i64>(2)?,
+                        r.get::<_, String>(3)?,
+                        r.get::<_, String>(4)?,
+                        r.get::<_, Option<String>>(5)?,
+                        r.get::<_, String>(6)?,
+                    ))
+                },
+            )
+            .optional()?;
+        let Some(r) = row else { return Ok(None) };
+        Ok(Some(FlowRecord {
+            model: r.0,
+            trials: r.1,
+            seed: r.2 as u64,
+            config: parse(&r.3)?,
+            normalization: parse(&r.4)?,
+            metrics: r.5.as_deref().map(parse).transpose()?,
+            status: r.6,
+        }))
+    }
+
+    /// Marks a model's flow ready with its metrics.
+    pub fn finish_flow(&self, model: &str, metrics: &Value) -> Result<(), StoreError> {
+        self.conn().execute(
+            "UPDATE model_flows SET metrics_json = ?1, status = 'ready' WHERE model = ?2",
+            params![metrics.to_string(), model],
+        )?;
+        Ok(())
+    }
+
+    /// Writes epochs of a loss curve (replacing epochs replayed after a resume).
+    pub fn record_epochs(&mut self, model: &str, stage: &str, rows: &[EpochRow]) -> Result<(), StoreError> {
+        let tx = self.conn_mut().transaction()?;
+        {
+            let mut stmt = tx.prepare_cached(
+                "INSERT OR REPLACE INTO loss_curves (model, stage, epoch, train_loss, val_loss, seconds)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+            )?;
+            for r in rows {
+                stmt.execute(params![model, stage, r.epoch as i64, r.train_loss, r.val_loss, r.seconds])?;
+            }
+        }
+        tx.commit()?;
+        Ok(())
+    }
+
+    /// The loss curve of a model's stage (`autoencoder` or `flow`), by epoch.
+    pub fn loss_curve(&self, model: &str, stage: &str) -> Result<Vec<EpochRow>, StoreError> {
+        let mut stmt = self.conn().prepare(
+            "SELECT epoch, train_loss, val_loss, seconds FROM loss_curves
+             WHERE model = ?1 AND stage = ?2 ORDER BY epoch",
+        )?;
+        let rows = stmt.query_map(params![model, stage], |r| {
+            Ok(EpochRow {
+                epoch: r.get::<_, i64>(0)? as usize,
+                train_loss: r.get(1)?,
+                val_loss: r.get(2)?,
+                seconds: r.get(3)?,
+            })
+        })?;
+        rows.map(|r| r.map_err(StoreError::from)).collect()
+    }
+}
