@@ -15,7 +15,10 @@ use super::learn::learn_err;
 use super::output::{parse_list, CliError, Report};
 use crate::learning::flow::standard_normal;
 use crate::learning::training::Objective;
-use crate::learning::{Adam, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, FlowConfig, FlowObjective, GuidedSampler, LearningError, SamplerConfig, VelocityNet};
+use crate::learning::{
+    Adam, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, FlowConfig, FlowObjective,
+    GuidedSampler, LearningError, SamplerConfig, VelocityNet,
+};
 
 #[derive(Debug, Args)]
 pub struct BenchLearnArgs {
@@ -42,7 +45,12 @@ fn random(rows: usize, cols: usize, rng: &mut ChaCha8Rng) -> Result<Tensor, Lear
 }
 
 /// Seconds of `steps` optimizer steps over consecutive batches of `objective`.
-fn time_steps(objective: &dyn Objective, batch: usize, steps: usize, adam: AdamConfig) -> Result<f64, LearningError> {
+fn time_steps(
+    objective: &dyn Objective,
+    batch: usize,
+    steps: usize,
+    adam: AdamConfig,
+) -> Result<f64, LearningError> {
     let mut opt = Adam::new(objective.params(), adam)?;
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let n = objective.rows();
@@ -64,24 +72,40 @@ fn time_steps(objective: &dyn Objective, batch: usize, steps: usize, adam: AdamC
 
 fn bench_ae(rows: usize, rng: &mut ChaCha8Rng) -> Result<f64, LearningError> {
     let ae = Autoencoder::new(&AutoencoderConfig::default(), 0, DType::F32)?;
-    let obj = AeObjective { ae: &ae, train: random(rows, 193, rng)?, val: None };
+    let obj = AeObjective {
+        ae: &ae,
+        train: random(rows, 193, rng)?,
+        val: None,
+    };
     time_steps(&obj, 256, rows.div_ceil(256), AdamConfig::new(1e-4, 1e-5))
 }
 
 fn bench_fm(steps: usize, rng: &mut ChaCha8Rng) -> Result<f64, LearningError> {
     let net = VelocityNet::new(&FlowConfig::default(), 0, DType::F32)?;
     let cond: Vec<f32> = (0..450 * 2).map(|_| standard_normal(rng)).collect();
-    let obj = FlowObjective { net: &net, latents: random(450, 64, rng)?, cond };
+    let obj = FlowObjective {
+        net: &net,
+        latents: random(450, 64, rng)?,
+        cond,
+    };
     Ok(time_steps(&obj, 450, steps, AdamConfig::new(3e-4, 1e-6))? * 1000.0 / steps as f64)
 }
 
-fn bench_sampling(batch: usize, steps: usize, w: f64, rng: &mut ChaCha8Rng) -> Result<f64, LearningError> {
+fn bench_sampling(
+    batch: usize,
+    steps: usize,
+    w: f64,
+    rng: &mut ChaCha8Rng,
+) -> Result<f64, LearningError> {
     let net = VelocityNet::new(&FlowConfig::default(), 0, DType::F32)?;
     let mlp = net.inference();
     let sampler = GuidedSampler {
         net: &mlp,
         latent_dim: 64,
-        config: SamplerConfig { step_size: 1.0 / steps as f64, guidance_weight: w },
+        config: SamplerConfig {
+            step_size: 1.0 / steps as f64,
+            guidance_weight: w,
+        },
     };
     let cond = vec![[0.1f32, -0.2]; batch];
     let t0 = Instant::now();
@@ -92,9 +116,21 @@ fn bench_sampling(batch: usize, steps: usize, w: f64, rng: &mut ChaCha8Rng) -> R
 /// `dammp bench-learn`.
 pub fn run(args: BenchLearnArgs) -> Result<Report, CliError> {
     let rows_list = parse_list(&args.ae_rows, args.ae_rows.split(',').count(), "--ae-rows")?;
-    let batches = parse_list(&args.sample_batches, args.sample_batches.split(',').count(), "--sample-batches")?;
-    if rows_list.iter().chain(&batches).any(|v| *v < 1.0 || *v > 1e6 || v.fract() != 0.0) || args.fm_steps == 0 || args.sample_steps == 0 {
-        return Err(CliError::invalid("sizes and step counts must be positive integers up to 1e6"));
+    let batches = parse_list(
+        &args.sample_batches,
+        args.sample_batches.split(',').count(),
+        "--sample-batches",
+    )?;
+    if rows_list
+        .iter()
+        .chain(&batches)
+        .any(|v| *v < 1.0 || *v > 1e6 || v.fract() != 0.0)
+        || args.fm_steps == 0
+        || args.sample_steps == 0
+    {
+        return Err(CliError::invalid(
+            "sizes and step counts must be positive integers up to 1e6",
+        ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let mut ae = Vec::new();
@@ -105,20 +141,34 @@ pub fn run(args: BenchLearnArgs) -> Result<Report, CliError> {
     let mut sampling = Vec::new();
     for &b in &batches {
         for w in [1.0, args.guidance] {
-            let s = bench_sampling(b as usize, args.sample_steps, w, &mut rng).map_err(learn_err)?;
+            let s =
+                bench_sampling(b as usize, args.sample_steps, w, &mut rng).map_err(learn_err)?;
             sampling.push(json!({"batch": b as usize, "guidance_weight": w, "guided": w != 1.0, "steps": args.sample_steps, "seconds": s}));
         }
     }
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut text = format!("learning benchmarks on {cores} cores (candle CPU, f32)\n");
     for a in &ae {
-        text += &format!("autoencoder epoch at {} rows: {:.3} s\n", a["rows"], a["seconds_per_epoch"].as_f64().unwrap_or(f64::NAN));
+        text += &format!(
+            "autoencoder epoch at {} rows: {:.3} s\n",
+            a["rows"],
+            a["seconds_per_epoch"].as_f64().unwrap_or(f64::NAN)
+        );
     }
-    text += &format!("flow matching at batch 450: {fm:.1} s per 1000 steps (timed over {})\n", args.fm_steps);
+    text += &format!(
+        "flow matching at batch 450: {fm:.1} s per 1000 steps (timed over {})\n",
+        args.fm_steps
+    );
     for s in &sampling {
         text += &format!(
             "sampling {} midpoint steps, batch {}, {}: {:.3} s\n",
-            s["steps"], s["batch"], if s["guided"].as_bool() == Some(true) { "guided" } else { "unguided" },
+            s["steps"],
+            s["batch"],
+            if s["guided"].as_bool() == Some(true) {
+                "guided"
+            } else {
+                "unguided"
+            },
             s["seconds"].as_f64().unwrap_or(f64::NAN)
         );
     }

@@ -18,8 +18,9 @@ use serde_json::json;
 use super::output::{CliError, Report};
 use crate::learning::policy::encode_latents;
 use crate::learning::{
-    split_rows, train, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, CheckpointDir, FlowConfig,
-    FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig, TrainConfig, VelocityNet,
+    split_rows, train, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, CheckpointDir,
+    FlowConfig, FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig,
+    TrainConfig, VelocityNet,
 };
 use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
 
@@ -157,7 +158,9 @@ pub(super) fn store_err(e: StoreError) -> CliError {
 
 pub(super) fn learn_err(e: LearningError) -> CliError {
     match e {
-        LearningError::Setting(_) | LearningError::Architecture(_) => CliError::invalid(e.to_string()),
+        LearningError::Setting(_) | LearningError::Architecture(_) => {
+            CliError::invalid(e.to_string())
+        }
         _ => CliError::new("learning", e.to_string()),
     }
 }
@@ -167,11 +170,15 @@ pub(super) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
     let ok = !name.is_empty()
         && name.len() <= 64
         && !name.starts_with('.')
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
     if ok {
         Ok(())
     } else {
-        Err(CliError::invalid(format!("--{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)")))
+        Err(CliError::invalid(format!(
+            "--{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)"
+        )))
     }
 }
 
@@ -200,7 +207,10 @@ fn run_loop(
     stop_after: Option<usize>,
     as_json: bool,
 ) -> Result<crate::learning::TrainOutcome, CliError> {
-    let done = dir.load_state().map_err(learn_err)?.map_or(0, |s| s.epochs_done);
+    let done = dir
+        .load_state()
+        .map_err(learn_err)?
+        .map_or(0, |s| s.epochs_done);
     let progress = bar(config.max_epochs, as_json, stage);
     progress.set_position(done as u64);
     let mut on_epoch = |r: &crate::learning::EpochRecord, s: &crate::learning::TrainState| {
@@ -210,17 +220,27 @@ fn run_loop(
             val_loss: r.val_loss,
             seconds: r.seconds,
         };
-        store.record_epochs(model, stage, &[row]).map_err(|e| LearningError::Io {
-            path: PathBuf::from(store.path()),
-            reason: e.to_string(),
-        })?;
+        store
+            .record_epochs(model, stage, &[row])
+            .map_err(|e| LearningError::Io {
+                path: PathBuf::from(store.path()),
+                reason: e.to_string(),
+            })?;
         progress.set_position(r.epoch as u64);
         progress.set_message(match r.val_loss {
-            Some(v) => format!("train {:.3e}  held-out {:.3e}  best {:.3e}", r.train_loss, v, s.best_val.unwrap_or(v)),
+            Some(v) => format!(
+                "train {:.3e}  held-out {:.3e}  best {:.3e}",
+                r.train_loss,
+                v,
+                s.best_val.unwrap_or(v)
+            ),
             None => format!("loss {:.3e}", r.train_loss),
         });
-        if as_json && (r.epoch % config.checkpoint_every == 0) {
-            println!("{}", json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss}));
+        if as_json && r.epoch.is_multiple_of(config.checkpoint_every) {
+            println!(
+                "{}",
+                json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss})
+            );
         }
         Ok(())
     };
@@ -249,9 +269,14 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
         .map(|t| t.params)
         .collect();
     if rows.len() < 4 {
-        return Err(CliError::invalid(format!("dataset `{}` holds {} throws; at least 4 are needed", args.dataset, rows.len())));
+        return Err(CliError::invalid(format!(
+            "dataset `{}` holds {} throws; at least 4 are needed",
+            args.dataset,
+            rows.len()
+        )));
     }
-    let (train_idx, val_idx) = split_rows(rows.len(), settings.val_fraction, args.seed).map_err(learn_err)?;
+    let (train_idx, val_idx) =
+        split_rows(rows.len(), settings.val_fraction, args.seed).map_err(learn_err)?;
     let pick = |idx: &[usize]| idx.iter().map(|&i| rows[i].clone()).collect::<Vec<_>>();
     let (train_rows, val_rows) = (pick(&train_idx), pick(&val_idx));
     let norm = Normalizer::fit(&train_rows).map_err(learn_err)?;
@@ -272,7 +297,16 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
     let ae = Autoencoder::new(&settings.autoencoder, args.seed, DType::F32).map_err(learn_err)?;
     let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows).map_err(learn_err)?;
     let dir = CheckpointDir(model_dir(data, &args.model).join("autoencoder"));
-    let out = run_loop(&mut store, &args.model, "autoencoder", &objective, &settings.training, &dir, args.stop_after, as_json)?;
+    let out = run_loop(
+        &mut store,
+        &args.model,
+        "autoencoder",
+        &objective,
+        &settings.training,
+        &dir,
+        args.stop_after,
+        as_json,
+    )?;
     let finished = out.state.stopped_early || out.state.epochs_done >= settings.training.max_epochs;
     let held_out = ReconstructionMetrics::measure(&ae, &norm, &val_rows).map_err(learn_err)?;
     let training = ReconstructionMetrics::measure(&ae, &norm, &train_rows).map_err(learn_err)?;
@@ -283,8 +317,12 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
         "seconds_this_run": out.seconds,
     });
     if finished {
-        ae.params.save(&model_dir(data, &args.model).join("autoencoder.safetensors")).map_err(learn_err)?;
-        store.finish_model(&args.model, &metrics).map_err(store_err)?;
+        ae.params
+            .save(&model_dir(data, &args.model).join("autoencoder.safetensors"))
+            .map_err(learn_err)?;
+        store
+            .finish_model(&args.model, &metrics)
+            .map_err(store_err)?;
     }
     let status = if finished { "ready" } else { "interrupted" };
     let text = format!(
@@ -300,19 +338,29 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
 }
 
 /// Loads a ready model's autoencoder and normalizer.
-pub(super) fn load_autoencoder(data: &Path, store: &Store, model: &str) -> Result<(ModelRecord, Autoencoder, Normalizer), CliError> {
+pub(super) fn load_autoencoder(
+    data: &Path,
+    store: &Store,
+    model: &str,
+) -> Result<(ModelRecord, Autoencoder, Normalizer), CliError> {
     let rec = store
         .model(model)
         .map_err(store_err)?
         .ok_or_else(|| CliError::new("not_found", format!("no model named `{model}`")))?;
     if rec.status != "ready" {
-        return Err(CliError::invalid(format!("model `{model}` has not finished training (rerun train-ae to resume)")));
+        return Err(CliError::invalid(format!(
+            "model `{model}` has not finished training (rerun train-ae to resume)"
+        )));
     }
     let settings: AeSettings = serde_json::from_value(rec.config["settings"].clone())
         .map_err(|e| CliError::new("store", format!("model `{model}` settings: {e}")))?;
     let norm: Normalizer = serde_json::from_value(rec.normalization.clone())
         .map_err(|e| CliError::new("store", format!("model `{model}` normalization: {e}")))?;
-    let ae = Autoencoder::load(&settings.autoencoder, &model_dir(data, model).join("autoencoder.safetensors")).map_err(learn_err)?;
+    let ae = Autoencoder::load(
+        &settings.autoencoder,
+        &model_dir(data, model).join("autoencoder.safetensors"),
+    )
+    .map_err(learn_err)?;
     Ok((rec, ae, norm))
 }
 
@@ -324,9 +372,15 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     let trials = store
         .trials(&args.trials)
         .map_err(store_err)?
-        .ok_or_else(|| CliError::new("not_found", format!("no trial set named `{}`", args.trials)))?;
+        .ok_or_else(|| {
+            CliError::new("not_found", format!("no trial set named `{}`", args.trials))
+        })?;
     if trials.len() < 2 {
-        return Err(CliError::invalid(format!("trial set `{}` holds {} trials; at least 2 are needed", args.trials, trials.len())));
+        return Err(CliError::invalid(format!(
+            "trial set `{}` holds {} trials; at least 2 are needed",
+            args.trials,
+            trials.len()
+        )));
     }
     let mut settings = FlowSettings::preset(args.preset, ae.config.latent_dim, args.seed);
     settings.sampler = SamplerConfig {
@@ -355,11 +409,22 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
         .map_err(store_err)?;
     let dir = CheckpointDir(model_dir(data, &args.model).join("flow"));
     if !resumed && dir.0.exists() {
-        std::fs::remove_dir_all(&dir.0).map_err(|e| CliError::new("io", format!("{}: {e}", dir.0.display())))?;
+        std::fs::remove_dir_all(&dir.0)
+            .map_err(|e| CliError::new("io", format!("{}: {e}", dir.0.display())))?;
     }
     let net = VelocityNet::new(&settings.flow, args.seed, DType::F32).map_err(learn_err)?;
-    let objective = FlowObjective::new(&net, &z_norm, &c_norm, &latents, &landings).map_err(learn_err)?;
-    let out = run_loop(&mut store, &args.model, "flow", &objective, &settings.training, &dir, args.stop_after, as_json)?;
+    let objective =
+        FlowObjective::new(&net, &z_norm, &c_norm, &latents, &landings).map_err(learn_err)?;
+    let out = run_loop(
+        &mut store,
+        &args.model,
+        "flow",
+        &objective,
+        &settings.training,
+        &dir,
+        args.stop_after,
+        as_json,
+    )?;
     let finished = out.state.epochs_done >= settings.training.max_epochs;
     let curve = store.loss_curve(&args.model, "flow").map_err(store_err)?;
     let tail: Vec<f64> = curve.iter().rev().take(50).map(|r| r.train_loss).collect();
@@ -367,8 +432,12 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     let metrics = json!({"epochs": out.state.epochs_done, "final_loss_mean_last_50": final_loss,
                          "trials": trials.len(), "seconds_this_run": out.seconds});
     if finished {
-        net.params.save(&model_dir(data, &args.model).join("flow.safetensors")).map_err(learn_err)?;
-        store.finish_flow(&args.model, &metrics).map_err(store_err)?;
+        net.params
+            .save(&model_dir(data, &args.model).join("flow.safetensors"))
+            .map_err(learn_err)?;
+        store
+            .finish_flow(&args.model, &metrics)
+            .map_err(store_err)?;
     }
     let status = if finished { "ready" } else { "interrupted" };
     Ok(Report {

@@ -26,7 +26,9 @@ use super::learn::{learn_err, load_autoencoder, model_dir, store_err, FlowSettin
 use super::output::{CliError, Report};
 use crate::config::Setup;
 use crate::learning::{LatentPolicy, Normalizer, VelocityNet};
-use crate::planning::{with_tail, CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange};
+use crate::planning::{
+    with_tail, CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
+};
 use crate::simulation::{Drag, Execution, SimBackend, SimConfig, SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
 
@@ -96,9 +98,14 @@ fn drag_name(d: DragArg) -> &'static str {
 }
 
 fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
-    let collision = CollisionModel::new(setup, &CollisionConfig::default()).map_err(|e| CliError::new("config", e.to_string()))?;
-    let config = SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?;
-    Ok((collision, SimBackend::new(setup.scene.clone(), setup.robot.clone(), config)))
+    let collision = CollisionModel::new(setup, &CollisionConfig::default())
+        .map_err(|e| CliError::new("config", e.to_string()))?;
+    let config =
+        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?;
+    Ok((
+        collision,
+        SimBackend::new(setup.scene.clone(), setup.robot.clone(), config),
+    ))
 }
 
 /// `dammp collect`.
@@ -107,54 +114,71 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
     if args.n == 0 || args.n > 100_000 {
         return Err(CliError::invalid("--n must be in 1..=100000"));
     }
-    let range = TargetRange::new(args.r_min, args.r_max, 0.0).map_err(|e| CliError::invalid(e.to_string()))?;
+    let range = TargetRange::new(args.r_min, args.r_max, 0.0)
+        .map_err(|e| CliError::invalid(e.to_string()))?;
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let config = PipelineConfig::default();
-    let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability)).map_err(|e| CliError::new("config", e.to_string()))?;
+    let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
+        .map_err(|e| CliError::new("config", e.to_string()))?;
     let exec = backend(&setup, args.backend)?;
     let mut store = Store::open(data).map_err(store_err)?;
     let settings = json!({"backend": exec.name(), "drag": drag_name(args.drag), "seed": args.seed,
                           "r_min": args.r_min, "r_max": args.r_max, "pipeline": config});
-    store.create_or_resume_trials(&args.trials, &settings, args.n).map_err(store_err)?;
+    store
+        .create_or_resume_trials(&args.trials, &settings, args.n)
+        .map_err(store_err)?;
     let done = store.trial_indices(&args.trials).map_err(store_err)?;
     let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
     let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
     if as_json {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
-    bar.set_style(ProgressStyle::with_template("collect {bar:30} {pos}/{len} trials  eta {eta}  {msg}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("collect {bar:30} {pos}/{len} trials  eta {eta}  {msg}")
+            .expect("valid template"),
+    );
     let mut successes = 0usize;
     for &i in &todo {
-        let plan = planner.plan(args.seed, i as u64, &range).map_err(|e| CliError::new("planning", e.to_string()))?;
+        let plan = planner
+            .plan(args.seed, i as u64, &range)
+            .map_err(|e| CliError::new("planning", e.to_string()))?;
         let request = ThrowRequest {
             trajectory: with_tail(&plan.trajectory, &setup.scene),
             release_step: plan.params.step_count(),
             target: plan.state.target_xy,
         };
         let seed = args.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
-        let e = exec.execute(&request, seed, args.drag.into()).map_err(|e| CliError::new("execution", e.to_string()))?;
+        let e = exec
+            .execute(&request, seed, args.drag.into())
+            .map_err(|e| CliError::new("execution", e.to_string()))?;
         successes += usize::from(e.success);
         store
-            .insert_trials(&args.trials, &[StoredTrial {
-                index: i,
-                backend: e.backend.clone(),
-                seed,
-                drag: drag_name(args.drag).into(),
-                target: e.target,
-                landing: e.landing.xy,
-                error_m: e.error_m,
-                success: e.success,
-                steps: plan.params.step_count(),
-                params: plan.params.to_vec(),
-            }])
+            .insert_trials(
+                &args.trials,
+                &[StoredTrial {
+                    index: i,
+                    backend: e.backend.clone(),
+                    seed,
+                    drag: drag_name(args.drag).into(),
+                    target: e.target,
+                    landing: e.landing.xy,
+                    error_m: e.error_m,
+                    success: e.success,
+                    steps: plan.params.step_count(),
+                    params: plan.params.to_vec(),
+                }],
+            )
             .map_err(store_err)?;
         bar.inc(1);
         bar.set_message(format!("{successes} hits"));
     }
     bar.finish_and_clear();
-    let all = store.trials(&args.trials).map_err(store_err)?.unwrap_or_default();
+    let all = store
+        .trials(&args.trials)
+        .map_err(store_err)?
+        .unwrap_or_default();
     let hits = all.iter().filter(|t| t.success).count();
     let mean_err = all.iter().map(|t| t.error_m).sum::<f64>() / all.len().max(1) as f64;
     Ok(Report {
@@ -168,20 +192,40 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
 }
 
 /// A model's policy (autoencoder decoder + flow) ready for sampling.
-pub fn load_policy(data: &Path, store: &Store, model: &str) -> Result<(LatentPolicy, FlowSettings), CliError> {
+pub fn load_policy(
+    data: &Path,
+    store: &Store,
+    model: &str,
+) -> Result<(LatentPolicy, FlowSettings), CliError> {
     let (_, ae, p_norm) = load_autoencoder(data, store, model)?;
     let flow = store
         .flow(model)
         .map_err(store_err)?
         .filter(|f| f.status == "ready")
-        .ok_or_else(|| CliError::invalid(format!("model `{model}` has no trained flow (run train-fm)")))?;
-    let settings: FlowSettings = serde_json::from_value(flow.config["settings"].clone()).map_err(|e| CliError::new("store", e.to_string()))?;
+        .ok_or_else(|| {
+            CliError::invalid(format!(
+                "model `{model}` has no trained flow (run train-fm)"
+            ))
+        })?;
+    let settings: FlowSettings = serde_json::from_value(flow.config["settings"].clone())
+        .map_err(|e| CliError::new("store", e.to_string()))?;
     let norm = |key: &str| -> Result<Normalizer, CliError> {
-        serde_json::from_value(flow.normalization[key].clone()).map_err(|e| CliError::new("store", e.to_string()))
+        serde_json::from_value(flow.normalization[key].clone())
+            .map_err(|e| CliError::new("store", e.to_string()))
     };
     let net = VelocityNet::new(&settings.flow, 0, candle_core::DType::F32).map_err(learn_err)?;
-    net.params.load(&model_dir(data, model).join("flow.safetensors")).map_err(learn_err)?;
-    let policy = LatentPolicy::new(&ae, p_norm, &net, norm("latent")?, norm("landing")?, settings.sampler).map_err(learn_err)?;
+    net.params
+        .load(&model_dir(data, model).join("flow.safetensors"))
+        .map_err(learn_err)?;
+    let policy = LatentPolicy::new(
+        &ae,
+        p_norm,
+        &net,
+        norm("latent")?,
+        norm("landing")?,
+        settings.sampler,
+    )
+    .map_err(learn_err)?;
     Ok((policy, settings))
 }
 
@@ -208,7 +252,10 @@ pub fn sample_safe_throw(
     let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
     let mut refusals = Vec::new();
     for k in 0..max_samples {
-        let p = policy.sample_params([r, 0.0], 1, rng).map_err(learn_err)?.remove(0);
+        let p = policy
+            .sample_params([r, 0.0], 1, rng)
+            .map_err(learn_err)?
+            .remove(0);
         let params = match VmpParams::from_slice(&p) {
             Ok(v) => v,
             Err(e) => {
@@ -222,10 +269,21 @@ pub fn sample_safe_throw(
         }
         let motion = with_tail(&traj, scene);
         let release = params.step_count();
-        match crate::safety::check_trajectory(&setup.robot, scene, Some(collision), stride, Some(release), &motion) {
+        match crate::safety::check_trajectory(
+            &setup.robot,
+            scene,
+            Some(collision),
+            stride,
+            Some(release),
+            &motion,
+        ) {
             Ok(()) => {
                 return Ok(SampledThrow {
-                    request: ThrowRequest { trajectory: motion, release_step: release, target },
+                    request: ThrowRequest {
+                        trajectory: motion,
+                        release_step: release,
+                        target,
+                    },
                     resamples: k,
                     refusals,
                 })
@@ -235,11 +293,19 @@ pub fn sample_safe_throw(
     }
     Err(CliError::new(
         "unsafe",
-        format!("all {max_samples} sampled throws violated the safety check; last: {}", refusals.last().cloned().unwrap_or_default()),
+        format!(
+            "all {max_samples} sampled throws violated the safety check; last: {}",
+            refusals.last().cloned().unwrap_or_default()
+        ),
     ))
 }
 
-fn execution_json(e: &Execution, method: &str, resamples: usize, drag: DragArg) -> serde_json::Value {
+fn execution_json(
+    e: &Execution,
+    method: &str,
+    resamples: usize,
+    drag: DragArg,
+) -> serde_json::Value {
     json!({
         "landing": e.landing.xy, "target": e.target, "error_m": e.error_m, "success": e.success,
         "backend": e.backend, "seed": e.seed, "method": method, "resamples": resamples,
@@ -251,7 +317,10 @@ fn execution_json(e: &Execution, method: &str, resamples: usize, drag: DragArg) 
 /// `dammp throw`.
 pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
     if !(args.r.is_finite() && (0.5..=3.0).contains(&args.r)) {
-        return Err(CliError::invalid(format!("--r {} m is outside 0.5..3.0 m", args.r)));
+        return Err(CliError::invalid(format!(
+            "--r {} m is outside 0.5..3.0 m",
+            args.r
+        )));
     }
     if !(args.angle.is_finite() && args.angle.abs() <= 180.0) {
         return Err(CliError::invalid("--angle must be within ±180 degrees"));
@@ -267,7 +336,10 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
     let mut refusals = Vec::new();
     let (request, resamples, method) = match args.method {
         Method::Dammp => {
-            let model = args.model.as_deref().ok_or_else(|| CliError::invalid("--method dammp needs --model"))?;
+            let model = args
+                .model
+                .as_deref()
+                .ok_or_else(|| CliError::invalid("--method dammp needs --model"))?;
             let store = Store::open(data).map_err(store_err)?;
             let (mut policy, _) = load_policy(data, &store, model)?;
             if let Some(w) = args.guidance {
@@ -277,14 +349,26 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
                 policy.sampler.step_size = h;
             }
             policy.sampler.steps().map_err(learn_err)?;
-            let s = sample_safe_throw(&setup, &collision, &policy, target, args.max_samples, &mut rng)?;
+            let s = sample_safe_throw(
+                &setup,
+                &collision,
+                &policy,
+                target,
+                args.max_samples,
+                &mut rng,
+            )?;
             refusals = s.refusals;
             (s.request, s.resamples, "dammp")
         }
         Method::Planning => {
             let stability = SimStability { backend: &sim };
-            let planner = Planner::new(&setup, &collision, PipelineConfig::default(), Some(&stability))
-                .map_err(|e| CliError::new("config", e.to_string()))?;
+            let planner = Planner::new(
+                &setup,
+                &collision,
+                PipelineConfig::default(),
+                Some(&stability),
+            )
+            .map_err(|e| CliError::new("config", e.to_string()))?;
             let plan = planner
                 .plan_target(args.r, args.angle.to_radians(), &mut rng)
                 .map_err(|e| CliError::new("planning", e.to_string()))?;
@@ -297,7 +381,9 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
         }
     };
     let drag: Drag = args.drag.into();
-    let e = exec.execute(&request, args.seed, drag).map_err(|e| CliError::new("execution", e.to_string()))?;
+    let e = exec
+        .execute(&request, args.seed, drag)
+        .map_err(|e| CliError::new("execution", e.to_string()))?;
     let mut json = execution_json(&e, method, resamples, args.drag);
     json["refusals"] = json!(refusals);
     Ok(Report {

@@ -87,7 +87,10 @@ impl Adam {
             }
             self.m[i] = (self.m[i].affine(c.beta1, 0.0)? + g.affine(1.0 - c.beta1, 0.0)?)?;
             self.v[i] = (self.v[i].affine(c.beta2, 0.0)? + g.sqr()?.affine(1.0 - c.beta2, 0.0)?)?;
-            let denom = self.v[i].affine(1.0 / bias2, 0.0)?.sqrt()?.affine(1.0, c.eps)?;
+            let denom = self.v[i]
+                .affine(1.0 / bias2, 0.0)?
+                .sqrt()?
+                .affine(1.0, c.eps)?;
             let update = self.m[i].affine(c.lr / bias1, 0.0)?.div(&denom)?;
             var.set(&theta.detach().sub(&update)?)?;
         }
@@ -112,9 +115,11 @@ impl Adam {
         let mut v = Vec::new();
         for (name, var) in params.vars() {
             for (prefix, out) in [("m", &mut m), ("v", &mut v)] {
-                let t = map.get(&format!("{prefix}.{name}")).ok_or_else(|| LearningError::Checkpoint {
-                    path: path.to_path_buf(),
-                    reason: format!("no moment {prefix}.{name}"),
+                let t = map.get(&format!("{prefix}.{name}")).ok_or_else(|| {
+                    LearningError::Checkpoint {
+                        path: path.to_path_buf(),
+                        reason: format!("no moment {prefix}.{name}"),
+                    }
                 })?;
                 if t.dims() != var.dims() {
                     return Err(LearningError::Checkpoint {
@@ -142,10 +147,14 @@ mod tests {
         // One scalar theta = 2, loss = theta² / 2 so grad = theta; wd 0.5 -> g = 1.5 theta.
         // Step 1: m̂ = g, v̂ = g², update = lr g / (|g| + eps) ≈ lr.
         let mut params = ParamSet::new(0, DType::F64);
-        let var = Var::from_tensor(&Tensor::new(&[2.0f64], &candle_core::Device::Cpu).unwrap()).unwrap();
+        let var =
+            Var::from_tensor(&Tensor::new(&[2.0f64], &candle_core::Device::Cpu).unwrap()).unwrap();
         params_push(&mut params, var.clone());
         let mut adam = Adam::new(&params, AdamConfig::new(0.1, 0.5)).unwrap();
-        let loss = (var.as_tensor().sqr().unwrap() * 0.5).unwrap().sum_all().unwrap();
+        let loss = (var.as_tensor().sqr().unwrap() * 0.5)
+            .unwrap()
+            .sum_all()
+            .unwrap();
         adam.step(&params, &loss.backward().unwrap()).unwrap();
         let theta = var.as_tensor().to_vec1::<f64>().unwrap()[0];
         assert!((theta - 1.9).abs() < 1e-9, "theta {theta}");
@@ -153,11 +162,18 @@ mod tests {
         let (g1, g2) = (3.0f64, 1.5 * theta);
         let m = 0.9 * 0.1 * g1 + 0.1 * g2;
         let v = 0.999 * 0.001 * g1 * g1 + 0.001 * g2 * g2;
-        let expected = theta - 0.1 * (m / (1.0 - 0.81)) / ((v / (1.0 - 0.999f64.powi(2))).sqrt() + 1e-8);
-        let loss = (var.as_tensor().sqr().unwrap() * 0.5).unwrap().sum_all().unwrap();
+        let expected =
+            theta - 0.1 * (m / (1.0 - 0.81)) / ((v / (1.0 - 0.999f64.powi(2))).sqrt() + 1e-8);
+        let loss = (var.as_tensor().sqr().unwrap() * 0.5)
+            .unwrap()
+            .sum_all()
+            .unwrap();
         adam.step(&params, &loss.backward().unwrap()).unwrap();
         let theta = var.as_tensor().to_vec1::<f64>().unwrap()[0];
-        assert!((theta - expected).abs() < 1e-12, "theta {theta} vs {expected}");
+        assert!(
+            (theta - expected).abs() < 1e-12,
+            "theta {theta} vs {expected}"
+        );
     }
 
     fn params_push(params: &mut ParamSet, var: Var) {

@@ -51,7 +51,9 @@ impl Autoencoder {
     /// A freshly initialised autoencoder (weights from `seed`).
     pub fn new(config: &AutoencoderConfig, seed: u64, dtype: DType) -> Result<Self, LearningError> {
         if config.latent_dim == 0 || config.input_dim == 0 {
-            return Err(LearningError::Architecture("input and latent widths must be positive".into()));
+            return Err(LearningError::Architecture(
+                "input and latent widths must be positive".into(),
+            ));
         }
         let mut params = ParamSet::new(seed, dtype);
         let act = Activation::LeakyRelu {

@@ -73,10 +73,16 @@ impl SamplerConfig {
     /// Number of midpoint steps covering u in [0, 1].
     pub fn steps(&self) -> Result<usize, LearningError> {
         if !(self.step_size.is_finite() && self.step_size > 0.0 && self.step_size <= 1.0) {
-            return Err(LearningError::Setting(format!("step size {} must be in (0, 1]", self.step_size)));
+            return Err(LearningError::Setting(format!(
+                "step size {} must be in (0, 1]",
+                self.step_size
+            )));
         }
         if !self.guidance_weight.is_finite() || self.guidance_weight.abs() > 100.0 {
-            return Err(LearningError::Setting(format!("guidance weight {} must be finite and |w| <= 100", self.guidance_weight)));
+            return Err(LearningError::Setting(format!(
+                "guidance weight {} must be finite and |w| <= 100",
+                self.guidance_weight
+            )));
         }
         Ok((1.0 / self.step_size).round().max(1.0) as usize)
     }
@@ -92,7 +98,9 @@ pub struct VelocityNet {
 impl VelocityNet {
     pub fn new(config: &FlowConfig, seed: u64, dtype: DType) -> Result<Self, LearningError> {
         if config.latent_dim == 0 || !(0.0..1.0).contains(&config.cond_dropout) {
-            return Err(LearningError::Architecture("latent width must be positive and dropout in [0, 1)".into()));
+            return Err(LearningError::Architecture(
+                "latent width must be positive and dropout in [0, 1)".into(),
+            ));
         }
         let mut params = ParamSet::new(seed, dtype);
         let mut dims = vec![config.latent_dim + 1 + config.cond_dim + 1];
@@ -113,7 +121,12 @@ impl VelocityNet {
 
     /// Flow-matching loss on one batch of data latents `z_tau` (n x d) and conditions
     /// `cond` (n x cond_dim), drawing noise, times and dropout from `rng`.
-    pub fn loss(&self, z_tau: &Tensor, cond: &[f32], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
+    pub fn loss(
+        &self,
+        z_tau: &Tensor,
+        cond: &[f32],
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Tensor, LearningError> {
         let (n, d) = z_tau.dims2()?;
         let k = self.config.cond_dim;
         let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
@@ -140,7 +153,11 @@ impl VelocityNet {
 }
 
 /// Integrates dz/du = velocity(z, u) from u = 0 to 1 with `steps` midpoint steps.
-pub fn midpoint_integrate<F>(z0: Tensor, steps: usize, mut velocity: F) -> Result<Tensor, LearningError>
+pub fn midpoint_integrate<F>(
+    z0: Tensor,
+    steps: usize,
+    mut velocity: F,
+) -> Result<Tensor, LearningError>
 where
     F: FnMut(&Tensor, f64) -> Result<Tensor, LearningError>,
 {

@@ -19,9 +19,15 @@ use super::{LearningError, ParamSet};
 
 /// Splits row indices 0..n into (training, held-out) with `val_fraction` of them held
 /// out (at least one when n >= 2 and the fraction is positive), shuffled by `seed`.
-pub fn split_rows(n: usize, val_fraction: f64, seed: u64) -> Result<(Vec<usize>, Vec<usize>), LearningError> {
+pub fn split_rows(
+    n: usize,
+    val_fraction: f64,
+    seed: u64,
+) -> Result<(Vec<usize>, Vec<usize>), LearningError> {
     if !(0.0..0.9).contains(&val_fraction) {
-        return Err(LearningError::Setting(format!("held-out fraction {val_fraction} must be in [0, 0.9)")));
+        return Err(LearningError::Setting(format!(
+            "held-out fraction {val_fraction} must be in [0, 0.9)"
+        )));
     }
     let mut order: Vec<usize> = (0..n).collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
@@ -42,7 +48,12 @@ pub struct AeObjective<'a> {
 
 impl<'a> AeObjective<'a> {
     /// Normalizes the training and held-out rows with `norm`.
-    pub fn new(ae: &'a Autoencoder, norm: &Normalizer, train: &[Vec<f64>], val: &[Vec<f64>]) -> Result<Self, LearningError> {
+    pub fn new(
+        ae: &'a Autoencoder,
+        norm: &Normalizer,
+        train: &[Vec<f64>],
+        val: &[Vec<f64>],
+    ) -> Result<Self, LearningError> {
         let width = norm.width();
         let dtype = ae.params.dtype;
         let train = rows_tensor(norm.normalize_rows(train)?, width)?.to_dtype(dtype)?;
@@ -71,10 +82,15 @@ impl Objective for AeObjective<'_> {
     }
 
     fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
-        let Some(val) = &self.val else { return Ok(None) };
+        let Some(val) = &self.val else {
+            return Ok(None);
+        };
         let (enc, dec) = self.ae.inference();
         let rec = dec.forward(&enc.forward(val)?)?;
-        let mse = (rec - val)?.sqr()?.mean_all()?.to_dtype(candle_core::DType::F64)?;
+        let mse = (rec - val)?
+            .sqr()?
+            .mean_all()?
+            .to_dtype(candle_core::DType::F64)?;
         Ok(Some(mse.to_scalar::<f64>()?))
     }
 }
@@ -91,20 +107,30 @@ pub struct ReconstructionMetrics {
 
 impl ReconstructionMetrics {
     /// Encodes and decodes `rows` (raw parameter vectors) and compares.
-    pub fn measure(ae: &Autoencoder, norm: &Normalizer, rows: &[Vec<f64>]) -> Result<Self, LearningError> {
+    pub fn measure(
+        ae: &Autoencoder,
+        norm: &Normalizer,
+        rows: &[Vec<f64>],
+    ) -> Result<Self, LearningError> {
         if rows.is_empty() {
             return Err(LearningError::EmptyData);
         }
         let width = norm.width();
         let x = rows_tensor(norm.normalize_rows(rows)?, width)?;
         let (enc, dec) = ae.inference();
-        let rec = dec.forward(&enc.forward(&x)?)?.to_dtype(candle_core::DType::F32)?;
+        let rec = dec
+            .forward(&enc.forward(&x)?)?
+            .to_dtype(candle_core::DType::F32)?;
         let rec: Vec<Vec<f32>> = rec.to_vec2()?;
         let xs: Vec<Vec<f32>> = x.to_vec2()?;
         let last = width - 1;
         let (mut sq, mut lre, mut worst) = (0.0f64, 0.0f64, 0.0f64);
         for ((r, x), raw) in rec.iter().zip(&xs).zip(rows) {
-            sq += r.iter().zip(x).map(|(a, b)| (*a as f64 - *b as f64).powi(2)).sum::<f64>();
+            sq += r
+                .iter()
+                .zip(x)
+                .map(|(a, b)| (*a as f64 - *b as f64).powi(2))
+                .sum::<f64>();
             let l_hat = norm.denormalize(r)?[last];
             let err = (l_hat - raw[last]).abs();
             lre += err / raw[last];

@@ -63,7 +63,9 @@ impl ParamSet {
     /// A new variable of `shape` with entries uniform in [-bound, bound].
     fn uniform(&mut self, name: String, shape: &[usize], bound: f64) -> Result<Var, LearningError> {
         let n: usize = shape.iter().product();
-        let values: Vec<f64> = (0..n).map(|_| self.rng.random_range(-bound..=bound)).collect();
+        let values: Vec<f64> = (0..n)
+            .map(|_| self.rng.random_range(-bound..=bound))
+            .collect();
         let t = Tensor::from_vec(values, shape, &Device::Cpu)?.to_dtype(self.dtype)?;
         let var = Var::from_tensor(&t)?;
         self.vars.push((name, var.clone()));
@@ -102,7 +104,11 @@ impl ParamSet {
     }
 
     /// Overwrites every variable from named tensors (all checked before any write).
-    pub fn assign(&self, values: &HashMap<String, Tensor>, origin: &Path) -> Result<(), LearningError> {
+    pub fn assign(
+        &self,
+        values: &HashMap<String, Tensor>,
+        origin: &Path,
+    ) -> Result<(), LearningError> {
         for (name, var) in &self.vars {
             let t = values.get(name).ok_or_else(|| LearningError::Checkpoint {
                 path: origin.to_path_buf(),
@@ -111,7 +117,11 @@ impl ParamSet {
             if t.dims() != var.dims() {
                 return Err(LearningError::Checkpoint {
                     path: origin.to_path_buf(),
-                    reason: format!("{name} has shape {:?}, the model needs {:?}", t.dims(), var.dims()),
+                    reason: format!(
+                        "{name} has shape {:?}, the model needs {:?}",
+                        t.dims(),
+                        var.dims()
+                    ),
                 });
             }
         }
@@ -156,9 +166,16 @@ pub struct Mlp {
 impl Mlp {
     /// Layers `dims[0] -> dims[1] -> ... -> dims[n]`, variables `{prefix}.l{i}.weight`
     /// (out x in) and `{prefix}.l{i}.bias`.
-    pub fn new(params: &mut ParamSet, prefix: &str, dims: &[usize], activation: Activation) -> Result<Self, LearningError> {
+    pub fn new(
+        params: &mut ParamSet,
+        prefix: &str,
+        dims: &[usize],
+        activation: Activation,
+    ) -> Result<Self, LearningError> {
         if dims.len() < 2 || dims.contains(&0) {
-            return Err(LearningError::Architecture(format!("layer sizes {dims:?} need at least two positive entries")));
+            return Err(LearningError::Architecture(format!(
+                "layer sizes {dims:?} need at least two positive entries"
+            )));
         }
         let mut layers = Vec::with_capacity(dims.len() - 1);
         for (i, pair) in dims.windows(2).enumerate() {
@@ -166,7 +183,10 @@ impl Mlp {
             let bound = 1.0 / (fan_in as f64).sqrt();
             let w = params.uniform(format!("{prefix}.l{i}.weight"), &[fan_out, fan_in], bound)?;
             let b = params.uniform(format!("{prefix}.l{i}.bias"), &[fan_out], bound)?;
-            layers.push(Linear::new(w.as_tensor().clone(), Some(b.as_tensor().clone())));
+            layers.push(Linear::new(
+                w.as_tensor().clone(),
+                Some(b.as_tensor().clone()),
+            ));
         }
         Ok(Self { layers, activation })
     }

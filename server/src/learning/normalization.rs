@@ -49,7 +49,13 @@ impl Normalizer {
         }
         let std = var
             .into_iter()
-            .map(|v: f64| if v.sqrt() < Self::MIN_STD { 1.0 } else { v.sqrt() })
+            .map(|v: f64| {
+                if v.sqrt() < Self::MIN_STD {
+                    1.0
+                } else {
+                    v.sqrt()
+                }
+            })
             .collect();
         Ok(Self { mean, std })
     }
@@ -129,11 +135,20 @@ mod tests {
 
     #[test]
     fn bad_rows_are_refused() {
-        assert!(matches!(Normalizer::fit(&[]), Err(LearningError::EmptyData)));
+        assert!(matches!(
+            Normalizer::fit(&[]),
+            Err(LearningError::EmptyData)
+        ));
         let ragged = vec![vec![1.0, 2.0], vec![1.0]];
-        assert!(matches!(Normalizer::fit(&ragged), Err(LearningError::Width { row: 1, .. })));
+        assert!(matches!(
+            Normalizer::fit(&ragged),
+            Err(LearningError::Width { row: 1, .. })
+        ));
         let nan = vec![vec![1.0], vec![f64::NAN]];
-        assert!(matches!(Normalizer::fit(&nan), Err(LearningError::NotFinite { row: 1 })));
+        assert!(matches!(
+            Normalizer::fit(&nan),
+            Err(LearningError::NotFinite { row: 1 })
+        ));
         let n = Normalizer::fit(&[vec![1.0, 2.0]]).unwrap();
         assert!(n.normalize(&[1.0]).is_err());
     }

@@ -18,14 +18,23 @@ use super::training::Objective;
 use super::{LearningError, Mlp, ParamSet};
 
 /// Encodes raw parameter vectors to raw (un-standardised) latents.
-pub fn encode_latents(ae: &Autoencoder, p_norm: &Normalizer, rows: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, LearningError> {
+pub fn encode_latents(
+    ae: &Autoencoder,
+    p_norm: &Normalizer,
+    rows: &[Vec<f64>],
+) -> Result<Vec<Vec<f64>>, LearningError> {
     if rows.is_empty() {
         return Err(LearningError::EmptyData);
     }
     let x = rows_tensor(p_norm.normalize_rows(rows)?, p_norm.width())?;
     let (enc, _) = ae.inference();
-    let z: Vec<Vec<f32>> = enc.forward(&x)?.to_dtype(candle_core::DType::F32)?.to_vec2()?;
-    Ok(z.into_iter().map(|r| r.into_iter().map(f64::from).collect()).collect())
+    let z: Vec<Vec<f32>> = enc
+        .forward(&x)?
+        .to_dtype(candle_core::DType::F32)?
+        .to_vec2()?;
+    Ok(z.into_iter()
+        .map(|r| r.into_iter().map(f64::from).collect())
+        .collect())
 }
 
 /// Mini-batches of (standardised latent, standardised landing) for [`super::train`].
@@ -36,11 +45,22 @@ pub struct FlowObjective<'a> {
 }
 
 impl<'a> FlowObjective<'a> {
-    pub fn new(net: &'a VelocityNet, z_norm: &Normalizer, c_norm: &Normalizer, latents: &[Vec<f64>], landings: &[Vec<f64>]) -> Result<Self, LearningError> {
+    pub fn new(
+        net: &'a VelocityNet,
+        z_norm: &Normalizer,
+        c_norm: &Normalizer,
+        latents: &[Vec<f64>],
+        landings: &[Vec<f64>],
+    ) -> Result<Self, LearningError> {
         if latents.len() != landings.len() {
-            return Err(LearningError::Setting(format!("{} latents but {} landings", latents.len(), landings.len())));
+            return Err(LearningError::Setting(format!(
+                "{} latents but {} landings",
+                latents.len(),
+                landings.len()
+            )));
         }
-        let z = rows_tensor(z_norm.normalize_rows(latents)?, z_norm.width())?.to_dtype(net.params.dtype)?;
+        let z = rows_tensor(z_norm.normalize_rows(latents)?, z_norm.width())?
+            .to_dtype(net.params.dtype)?;
         Ok(Self {
             net,
             latents: z,
@@ -63,7 +83,10 @@ impl Objective for FlowObjective<'_> {
         let idx: Vec<u32> = batch.iter().map(|&i| i as u32).collect();
         let idx = Tensor::from_vec(idx, batch.len(), &Device::Cpu)?;
         let z = self.latents.index_select(&idx, 0)?;
-        let cond: Vec<f32> = batch.iter().flat_map(|&i| self.cond[i * k..(i + 1) * k].iter().copied()).collect();
+        let cond: Vec<f32> = batch
+            .iter()
+            .flat_map(|&i| self.cond[i * k..(i + 1) * k].iter().copied())
+            .collect();
         self.net.loss(&z, &cond, rng)
     }
 
@@ -84,9 +107,21 @@ pub struct LatentPolicy {
 }
 
 impl LatentPolicy {
-    pub fn new(ae: &Autoencoder, p_norm: Normalizer, flow: &VelocityNet, z_norm: Normalizer, c_norm: Normalizer, sampler: SamplerConfig) -> Result<Self, LearningError> {
-        if flow.config.latent_dim != ae.config.latent_dim || z_norm.width() != ae.config.latent_dim || c_norm.width() != 2 {
-            return Err(LearningError::Architecture("flow, latent normalizer and autoencoder widths disagree".into()));
+    pub fn new(
+        ae: &Autoencoder,
+        p_norm: Normalizer,
+        flow: &VelocityNet,
+        z_norm: Normalizer,
+        c_norm: Normalizer,
+        sampler: SamplerConfig,
+    ) -> Result<Self, LearningError> {
+        if flow.config.latent_dim != ae.config.latent_dim
+            || z_norm.width() != ae.config.latent_dim
+            || c_norm.width() != 2
+        {
+            return Err(LearningError::Architecture(
+                "flow, latent normalizer and autoencoder widths disagree".into(),
+            ));
         }
         Ok(Self {
             p_norm,
@@ -101,7 +136,12 @@ impl LatentPolicy {
 
     /// `count` parameter vectors for a landing at `target` (world x, y, m), in the order
     /// sampled (batched in one integration).
-    pub fn sample_params(&self, target: [f64; 2], count: usize, rng: &mut ChaCha8Rng) -> Result<Vec<Vec<f64>>, LearningError> {
+    pub fn sample_params(
+        &self,
+        target: [f64; 2],
+        count: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Vec<Vec<f64>>, LearningError> {
         let c = self.c_norm.normalize(&target)?;
         let cond = vec![[c[0], c[1]]; count];
         let sampler = GuidedSampler {
@@ -114,7 +154,9 @@ impl LatentPolicy {
         for row in &z {
             z_raw.extend(self.z_norm.denormalize(row)?.into_iter().map(|v| v as f32));
         }
-        let p = self.decoder.forward(&rows_tensor(z_raw, self.latent_dim)?)?;
+        let p = self
+            .decoder
+            .forward(&rows_tensor(z_raw, self.latent_dim)?)?;
         let p: Vec<Vec<f32>> = p.to_vec2()?;
         p.iter().map(|r| self.p_norm.denormalize(r)).collect()
     }

@@ -15,11 +15,16 @@ fn tmp_dir(tag: &str) -> tempfile::TempDir {
 /// Rows on a 2-D linear manifold in 8-D: x = A t + b, t uniform in [-1, 1]².
 fn manifold_rows(n: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let a: Vec<[f64; 2]> = (0..8).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos()]).collect();
+    let a: Vec<[f64; 2]> = (0..8)
+        .map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos()])
+        .collect();
     (0..n)
         .map(|_| {
             let t = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
-            a.iter().enumerate().map(|(i, r)| r[0] * t[0] + r[1] * t[1] + i as f64).collect()
+            a.iter()
+                .enumerate()
+                .map(|(i, r)| r[0] * t[0] + r[1] * t[1] + i as f64)
+                .collect()
         })
         .collect()
 }
@@ -52,10 +57,16 @@ fn autoencoder_drives_its_loss_near_zero_on_a_tiny_dataset() {
     let obj = AeObjective::new(&ae, &norm, &rows, &[]).unwrap();
     let mut curve = Vec::new();
     let dir = tmp_dir("ae-zero");
-    train(&obj, &quick_train(3e-3, 1500, 32), &CheckpointDir(dir.path().into()), None, &mut |r, _| {
-        curve.push(r.train_loss);
-        Ok(())
-    })
+    train(
+        &obj,
+        &quick_train(3e-3, 1500, 32),
+        &CheckpointDir(dir.path().into()),
+        None,
+        &mut |r, _| {
+            curve.push(r.train_loss);
+            Ok(())
+        },
+    )
     .unwrap();
     let first = curve[0];
     let last = *curve.last().unwrap();
@@ -72,24 +83,47 @@ fn check_gradients(activation: Activation) {
     let mut params = ParamSet::new(11, DType::F64);
     let net = Mlp::new(&mut params, "net", &[3, 5, 4, 2], activation).unwrap();
     let dev = Device::Cpu;
-    let x = Tensor::new(&[[0.3f64, -0.7, 1.1], [-0.2, 0.5, 0.9], [1.4, -0.1, -0.6]], &dev).unwrap();
+    let x = Tensor::new(
+        &[[0.3f64, -0.7, 1.1], [-0.2, 0.5, 0.9], [1.4, -0.1, -0.6]],
+        &dev,
+    )
+    .unwrap();
     let y = Tensor::new(&[[0.1f64, -0.4], [0.7, 0.2], [-0.3, 0.5]], &dev).unwrap();
-    let loss = |net: &Mlp| (net.forward(&x).unwrap() - &y).unwrap().sqr().unwrap().sum_all().unwrap();
+    let loss = |net: &Mlp| {
+        (net.forward(&x).unwrap() - &y)
+            .unwrap()
+            .sqr()
+            .unwrap()
+            .sum_all()
+            .unwrap()
+    };
     let grads = loss(&net).backward().unwrap();
     let eps = 1e-6;
     for (name, var) in params.vars() {
-        let g: Vec<f64> = grads.get(var.as_tensor()).unwrap().flatten_all().unwrap().to_vec1().unwrap();
+        let g: Vec<f64> = grads
+            .get(var.as_tensor())
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1()
+            .unwrap();
         let base: Vec<f64> = var.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
         for i in 0..base.len() {
             let at = |delta: f64| {
                 let mut v = base.clone();
                 v[i] += delta;
-                var.set(&Tensor::from_vec(v, var.dims(), &dev).unwrap()).unwrap();
+                var.set(&Tensor::from_vec(v, var.dims(), &dev).unwrap())
+                    .unwrap();
                 loss(&net.detached()).to_scalar::<f64>().unwrap()
             };
             let fd = (at(eps) - at(-eps)) / (2.0 * eps);
-            var.set(&Tensor::from_vec(base.clone(), var.dims(), &dev).unwrap()).unwrap();
-            assert!((fd - g[i]).abs() < 1e-6 * (1.0 + fd.abs()), "{name}[{i}]: backward {} vs finite difference {fd}", g[i]);
+            var.set(&Tensor::from_vec(base.clone(), var.dims(), &dev).unwrap())
+                .unwrap();
+            assert!(
+                (fd - g[i]).abs() < 1e-6 * (1.0 + fd.abs()),
+                "{name}[{i}]: backward {} vs finite difference {fd}",
+                g[i]
+            );
         }
     }
 }
@@ -124,14 +158,20 @@ fn save_then_load_gives_bit_identical_outputs() {
     assert_ne!(a, c, "a different seed must give different weights");
     // A file for another architecture is refused and changes nothing.
     let small = Autoencoder::new(&small_ae_config(), 1, DType::F32).unwrap();
-    assert!(matches!(small.params.load(&path), Err(LearningError::Checkpoint { .. })));
+    assert!(matches!(
+        small.params.load(&path),
+        Err(LearningError::Checkpoint { .. })
+    ));
 }
 
 /// Marginal velocity of the straight path from N(0, I) to N(m, s² I) with independent
 /// coupling: z(u) ~ N(u m, sigma(u)² I), sigma(u)² = (1-u)² + u² s², and
 /// v(z, u) = E[x1 - x0 | z(u) = z] = m + (u s² - (1 - u)) / sigma(u)² (z - u m).
 /// Its flow map is z(u) = u m + sigma(u) z0, so z(1) = m + s z0.
-fn gaussian_velocity(m: &Tensor, s: f64) -> impl FnMut(&Tensor, f64) -> Result<Tensor, LearningError> + '_ {
+fn gaussian_velocity(
+    m: &Tensor,
+    s: f64,
+) -> impl FnMut(&Tensor, f64) -> Result<Tensor, LearningError> + '_ {
     move |z, u| {
         let sigma2 = (1.0 - u).powi(2) + u * u * s * s;
         let k = (u * s * s - (1.0 - u)) / sigma2;
@@ -149,7 +189,10 @@ fn midpoint_sampler_matches_the_gaussian_to_gaussian_flow() {
     let err = |steps: usize| {
         let z = midpoint_integrate(z0.clone(), steps, gaussian_velocity(&m, s)).unwrap();
         let z: Vec<f64> = z.flatten_all().unwrap().to_vec1().unwrap();
-        z.iter().zip(&exact).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+        z.iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
     };
     assert!(err(1000) < 1e-6, "step 0.001: error {}", err(1000));
     // At least second order: halving the step divides the error by 4 or more.
@@ -169,7 +212,10 @@ fn flow_learns_a_conditional_gaussian() {
     for _ in 0..n {
         let ci = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
         let m = mean_of(ci);
-        z.push(vec![m[0] + spread * standard_normal(&mut rng) as f64, m[1] + spread * standard_normal(&mut rng) as f64]);
+        z.push(vec![
+            m[0] + spread * standard_normal(&mut rng) as f64,
+            m[1] + spread * standard_normal(&mut rng) as f64,
+        ]);
         c.push(ci.to_vec());
     }
     let identity = Normalizer {
@@ -185,7 +231,14 @@ fn flow_learns_a_conditional_gaussian() {
     let net = VelocityNet::new(&config, 4, DType::F32).unwrap();
     let obj = FlowObjective::new(&net, &identity, &identity, &z, &c).unwrap();
     let dir = tmp_dir("flow-2d");
-    train(&obj, &quick_train(3e-3, 150, 128), &CheckpointDir(dir.path().into()), None, &mut |_, _| Ok(())).unwrap();
+    train(
+        &obj,
+        &quick_train(3e-3, 150, 128),
+        &CheckpointDir(dir.path().into()),
+        None,
+        &mut |_, _| Ok(()),
+    )
+    .unwrap();
     let mlp = net.inference();
     let sampler = GuidedSampler {
         net: &mlp,
@@ -196,14 +249,25 @@ fn flow_learns_a_conditional_gaussian() {
         },
     };
     let cond = [0.4f32, -0.6];
-    let samples: Vec<Vec<f32>> = sampler.sample(&vec![cond; 600], &mut rng).unwrap().to_vec2().unwrap();
+    let samples: Vec<Vec<f32>> = sampler
+        .sample(&vec![cond; 600], &mut rng)
+        .unwrap()
+        .to_vec2()
+        .unwrap();
     let want = mean_of([0.4, -0.6]);
     for d in 0..2 {
         let xs: Vec<f64> = samples.iter().map(|r| r[d] as f64).collect();
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         let std = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / xs.len() as f64).sqrt();
-        assert!((mean - want[d]).abs() < 0.06, "dim {d}: mean {mean} vs {}", want[d]);
-        assert!((std - spread).abs() < 0.06, "dim {d}: spread {std} vs {spread}");
+        assert!(
+            (mean - want[d]).abs() < 0.06,
+            "dim {d}: mean {mean} vs {}",
+            want[d]
+        );
+        assert!(
+            (std - spread).abs() < 0.06,
+            "dim {d}: spread {std} vs {spread}"
+        );
     }
 }
 
@@ -224,12 +288,19 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
         let mut epochs = Vec::new();
         let mut last = None;
         for (call, stop) in stops.iter().enumerate() {
-            let ae = Autoencoder::new(&small_ae_config(), 7 + 100 * call as u64, DType::F32).unwrap();
+            let ae =
+                Autoencoder::new(&small_ae_config(), 7 + 100 * call as u64, DType::F32).unwrap();
             let obj = AeObjective::new(&ae, &norm, &train_rows, &val_rows).unwrap();
-            train(&obj, &config, &CheckpointDir(dir.path().into()), *stop, &mut |r, _| {
-                epochs.push(r.epoch);
-                Ok(())
-            })
+            train(
+                &obj,
+                &config,
+                &CheckpointDir(dir.path().into()),
+                *stop,
+                &mut |r, _| {
+                    epochs.push(r.epoch);
+                    Ok(())
+                },
+            )
             .unwrap();
             last = Some(ae);
         }
@@ -254,7 +325,10 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
 fn early_stopping_keeps_the_best_held_out_weights() {
     // Held-out rows from another manifold: the held-out loss soon stops improving.
     let train_rows = manifold_rows(24, 3);
-    let val_rows: Vec<Vec<f64>> = manifold_rows(8, 4).into_iter().map(|r| r.iter().map(|v| -v).collect()).collect();
+    let val_rows: Vec<Vec<f64>> = manifold_rows(8, 4)
+        .into_iter()
+        .map(|r| r.iter().map(|v| -v).collect())
+        .collect();
     let norm = Normalizer::fit(&train_rows).unwrap();
     let ae = Autoencoder::new(&small_ae_config(), 7, DType::F32).unwrap();
     let obj = AeObjective::new(&ae, &norm, &train_rows, &val_rows).unwrap();
@@ -262,10 +336,16 @@ fn early_stopping_keeps_the_best_held_out_weights() {
     config.patience = Some(20);
     let dir = tmp_dir("early");
     let mut vals = Vec::new();
-    let out = train(&obj, &config, &CheckpointDir(dir.path().into()), None, &mut |r, _| {
-        vals.push(r.val_loss.unwrap());
-        Ok(())
-    })
+    let out = train(
+        &obj,
+        &config,
+        &CheckpointDir(dir.path().into()),
+        None,
+        &mut |r, _| {
+            vals.push(r.val_loss.unwrap());
+            Ok(())
+        },
+    )
     .unwrap();
     assert!(out.state.stopped_early && out.state.epochs_done < 2000);
     assert_eq!(out.state.epochs_done, out.state.best_epoch + 20);
@@ -278,14 +358,33 @@ fn early_stopping_keeps_the_best_held_out_weights() {
 
 #[test]
 fn bad_settings_are_refused() {
-    assert!(SamplerConfig { step_size: 0.0, guidance_weight: 1.0 }.steps().is_err());
-    assert!(SamplerConfig { step_size: 0.01, guidance_weight: f64::NAN }.steps().is_err());
+    assert!(SamplerConfig {
+        step_size: 0.0,
+        guidance_weight: 1.0
+    }
+    .steps()
+    .is_err());
+    assert!(SamplerConfig {
+        step_size: 0.01,
+        guidance_weight: f64::NAN
+    }
+    .steps()
+    .is_err());
     assert!(split_rows(10, 0.95, 0).is_err());
     let ae = Autoencoder::new(&small_ae_config(), 1, DType::F32).unwrap();
     let norm = Normalizer::fit(&manifold_rows(4, 0)).unwrap();
     let obj = AeObjective::new(&ae, &norm, &manifold_rows(4, 0), &[]).unwrap();
     let dir = tmp_dir("bad");
     let bad = quick_train(-1.0, 1, 4);
-    assert!(matches!(train(&obj, &bad, &CheckpointDir(dir.path().into()), None, &mut |_, _| Ok(())), Err(LearningError::Setting(_))));
+    assert!(matches!(
+        train(
+            &obj,
+            &bad,
+            &CheckpointDir(dir.path().into()),
+            None,
+            &mut |_, _| Ok(())
+        ),
+        Err(LearningError::Setting(_))
+    ));
     let _ = Var::from_tensor(&Tensor::zeros(1, DType::F32, &Device::Cpu).unwrap()).unwrap();
 }

@@ -109,13 +109,20 @@ impl CheckpointDir {
             return Ok(None);
         }
         let text = std::fs::read_to_string(&path).map_err(|e| io(&path, e))?;
-        serde_json::from_str(&text).map(Some).map_err(|e| LearningError::Checkpoint {
-            path,
-            reason: e.to_string(),
-        })
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| LearningError::Checkpoint {
+                path,
+                reason: e.to_string(),
+            })
     }
 
-    fn save(&self, params: &ParamSet, adam: &Adam, state: &TrainState) -> Result<(), LearningError> {
+    fn save(
+        &self,
+        params: &ParamSet,
+        adam: &Adam,
+        state: &TrainState,
+    ) -> Result<(), LearningError> {
         params.save(&self.weights())?;
         adam.save(params, &self.adam())?;
         let path = self.state();
@@ -177,7 +184,10 @@ pub fn train(
             } else {
                 state.epochs_since_best += 1;
             }
-            if config.patience.is_some_and(|p| state.epochs_since_best >= p) {
+            if config
+                .patience
+                .is_some_and(|p| state.epochs_since_best >= p)
+            {
                 state.stopped_early = true;
             }
         }
@@ -203,11 +213,16 @@ fn validate(config: &TrainConfig, rows: usize) -> Result<(), LearningError> {
         return Err(LearningError::EmptyData);
     }
     if config.batch_size == 0 || config.checkpoint_every == 0 || config.max_epochs == 0 {
-        return Err(LearningError::Setting("batch size, checkpoint interval and epochs must be positive".into()));
+        return Err(LearningError::Setting(
+            "batch size, checkpoint interval and epochs must be positive".into(),
+        ));
     }
     let a = config.adam;
     if !(a.lr > 0.0 && a.lr.is_finite() && a.weight_decay >= 0.0 && a.weight_decay.is_finite()) {
-        return Err(LearningError::Setting(format!("learning rate {} / weight decay {} out of range", a.lr, a.weight_decay)));
+        return Err(LearningError::Setting(format!(
+            "learning rate {} / weight decay {} out of range",
+            a.lr, a.weight_decay
+        )));
     }
     Ok(())
 }

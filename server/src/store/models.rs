@@ -71,7 +71,14 @@ impl Store {
         self.conn().execute(
             "INSERT INTO models (name, dataset, seed, config_json, normalization_json, status, dir)
              VALUES (?1, ?2, ?3, ?4, ?5, 'training', ?6)",
-            params![rec.name, rec.dataset, rec.seed as i64, rec.config.to_string(), rec.normalization.to_string(), rec.dir],
+            params![
+                rec.name,
+                rec.dataset,
+                rec.seed as i64,
+                rec.config.to_string(),
+                rec.normalization.to_string(),
+                rec.dir
+            ],
         )?;
         Ok(self.model(&rec.name)?.expect("just inserted"))
     }
@@ -124,7 +131,10 @@ impl Store {
 
     /// Registers (or replaces, when trials, seed or configuration differ) the flow of a
     /// model; an identical one is returned as is (a resume).
-    pub fn create_or_resume_flow(&self, rec: &FlowRecord) -> Result<(FlowRecord, bool), StoreError> {
+    pub fn create_or_resume_flow(
+        &self,
+        rec: &FlowRecord,
+    ) -> Result<(FlowRecord, bool), StoreError> {
         if let Some(old) = self.flow(&rec.model)? {
             if old.trials == rec.trials && old.seed == rec.seed && old.config == rec.config {
                 return Ok((old, true));
@@ -132,11 +142,20 @@ impl Store {
         }
         let tx = self.conn().unchecked_transaction()?;
         tx.execute("DELETE FROM model_flows WHERE model = ?1", [&rec.model])?;
-        tx.execute("DELETE FROM loss_curves WHERE model = ?1 AND stage = 'flow'", [&rec.model])?;
+        tx.execute(
+            "DELETE FROM loss_curves WHERE model = ?1 AND stage = 'flow'",
+            [&rec.model],
+        )?;
         tx.execute(
             "INSERT INTO model_flows (model, trials, seed, config_json, normalization_json, status)
              VALUES (?1, ?2, ?3, ?4, ?5, 'training')",
-            params![rec.model, rec.trials, rec.seed as i64, rec.config.to_string(), rec.normalization.to_string()],
+            params![
+                rec.model,
+                rec.trials,
+                rec.seed as i64,
+                rec.config.to_string(),
+                rec.normalization.to_string()
+            ],
         )?;
         tx.commit()?;
         Ok((self.flow(&rec.model)?.expect("just inserted"), false))
@@ -185,7 +204,12 @@ impl Store {
     }
 
     /// Writes epochs of a loss curve (replacing epochs replayed after a resume).
-    pub fn record_epochs(&mut self, model: &str, stage: &str, rows: &[EpochRow]) -> Result<(), StoreError> {
+    pub fn record_epochs(
+        &mut self,
+        model: &str,
+        stage: &str,
+        rows: &[EpochRow],
+    ) -> Result<(), StoreError> {
         let tx = self.conn_mut().transaction()?;
         {
             let mut stmt = tx.prepare_cached(
@@ -193,7 +217,14 @@ impl Store {
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
             )?;
             for r in rows {
-                stmt.execute(params![model, stage, r.epoch as i64, r.train_loss, r.val_loss, r.seconds])?;
+                stmt.execute(params![
+                    model,
+                    stage,
+                    r.epoch as i64,
+                    r.train_loss,
+                    r.val_loss,
+                    r.seconds
+                ])?;
             }
         }
         tx.commit()?;

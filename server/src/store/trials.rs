@@ -40,7 +40,12 @@ pub struct StoredTrial {
 
 impl Store {
     /// Creates a trial set, or returns it if it exists with identical settings.
-    pub fn create_or_resume_trials(&self, name: &str, settings: &Value, target_count: usize) -> Result<TrialSetInfo, StoreError> {
+    pub fn create_or_resume_trials(
+        &self,
+        name: &str,
+        settings: &Value,
+        target_count: usize,
+    ) -> Result<TrialSetInfo, StoreError> {
         if let Some(info) = self.trial_set(name)? {
             if info.settings != *settings {
                 return Err(StoreError::SettingsMismatch {
@@ -93,9 +98,12 @@ impl Store {
 
     /// Indices already stored in a trial set.
     pub fn trial_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
-        let mut stmt = self.conn().prepare("SELECT idx FROM trials WHERE trial_set = ?1")?;
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT idx FROM trials WHERE trial_set = ?1")?;
         let rows = stmt.query_map([name], |r| r.get::<_, i64>(0))?;
-        rows.map(|r| r.map(|v| v as usize).map_err(StoreError::from)).collect()
+        rows.map(|r| r.map(|v| v as usize).map_err(StoreError::from))
+            .collect()
     }
 
     /// Stores trials in one transaction (all or nothing).
@@ -141,9 +149,24 @@ impl Store {
         )?;
         let rows = stmt.query_map([name], |r| {
             Ok((
-                (r.get::<_, i64>(0)?, r.get::<_, String>(1)?, r.get::<_, i64>(2)?, r.get::<_, String>(3)?),
-                [r.get::<_, f64>(4)?, r.get::<_, f64>(5)?, r.get::<_, f64>(6)?, r.get::<_, f64>(7)?, r.get::<_, f64>(8)?],
-                (r.get::<_, bool>(9)?, r.get::<_, i64>(10)?, r.get::<_, Vec<u8>>(11)?),
+                (
+                    r.get::<_, i64>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, i64>(2)?,
+                    r.get::<_, String>(3)?,
+                ),
+                [
+                    r.get::<_, f64>(4)?,
+                    r.get::<_, f64>(5)?,
+                    r.get::<_, f64>(6)?,
+                    r.get::<_, f64>(7)?,
+                    r.get::<_, f64>(8)?,
+                ],
+                (
+                    r.get::<_, bool>(9)?,
+                    r.get::<_, i64>(10)?,
+                    r.get::<_, Vec<u8>>(11)?,
+                ),
             ))
         })?;
         let mut out = Vec::new();
@@ -192,10 +215,16 @@ mod tests {
         let settings = serde_json::json!({"backend": "sim"});
         store.create_or_resume_trials("t", &settings, 2).unwrap();
         store.insert_trials("t", &[trial(0), trial(1)]).unwrap();
-        assert_eq!(store.trials("t").unwrap().unwrap(), vec![trial(0), trial(1)]);
+        assert_eq!(
+            store.trials("t").unwrap().unwrap(),
+            vec![trial(0), trial(1)]
+        );
         assert!(store.trials("missing").unwrap().is_none());
         let other = serde_json::json!({"backend": "reality"});
-        assert!(matches!(store.create_or_resume_trials("t", &other, 2), Err(StoreError::SettingsMismatch { .. })));
+        assert!(matches!(
+            store.create_or_resume_trials("t", &other, 2),
+            Err(StoreError::SettingsMismatch { .. })
+        ));
         assert_eq!(store.trial_set("t").unwrap().unwrap().stored, 2);
 
         let rec = crate::store::ModelRecord {
@@ -214,11 +243,23 @@ mod tests {
         let mut changed = rec.clone();
         changed.seed = 2;
         assert!(store.create_or_resume_model(&changed).is_err());
-        store.finish_model("m", &serde_json::json!({"rmse": 0.01})).unwrap();
+        store
+            .finish_model("m", &serde_json::json!({"rmse": 0.01}))
+            .unwrap();
         assert_eq!(store.model("m").unwrap().unwrap().status, "ready");
         let rows = [
-            crate::store::EpochRow { epoch: 1, train_loss: 1.0, val_loss: Some(1.5), seconds: 0.1 },
-            crate::store::EpochRow { epoch: 2, train_loss: 0.5, val_loss: None, seconds: 0.1 },
+            crate::store::EpochRow {
+                epoch: 1,
+                train_loss: 1.0,
+                val_loss: Some(1.5),
+                seconds: 0.1,
+            },
+            crate::store::EpochRow {
+                epoch: 2,
+                train_loss: 0.5,
+                val_loss: None,
+                seconds: 0.1,
+            },
         ];
         store.record_epochs("m", "autoencoder", &rows).unwrap();
         store.record_epochs("m", "autoencoder", &rows[1..]).unwrap();

@@ -1,0 +1,201 @@
+//! End to end through the binary at toy scale: plan -> train-ae (interrupted, then
+//! resumed) -> collect -> train-fm -> throw, with the JSON contract of each step.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn dammp(data: &Path, args: &[&str]) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_dammp"))
+        .arg("--data")
+        .arg(data)
+        .arg("--json")
+        .args(args)
+        .output()
+        .expect("binary runs");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let last = stdout.lines().last().unwrap_or_else(|| {
+        panic!(
+            "no output for {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    serde_json::from_str(last).unwrap()
+}
+
+#[test]
+fn quick_pipeline_runs_end_to_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path();
+    let plan = dammp(
+        data,
+        &[
+            "plan",
+            "--dataset",
+            "d",
+            "--n",
+            "48",
+            "--seed",
+            "1",
+            "--r-min",
+            "1.0",
+            "--r-max",
+            "2.5",
+        ],
+    );
+    assert_eq!(plan["accepted"], 48, "{plan}");
+
+    let first = dammp(
+        data,
+        &[
+            "train-ae",
+            "--dataset",
+            "d",
+            "--model",
+            "m",
+            "--max-epochs",
+            "4",
+            "--stop-after",
+            "2",
+        ],
+    );
+    assert_eq!(first["status"], "interrupted", "{first}");
+    let resumed = dammp(
+        data,
+        &[
+            "train-ae",
+            "--dataset",
+            "d",
+            "--model",
+            "m",
+            "--max-epochs",
+            "4",
+        ],
+    );
+    assert_eq!(resumed["status"], "ready", "{resumed}");
+    assert_eq!(resumed["metrics"]["epochs"], 4);
+    assert!(resumed["metrics"]["held_out"]["rmse_normalized"]
+        .as_f64()
+        .unwrap()
+        .is_finite());
+    // Changing the settings of an existing model is refused.
+    let clash = dammp(
+        data,
+        &[
+            "train-ae",
+            "--dataset",
+            "d",
+            "--model",
+            "m",
+            "--max-epochs",
+            "5",
+        ],
+    );
+    assert_eq!(clash["error"]["kind"], "invalid_input", "{clash}");
+
+    let trials = dammp(
+        data,
+        &[
+            "collect",
+            "--trials",
+            "t",
+            "--backend",
+            "kinematic",
+            "--n",
+            "3",
+            "--seed",
+            "2",
+        ],
+    );
+    assert_eq!(trials["stored"], 3, "{trials}");
+    let fm = dammp(
+        data,
+        &[
+            "train-fm",
+            "--model",
+            "m",
+            "--trials",
+            "t",
+            "--max-epochs",
+            "3",
+        ],
+    );
+    assert_eq!(fm["status"], "ready", "{fm}");
+
+    let throw = dammp(
+        data,
+        &[
+            "throw",
+            "--model",
+            "m",
+            "--method",
+            "dammp",
+            "--r",
+            "1.8",
+            "--backend",
+            "kinematic",
+            "--seed",
+            "3",
+            "--step-size",
+            "0.1",
+            "--max-samples",
+            "3",
+        ],
+    );
+    // A barely trained model may decode only unsafe throws: then the refusal is reported
+    // with its reason and nothing executes.
+    if throw.get("error").is_some() {
+        assert_eq!(throw["error"]["kind"], "unsafe", "{throw}");
+        assert!(throw["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("safety check"));
+    } else {
+        for key in [
+            "landing",
+            "target",
+            "error_m",
+            "success",
+            "backend",
+            "seed",
+            "method",
+            "resamples",
+        ] {
+            assert!(throw.get(key).is_some(), "missing {key}: {throw}");
+        }
+        assert_eq!(throw["method"], "dammp");
+    }
+    let planned = dammp(
+        data,
+        &[
+            "throw",
+            "--method",
+            "planning",
+            "--r",
+            "1.8",
+            "--backend",
+            "kinematic",
+            "--drag",
+            "off",
+            "--seed",
+            "3",
+        ],
+    );
+    assert_eq!(planned["method"], "planning", "{planned}");
+    assert!(
+        planned["error_m"].as_f64().unwrap() < 0.01,
+        "kinematic planned throws land on target: {planned}"
+    );
+
+    let bad = dammp(
+        data,
+        &["throw", "--model", "nope", "--r", "1.8", "--backend", "sim"],
+    );
+    assert_eq!(bad["error"]["kind"], "not_found", "{bad}");
+    let bad_r = dammp(
+        data,
+        &["throw", "--model", "m", "--r", "NaN", "--backend", "sim"],
+    );
+    assert_eq!(bad_r["error"]["kind"], "invalid_input", "{bad_r}");
+}
