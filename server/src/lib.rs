@@ -1,11 +1,12 @@
 //! The DA-MMP workbench behind the `dammp` binary.
 //!
-//! Domain modules (kinematics, planning, and with later stages simulation and learning)
+//! Domain modules (kinematics, planning, simulation, safety, motion, learning)
 //! never import the command-line, HTTP or job layers; `store` holds plain records.
 
 pub mod cli;
 pub mod config;
 pub mod kinematics;
+pub mod learning;
 pub mod motion;
 pub mod planning;
 pub mod safety;
