@@ -6,6 +6,7 @@ mod bench_plan;
 mod datasets;
 mod execute;
 mod export;
+mod import;
 mod learn;
 mod output;
 mod plan;
@@ -42,6 +43,10 @@ pub enum Command {
     },
     /// Write a stored throw as a `dammp.joint_trajectory.v1` JSON file.
     ExportTrajectory(export::ExportArgs),
+    /// Store the landing a camera measured for an exported throw run on a real arm.
+    ImportLanding(import::ImportArgs),
+    /// List the trials of a trial set (executed throws with their measured landings).
+    Trials { name: String },
     /// Plan a dataset of throws (resumes an interrupted one).
     Plan(plan::PlanArgs),
     /// List the datasets of planned throws.
@@ -106,6 +111,8 @@ pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
         Command::ExportTrajectory(args) => export::run(&cli.data, args),
+        Command::ImportLanding(args) => import::run(&cli.data, args),
+        Command::Trials { name } => import::list_trials(&cli.data, &name),
         Command::Plan(args) => plan::run(&cli.data, cli.json, args),
         Command::Datasets => datasets::list(&cli.data),
         Command::Dataset { command } => datasets::run(&cli.data, command),
