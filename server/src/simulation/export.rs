@@ -39,8 +39,6 @@ pub const FORMAT_V1: &str = "dammp.joint_trajectory.v1";
 pub const ROBOT_URDF: &str = "assets/robots/a1/a1.urdf";
 /// Velocity accepted as rest at both ends, rad/s.
 const REST_TOLERANCE: f64 = 1e-6;
-/// Slack on the limit checks (rounding of planned values), relative.
-const LIMIT_SLACK: f64 = 1e-6;
 
 /// A pose in the exchange format.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -149,15 +147,10 @@ pub enum ExportError {
         joint: usize,
         velocity: f64,
     },
-    #[error("step {step}, joint {joint}: {quantity} {value:.6} outside [{lower:.6}, {upper:.6}]")]
-    Limit {
-        step: usize,
-        joint: usize,
-        quantity: &'static str,
-        value: f64,
-        lower: f64,
-        upper: f64,
-    },
+    /// A joint position, velocity or acceleration limit is broken (the project's
+    /// safety check, `crate::safety`).
+    #[error("{0}")]
+    Limit(#[from] crate::safety::SafetyViolation),
 }
 
 fn mismatch(field: &'static str, found: impl ToString, expected: impl ToString) -> ExportError {
@@ -344,41 +337,8 @@ impl ExportedThrow {
     }
 
     fn validate_limits(&self, robot: &Robot, scene: &SceneConfig) -> Result<(), ExportError> {
-        let (lo, hi) = robot.position_limits();
-        let vmax = robot.velocity_limits();
-        let amax = scene.robot.acceleration_limits;
-        let check = |step, joint, quantity, value: f64, lower: f64, upper: f64| {
-            let slack = LIMIT_SLACK * upper.abs().max(lower.abs()).max(1.0);
-            if value < lower - slack || value > upper + slack {
-                Err(ExportError::Limit {
-                    step,
-                    joint,
-                    quantity,
-                    value,
-                    lower,
-                    upper,
-                })
-            } else {
-                Ok(())
-            }
-        };
-        for k in 0..self.positions.len() {
-            for j in 0..DOF {
-                check(k, j, "position (rad)", self.positions[k][j], lo[j], hi[j])?;
-                check(
-                    k,
-                    j,
-                    "velocity (rad/s)",
-                    self.velocities[k][j],
-                    -vmax[j],
-                    vmax[j],
-                )?;
-                if k > 0 {
-                    let a = (self.velocities[k][j] - self.velocities[k - 1][j]) * self.rate_hz;
-                    check(k, j, "acceleration (rad/s^2)", a, -amax[j], amax[j])?;
-                }
-            }
-        }
+        let trajectory = self.to_request().trajectory;
+        crate::safety::check_trajectory(robot, scene, None, 1, None, &trajectory)?;
         Ok(())
     }
 }

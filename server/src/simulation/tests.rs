@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use super::test_throws::{build_throws, BuiltThrow};
 use super::*;
 use crate::config::Setup;
+use crate::safety::SafetyViolation;
 
 pub(crate) fn setup() -> &'static Setup {
     static SETUP: OnceLock<Setup> = OnceLock::new();
@@ -402,19 +403,19 @@ fn export_refuses_bad_files_with_the_reason() {
     e.positions[10][1] = 3.2;
     assert!(matches!(
         refused(&e),
-        ExportError::Limit {
+        ExportError::Limit(SafetyViolation::Position {
             step: 10,
             joint: 1,
             ..
-        }
+        })
     ));
     // A velocity jump of 0.1 rad/s in one step is 24 rad/s^2 > 12.5.
     let mut e = good.clone();
     let k = e.release_step / 2;
     e.velocities[k][0] += 0.1;
     match refused(&e) {
-        ExportError::Limit { quantity, step, .. } => {
-            assert!(quantity.starts_with("acceleration") && step == k)
+        ExportError::Limit(SafetyViolation::Acceleration { step, joint: 0, .. }) => {
+            assert_eq!(step, k)
         }
         other => panic!("{other:?}"),
     }
