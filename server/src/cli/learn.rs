@@ -237,9 +237,8 @@ fn run_loop(
             None => format!("loss {:.3e}", r.train_loss),
         });
         if as_json && r.epoch.is_multiple_of(config.checkpoint_every) {
-            println!(
-                "{}",
-                json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss})
+            super::output::print_line(
+                json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss}),
             );
         }
         Ok(())

@@ -35,23 +35,27 @@ pub struct Report {
     pub text: String,
 }
 
+/// Writes one line to standard output. A reader that went away (`dammp ... | head`)
+/// is not an error of the command: the line is dropped.
+pub fn print_line(line: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout().lock(), "{line}");
+}
+
 /// Prints a result or an error and returns the exit code.
 pub fn emit(result: Result<Report, CliError>, as_json: bool) -> i32 {
     match result {
         Ok(report) => {
             if as_json {
-                println!("{}", report.json);
+                print_line(&report.json);
             } else {
-                println!("{}", report.text.trim_end());
+                print_line(report.text.trim_end());
             }
             0
         }
         Err(e) => {
             if as_json {
-                println!(
-                    "{}",
-                    json!({"error": {"kind": e.kind, "message": e.message}})
-                );
+                print_line(json!({"error": {"kind": e.kind, "message": e.message}}));
             } else {
                 eprintln!("error ({}): {}", e.kind, e.message);
             }

@@ -144,10 +144,9 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
                 .join(", ")
         ));
         if as_json {
-            println!(
-                "{}",
+            super::output::print_line(
                 json!({"event": "progress", "done": done.len() + added, "total": args.n,
-                       "throws_per_s": added as f64 / start.elapsed().as_secs_f64()})
+                       "throws_per_s": added as f64 / start.elapsed().as_secs_f64()}),
             );
         }
     }
