@@ -59,6 +59,9 @@ fn killed_plan_resumes_to_exactly_n_identical_throws() {
         .unwrap();
     let start = Instant::now();
     while accepted("resumed", data) < 12 {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("dammp plan exited early with {status}");
+        }
         assert!(
             start.elapsed() < Duration::from_secs(20),
             "no progress: {:?}",

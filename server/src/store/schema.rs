@@ -86,13 +86,61 @@ const MIGRATIONS: &[&str] = &[
     );",
 ];
 
+/// Brings the schema up to date. Safe when several processes open a new database at
+/// once: each step takes the write lock first (`BEGIN IMMEDIATE`, waiting through the
+/// busy timeout) and re-reads the version under it, so a step runs exactly once.
 pub fn migrate(conn: &Connection) -> rusqlite::Result<()> {
-    let version: usize = conn.query_row("PRAGMA user_version", [], |r| r.get(0))?;
-    for (i, sql) in MIGRATIONS.iter().enumerate().skip(version) {
-        let tx = conn.unchecked_transaction()?;
-        tx.execute_batch(sql)?;
-        tx.pragma_update(None, "user_version", i + 1)?;
-        tx.commit()?;
+    for (i, sql) in MIGRATIONS.iter().enumerate() {
+        let current: usize = conn.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+        if current > i {
+            continue;
+        }
+        conn.execute_batch("BEGIN IMMEDIATE")?;
+        let step = || -> rusqlite::Result<()> {
+            let version: usize = conn.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+            if version <= i {
+                conn.execute_batch(sql)?;
+                conn.pragma_update(None, "user_version", i + 1)?;
+            }
+            Ok(())
+        };
+        match step() {
+            Ok(()) => conn.execute_batch("COMMIT")?,
+            Err(e) => {
+                let _ = conn.execute_batch("ROLLBACK");
+                return Err(e);
+            }
+        }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn concurrent_openers_migrate_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("db.sqlite");
+        let handles: Vec<_> = (0..4)
+            .map(|_| {
+                let path = path.clone();
+                std::thread::spawn(move || {
+                    let conn = Connection::open(&path).unwrap();
+                    conn.busy_timeout(std::time::Duration::from_secs(10))
+                        .unwrap();
+                    migrate(&conn)
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join().unwrap().unwrap();
+        }
+        let conn = Connection::open(&path).unwrap();
+        let v: usize = conn
+            .query_row("PRAGMA user_version", [], |r| r.get(0))
+            .unwrap();
+        assert_eq!(v, MIGRATIONS.len());
+    }
 }
