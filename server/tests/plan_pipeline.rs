@@ -9,7 +9,7 @@ use dammp_server::planning::{
 };
 use dammp_server::safety::check_trajectory;
 use dammp_server::simulation::{
-    Drag, ExecutionBackend, KinematicBackend, SimBackend, SimConfig, SimStability,
+    Drag, ExecutionBackend, KinematicBackend, SimBackend, SimStability,
 };
 use dammp_shared::task::{ballistic_crossing, landing_error};
 
@@ -21,11 +21,7 @@ fn plan(
     stability: bool,
 ) -> Vec<PlannedThrow> {
     let collision = CollisionModel::new(setup, &CollisionConfig::default()).unwrap();
-    let sim = SimBackend::new(
-        setup.scene.clone(),
-        setup.robot.clone(),
-        SimConfig::load(&setup.assets_dir).unwrap(),
-    );
+    let sim = SimBackend::from_setup(setup).unwrap();
     let check = SimStability { backend: &sim };
     let mut config = PipelineConfig::default();
     config.stability.enabled = stability;
@@ -91,11 +87,7 @@ fn planned_throws_land_in_sim_without_drag_and_short_with_drag() {
     let setup = Setup::load_default().unwrap();
     let range = TargetRange::new(1.5, 2.0, 0.0).unwrap();
     let throws = plan(&setup, 20, 5, range, true);
-    let sim = SimBackend::new(
-        setup.scene.clone(),
-        setup.robot.clone(),
-        SimConfig::load(&setup.assets_dir).unwrap(),
-    );
+    let sim = SimBackend::from_setup(&setup).unwrap();
     let radius = setup.scene.success_radius_m();
     let (mut hits, mut shortfalls) = (0, Vec::new());
     for t in &throws {

@@ -10,11 +10,8 @@ use serde_json::json;
 
 use super::output::{CliError, Report};
 use crate::config::Setup;
-use crate::planning::{
-    CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, StageSeconds,
-    TargetRange,
-};
-use crate::simulation::{SimBackend, SimConfig, SimStability};
+use crate::planning::{PipelineConfig, PlannedThrow, Planner, StageSeconds, TargetRange};
+use crate::simulation::SimStability;
 
 #[derive(Debug, Args)]
 pub struct BenchPlanArgs {
@@ -43,13 +40,7 @@ pub fn run(args: BenchPlanArgs) -> Result<Report, CliError> {
     let range = TargetRange::new(args.r_min, args.r_max, 0.0)
         .map_err(|e| CliError::invalid(e.to_string()))?;
     let setup = Setup::load_default()?;
-    let collision =
-        CollisionModel::new(&setup, &CollisionConfig::default()).map_err(config_error)?;
-    let sim = SimBackend::new(
-        setup.scene.clone(),
-        setup.robot.clone(),
-        SimConfig::load(&setup.assets_dir).map_err(config_error)?,
-    );
+    let (collision, sim) = super::throw::planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let mut config = PipelineConfig::default();
     config.stability.enabled = !args.no_stability_filter;

@@ -16,10 +16,8 @@ use serde_json::json;
 
 use super::output::{CliError, Report};
 use crate::config::Setup;
-use crate::planning::{
-    CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, TargetRange,
-};
-use crate::simulation::{SimBackend, SimConfig, SimStability};
+use crate::planning::{PipelineConfig, PlannedThrow, Planner, TargetRange};
+use crate::simulation::SimStability;
 use crate::store::{Store, StoredThrow};
 
 #[derive(Debug, Args)]
@@ -82,13 +80,7 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
     let setup = Setup::load_default()?;
     let mut config = PipelineConfig::default();
     config.stability.enabled = !args.no_stability_filter;
-    let collision = CollisionModel::new(&setup, &CollisionConfig::default())
-        .map_err(|e| CliError::new("config", e.to_string()))?;
-    let sim = SimBackend::new(
-        setup.scene.clone(),
-        setup.robot.clone(),
-        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?,
-    );
+    let (collision, sim) = super::throw::planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
         .map_err(|e| CliError::new("config", e.to_string()))?;

@@ -29,7 +29,7 @@ use crate::learning::{LatentPolicy, Normalizer, VelocityNet};
 use crate::planning::{
     with_tail, CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
 };
-use crate::simulation::{Drag, Execution, SimBackend, SimConfig, SimStability, ThrowRequest};
+use crate::simulation::{Drag, Execution, SimBackend, SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
 
 #[derive(Debug, Args)]
@@ -97,15 +97,13 @@ fn drag_name(d: DragArg) -> &'static str {
     }
 }
 
-fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
+/// The collision model and the `sim` backend (for the stability filter) a
+/// [`Planner`] borrows.
+pub(super) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
     let collision = CollisionModel::new(setup, &CollisionConfig::default())
         .map_err(|e| CliError::new("config", e.to_string()))?;
-    let config =
-        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?;
-    Ok((
-        collision,
-        SimBackend::new(setup.scene.clone(), setup.robot.clone(), config),
-    ))
+    let sim = SimBackend::from_setup(setup).map_err(|e| CliError::new("config", e.to_string()))?;
+    Ok((collision, sim))
 }
 
 /// `dammp collect`.

@@ -83,6 +83,12 @@ pub struct SimBackend {
 }
 
 impl SimBackend {
+    /// The backend for a loaded set-up, with `sim.toml` from its assets directory.
+    pub fn from_setup(setup: &crate::config::Setup) -> Result<Self, super::SimConfigError> {
+        let config = SimConfig::load(&setup.assets_dir)?;
+        Ok(Self::new(setup.scene.clone(), setup.robot.clone(), config))
+    }
+
     pub fn new(scene: SceneConfig, robot: Robot, config: SimConfig) -> Self {
         Self {
             scene,

@@ -6,7 +6,7 @@ use rusqlite::{params, OptionalExtension};
 use serde::Serialize;
 use serde_json::Value;
 
-use super::{decode_f64s, encode_f64s, Store, StoreError};
+use super::{check_same_settings, decode_f64s, encode_f64s, Store, StoreError};
 
 /// A dataset's identity and progress.
 #[derive(Debug, Clone, Serialize)]
@@ -68,12 +68,7 @@ impl Store {
             Err(e) => return Err(e),
         };
         if let Some(info) = existing {
-            if info.settings != *settings {
-                return Err(StoreError::SettingsMismatch {
-                    name: name.to_string(),
-                    reason: format!("stored {} vs requested {}", info.settings, settings),
-                });
-            }
+            check_same_settings(name, &info.settings, settings)?;
             if info.target_count != target_count {
                 self.conn().execute(
                     "UPDATE datasets SET target_count = ?1 WHERE name = ?2",

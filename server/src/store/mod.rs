@@ -33,7 +33,7 @@ pub enum StoreError {
     Sql(#[from] rusqlite::Error),
     #[error("no dataset named `{0}`")]
     UnknownDataset(String),
-    #[error("dataset `{name}` exists with different settings: {reason}")]
+    #[error("`{name}` exists with different settings: {reason}")]
     SettingsMismatch { name: String, reason: String },
     #[error("dataset `{name}` has no throw with index {index}")]
     UnknownThrow { name: String, index: usize },
@@ -76,6 +76,22 @@ impl Store {
     pub(crate) fn conn_mut(&mut self) -> &mut Connection {
         &mut self.conn
     }
+}
+
+/// Refuses to resume a stored record (dataset, trial set) under settings other than
+/// the ones it was created with.
+pub(crate) fn check_same_settings(
+    name: &str,
+    stored: &serde_json::Value,
+    requested: &serde_json::Value,
+) -> Result<(), StoreError> {
+    if stored == requested {
+        return Ok(());
+    }
+    Err(StoreError::SettingsMismatch {
+        name: name.to_string(),
+        reason: format!("stored {stored} vs requested {requested}"),
+    })
 }
 
 /// Encodes floats as little-endian bytes (compact and exact).

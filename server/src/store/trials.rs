@@ -7,7 +7,7 @@ use rusqlite::{params, OptionalExtension};
 use serde::Serialize;
 use serde_json::Value;
 
-use super::{decode_f64s, encode_f64s, Store, StoreError};
+use super::{check_same_settings, decode_f64s, encode_f64s, Store, StoreError};
 
 /// A trial set's identity and progress.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -47,12 +47,7 @@ impl Store {
         target_count: usize,
     ) -> Result<TrialSetInfo, StoreError> {
         if let Some(info) = self.trial_set(name)? {
-            if info.settings != *settings {
-                return Err(StoreError::SettingsMismatch {
-                    name: name.to_string(),
-                    reason: format!("stored {} vs requested {}", info.settings, settings),
-                });
-            }
+            check_same_settings(name, &info.settings, settings)?;
             self.conn().execute(
                 "UPDATE trial_sets SET target_count = ?1 WHERE name = ?2",
                 params![target_count as i64, name],
