@@ -22,6 +22,7 @@ use crate::learning::{
     FlowConfig, FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig,
     TrainConfig, VelocityNet,
 };
+use crate::learning::training::PlateauDecay;
 use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
 
 /// Scale of a training run.
@@ -45,15 +46,21 @@ pub struct AeSettings {
 
 impl AeSettings {
     /// paper: [256, 512, 256], d_z 64, Adam lr 1e-4 wd 1e-5, batch 256, up to 30 000
-    /// epochs; patience 300 epochs (the paper gives none). quick: the same network with
-    /// lr 1e-3 and at most 400 epochs, patience 50.
+    /// epochs; patience 300 epochs (the paper gives none), the rate halved after 100
+    /// epochs without a better held-out loss (down to 1e-6). quick: the same network
+    /// with lr 1e-3 and at most 400 epochs, patience 50, halving after 20. Both add the
+    /// linear path started at the principal axes (`AutoencoderConfig::linear_skip`;
+    /// `--plain` trains the paper's plain MLP).
     pub fn preset(preset: Preset, seed: u64) -> Self {
-        let (max_epochs, lr, patience) = match preset {
-            Preset::Paper => (30_000, 1e-4, 300),
-            Preset::Quick => (400, 1e-3, 50),
+        let (max_epochs, lr, patience, decay_patience) = match preset {
+            Preset::Paper => (30_000, 1e-4, 300, 100),
+            Preset::Quick => (400, 1e-3, 50, 20),
         };
         Self {
-            autoencoder: AutoencoderConfig::default(),
+            autoencoder: AutoencoderConfig {
+                linear_skip: true,
+                ..AutoencoderConfig::default()
+            },
             training: TrainConfig {
                 max_epochs,
                 batch_size: 256,
@@ -61,6 +68,11 @@ impl AeSettings {
                 patience: Some(patience),
                 checkpoint_every: 10,
                 seed,
+                lr_decay: Some(PlateauDecay {
+                    factor: 0.5,
+                    patience: decay_patience,
+                    min_lr: 1e-6,
+                }),
             },
             val_fraction: 0.1,
         }
@@ -96,6 +108,7 @@ impl FlowSettings {
                 patience: None,
                 checkpoint_every: 100,
                 seed,
+                lr_decay: None,
             },
             sampler: SamplerConfig::default(),
         }
@@ -120,6 +133,12 @@ pub struct TrainAeArgs {
     /// Override the preset's epoch budget.
     #[arg(long)]
     pub max_epochs: Option<usize>,
+    /// Override the preset's initial learning rate.
+    #[arg(long)]
+    pub lr: Option<f64>,
+    /// The paper's plain MLP autoencoder (no linear path started at the principal axes).
+    #[arg(long)]
+    pub plain: bool,
     /// End this run after N epochs (resume later with the same command).
     #[arg(long)]
     pub stop_after: Option<usize>,
@@ -255,6 +274,12 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
     if let Some(n) = args.max_epochs {
         settings.training.max_epochs = n;
     }
+    if let Some(lr) = args.lr {
+        settings.training.adam.lr = lr;
+    }
+    if args.plain {
+        settings.autoencoder.linear_skip = false;
+    }
     let mut store = Store::open(data).map_err(store_err)?;
     let info = store.dataset(&args.dataset).map_err(|e| match e {
         StoreError::UnknownDataset(_) => CliError::new("not_found", e.to_string()),
@@ -295,6 +320,10 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
         .map_err(store_err)?;
     let ae = Autoencoder::new(&settings.autoencoder, args.seed, DType::F32).map_err(learn_err)?;
     let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows).map_err(learn_err)?;
+    if settings.autoencoder.linear_skip {
+        ae.init_principal_axes(&objective.train)
+            .map_err(learn_err)?;
+    }
     let dir = CheckpointDir(model_dir(data, &args.model).join("autoencoder"));
     let out = run_loop(
         &mut store,

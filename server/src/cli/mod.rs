@@ -4,6 +4,8 @@
 mod bench_learn;
 mod bench_plan;
 mod datasets;
+mod eval_ae;
+mod evaluate;
 mod execute;
 mod export;
 mod import;
@@ -104,6 +106,10 @@ pub enum Command {
     Throw(throw::ThrowArgs),
     /// Timings of autoencoder training, flow training and sampling (candle CPU).
     BenchLearn(bench_learn::BenchLearnArgs),
+    /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
+    EvalAe(eval_ae::EvalAeArgs),
+    /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
+    Evaluate(evaluate::EvaluateArgs),
 }
 
 /// Runs a parsed command line and returns the process exit code.
@@ -135,6 +141,8 @@ pub fn run(cli: Cli) -> i32 {
         Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
         Command::Throw(args) => throw::throw(&cli.data, args),
         Command::BenchLearn(args) => bench_learn::run(args),
+        Command::EvalAe(args) => eval_ae::run(&cli.data, args),
+        Command::Evaluate(args) => evaluate::run(&cli.data, args),
     };
     output::emit(result, cli.json)
 }

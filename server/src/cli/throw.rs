@@ -90,7 +90,7 @@ pub struct ThrowArgs {
     pub step_size: Option<f64>,
 }
 
-fn drag_name(d: DragArg) -> &'static str {
+pub(super) fn drag_name(d: DragArg) -> &'static str {
     match d {
         DragArg::On => "on",
         DragArg::Off => "off",
@@ -230,6 +230,8 @@ pub fn load_policy(
 /// The outcome of a DA-MMP throw before execution.
 pub struct SampledThrow {
     pub request: ThrowRequest,
+    /// The accepted candidate's 193 decoded VMP parameters.
+    pub params: Vec<f64>,
     /// Candidates refused by the safety check before the accepted one.
     pub resamples: usize,
     pub refusals: Vec<String>,
@@ -282,6 +284,7 @@ pub fn sample_safe_throw(
                         release_step: release,
                         target,
                     },
+                    params: params.to_vec(),
                     resamples: k,
                     refusals,
                 })

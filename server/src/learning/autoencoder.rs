@@ -5,11 +5,22 @@
 //! Encoder layers are `input, hidden..., latent`; the decoder mirrors them. LeakyReLU
 //! follows every layer except the encoder's and decoder's last, so the latent space and
 //! the reconstruction are unbounded.
+//!
+//! With `linear_skip` each half also has a bias-free linear path beside its MLP:
+//! z = A p + MLP_enc(p) and p̂ = B z + MLP_dec(z). [`Autoencoder::init_principal_axes`]
+//! sets A to the top d_z principal axes of the training rows (B = Aᵀ) and zeroes the
+//! last layer of both MLPs, so training starts from the best linear autoencoder (PCA)
+//! and the MLPs learn the nonlinear remainder. Planned throws lie close to a linear
+//! subspace (64 principal axes leave a normalized RMSE of about 0.003 on 9k throws),
+//! which a plain MLP started from random weights approaches only after very long
+//! training; the skip keeps the paper's layer sizes, optimizer and latent width.
 
 use std::path::Path;
 
 use candle_core::{DType, Device, Tensor};
 use serde::{Deserialize, Serialize};
+
+use candle_nn::{Linear, Module};
 
 use super::mlp::{Activation, Mlp, ParamSet};
 use super::LearningError;
@@ -25,6 +36,10 @@ pub struct AutoencoderConfig {
     pub latent_dim: usize,
     /// LeakyReLU negative slope (PyTorch's default, 0.01).
     pub leaky_slope: f64,
+    /// Linear paths beside the MLPs (see the module documentation); false is the
+    /// paper's plain network.
+    #[serde(default)]
+    pub linear_skip: bool,
 }
 
 impl Default for AutoencoderConfig {
@@ -35,6 +50,32 @@ impl Default for AutoencoderConfig {
             hidden: vec![256, 512, 256],
             latent_dim: 64,
             leaky_slope: 0.01,
+            linear_skip: false,
+        }
+    }
+}
+
+/// One half of the autoencoder: an MLP with an optional bias-free linear path.
+#[derive(Debug, Clone)]
+pub struct Coder {
+    mlp: Mlp,
+    skip: Option<Linear>,
+}
+
+impl Coder {
+    pub fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        let y = self.mlp.forward(x)?;
+        match &self.skip {
+            Some(l) => y + l.forward(x)?,
+            None => Ok(y),
+        }
+    }
+
+    /// The same map on detached weights (no autograd graph).
+    pub fn detached(&self) -> Self {
+        Self {
+            mlp: self.mlp.detached(),
+            skip: self.skip.as_ref().map(|l| Linear::new(l.weight().detach(), None)),
         }
     }
 }
@@ -43,8 +84,8 @@ impl Default for AutoencoderConfig {
 pub struct Autoencoder {
     pub config: AutoencoderConfig,
     pub params: ParamSet,
-    encoder: Mlp,
-    decoder: Mlp,
+    encoder: Coder,
+    decoder: Coder,
 }
 
 impl Autoencoder {
@@ -65,6 +106,20 @@ impl Autoencoder {
         let dec_dims: Vec<usize> = enc_dims.iter().rev().copied().collect();
         let encoder = Mlp::new(&mut params, "encoder", &enc_dims, act)?;
         let decoder = Mlp::new(&mut params, "decoder", &dec_dims, act)?;
+        let (encoder, decoder) = if config.linear_skip {
+            let (d, k) = (config.input_dim, config.latent_dim);
+            let a = params.linear_weight("encoder.skip.weight", k, d)?;
+            let b = params.linear_weight("decoder.skip.weight", d, k)?;
+            (
+                Coder { mlp: encoder, skip: Some(a) },
+                Coder { mlp: decoder, skip: Some(b) },
+            )
+        } else {
+            (
+                Coder { mlp: encoder, skip: None },
+                Coder { mlp: decoder, skip: None },
+            )
+        };
         Ok(Self {
             config: config.clone(),
             params,
@@ -98,9 +153,57 @@ impl Autoencoder {
     }
 
     /// Encoder and decoder on detached weights, for evaluation without a graph.
-    pub fn inference(&self) -> (Mlp, Mlp) {
+    pub fn inference(&self) -> (Coder, Coder) {
         (self.encoder.detached(), self.decoder.detached())
     }
+
+    /// Starts a `linear_skip` autoencoder at the principal-component projection of
+    /// `train` (normalized rows, n x input_dim, zero mean by construction): A = top
+    /// d_z eigenvectors of the covariance as rows, B = Aᵀ, and the last layer of both
+    /// MLPs zero, so reconstruct(p) = AᵀA p. Deterministic in the data.
+    pub fn init_principal_axes(&self, train: &Tensor) -> Result<(), LearningError> {
+        if !self.config.linear_skip {
+            return Err(LearningError::Architecture(
+                "principal-axis start needs linear_skip".into(),
+            ));
+        }
+        let axes = principal_axes(train, self.config.latent_dim)?;
+        let (d, k) = (self.config.input_dim, self.config.latent_dim);
+        let dt = self.params.dtype;
+        let a = Tensor::from_vec(axes, (k, d), &Device::Cpu)?.to_dtype(dt)?;
+        self.params.set("encoder.skip.weight", &a)?;
+        self.params.set("decoder.skip.weight", &a.t()?.contiguous()?)?;
+        let last = self.config.hidden.len();
+        for half in ["encoder", "decoder"] {
+            for part in ["weight", "bias"] {
+                let name = format!("{half}.l{last}.{part}");
+                let zero = self.params.get(&name)?.as_tensor().zeros_like()?;
+                self.params.set(&name, &zero)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The top `k` eigenvectors (row-major, k x d, by decreasing eigenvalue) of XᵀX / n for
+/// the rows of `x` (n x d), computed in f64.
+pub fn principal_axes(x: &Tensor, k: usize) -> Result<Vec<f64>, LearningError> {
+    let (n, d) = x.dims2()?;
+    if n == 0 || k > d {
+        return Err(LearningError::Architecture(format!(
+            "{k} principal axes of {n} rows of width {d}"
+        )));
+    }
+    let x = x.to_dtype(DType::F64)?;
+    let cov: Vec<f64> = (x.t()?.matmul(&x)? / n as f64)?.flatten_all()?.to_vec1()?;
+    let eig = nalgebra::SymmetricEigen::new(nalgebra::DMatrix::from_row_slice(d, d, &cov));
+    let mut order: Vec<usize> = (0..d).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
+    let mut out = Vec::with_capacity(k * d);
+    for &i in &order[..k] {
+        out.extend(eig.eigenvectors.column(i).iter());
+    }
+    Ok(out)
 }
 
 /// Rows of normalized values as an (n x width) f32 tensor.

@@ -144,3 +144,50 @@ impl ReconstructionMetrics {
         })
     }
 }
+
+/// Phase samples of the smoothness metric (paper eq. for MSSD: N_eval = 100).
+pub const MSSD_SAMPLES: usize = 100;
+
+/// Mean squared second derivative of the joint path over the phase (paper Table III):
+/// q is sampled at N = [`MSSD_SAMPLES`] uniform phases s_i in [0, 1], q''(s_i) is the
+/// central second difference with Δs = 1 / (N - 1), and the result is
+/// Σ_i ||q''(s_i)||² / (D (N - 2)) over the N - 2 interior points, D = 6 joints
+/// (rad² per unit phase⁴). Parameters that do not form a valid VMP vector are an error.
+pub fn mssd(params: &[f64], rate_hz: f64) -> Result<f64, LearningError> {
+    let vmp = dammp_shared::vmp::VmpParams::from_slice(params)
+        .map_err(|e| LearningError::Setting(format!("parameter vector: {e}")))?;
+    let basis = dammp_shared::vmp::Basis::default();
+    let n = MSSD_SAMPLES;
+    let ds = 1.0 / (n - 1) as f64;
+    let q: Vec<_> = (0..n)
+        .map(|i| vmp.position_at(&basis, i as f64 * ds, rate_hz))
+        .collect();
+    let dof = q[0].len();
+    let mut sum = 0.0;
+    for i in 1..n - 1 {
+        for j in 0..dof {
+            let d2 = (q[i + 1][j] - 2.0 * q[i][j] + q[i - 1][j]) / (ds * ds);
+            sum += d2 * d2;
+        }
+    }
+    Ok(sum / (dof * (n - 2)) as f64)
+}
+
+/// Reconstructs `rows` (raw parameter vectors) through the autoencoder and returns the
+/// raw reconstructions.
+pub fn reconstruct_rows(
+    ae: &Autoencoder,
+    norm: &Normalizer,
+    rows: &[Vec<f64>],
+) -> Result<Vec<Vec<f64>>, LearningError> {
+    if rows.is_empty() {
+        return Err(LearningError::EmptyData);
+    }
+    let x = rows_tensor(norm.normalize_rows(rows)?, norm.width())?;
+    let (enc, dec) = ae.inference();
+    let rec: Vec<Vec<f32>> = dec
+        .forward(&enc.forward(&x)?)?
+        .to_dtype(candle_core::DType::F32)?
+        .to_vec2()?;
+    rec.iter().map(|r| norm.denormalize(r)).collect()
+}

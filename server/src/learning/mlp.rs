@@ -76,6 +76,41 @@ impl ParamSet {
         &self.vars
     }
 
+    /// A new bias-free layer `fan_in -> fan_out` named `name`, initialised like
+    /// `nn.Linear(bias=False)` (uniform in ±1/sqrt(fan_in)).
+    pub fn linear_weight(
+        &mut self,
+        name: &str,
+        fan_out: usize,
+        fan_in: usize,
+    ) -> Result<Linear, LearningError> {
+        let bound = 1.0 / (fan_in as f64).sqrt();
+        let w = self.uniform(name.to_string(), &[fan_out, fan_in], bound)?;
+        Ok(Linear::new(w.as_tensor().clone(), None))
+    }
+
+    /// The variable called `name`.
+    pub fn get(&self, name: &str) -> Result<&Var, LearningError> {
+        self.vars
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
+            .ok_or_else(|| LearningError::Architecture(format!("no variable named {name}")))
+    }
+
+    /// Overwrites the variable called `name` (same shape).
+    pub fn set(&self, name: &str, value: &Tensor) -> Result<(), LearningError> {
+        let var = self.get(name)?;
+        if var.dims() != value.dims() {
+            return Err(LearningError::Architecture(format!(
+                "{name} has shape {:?}, got {:?}",
+                var.dims(),
+                value.dims()
+            )));
+        }
+        Ok(var.set(&value.to_dtype(self.dtype)?)?)
+    }
+
     /// Total number of scalars.
     pub fn len_scalars(&self) -> usize {
         self.vars.iter().map(|(_, v)| v.elem_count()).sum()

@@ -64,3 +64,5 @@ pub enum LearningError {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_manifold;

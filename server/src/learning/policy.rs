@@ -11,7 +11,7 @@
 use candle_core::{Device, Tensor};
 use rand_chacha::ChaCha8Rng;
 
-use super::autoencoder::{rows_tensor, Autoencoder};
+use super::autoencoder::{rows_tensor, Autoencoder, Coder};
 use super::flow::{GuidedSampler, SamplerConfig, VelocityNet};
 use super::normalization::Normalizer;
 use super::training::Objective;
@@ -101,7 +101,7 @@ pub struct LatentPolicy {
     pub z_norm: Normalizer,
     pub c_norm: Normalizer,
     pub sampler: SamplerConfig,
-    decoder: Mlp,
+    decoder: Coder,
     velocity: Mlp,
     latent_dim: usize,
 }

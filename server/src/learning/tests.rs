@@ -35,6 +35,7 @@ fn small_ae_config() -> AutoencoderConfig {
         hidden: vec![32],
         latent_dim: 2,
         leaky_slope: 0.01,
+        linear_skip: false,
     }
 }
 
@@ -46,6 +47,7 @@ fn quick_train(lr: f64, epochs: usize, batch: usize) -> TrainConfig {
         patience: None,
         checkpoint_every: 1000,
         seed: 3,
+        lr_decay: None,
     }
 }
 
@@ -141,6 +143,7 @@ fn save_then_load_gives_bit_identical_outputs() {
         hidden: vec![64, 128, 64],
         latent_dim: 16,
         leaky_slope: 0.01,
+        linear_skip: true,
     };
     let ae = Autoencoder::new(&config, 5, DType::F32).unwrap();
     let dir = tmp_dir("ae-save");

@@ -39,6 +39,19 @@ pub struct TrainConfig {
     pub checkpoint_every: usize,
     /// Seed of the shuffles and the noise (the weights have their own seed).
     pub seed: u64,
+    /// Learning-rate reduction when the held-out loss stalls (None: constant rate).
+    #[serde(default)]
+    pub lr_decay: Option<PlateauDecay>,
+}
+
+/// Multiplies the learning rate by `factor` after `patience` epochs without a better
+/// held-out loss, down to `min_lr` (PyTorch's `ReduceLROnPlateau` in "min" mode with a
+/// zero threshold). The stall counter restarts after every reduction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlateauDecay {
+    pub factor: f64,
+    pub patience: usize,
+    pub min_lr: f64,
 }
 
 /// One finished epoch.
@@ -50,6 +63,8 @@ pub struct EpochRecord {
     pub train_loss: f64,
     pub val_loss: Option<f64>,
     pub seconds: f64,
+    /// Learning rate of the epoch.
+    pub lr: f64,
 }
 
 /// What `state.json` holds.
@@ -61,6 +76,12 @@ pub struct TrainState {
     pub best_epoch: usize,
     pub epochs_since_best: usize,
     pub stopped_early: bool,
+    /// Learning rate in use (None: the configured initial rate).
+    #[serde(default)]
+    pub lr: Option<f64>,
+    /// Epochs without a better held-out loss since the last rate reduction.
+    #[serde(default)]
+    pub epochs_since_decay: usize,
 }
 
 /// How a run ended.
@@ -166,6 +187,9 @@ pub fn train(
         params.load(&dir.weights())?;
         adam.load(params, &dir.adam(), state.steps)?;
     }
+    if let Some(lr) = state.lr {
+        adam.config.lr = lr;
+    }
     let resumed_from_epoch = state.epochs_done;
     let start = Instant::now();
     let mut epochs_run = 0;
@@ -180,10 +204,19 @@ pub fn train(
                 state.best_val = Some(val);
                 state.best_epoch = record.epoch;
                 state.epochs_since_best = 0;
+                state.epochs_since_decay = 0;
                 params.save(&dir.best())?;
             } else {
                 state.epochs_since_best += 1;
+                state.epochs_since_decay += 1;
             }
+            if let Some(decay) = config.lr_decay {
+                if state.epochs_since_decay >= decay.patience && adam.config.lr > decay.min_lr {
+                    adam.config.lr = (adam.config.lr * decay.factor).max(decay.min_lr);
+                    state.epochs_since_decay = 0;
+                }
+            }
+            state.lr = Some(adam.config.lr);
             if config
                 .patience
                 .is_some_and(|p| state.epochs_since_best >= p)
@@ -217,6 +250,14 @@ fn validate(config: &TrainConfig, rows: usize) -> Result<(), LearningError> {
             "batch size, checkpoint interval and epochs must be positive".into(),
         ));
     }
+    if let Some(d) = config.lr_decay {
+        if !(d.factor > 0.0 && d.factor < 1.0 && d.patience > 0 && d.min_lr >= 0.0) {
+            return Err(LearningError::Setting(format!(
+                "rate decay factor {} must be in (0, 1), patience {} positive, minimum {} >= 0",
+                d.factor, d.patience, d.min_lr
+            )));
+        }
+    }
     let a = config.adam;
     if !(a.lr > 0.0 && a.lr.is_finite() && a.weight_decay >= 0.0 && a.weight_decay.is_finite()) {
         return Err(LearningError::Setting(format!(
@@ -246,6 +287,7 @@ fn run_epoch(
         batches += 1;
     }
     let train_loss = sum / batches as f64;
+    let lr = adam.config.lr;
     if !train_loss.is_finite() {
         return Err(LearningError::Diverged { epoch });
     }
@@ -254,5 +296,6 @@ fn run_epoch(
         train_loss,
         val_loss: objective.validation_loss()?,
         seconds: t0.elapsed().as_secs_f64(),
+        lr,
     })
 }
