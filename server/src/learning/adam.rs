@@ -5,13 +5,14 @@
 //! With g = grad + wd theta, step t (from 1):
 //!   m = b1 m + (1 - b1) g,  v = b2 v + (1 - b2) g²,
 //!   theta -= lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps).
-//! The moments are plain tensors, saved with a checkpoint so a resumed run continues
-//! exactly where it stopped.
+//! The moments live in f64 buffers and each variable is updated in one fused loop
+//! (instead of a dozen whole-tensor operations with their allocations); they are saved
+//! with a checkpoint so a resumed run continues exactly where it stopped.
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use candle_core::{backprop::GradStore, Tensor};
+use candle_core::{backprop::GradStore, DType, Device, Tensor, WithDType};
 use serde::{Deserialize, Serialize};
 
 use super::mlp::{load_tensors, save_tensors, ParamSet};
@@ -42,29 +43,28 @@ impl AdamConfig {
     }
 }
 
-/// Optimizer state over a [`ParamSet`].
+/// Optimizer state over a [`ParamSet`]: the moments of every variable as flat f64
+/// buffers, updated in one fused pass per variable (read θ and g once, write θ once).
 pub struct Adam {
     pub config: AdamConfig,
     /// Steps taken so far.
     pub step: u64,
-    m: Vec<Tensor>,
-    v: Vec<Tensor>,
+    m: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
 }
 
 impl Adam {
     pub fn new(params: &ParamSet, config: AdamConfig) -> Result<Self, LearningError> {
-        let zeros = |_: ()| -> Result<Vec<Tensor>, LearningError> {
-            params
-                .vars()
-                .iter()
-                .map(|(_, v)| Ok(v.as_tensor().zeros_like()?))
-                .collect()
-        };
+        let zeros: Vec<Vec<f64>> = params
+            .vars()
+            .iter()
+            .map(|(_, v)| vec![0.0; v.elem_count()])
+            .collect();
         Ok(Self {
             config,
             step: 0,
-            m: zeros(())?,
-            v: zeros(())?,
+            m: zeros.clone(),
+            v: zeros,
         })
     }
 
@@ -74,36 +74,43 @@ impl Adam {
         self.step += 1;
         let c = self.config;
         let t = self.step as i32;
-        let bias1 = 1.0 - c.beta1.powi(t);
-        let bias2 = 1.0 - c.beta2.powi(t);
+        let rule = Rule {
+            c,
+            bias1: 1.0 - c.beta1.powi(t),
+            bias2: 1.0 - c.beta2.powi(t),
+        };
         for (i, (_, var)) in params.vars().iter().enumerate() {
             let theta = var.as_tensor();
-            let mut g = match grads.get(theta) {
-                Some(g) => g.clone(),
-                None => theta.zeros_like()?,
+            let grad = grads.get(theta);
+            let (m, v) = (&mut self.m[i], &mut self.v[i]);
+            let next = match theta.dtype() {
+                DType::F32 => rule.apply::<f32>(theta, grad, m, v)?,
+                DType::F64 => rule.apply::<f64>(theta, grad, m, v)?,
+                other => {
+                    return Err(LearningError::Setting(format!(
+                        "Adam supports f32 and f64 variables, not {other:?}"
+                    )))
+                }
             };
-            if c.weight_decay != 0.0 {
-                g = (g + theta.detach().affine(c.weight_decay, 0.0)?)?;
-            }
-            self.m[i] = (self.m[i].affine(c.beta1, 0.0)? + g.affine(1.0 - c.beta1, 0.0)?)?;
-            self.v[i] = (self.v[i].affine(c.beta2, 0.0)? + g.sqr()?.affine(1.0 - c.beta2, 0.0)?)?;
-            let denom = self.v[i]
-                .affine(1.0 / bias2, 0.0)?
-                .sqrt()?
-                .affine(1.0, c.eps)?;
-            let update = self.m[i].affine(c.lr / bias1, 0.0)?.div(&denom)?;
-            var.set(&theta.detach().sub(&update)?)?;
+            var.set(&next)?;
         }
         Ok(())
     }
 
-    /// Saves the moments (`m.NAME`, `v.NAME`); the step count goes in the caller's
+    /// Saves the moments (`m.NAME`, `v.NAME`, f64); the step count goes in the caller's
     /// checkpoint record.
     pub fn save(&self, params: &ParamSet, path: &Path) -> Result<(), LearningError> {
         let mut map = HashMap::new();
-        for (i, (name, _)) in params.vars().iter().enumerate() {
-            map.insert(format!("m.{name}"), self.m[i].clone());
-            map.insert(format!("v.{name}"), self.v[i].clone());
+        for (i, (name, var)) in params.vars().iter().enumerate() {
+            let shape = var.dims();
+            map.insert(
+                format!("m.{name}"),
+                Tensor::from_slice(&self.m[i], shape, &Device::Cpu)?,
+            );
+            map.insert(
+                format!("v.{name}"),
+                Tensor::from_slice(&self.v[i], shape, &Device::Cpu)?,
+            );
         }
         save_tensors(&map, path)
     }
@@ -127,7 +134,7 @@ impl Adam {
                         reason: format!("moment {prefix}.{name} has shape {:?}", t.dims()),
                     });
                 }
-                out.push(t.clone());
+                out.push(t.flatten_all()?.to_dtype(DType::F64)?.to_vec1::<f64>()?);
             }
         }
         self.m = m;
@@ -137,10 +144,48 @@ impl Adam {
     }
 }
 
+/// The update of one step, with its bias corrections.
+struct Rule {
+    c: AdamConfig,
+    bias1: f64,
+    bias2: f64,
+}
+
+impl Rule {
+    /// θ' from θ, its gradient (None: zero) and the moments, updating the moments.
+    fn apply<T: WithDType>(
+        &self,
+        theta: &Tensor,
+        grad: Option<&Tensor>,
+        m: &mut [f64],
+        v: &mut [f64],
+    ) -> Result<Tensor, LearningError> {
+        let c = self.c;
+        let th: Vec<T> = theta.flatten_all()?.to_vec1()?;
+        let g: Option<Vec<T>> = match grad {
+            Some(g) => Some(g.flatten_all()?.to_dtype(T::DTYPE)?.to_vec1()?),
+            None => None,
+        };
+        let step_size = c.lr / self.bias1;
+        let inv_bias2 = 1.0 / self.bias2;
+        let mut out = Vec::with_capacity(th.len());
+        for (k, x) in th.iter().enumerate() {
+            let x = x.to_f64();
+            let gk = g.as_ref().map_or(0.0, |g| g[k].to_f64()) + c.weight_decay * x;
+            m[k] = c.beta1 * m[k] + (1.0 - c.beta1) * gk;
+            v[k] = c.beta2 * v[k] + (1.0 - c.beta2) * gk * gk;
+            out.push(T::from_f64(
+                x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + c.eps),
+            ));
+        }
+        Ok(Tensor::from_vec(out, theta.shape(), theta.device())?)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use candle_core::{DType, Var};
+    use candle_core::Var;
 
     #[test]
     fn first_steps_match_the_closed_form() {
