@@ -1,20 +1,24 @@
-//! Browser frontend of the workbench (wasm32 + wgpu). It depends on `dammp-shared`
-//! only, never on the server crate.
+//! Browser frontend of the DA-MMP workbench: a wasm32 module that draws every view with
+//! wgpu (WebGPU where the browser has it, WebGL2 otherwise) and drives plain HTML
+//! controls through web-sys. It depends on `dammp-shared` only, never on the server.
 //!
-//! For now it exposes the scene data the renderer will draw: link poses for a joint
-//! configuration, computed with the shared forward kinematics.
+//! The pure parts (camera and picking math, meshes, plot scaling, colour maps, routes,
+//! playback, API shapes, report rendering) build and are tested natively; the browser
+//! parts live in `app` and build for wasm32 only.
 
-use dammp_shared::{JointVector, Robot};
+pub mod api;
+pub mod camera;
+pub mod colormap;
+pub mod landing;
+pub mod latent;
+pub mod markdown;
+pub mod mesh;
+pub mod plot;
+pub mod route;
+pub mod scene_model;
+pub mod target;
+pub mod timeline;
+pub mod trajectory_plot;
 
-/// World positions of every link origin for `q`, in URDF link order (what the 3D view
-/// draws as the arm's skeleton).
-pub fn link_positions(robot: &Robot, q: &JointVector) -> Vec<[f64; 3]> {
-    robot
-        .fk_links(q, &[])
-        .iter()
-        .map(|p| {
-            let t = p.translation.vector;
-            [t.x, t.y, t.z]
-        })
-        .collect()
-}
+#[cfg(target_arch = "wasm32")]
+mod app;

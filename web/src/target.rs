@@ -1,0 +1,116 @@
+//! Throw targets picked on the floor: polar coordinates and the range check the page
+//! applies before asking the server (which checks again).
+
+/// Where the page lets an operator aim.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetRangeConfig {
+    /// Polar distance limits from the arm's base axis, metres. Defaults are the
+    /// planner's default dataset range (`dammp plan --r-min 1.0 --r-max 2.5`), so the
+    /// learned models have seen throws like it.
+    pub r_min_m: f64,
+    pub r_max_m: f64,
+    /// Largest |angle| from the +x throwing direction, radians. Joint 1 turns the whole
+    /// throw; +-90 degrees keeps targets in front of the table.
+    pub angle_max_rad: f64,
+}
+
+impl Default for TargetRangeConfig {
+    fn default() -> Self {
+        Self {
+            r_min_m: 1.0,
+            r_max_m: 2.5,
+            angle_max_rad: std::f64::consts::FRAC_PI_2,
+        }
+    }
+}
+
+/// A floor target in polar form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    pub xy_m: [f64; 2],
+    pub r_m: f64,
+    pub angle_rad: f64,
+}
+
+/// Why a floor spot cannot be a target.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TargetError {
+    #[error("{r_m:.2} m is closer than the nearest target distance {r_min_m:.2} m")]
+    TooClose { r_m: f64, r_min_m: f64 },
+    #[error("{r_m:.2} m is farther than the largest target distance {r_max_m:.2} m")]
+    TooFar { r_m: f64, r_max_m: f64 },
+    #[error("angle {angle_deg:.0} deg is outside +-{max_deg:.0} deg of the throwing direction")]
+    BadAngle { angle_deg: f64, max_deg: f64 },
+    #[error("the spot is not on the floor (NaN coordinates)")]
+    NotFinite,
+}
+
+impl Target {
+    /// Polar form of a floor point (x, y) in metres.
+    pub fn from_xy(xy_m: [f64; 2]) -> Self {
+        Self {
+            xy_m,
+            r_m: xy_m[0].hypot(xy_m[1]),
+            angle_rad: xy_m[1].atan2(xy_m[0]),
+        }
+    }
+
+    pub fn angle_deg(&self) -> f64 {
+        self.angle_rad.to_degrees()
+    }
+}
+
+impl TargetRangeConfig {
+    /// Accepts the point as a target or says why not.
+    pub fn check(&self, xy_m: [f64; 2]) -> Result<Target, TargetError> {
+        if !(xy_m[0].is_finite() && xy_m[1].is_finite()) {
+            return Err(TargetError::NotFinite);
+        }
+        let t = Target::from_xy(xy_m);
+        if t.r_m < self.r_min_m {
+            return Err(TargetError::TooClose {
+                r_m: t.r_m,
+                r_min_m: self.r_min_m,
+            });
+        }
+        if t.r_m > self.r_max_m {
+            return Err(TargetError::TooFar {
+                r_m: t.r_m,
+                r_max_m: self.r_max_m,
+            });
+        }
+        if t.angle_rad.abs() > self.angle_max_rad {
+            return Err(TargetError::BadAngle {
+                angle_deg: t.angle_deg(),
+                max_deg: self.angle_max_rad.to_degrees(),
+            });
+        }
+        Ok(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polar_form_round_trips() {
+        let t = Target::from_xy([1.2, 0.9]);
+        assert!((t.r_m - 1.5).abs() < 1e-12);
+        let back = [t.r_m * t.angle_rad.cos(), t.r_m * t.angle_rad.sin()];
+        assert!((back[0] - 1.2).abs() < 1e-12 && (back[1] - 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn range_limits_are_inclusive_and_reasons_are_specific() {
+        let c = TargetRangeConfig::default();
+        assert!(c.check([1.0, 0.0]).is_ok());
+        assert!(c.check([2.5, 0.0]).is_ok());
+        assert!(matches!(c.check([0.5, 0.0]), Err(TargetError::TooClose { .. })));
+        assert!(matches!(c.check([2.0, 2.0]), Err(TargetError::TooFar { .. })));
+        assert!(matches!(c.check([-1.5, 0.1]), Err(TargetError::BadAngle { .. })));
+        assert!(matches!(c.check([f64::NAN, 0.0]), Err(TargetError::NotFinite)));
+        let msg = c.check([3.0, 0.0]).unwrap_err().to_string();
+        assert!(msg.contains("3.00 m") && msg.contains("2.50 m"), "{msg}");
+    }
+}
