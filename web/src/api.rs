@@ -184,7 +184,10 @@ pub struct Job {
 impl Job {
     /// Whether the job can change any more.
     pub fn finished(&self) -> bool {
-        matches!(self.status.as_str(), "done" | "failed" | "cancelled" | "interrupted")
+        matches!(
+            self.status.as_str(),
+            "done" | "failed" | "cancelled" | "interrupted"
+        )
     }
 }
 
@@ -237,7 +240,10 @@ pub fn error_words(status: u16, body: &str) -> String {
     match serde_json::from_str::<ApiError>(body) {
         Ok(e) => format!("{} ({}): {}", e.error.kind, status, e.error.message),
         Err(_) if body.trim().is_empty() => format!("HTTP {status}"),
-        Err(_) => format!("HTTP {status}: {}", body.chars().take(200).collect::<String>()),
+        Err(_) => format!(
+            "HTTP {status}: {}",
+            body.chars().take(200).collect::<String>()
+        ),
     }
 }
 
@@ -258,8 +264,11 @@ impl RobotDescription {
     pub fn robot(&self) -> Result<dammp_shared::Robot, dammp_shared::RobotError> {
         let t = self.world_from_base.translation;
         let r = self.world_from_base.rotation_xyzw;
-        let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(r[3], r[0], r[1], r[2]));
-        let pose = nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(t[0], t[1], t[2]), rot);
+        let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            r[3], r[0], r[1], r[2],
+        ));
+        let pose =
+            nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(t[0], t[1], t[2]), rot);
         dammp_shared::Robot::from_urdf_str(&self.urdf, &self.tcp_link, pose)
     }
 }
@@ -271,7 +280,10 @@ mod tests {
     #[test]
     fn error_words_use_the_api_message() {
         let body = r#"{"error":{"kind":"invalid_input","message":"r = 9 m is out of range"}}"#;
-        assert_eq!(error_words(400, body), "invalid_input (400): r = 9 m is out of range");
+        assert_eq!(
+            error_words(400, body),
+            "invalid_input (400): r = 9 m is out of range"
+        );
         assert_eq!(error_words(502, ""), "HTTP 502");
         assert!(error_words(500, "oops").contains("oops"));
     }
@@ -293,7 +305,14 @@ mod tests {
 
     #[test]
     fn throw_request_serialises_the_contract_keys() {
-        let r = ThrowRequest { x: 1.5, y: 0.2, method: "dammp".into(), backend: "sim".into(), seed: 3, model: None };
+        let r = ThrowRequest {
+            x: 1.5,
+            y: 0.2,
+            method: "dammp".into(),
+            backend: "sim".into(),
+            seed: 3,
+            model: None,
+        };
         let v: serde_json::Value = serde_json::to_value(&r).unwrap();
         assert_eq!(v["x"], 1.5);
         assert_eq!(v["backend"], "sim");

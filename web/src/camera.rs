@@ -205,7 +205,10 @@ mod tests {
         let cam = OrbitCamera::default();
         let floor = [1.7, -0.4, 0.0];
         let (x, y, _) = project(&cam, floor, 640.0, 480.0);
-        let hit = cam.ray_through_pixel(x, y, 640.0, 480.0).hit_plane_z(0.0).unwrap();
+        let hit = cam
+            .ray_through_pixel(x, y, 640.0, 480.0)
+            .hit_plane_z(0.0)
+            .unwrap();
         assert!((hit[0] - 1.7).abs() < 1e-6 && (hit[1] + 0.4).abs() < 1e-6);
     }
 
@@ -238,6 +241,9 @@ mod tests {
         let p = cam.target_m;
         cam.pan(50.0, -30.0, h);
         let (x, y, _) = project(&cam, p, w, h);
-        assert!((x - 450.0).abs() < 1e-6 && (y - 270.0).abs() < 1e-6, "{x} {y}");
+        assert!(
+            (x - 450.0).abs() < 1e-6 && (y - 270.0).abs() < 1e-6,
+            "{x} {y}"
+        );
     }
 }

@@ -13,12 +13,20 @@ const RAMP: [[f32; 3]; 5] = [
 
 /// Colour of `t` in [0, 1] (clamped) on the ramp, piecewise linear.
 pub fn ramp(t: f64) -> [f32; 3] {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (RAMP.len() - 1) as f64;
     let i = (x.floor() as usize).min(RAMP.len() - 2);
     let f = (x - i as f64) as f32;
     let (a, b) = (RAMP[i], RAMP[i + 1]);
-    [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f]
+    [
+        a[0] + (b[0] - a[0]) * f,
+        a[1] + (b[1] - a[1]) * f,
+        a[2] + (b[2] - a[2]) * f,
+    ]
 }
 
 /// Colour of `v` on the ramp over [lo, hi].

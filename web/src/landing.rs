@@ -46,12 +46,19 @@ pub fn offset(t: &Trial) -> Option<[f64; 2]> {
 
 /// Groups the accepted trials with a landing by method and backend (sorted by name).
 /// Success is judged from the offset against `success_radius_m`.
-pub fn group_stats(trials: &[Trial], filter: &LandingFilter, success_radius_m: f64) -> Vec<GroupStats> {
+pub fn group_stats(
+    trials: &[Trial],
+    filter: &LandingFilter,
+    success_radius_m: f64,
+) -> Vec<GroupStats> {
     let mut groups: Vec<GroupStats> = Vec::new();
     for t in trials.iter().filter(|t| filter.accepts(t)) {
         let Some(o) = offset(t) else { continue };
         let e = o[0].hypot(o[1]);
-        let g = match groups.iter_mut().position(|g| g.method == t.method && g.backend == t.backend) {
+        let g = match groups
+            .iter_mut()
+            .position(|g| g.method == t.method && g.backend == t.backend)
+        {
             Some(i) => &mut groups[i],
             None => {
                 groups.push(GroupStats {
@@ -74,7 +81,9 @@ pub fn group_stats(trials: &[Trial], filter: &LandingFilter, success_radius_m: f
 
 /// Index of a trial's group in `groups` (its colour in the scatter).
 pub fn group_of(groups: &[GroupStats], t: &Trial) -> Option<usize> {
-    groups.iter().position(|g| g.method == t.method && g.backend == t.backend)
+    groups
+        .iter()
+        .position(|g| g.method == t.method && g.backend == t.backend)
 }
 
 #[cfg(test)]
@@ -82,7 +91,13 @@ mod tests {
     use super::*;
 
     fn trial(method: &str, backend: &str, target: [f64; 2], landing: Option<[f64; 2]>) -> Trial {
-        Trial { method: method.into(), backend: backend.into(), target, landing, ..Default::default() }
+        Trial {
+            method: method.into(),
+            backend: backend.into(),
+            target,
+            landing,
+            ..Default::default()
+        }
     }
 
     #[test]
@@ -96,14 +111,24 @@ mod tests {
         ];
         let g = group_stats(&ts, &LandingFilter::default(), 0.07);
         assert_eq!(g.len(), 3);
-        assert_eq!((g[0].method.as_str(), g[0].backend.as_str()), ("dammp", "kinematic"));
+        assert_eq!(
+            (g[0].method.as_str(), g[0].backend.as_str()),
+            ("dammp", "kinematic")
+        );
         assert_eq!(g[0].successes, 1);
         let ds = &g[1];
         assert_eq!((ds.trials, ds.successes), (2, 1));
         assert!((ds.mean_error_m - 0.075).abs() < 1e-9);
         assert_eq!(ds.success_rate(), 0.5);
         assert_eq!(g[2].trials, 1);
-        let only = group_stats(&ts, &LandingFilter { method: "planning".into(), backend: String::new() }, 0.07);
+        let only = group_stats(
+            &ts,
+            &LandingFilter {
+                method: "planning".into(),
+                backend: String::new(),
+            },
+            0.07,
+        );
         assert_eq!(only.len(), 1);
         assert_eq!(group_of(&g, &ts[2]), Some(2));
     }

@@ -20,9 +20,18 @@ impl PointIndex {
         let n = x.len().min(y.len());
         let rx = Range::of(x[..n].iter().copied()).unwrap_or(Range { lo: -1.0, hi: 1.0 });
         let ry = Range::of(y[..n].iter().copied()).unwrap_or(Range { lo: -1.0, hi: 1.0 });
-        let axes = Axes { x: rx.padded(0.05), y: ry.padded(0.05) };
+        let axes = Axes {
+            x: rx.padded(0.05),
+            y: ry.padded(0.05),
+        };
         let cells = ((n as f64 / 4.0).sqrt().ceil() as usize).clamp(1, 512);
-        let mut idx = Self { x, y, axes, cells, buckets: vec![Vec::new(); cells * cells] };
+        let mut idx = Self {
+            x,
+            y,
+            axes,
+            cells,
+            buckets: vec![Vec::new(); cells * cells],
+        };
         for i in 0..n {
             if let Some(c) = idx.cell_of(idx.x[i], idx.y[i]) {
                 idx.buckets[c.1 * cells + c.0].push(i as u32);

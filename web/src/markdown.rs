@@ -3,7 +3,10 @@
 
 /// Escapes `&`, `<`, `>` and quotes.
 pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn cells(line: &str) -> Vec<String> {
@@ -13,7 +16,9 @@ fn cells(line: &str) -> Vec<String> {
 
 fn is_separator(line: &str) -> bool {
     let c = cells(line);
-    !c.is_empty() && c.iter().all(|c| !c.is_empty() && c.chars().all(|ch| matches!(ch, '-' | ':' | ' ')))
+    !c.is_empty()
+        && c.iter()
+            .all(|c| !c.is_empty() && c.chars().all(|ch| matches!(ch, '-' | ':' | ' ')))
 }
 
 fn inline(s: &str) -> String {
@@ -82,7 +87,11 @@ pub fn to_html(md: &str) -> String {
         let hashes = l.chars().take_while(|c| *c == '#').count();
         if (1..=6).contains(&hashes) && l[hashes..].starts_with(' ') {
             flush(&mut para, &mut html);
-            html.push_str(&format!("<h{n}>{}</h{n}>", inline(l[hashes..].trim()), n = hashes.min(6)));
+            html.push_str(&format!(
+                "<h{n}>{}</h{n}>",
+                inline(l[hashes..].trim()),
+                n = hashes.min(6)
+            ));
         } else if l.trim().is_empty() {
             flush(&mut para, &mut html);
         } else {

@@ -52,7 +52,8 @@ impl Mesh {
         }
         let s = shade(&n) as f32;
         let col = [rgba[0] * s, rgba[1] * s, rgba[2] * s, rgba[3]];
-        self.triangles.extend([vtx(&a, col), vtx(&b, col), vtx(&c, col)]);
+        self.triangles
+            .extend([vtx(&a, col), vtx(&b, col), vtx(&c, col)]);
     }
 
     /// Adds a quad a-b-c-d (counter-clockwise) as two triangles.
@@ -86,7 +87,14 @@ impl Mesh {
     }
 
     /// Cylinder of `radius` and `length` along the local z axis of `pose`, centred.
-    pub fn cylinder(&mut self, pose: &Isometry3<f64>, radius: f64, length: f64, n: usize, rgba: [f32; 4]) {
+    pub fn cylinder(
+        &mut self,
+        pose: &Isometry3<f64>,
+        radius: f64,
+        length: f64,
+        n: usize,
+        rgba: [f32; 4],
+    ) {
         let h = length / 2.0;
         let ring = |i: usize, z: f64| {
             let a = std::f64::consts::TAU * (i % n) as f64 / n as f64;
@@ -107,12 +115,42 @@ impl Mesh {
         let [hx, hy, hz] = [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0];
         let c = |sx: f64, sy: f64, sz: f64| pose * Point3::new(sx * hx, sy * hy, sz * hz);
         let faces = [
-            [c(1., -1., -1.), c(1., 1., -1.), c(1., 1., 1.), c(1., -1., 1.)],
-            [c(-1., 1., -1.), c(-1., -1., -1.), c(-1., -1., 1.), c(-1., 1., 1.)],
-            [c(1., 1., -1.), c(-1., 1., -1.), c(-1., 1., 1.), c(1., 1., 1.)],
-            [c(-1., -1., -1.), c(1., -1., -1.), c(1., -1., 1.), c(-1., -1., 1.)],
-            [c(-1., -1., 1.), c(1., -1., 1.), c(1., 1., 1.), c(-1., 1., 1.)],
-            [c(-1., 1., -1.), c(1., 1., -1.), c(1., -1., -1.), c(-1., -1., -1.)],
+            [
+                c(1., -1., -1.),
+                c(1., 1., -1.),
+                c(1., 1., 1.),
+                c(1., -1., 1.),
+            ],
+            [
+                c(-1., 1., -1.),
+                c(-1., -1., -1.),
+                c(-1., -1., 1.),
+                c(-1., 1., 1.),
+            ],
+            [
+                c(1., 1., -1.),
+                c(-1., 1., -1.),
+                c(-1., 1., 1.),
+                c(1., 1., 1.),
+            ],
+            [
+                c(-1., -1., -1.),
+                c(1., -1., -1.),
+                c(1., -1., 1.),
+                c(-1., -1., 1.),
+            ],
+            [
+                c(-1., -1., 1.),
+                c(1., -1., 1.),
+                c(1., 1., 1.),
+                c(-1., 1., 1.),
+            ],
+            [
+                c(-1., 1., -1.),
+                c(1., 1., -1.),
+                c(1., -1., -1.),
+                c(-1., -1., -1.),
+            ],
         ];
         for f in faces {
             self.quad(f, rgba);
@@ -124,7 +162,11 @@ impl Mesh {
         let p = |i: usize, j: usize| {
             let th = std::f64::consts::PI * i as f64 / n as f64;
             let ph = std::f64::consts::TAU * j as f64 / (2 * n) as f64;
-            pose * Point3::new(radius * th.sin() * ph.cos(), radius * th.sin() * ph.sin(), radius * th.cos())
+            pose * Point3::new(
+                radius * th.sin() * ph.cos(),
+                radius * th.sin() * ph.sin(),
+                radius * th.cos(),
+            )
         };
         for i in 0..n {
             for j in 0..2 * n {
@@ -135,7 +177,14 @@ impl Mesh {
 
     /// Torus with major radius `r_major` around the local z axis of `pose` and tube
     /// radius `r_tube` (the thrown ring).
-    pub fn torus(&mut self, pose: &Isometry3<f64>, r_major: f64, r_tube: f64, n: usize, rgba: [f32; 4]) {
+    pub fn torus(
+        &mut self,
+        pose: &Isometry3<f64>,
+        r_major: f64,
+        r_tube: f64,
+        n: usize,
+        rgba: [f32; 4],
+    ) {
         let m = (n / 3).max(4);
         let p = |i: usize, j: usize| {
             let u = std::f64::consts::TAU * i as f64 / n as f64;
@@ -176,7 +225,9 @@ mod tests {
     fn volume(tris: &[Vertex]) -> f64 {
         tris.chunks(3)
             .map(|t| {
-                let p = |k: usize| Vector3::new(t[k].pos[0] as f64, t[k].pos[1] as f64, t[k].pos[2] as f64);
+                let p = |k: usize| {
+                    Vector3::new(t[k].pos[0] as f64, t[k].pos[1] as f64, t[k].pos[2] as f64)
+                };
                 p(0).dot(&p(1).cross(&p(2))) / 6.0
             })
             .sum()
@@ -207,7 +258,13 @@ mod tests {
     #[test]
     fn torus_and_sphere_volumes_are_close_to_analytic() {
         let mut t = Mesh::default();
-        t.torus(&Isometry3::from_parts(Translation3::new(1.0, 0.0, 0.5), Default::default()), 0.075, 0.01, 96, W);
+        t.torus(
+            &Isometry3::from_parts(Translation3::new(1.0, 0.0, 0.5), Default::default()),
+            0.075,
+            0.01,
+            96,
+            W,
+        );
         let exact = 2.0 * std::f64::consts::PI.powi(2) * 0.075 * 0.01f64.powi(2);
         assert!((volume(&t.triangles) / exact - 1.0).abs() < 0.05);
         let mut s = Mesh::default();

@@ -15,7 +15,10 @@ impl Range {
         for v in values.into_iter().filter(|v| v.is_finite()) {
             r = Some(match r {
                 None => Range { lo: v, hi: v },
-                Some(r) => Range { lo: r.lo.min(v), hi: r.hi.max(v) },
+                Some(r) => Range {
+                    lo: r.lo.min(v),
+                    hi: r.hi.max(v),
+                },
             });
         }
         r
@@ -25,16 +28,25 @@ impl Range {
         if !v.is_finite() {
             return self;
         }
-        Range { lo: self.lo.min(v), hi: self.hi.max(v) }
+        Range {
+            lo: self.lo.min(v),
+            hi: self.hi.max(v),
+        }
     }
 
     /// Widened by `frac` of its span on each side; a zero-width range gets +-0.5.
     pub fn padded(self, frac: f64) -> Range {
         let span = self.hi - self.lo;
         if span <= 0.0 {
-            return Range { lo: self.lo - 0.5, hi: self.hi + 0.5 };
+            return Range {
+                lo: self.lo - 0.5,
+                hi: self.hi + 0.5,
+            };
         }
-        Range { lo: self.lo - frac * span, hi: self.hi + frac * span }
+        Range {
+            lo: self.lo - frac * span,
+            hi: self.hi + frac * span,
+        }
     }
 
     /// Position of `v` as a fraction of the range (0 at lo, 1 at hi).
@@ -56,7 +68,15 @@ pub fn nice_step(span: f64, target: usize) -> f64 {
     }
     let p = 10f64.powf(raw.log10().floor());
     let m = raw / p;
-    let k = if m < 1.5 { 1.0 } else if m < 3.5 { 2.0 } else if m < 7.5 { 5.0 } else { 10.0 };
+    let k = if m < 1.5 {
+        1.0
+    } else if m < 3.5 {
+        2.0
+    } else if m < 7.5 {
+        5.0
+    } else {
+        10.0
+    };
     k * p
 }
 
@@ -83,7 +103,10 @@ impl Axes {
 
     /// Data point under an NDC position (inverse of `ndc`).
     pub fn data(&self, ndc: [f64; 2]) -> [f64; 2] {
-        [self.x.at((ndc[0] + 1.0) / 2.0), self.y.at((ndc[1] + 1.0) / 2.0)]
+        [
+            self.x.at((ndc[0] + 1.0) / 2.0),
+            self.y.at((ndc[1] + 1.0) / 2.0),
+        ]
     }
 
     /// Same scale on both axes (metres in a landing map): widens the narrower range
@@ -94,9 +117,15 @@ impl Axes {
         let s = sx.max(sy);
         let widen = |r: Range, px: f64| {
             let c = (r.lo + r.hi) / 2.0;
-            Range { lo: c - s * px / 2.0, hi: c + s * px / 2.0 }
+            Range {
+                lo: c - s * px / 2.0,
+                hi: c + s * px / 2.0,
+            }
         };
-        Axes { x: widen(self.x, width_px), y: widen(self.y, height_px) }
+        Axes {
+            x: widen(self.x, width_px),
+            y: widen(self.y, height_px),
+        }
     }
 }
 
@@ -110,7 +139,10 @@ mod tests {
         assert_eq!(r, Range { lo: -2.0, hi: 3.0 });
         assert_eq!(r.padded(0.1), Range { lo: -2.5, hi: 3.5 });
         assert_eq!(Range::of([f64::NAN]), None);
-        assert_eq!(Range { lo: 1.0, hi: 1.0 }.padded(0.1), Range { lo: 0.5, hi: 1.5 });
+        assert_eq!(
+            Range { lo: 1.0, hi: 1.0 }.padded(0.1),
+            Range { lo: 0.5, hi: 1.5 }
+        );
     }
 
     #[test]
@@ -128,7 +160,10 @@ mod tests {
 
     #[test]
     fn ndc_round_trips_and_maps_corners() {
-        let a = Axes { x: Range { lo: 0.0, hi: 4.0 }, y: Range { lo: -1.0, hi: 1.0 } };
+        let a = Axes {
+            x: Range { lo: 0.0, hi: 4.0 },
+            y: Range { lo: -1.0, hi: 1.0 },
+        };
         assert_eq!(a.ndc(0.0, -1.0), [-1.0, -1.0]);
         assert_eq!(a.ndc(4.0, 1.0), [1.0, 1.0]);
         let d = a.data(a.ndc(1.3, 0.25));
@@ -137,7 +172,11 @@ mod tests {
 
     #[test]
     fn equal_aspect_gives_equal_metres_per_pixel() {
-        let a = Axes { x: Range { lo: 0.0, hi: 2.0 }, y: Range { lo: 0.0, hi: 0.5 } }.equal_aspect(400.0, 300.0);
+        let a = Axes {
+            x: Range { lo: 0.0, hi: 2.0 },
+            y: Range { lo: 0.0, hi: 0.5 },
+        }
+        .equal_aspect(400.0, 300.0);
         let sx = (a.x.hi - a.x.lo) / 400.0;
         let sy = (a.y.hi - a.y.lo) / 300.0;
         assert!((sx - sy).abs() < 1e-12);

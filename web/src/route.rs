@@ -5,11 +5,20 @@
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Route {
     /// The 3D scene, empty or with a stored trial.
-    Scene { trial: Option<i64> },
+    Scene {
+        trial: Option<i64>,
+    },
     /// A dataset throw opened in the 3D view.
-    DatasetThrow { dataset: String, index: i64 },
-    Latent { model: Option<String> },
-    Plots { trial: Option<i64> },
+    DatasetThrow {
+        dataset: String,
+        index: i64,
+    },
+    Latent {
+        model: Option<String>,
+    },
+    Plots {
+        trial: Option<i64>,
+    },
     Landings,
     Jobs,
     Browser,
@@ -62,7 +71,9 @@ impl Route {
         match self {
             Route::Scene { trial: Some(t) } => format!("#/trial/{t}"),
             Route::Scene { trial: None } => "#/scene".into(),
-            Route::DatasetThrow { dataset, index } => format!("#/throw/{}/{index}", encode(dataset)),
+            Route::DatasetThrow { dataset, index } => {
+                format!("#/throw/{}/{index}", encode(dataset))
+            }
             Route::Latent { model: Some(m) } => format!("#/latent/{}", encode(m)),
             Route::Latent { model: None } => "#/latent".into(),
             Route::Plots { trial: Some(t) } => format!("#/plots/{t}"),
@@ -130,8 +141,13 @@ mod tests {
         let routes = [
             Route::Scene { trial: None },
             Route::Scene { trial: Some(12) },
-            Route::DatasetThrow { dataset: "my set".into(), index: 7 },
-            Route::Latent { model: Some("quick/α".into()) },
+            Route::DatasetThrow {
+                dataset: "my set".into(),
+                index: 7,
+            },
+            Route::Latent {
+                model: Some("quick/α".into()),
+            },
             Route::Latent { model: None },
             Route::Plots { trial: Some(3) },
             Route::Plots { trial: None },

@@ -63,11 +63,20 @@ pub fn static_scene(scene: &SceneConfig, style: &SceneStyle) -> Mesh {
         m.line([-h, v, 0.0], [h, v, 0.0], style.grid);
     }
     for k in 1..=n {
-        m.circle_z([0.0, 0.0, 0.001], k as f64 * style.grid_step_m, 96, style.ring_line);
+        m.circle_z(
+            [0.0, 0.0, 0.001],
+            k as f64 * style.grid_step_m,
+            96,
+            style.ring_line,
+        );
     }
     let t = &scene.table;
     let table_pose = Isometry3::translation(t.center_xy_m[0], t.center_xy_m[1], t.height_m / 2.0);
-    m.cuboid(&table_pose, [t.size_xy_m[0], t.size_xy_m[1], t.height_m], style.table);
+    m.cuboid(
+        &table_pose,
+        [t.size_xy_m[0], t.size_xy_m[1], t.height_m],
+        style.table,
+    );
     m
 }
 
@@ -77,7 +86,12 @@ pub fn peg(scene: &SceneConfig, target_xy: [f64; 2], style: &SceneStyle, circle:
     let p = &scene.peg;
     let pose = Isometry3::translation(target_xy[0], target_xy[1], p.height_m / 2.0);
     m.cylinder(&pose, p.radius_m.max(0.01), p.height_m, 12, style.peg);
-    m.circle_z([target_xy[0], target_xy[1], 0.002], scene.success_radius_m(), 48, circle);
+    m.circle_z(
+        [target_xy[0], target_xy[1], 0.002],
+        scene.success_radius_m(),
+        48,
+        circle,
+    );
     m
 }
 
@@ -135,8 +149,16 @@ pub fn flying_ring_pose(position: [f64; 3], spin_rad: f64) -> Isometry3<f64> {
 /// A small cross marker on the floor at `xy`.
 pub fn floor_cross(m: &mut Mesh, xy: [f64; 2], half_m: f64, rgba: [f32; 4]) {
     let z = 0.003;
-    m.line([xy[0] - half_m, xy[1] - half_m, z], [xy[0] + half_m, xy[1] + half_m, z], rgba);
-    m.line([xy[0] - half_m, xy[1] + half_m, z], [xy[0] + half_m, xy[1] - half_m, z], rgba);
+    m.line(
+        [xy[0] - half_m, xy[1] - half_m, z],
+        [xy[0] + half_m, xy[1] + half_m, z],
+        rgba,
+    );
+    m.line(
+        [xy[0] - half_m, xy[1] + half_m, z],
+        [xy[0] + half_m, xy[1] - half_m, z],
+        rgba,
+    );
 }
 
 #[cfg(test)]
@@ -146,10 +168,16 @@ mod tests {
     fn setup() -> (Robot, SceneConfig) {
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets");
         let scene: SceneConfig =
-            toml::from_str(&std::fs::read_to_string(format!("{root}/config/scene.toml")).unwrap()).unwrap();
+            toml::from_str(&std::fs::read_to_string(format!("{root}/config/scene.toml")).unwrap())
+                .unwrap();
         let urdf = std::fs::read_to_string(format!("{root}/{}", scene.robot.urdf)).unwrap();
         let b = scene.robot.base_xyz_m;
-        let robot = Robot::from_urdf_str(&urdf, &scene.robot.tcp_link, Isometry3::translation(b[0], b[1], b[2])).unwrap();
+        let robot = Robot::from_urdf_str(
+            &urdf,
+            &scene.robot.tcp_link,
+            Isometry3::translation(b[0], b[1], b[2]),
+        )
+        .unwrap();
         (robot, scene)
     }
 
@@ -160,9 +188,21 @@ mod tests {
         let q0 = [0.0; 6];
         let m0 = arm(&robot, &q0, &style, 1.0);
         assert!(!m0.triangles.is_empty());
-        let moved = m0.triangles.iter().zip(&m1_triangles(&robot, &style)).filter(|(a, b)| a != b).count();
-        assert!(moved > m0.triangles.len() / 2, "most of the arm turns with joint 1");
-        let min_z = m0.triangles.iter().map(|v| v.pos[2]).fold(f32::MAX, f32::min);
+        let moved = m0
+            .triangles
+            .iter()
+            .zip(&m1_triangles(&robot, &style))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(
+            moved > m0.triangles.len() / 2,
+            "most of the arm turns with joint 1"
+        );
+        let min_z = m0
+            .triangles
+            .iter()
+            .map(|v| v.pos[2])
+            .fold(f32::MAX, f32::min);
         assert!(min_z > 0.7, "arm reaches below the table top: {min_z}");
         // Turning joint 1 by 90 degrees rotates every vertex about the base axis, except
         // those of the base link, which stay put.
@@ -173,13 +213,20 @@ mod tests {
         for (a, b) in m0.triangles.iter().zip(&m1.triangles) {
             // Rotation by +90 degrees about the vertical axis through (cx, cy).
             let (x, y) = (a.pos[0] as f64 - c.x, a.pos[1] as f64 - c.y);
-            let rotated = (b.pos[0] as f64 - (c.x - y)).abs() < 1e-5 && (b.pos[1] as f64 - (c.y + x)).abs() < 1e-5;
+            let rotated = (b.pos[0] as f64 - (c.x - y)).abs() < 1e-5
+                && (b.pos[1] as f64 - (c.y + x)).abs() < 1e-5;
             assert!(rotated || a == b, "{a:?} -> {b:?}");
         }
     }
 
     fn m1_triangles(robot: &Robot, style: &SceneStyle) -> Vec<crate::mesh::Vertex> {
-        arm(robot, &[std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0], style, 1.0).triangles
+        arm(
+            robot,
+            &[std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0],
+            style,
+            1.0,
+        )
+        .triangles
     }
 
     #[test]
@@ -196,7 +243,11 @@ mod tests {
     fn static_scene_has_the_table_top_at_its_height() {
         let (_, scene) = setup();
         let m = static_scene(&scene, &SceneStyle::default());
-        let top = m.triangles.iter().map(|v| v.pos[2]).fold(f32::MIN, f32::max);
+        let top = m
+            .triangles
+            .iter()
+            .map(|v| v.pos[2])
+            .fold(f32::MIN, f32::max);
         assert!((top as f64 - scene.table.height_m).abs() < 1e-6);
     }
 }

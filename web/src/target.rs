@@ -106,10 +106,22 @@ mod tests {
         let c = TargetRangeConfig::default();
         assert!(c.check([1.0, 0.0]).is_ok());
         assert!(c.check([2.5, 0.0]).is_ok());
-        assert!(matches!(c.check([0.5, 0.0]), Err(TargetError::TooClose { .. })));
-        assert!(matches!(c.check([2.0, 2.0]), Err(TargetError::TooFar { .. })));
-        assert!(matches!(c.check([-1.5, 0.1]), Err(TargetError::BadAngle { .. })));
-        assert!(matches!(c.check([f64::NAN, 0.0]), Err(TargetError::NotFinite)));
+        assert!(matches!(
+            c.check([0.5, 0.0]),
+            Err(TargetError::TooClose { .. })
+        ));
+        assert!(matches!(
+            c.check([2.0, 2.0]),
+            Err(TargetError::TooFar { .. })
+        ));
+        assert!(matches!(
+            c.check([-1.5, 0.1]),
+            Err(TargetError::BadAngle { .. })
+        ));
+        assert!(matches!(
+            c.check([f64::NAN, 0.0]),
+            Err(TargetError::NotFinite)
+        ));
         let msg = c.check([3.0, 0.0]).unwrap_err().to_string();
         assert!(msg.contains("3.00 m") && msg.contains("2.50 m"), "{msg}");
     }

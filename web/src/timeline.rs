@@ -19,7 +19,14 @@ pub struct Timeline {
 
 impl Timeline {
     pub fn new(duration_s: f64, dt_s: f64) -> Self {
-        Self { t_s: 0.0, duration_s: duration_s.max(0.0), dt_s, playing: false, speed: 1.0, looping: true }
+        Self {
+            t_s: 0.0,
+            duration_s: duration_s.max(0.0),
+            dt_s,
+            playing: false,
+            speed: 1.0,
+            looping: true,
+        }
     }
 
     /// Advances by a wall-clock interval while playing.
@@ -40,7 +47,11 @@ impl Timeline {
 
     /// Jumps to a time (clamped to the trial).
     pub fn seek(&mut self, t_s: f64) {
-        self.t_s = if t_s.is_finite() { t_s.clamp(0.0, self.duration_s) } else { 0.0 };
+        self.t_s = if t_s.is_finite() {
+            t_s.clamp(0.0, self.duration_s)
+        } else {
+            0.0
+        };
     }
 
     /// Steps `n` control periods forward (negative: back) and pauses.

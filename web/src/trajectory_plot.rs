@@ -47,7 +47,11 @@ impl Panel {
     fn to_ndc(&self, t: f64, v: f64) -> [f64; 3] {
         let u = self.axes.ndc(t, v);
         let [x0, y0, x1, y1] = self.rect_ndc;
-        [x0 + (u[0] + 1.0) / 2.0 * (x1 - x0), y0 + (u[1] + 1.0) / 2.0 * (y1 - y0), 0.0]
+        [
+            x0 + (u[0] + 1.0) / 2.0 * (x1 - x0),
+            y0 + (u[1] + 1.0) / 2.0 * (y1 - y0),
+            0.0,
+        ]
     }
 }
 
@@ -60,26 +64,43 @@ pub struct Limits {
 }
 
 fn rect(col: usize, row: usize, gap: f64) -> [f64; 4] {
-    let w = 2.0 / 2.0;
+    // Two columns and six rows over the NDC square [-1, 1]^2.
+    let w = 1.0;
     let h = 2.0 / 6.0;
     let x0 = -1.0 + col as f64 * w + gap;
     let y1 = 1.0 - row as f64 * h - gap;
-    [x0, 1.0 - (row + 1) as f64 * h + gap, -1.0 + (col + 1) as f64 * w - gap / 2.0, y1]
+    [
+        x0,
+        1.0 - (row + 1) as f64 * h + gap,
+        -1.0 + (col + 1) as f64 * w - gap / 2.0,
+        y1,
+    ]
 }
 
 fn series(tr: &Trajectory, joint: usize, velocity: bool) -> impl Iterator<Item = (f64, f64)> + '_ {
     let dt = 1.0 / tr.rate_hz.max(1.0);
     let rows = if velocity { &tr.qd } else { &tr.q };
-    rows.iter().enumerate().map(move |(k, r)| (k as f64 * dt, r[joint]))
+    rows.iter()
+        .enumerate()
+        .map(move |(k, r)| (k as f64 * dt, r[joint]))
 }
 
 /// The twelve panels and their line mesh for the planned and (optional) executed
 /// trajectories.
-pub fn build(planned: &Trajectory, executed: Option<&Trajectory>, limits: &Limits, style: &PlotStyle) -> (Vec<Panel>, Mesh) {
+pub fn build(
+    planned: &Trajectory,
+    executed: Option<&Trajectory>,
+    limits: &Limits,
+    style: &PlotStyle,
+) -> (Vec<Panel>, Mesh) {
     let mut panels = Vec::new();
     let mut m = Mesh::default();
     let all: Vec<&Trajectory> = std::iter::once(planned).chain(executed).collect();
-    let t_max = all.iter().map(|t| t.duration_s()).fold(0.0, f64::max).max(1e-3);
+    let t_max = all
+        .iter()
+        .map(|t| t.duration_s())
+        .fold(0.0, f64::max)
+        .max(1e-3);
     for velocity in [false, true] {
         for joint in 0..6 {
             let (lo, hi) = if velocity {
@@ -96,7 +117,10 @@ pub fn build(planned: &Trajectory, executed: Option<&Trajectory>, limits: &Limit
             let p = Panel {
                 joint,
                 velocity,
-                axes: Axes { x: Range { lo: 0.0, hi: t_max }, y: yr.padded(0.05) },
+                axes: Axes {
+                    x: Range { lo: 0.0, hi: t_max },
+                    y: yr.padded(0.05),
+                },
                 rect_ndc: rect(usize::from(velocity), joint, style.gap),
             };
             draw_panel(&mut m, &p, planned, executed, (lo, hi), style);
@@ -106,9 +130,25 @@ pub fn build(planned: &Trajectory, executed: Option<&Trajectory>, limits: &Limit
     (panels, m)
 }
 
-fn draw_panel(m: &mut Mesh, p: &Panel, planned: &Trajectory, executed: Option<&Trajectory>, lim: (f64, f64), s: &PlotStyle) {
+fn draw_panel(
+    m: &mut Mesh,
+    p: &Panel,
+    planned: &Trajectory,
+    executed: Option<&Trajectory>,
+    lim: (f64, f64),
+    s: &PlotStyle,
+) {
     let [x0, y0, x1, y1] = p.rect_ndc;
-    m.polyline(&[[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0], [x0, y0, 0.0]], s.frame);
+    m.polyline(
+        &[
+            [x0, y0, 0.0],
+            [x1, y0, 0.0],
+            [x1, y1, 0.0],
+            [x0, y1, 0.0],
+            [x0, y0, 0.0],
+        ],
+        s.frame,
+    );
     let t_max = p.axes.x.hi;
     for v in [lim.0, lim.1] {
         m.line(p.to_ndc(0.0, v), p.to_ndc(t_max, v), s.limit);
@@ -116,9 +156,16 @@ fn draw_panel(m: &mut Mesh, p: &Panel, planned: &Trajectory, executed: Option<&T
     let zero = p.axes.y.lo.max(0.0).min(p.axes.y.hi);
     m.line(p.to_ndc(0.0, zero), p.to_ndc(t_max, zero), s.frame);
     let t_rel = planned.release_step as f64 / planned.rate_hz.max(1.0);
-    m.line(p.to_ndc(t_rel, p.axes.y.lo), p.to_ndc(t_rel, p.axes.y.hi), s.release);
-    for (tr, col) in std::iter::once((planned, s.planned)).chain(executed.map(|e| (e, s.executed))) {
-        let pts: Vec<[f64; 3]> = series(tr, p.joint, p.velocity).map(|(t, v)| p.to_ndc(t, v)).collect();
+    m.line(
+        p.to_ndc(t_rel, p.axes.y.lo),
+        p.to_ndc(t_rel, p.axes.y.hi),
+        s.release,
+    );
+    for (tr, col) in std::iter::once((planned, s.planned)).chain(executed.map(|e| (e, s.executed)))
+    {
+        let pts: Vec<[f64; 3]> = series(tr, p.joint, p.velocity)
+            .map(|(t, v)| p.to_ndc(t, v))
+            .collect();
         m.polyline(&pts, col);
     }
 }
@@ -130,11 +177,20 @@ mod tests {
     fn ramp_traj(n: usize) -> Trajectory {
         let q = (0..n).map(|k| [k as f64 * 0.01; 6]).collect();
         let qd = (0..n).map(|_| [2.4; 6]).collect();
-        Trajectory { rate_hz: 240.0, release_step: n / 2, q, qd }
+        Trajectory {
+            rate_hz: 240.0,
+            release_step: n / 2,
+            q,
+            qd,
+        }
     }
 
     fn limits() -> Limits {
-        Limits { lower: [-1.0; 6], upper: [1.0; 6], velocity: [3.0; 6] }
+        Limits {
+            lower: [-1.0; 6],
+            upper: [1.0; 6],
+            velocity: [3.0; 6],
+        }
     }
 
     #[test]
@@ -143,7 +199,14 @@ mod tests {
         assert_eq!(panels.len(), 12);
         for (i, a) in panels.iter().enumerate() {
             let r = a.rect_ndc;
-            assert!(r[0] >= -1.0 && r[2] <= 1.0 && r[1] >= -1.0 && r[3] <= 1.0 && r[0] < r[2] && r[1] < r[3]);
+            assert!(
+                r[0] >= -1.0
+                    && r[2] <= 1.0
+                    && r[1] >= -1.0
+                    && r[3] <= 1.0
+                    && r[0] < r[2]
+                    && r[1] < r[3]
+            );
             for b in &panels[i + 1..] {
                 let s = b.rect_ndc;
                 let overlap = r[0] < s[2] && s[0] < r[2] && r[1] < s[3] && s[1] < r[3];
@@ -155,7 +218,12 @@ mod tests {
     #[test]
     fn axes_contain_limits_and_data_and_lines_stay_in_their_panel() {
         let planned = ramp_traj(241); // q reaches 2.4 rad, above the 1 rad limit
-        let (panels, m) = build(&planned, Some(&ramp_traj(100)), &limits(), &PlotStyle::default());
+        let (panels, m) = build(
+            &planned,
+            Some(&ramp_traj(100)),
+            &limits(),
+            &PlotStyle::default(),
+        );
         let q0 = &panels[0];
         assert!(q0.axes.y.lo <= -1.0 && q0.axes.y.hi >= 2.4);
         assert!((q0.axes.x.hi - 1.0).abs() < 1e-12);

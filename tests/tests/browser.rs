@@ -1,0 +1,388 @@
+//! The web workbench in a real headless Chromium against the real `dammp serve`.
+//!
+//! One test drives one browser session through every acceptance check (sharing the
+//! server and browser keeps the run short on two cores): the page loads without
+//! console errors, the canvas shows a rendered scene (pixels of a screenshot, not a
+//! status string), a job started from the page runs to completion with progress,
+//! clicking the floor throws and the landing appears in the scatter, an out-of-range
+//! click is refused with a reason, the latent view shows the dataset's point count, and
+//! the frame time with 90 000 latent points and a playing trial is measured.
+//!
+//! Needs `/usr/bin/chromium` and `/usr/bin/chromedriver` (Debian's `chromium` and
+//! `chromium-driver`); the test fails, not skips, without them. With
+//! `DAMMP_SCREENSHOTS=DIR` it saves a screenshot of every view into DIR.
+
+use std::io::{Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use dammp_tests::dammp_bin;
+use fantoccini::{Client, ClientBuilder, Locator};
+use serde_json::{json, Value};
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+
+/// A child process killed when dropped.
+struct Proc(Child);
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// Plain HTTP GET on localhost: (status, body).
+fn http_get(port: u16, path: &str) -> Option<(u16, String)> {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).ok()?;
+    s.set_read_timeout(Some(Duration::from_secs(5))).ok()?;
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+    )
+    .ok()?;
+    let mut buf = String::new();
+    s.read_to_string(&mut buf).ok()?;
+    let status = buf.split_whitespace().nth(1)?.parse().ok()?;
+    Some((
+        status,
+        buf.split("\r\n\r\n").nth(1).unwrap_or("").to_string(),
+    ))
+}
+
+fn wait_port(port: u16, what: &str, child: &mut Child) {
+    let t0 = Instant::now();
+    while TcpStream::connect(("127.0.0.1", port)).is_err() {
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("{what} exited early with {status}");
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "{what} did not listen on {port}"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+fn start_server(data: &Path) -> (Proc, u16) {
+    let port = free_port();
+    let mut child = Command::new(dammp_bin())
+        .args(["serve", "--addr", &format!("127.0.0.1:{port}"), "--data"])
+        .arg(data)
+        .stdout(Stdio::null())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("start dammp serve");
+    wait_port(port, "dammp serve", &mut child);
+    let t0 = Instant::now();
+    while http_get(port, "/api/health").map(|r| r.0) != Some(200) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(30),
+            "server never healthy"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    (Proc(child), port)
+}
+
+async fn start_browser(profile: &Path) -> (Proc, Client) {
+    assert!(
+        Path::new(CHROMIUM).exists(),
+        "{CHROMIUM} missing: apt-get install chromium chromium-driver"
+    );
+    assert!(
+        Path::new(CHROMEDRIVER).exists(),
+        "{CHROMEDRIVER} missing: apt-get install chromium-driver"
+    );
+    let port = free_port();
+    let mut child = Command::new(CHROMEDRIVER)
+        .arg(format!("--port={port}"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start chromedriver");
+    wait_port(port, "chromedriver", &mut child);
+    let args = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--window-size=1280,800",
+        &format!("--user-data-dir={}", profile.display()),
+    ];
+    let caps = json!({"goog:chromeOptions": {"binary": CHROMIUM, "args": args}});
+    let caps = caps.as_object().unwrap().clone();
+    let conn = hyper_util::client::legacy::connect::HttpConnector::new();
+    let client = ClientBuilder::new(conn)
+        .capabilities(caps)
+        .connect(&format!("http://127.0.0.1:{port}"))
+        .await
+        .expect("webdriver session");
+    (Proc(child), client)
+}
+
+async fn js(c: &Client, script: &str) -> Value {
+    c.execute(script, vec![])
+        .await
+        .unwrap_or_else(|e| panic!("script failed: {script}: {e}"))
+}
+
+/// Polls a JS expression until it is truthy.
+async fn wait_for(c: &Client, expr: &str, timeout_s: u64) -> Value {
+    let t0 = Instant::now();
+    loop {
+        let v = js(c, &format!("return ({expr});")).await;
+        if v.as_bool() != Some(false) && !v.is_null() && v != json!("") {
+            return v;
+        }
+        if t0.elapsed() > Duration::from_secs(timeout_s) {
+            let errors = js(c, "return window.__errors;").await;
+            let status = js(c, "return document.getElementById('status').textContent;").await;
+            panic!("timed out waiting for {expr}; page status {status}; errors {errors}");
+        }
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+}
+
+async fn errors(c: &Client) -> Vec<String> {
+    serde_json::from_value(js(c, "return window.__errors || [];").await).unwrap()
+}
+
+/// Distinct colours (quantised to 5 bits per channel) in the canvas's part of a
+/// screenshot.
+async fn canvas_colours(c: &Client) -> usize {
+    let png_bytes = c
+        .find(Locator::Id("gl"))
+        .await
+        .unwrap()
+        .screenshot()
+        .await
+        .unwrap();
+    let decoder = png::Decoder::new(std::io::Cursor::new(png_bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let ch = info.color_type.samples();
+    let mut seen = std::collections::HashSet::new();
+    for px in buf[..info.buffer_size()].chunks(ch) {
+        seen.insert((px[0] >> 3, px[1] >> 3, px[2] >> 3));
+    }
+    seen.len()
+}
+
+async fn screenshot(c: &Client, name: &str) {
+    if let Ok(dir) = std::env::var("DAMMP_SCREENSHOTS") {
+        tokio::time::sleep(Duration::from_millis(600)).await;
+        let png = c.screenshot().await.unwrap();
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(Path::new(&dir).join(format!("{name}.png")), png).unwrap();
+    }
+}
+
+async fn goto_view(c: &Client, hash: &str) {
+    js(c, &format!("location.hash = '{hash}'; return true;")).await;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+}
+
+async fn text(c: &Client, id: &str) -> String {
+    js(
+        c,
+        &format!("return document.getElementById('{id}').textContent;"),
+    )
+    .await
+    .as_str()
+    .unwrap_or("")
+    .to_string()
+}
+
+/// Clicks the 3D view's floor at world (x, y).
+async fn click_floor(c: &Client, x: f64, y: f64) {
+    js(
+        c,
+        &format!(
+            "const p = window.dammp.floor_point_on_screen({x}, {y}); const cv = document.getElementById('gl');
+             const o = {{clientX: p[0], clientY: p[1], button: 0, bubbles: true}};
+             cv.dispatchEvent(new MouseEvent('mousedown', o)); cv.dispatchEvent(new MouseEvent('mouseup', o)); return true;"
+        ),
+    )
+    .await;
+}
+
+async fn run_job(c: &Client, kind: &str, params: &Value, timeout_s: u64) -> Value {
+    goto_view(c, "#/jobs").await;
+    js(
+        c,
+        &format!(
+            "document.getElementById('job-kind').value = '{kind}';
+             document.getElementById('job-params').value = {p};
+             document.getElementById('job-start').click(); return true;",
+            p = serde_json::to_string(&params.to_string()).unwrap()
+        ),
+    )
+    .await;
+    let id = wait_for(c, "document.querySelector('#job-list .job') && document.querySelector('#job-list .job').dataset.job", 20).await;
+    let id = id.as_str().unwrap().to_string();
+    // Progress shows while it runs, then the final state.
+    let sel = format!("document.getElementById('job-{id}')");
+    let t0 = Instant::now();
+    let mut widths = Vec::new();
+    loop {
+        let v = js(c, &format!("const e = {sel}; return e ? [e.className, e.querySelector('.bar div').style.width, e.textContent] : null;")).await;
+        let class = v[0].as_str().unwrap_or("").to_string();
+        widths.push(v[1].as_str().unwrap_or("").to_string());
+        if class.contains("done") || class.contains("failed") || class.contains("cancelled") {
+            assert!(class.contains("done"), "job {kind} ended as {v}");
+            assert_eq!(
+                widths.last().unwrap(),
+                "100%",
+                "finished job's bar is full: {v}"
+            );
+            return json!({"id": id, "widths": widths});
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(timeout_s),
+            "job {kind} still {v} after {timeout_s} s"
+        );
+        tokio::time::sleep(Duration::from_millis(250)).await;
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn web_workbench_in_headless_chromium() {
+    let t_start = Instant::now();
+    let data = tempfile::tempdir().unwrap();
+    let profile = tempfile::tempdir().unwrap();
+    let (_server, port) = start_server(data.path());
+    let (_driver, c) = start_browser(profile.path()).await;
+    let base = format!("http://127.0.0.1:{port}/");
+    c.goto(&base).await.unwrap();
+    wait_for(&c, "window.dammp && window.dammp.ready()", 60).await;
+    tokio::time::sleep(Duration::from_millis(800)).await;
+    assert_eq!(
+        errors(&c).await,
+        Vec::<String>::new(),
+        "console errors on load"
+    );
+    let colours = canvas_colours(&c).await;
+    assert!(
+        colours >= 8,
+        "the 3D canvas shows only {colours} colours: not rendered"
+    );
+    screenshot(&c, "scene-empty").await;
+
+    // A small plan job from the page, followed to completion.
+    let job = run_job(
+        &c,
+        "plan",
+        &json!({"dataset": "browser", "n": 20, "seed": 0, "r_min": 1.2, "r_max": 2.2}),
+        120,
+    )
+    .await;
+    println!(
+        "plan job {}: bar widths seen {:?}",
+        job["id"], job["widths"]
+    );
+    screenshot(&c, "jobs").await;
+
+    // Throw by clicking the floor; the landing shows up in the landing scatter.
+    goto_view(&c, "#/landings").await;
+    let before: usize = wait_for(&c, "/^\\d+ landings$/.test(document.getElementById('landing-count').textContent) && document.getElementById('landing-count').textContent", 20)
+        .await
+        .as_str()
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    goto_view(&c, "#/scene").await;
+    js(&c, "document.getElementById('throw-method').value = 'planning'; document.getElementById('throw-backend').value = 'sim'; return true;").await;
+    click_floor(&c, 0.5, 0.0).await;
+    let refused = text(&c, "pick-text").await;
+    assert!(
+        refused.contains("refused") && refused.contains("closer"),
+        "out-of-range click: {refused}"
+    );
+    click_floor(&c, 1.7, 0.1).await;
+    let picked = text(&c, "pick-text").await;
+    assert!(picked.contains("r = 1.70"), "picked target text: {picked}");
+    wait_for(
+        &c,
+        &format!(
+            "document.getElementById('landing-count').textContent === '{} landings'",
+            before + 1
+        ),
+        90,
+    )
+    .await;
+    wait_for(&c, "location.hash.startsWith('#/trial/')", 10).await;
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    screenshot(&c, "scene-trial").await;
+    goto_view(&c, "#/plots").await;
+    screenshot(&c, "plots").await;
+    goto_view(&c, "#/landings").await;
+    screenshot(&c, "landings").await;
+
+    // Latent view of a model trained from the page on the planned dataset.
+    run_job(
+        &c,
+        "train-ae",
+        &json!({"dataset": "browser", "model": "browser", "preset": "quick"}),
+        150,
+    )
+    .await;
+    let (_, ds) = http_get(port, "/api/datasets/browser").unwrap();
+    let accepted = serde_json::from_str::<Value>(&ds).unwrap()["accepted"]
+        .as_u64()
+        .unwrap();
+    goto_view(&c, "#/latent/browser").await;
+    wait_for(
+        &c,
+        &format!("document.getElementById('latent-count').textContent === '{accepted} points'"),
+        30,
+    )
+    .await;
+    screenshot(&c, "latent").await;
+    goto_view(&c, "#/browser").await;
+    wait_for(
+        &c,
+        "document.querySelectorAll('#throws-table tr[data-throw]').length > 0",
+        20,
+    )
+    .await;
+    screenshot(&c, "browser").await;
+    goto_view(&c, "#/reports").await;
+    screenshot(&c, "reports").await;
+    assert_eq!(
+        errors(&c).await,
+        Vec::<String>::new(),
+        "console errors while using the page"
+    );
+
+    // Frame time with 90 000 latent points beside the playing trial.
+    goto_view(&c, "#/scene").await;
+    js(&c, "window.dammp.bench_mode(90000); return true;").await;
+    tokio::time::sleep(Duration::from_secs(4)).await;
+    let s = js(&c, "return Array.from(window.dammp.frame_stats(3000));").await;
+    println!("frame time, 90 000 latent points + playing trial (headless Chromium, {}): frames {}, mean {:.1} ms, median {:.1} ms, p95 {:.1} ms, max {:.1} ms",
+        text(&c, "backend").await, s[0], s[1].as_f64().unwrap(), s[2].as_f64().unwrap(), s[3].as_f64().unwrap(), s[4].as_f64().unwrap());
+    assert!(s[0].as_f64().unwrap() >= 3.0, "too few frames in 3 s: {s}");
+    assert!(canvas_colours(&c).await >= 8, "bench frame not rendered");
+    screenshot(&c, "bench-latent-and-scene").await;
+    c.close().await.unwrap();
+    println!("browser test took {:.1} s", t_start.elapsed().as_secs_f64());
+}

@@ -1,0 +1,365 @@
+//! The page: start-up, shared state, routing between views and the frame loop.
+//!
+//! All state lives in one `App` owned by a thread-local cell (the page has one thread);
+//! event handlers and finished requests borrow it briefly through `with`, never across
+//! an `.await`. One canvas is moved into the active view; each view turns its state
+//! into a list of draws for the renderer every animation frame.
+
+mod browser_view;
+mod dom;
+mod gpu;
+mod http;
+mod jobs_view;
+mod landing_view;
+mod latent_view;
+mod plots_view;
+mod reports_view;
+mod scene_view;
+
+use std::cell::RefCell;
+
+use dammp_shared::{Robot, SceneConfig};
+use nalgebra::Matrix4;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+use crate::api::RobotDescription;
+use crate::plot::Axes;
+use crate::route::Route;
+use gpu::{Draw, Gpu, Layer};
+
+/// Background colour of every view.
+const CLEAR: [f64; 3] = [0.09, 0.10, 0.12];
+
+pub struct App {
+    gpu: Gpu,
+    robot: Robot,
+    scene_config: SceneConfig,
+    route: Route,
+    scene: scene_view::SceneView,
+    latent: latent_view::LatentView,
+    plots: plots_view::PlotsView,
+    landings: landing_view::LandingView,
+    jobs: jobs_view::JobsView,
+    /// requestAnimationFrame timestamps of recent frames, ms.
+    frame_ms: Vec<f64>,
+    /// Draw the scene and the latent scatter side by side (frame-time measurement).
+    bench: bool,
+}
+
+thread_local! {
+    static APP: RefCell<Option<App>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` on the app if it has started.
+fn with<R>(f: impl FnOnce(&mut App) -> R) -> Option<R> {
+    APP.with(|a| a.borrow_mut().as_mut().map(f))
+}
+
+/// Column-major clip matrix for wgpu.
+fn mat(m: &Matrix4<f64>) -> [f32; 16] {
+    let mut out = [0f32; 16];
+    for (o, v) in out.iter_mut().zip(m.as_slice()) {
+        *o = *v as f32;
+    }
+    out
+}
+
+/// Orthographic clip matrix showing `axes` over the whole viewport (z = 0 at depth 0.5).
+fn ortho(axes: &Axes) -> [f32; 16] {
+    let sx = 2.0 / (axes.x.hi - axes.x.lo);
+    let sy = 2.0 / (axes.y.hi - axes.y.lo);
+    let mut m = Matrix4::identity();
+    m[(0, 0)] = sx;
+    m[(1, 1)] = sy;
+    m[(2, 2)] = 0.0;
+    m[(0, 3)] = -1.0 - axes.x.lo * sx;
+    m[(1, 3)] = -1.0 - axes.y.lo * sy;
+    m[(2, 3)] = 0.5;
+    mat(&m)
+}
+
+fn identity() -> [f32; 16] {
+    mat(&Matrix4::identity())
+}
+
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+    wasm_bindgen_futures::spawn_local(async {
+        if let Err(e) = boot().await {
+            dom::status(&format!("start-up failed: {e}"), true);
+            web_sys::console::error_1(&JsValue::from_str(&e));
+        }
+    });
+}
+
+async fn boot() -> Result<(), String> {
+    dom::status("loading the robot and the scene...", false);
+    let desc: RobotDescription = http::get("/api/robot").await?;
+    let robot = desc
+        .robot()
+        .map_err(|e| format!("robot description: {e}"))?;
+    let scene_config: SceneConfig = http::get("/api/scene").await?;
+    let canvas: web_sys::HtmlCanvasElement =
+        dom::by_id("gl").dyn_into().map_err(|_| "no canvas")?;
+    let search = dom::window().location().search().unwrap_or_default();
+    let gpu = Gpu::new(canvas, search.contains("webgl")).await?;
+    dom::set_text("backend", gpu.backend);
+    let scene = scene_view::SceneView::new(&gpu, &scene_config);
+    APP.with(|a| {
+        *a.borrow_mut() = Some(App {
+            gpu,
+            robot,
+            scene_config,
+            route: Route::default(),
+            scene,
+            latent: Default::default(),
+            plots: Default::default(),
+            landings: Default::default(),
+            jobs: Default::default(),
+            frame_ms: Vec::new(),
+            bench: false,
+        })
+    });
+    scene_view::install();
+    latent_view::install();
+    landing_view::install();
+    jobs_view::install();
+    browser_view::install();
+    install_keys();
+    dom::on(&dom::window(), "hashchange", |_: web_sys::Event| navigate());
+    navigate();
+    dom::status("ready", false);
+    request_frame();
+    Ok(())
+}
+
+/// Shows the view named by the location hash and loads what it needs.
+fn navigate() {
+    let hash = dom::window().location().hash().unwrap_or_default();
+    let route = Route::parse(&hash);
+    let view = route.view();
+    let sections = dom::document()
+        .query_selector_all("section.view")
+        .expect("selector");
+    for i in 0..sections.length() {
+        if let Some(s) = sections
+            .item(i)
+            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
+        {
+            dom::toggle_class(&s, "active", s.id() == format!("view-{view}"));
+        }
+    }
+    let links = dom::document()
+        .query_selector_all("nav a")
+        .expect("selector");
+    for i in 0..links.length() {
+        if let Some(a) = links
+            .item(i)
+            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
+        {
+            dom::toggle_class(
+                &a,
+                "active",
+                a.get_attribute("data-view").as_deref() == Some(view),
+            );
+        }
+    }
+    if let Ok(host) = dom::document().query_selector(&format!("#view-{view} .canvas-host")) {
+        if let Some(host) = host {
+            host.append_child(&dom::by_id("gl")).ok();
+        }
+    }
+    with(|a| a.route = route.clone());
+    match route {
+        Route::Scene { trial } => {
+            if let Some(id) = trial {
+                scene_view::load_trial(id);
+            }
+        }
+        Route::DatasetThrow { dataset, index } => scene_view::load_dataset_throw(dataset, index),
+        Route::Latent { model } => latent_view::open(model),
+        Route::Plots { trial } => plots_view::open(trial),
+        Route::Landings => landing_view::refresh(),
+        Route::Jobs => jobs_view::refresh(),
+        Route::Browser => browser_view::refresh(),
+        Route::Reports => reports_view::refresh(),
+    }
+}
+
+/// Space plays or pauses the trial, arrow keys step it (shift: ten steps).
+fn install_keys() {
+    dom::on(&dom::window(), "keydown", |e: web_sys::KeyboardEvent| {
+        let typing = dom::document()
+            .active_element()
+            .map(|el| matches!(el.tag_name().as_str(), "INPUT" | "TEXTAREA" | "SELECT"))
+            .unwrap_or(false);
+        if typing {
+            return;
+        }
+        let n = if e.shift_key() { 10 } else { 1 };
+        let handled = with(|a| match e.key().as_str() {
+            " " => a.scene.timeline_mut().map(|t| t.toggle()).is_some(),
+            "ArrowRight" => a.scene.timeline_mut().map(|t| t.step(n)).is_some(),
+            "ArrowLeft" => a.scene.timeline_mut().map(|t| t.step(-n)).is_some(),
+            _ => false,
+        })
+        .unwrap_or(false);
+        if handled {
+            e.prevent_default();
+        }
+    });
+}
+
+fn request_frame() {
+    let cb = Closure::once_into_js(|t: f64| {
+        frame(t);
+        request_frame();
+    });
+    dom::window()
+        .request_animation_frame(cb.unchecked_ref())
+        .expect("animation frame");
+}
+
+/// Sizes the canvas to its box (device pixels), advances playback and draws.
+fn frame(t_ms: f64) {
+    let canvas: web_sys::HtmlCanvasElement = dom::by_id("gl").dyn_into().expect("canvas");
+    let dpr = dom::window().device_pixel_ratio().max(1.0);
+    let (w, h) = (
+        (canvas.client_width() as f64 * dpr) as u32,
+        (canvas.client_height() as f64 * dpr) as u32,
+    );
+    if w == 0 || h == 0 {
+        return;
+    }
+    if canvas.width() != w || canvas.height() != h {
+        canvas.set_width(w);
+        canvas.set_height(h);
+    }
+    with(|a| {
+        let dt_s = a
+            .frame_ms
+            .last()
+            .map(|last| (t_ms - last) / 1000.0)
+            .unwrap_or(0.0)
+            .clamp(0.0, 0.1);
+        a.frame_ms.push(t_ms);
+        if a.frame_ms.len() > 2000 {
+            a.frame_ms.drain(..1000);
+        }
+        a.gpu.resize(w, h);
+        a.scene.advance(dt_s);
+        let full = [0.0, 0.0, w as f32, h as f32];
+        let view = a.route.view();
+        let mut owned: Vec<(Layer, [f32; 16], [f32; 4], f32)> = Vec::new();
+        if a.bench {
+            let left = [0.0, 0.0, w as f32 / 2.0, h as f32];
+            let right = [w as f32 / 2.0, 0.0, w as f32 / 2.0, h as f32];
+            let mut draws = a
+                .scene
+                .draws(&a.gpu, &a.robot, &a.scene_config, left, &mut owned);
+            draws.extend(a.latent.draws(right));
+            a.gpu.render(CLEAR, &draws_from(&owned, draws));
+            return;
+        }
+        let draws = match view {
+            "scene" => a
+                .scene
+                .draws(&a.gpu, &a.robot, &a.scene_config, full, &mut owned),
+            "latent" => a.latent.draws(full),
+            "plots" => a.plots.draws(full),
+            "landings" => a.landings.draws(full),
+            "jobs" => a.jobs.draws(&a.gpu, full, &mut owned),
+            _ => Vec::new(),
+        };
+        a.gpu.render(CLEAR, &draws_from(&owned, draws));
+    });
+    scene_view::sync_controls();
+}
+
+/// Draws of layers owned by the view (`'a` borrows) followed by per-frame layers.
+fn draws_from<'a>(
+    owned: &'a [(Layer, [f32; 16], [f32; 4], f32)],
+    mut draws: Vec<Draw<'a>>,
+) -> Vec<Draw<'a>> {
+    for (layer, m, vp, px) in owned {
+        draws.push(Draw {
+            layer,
+            clip_from_world: *m,
+            viewport: *vp,
+            point_px: *px,
+        });
+    }
+    draws
+}
+
+/// Frame-time figures for measurement: [frames, mean ms, median ms, p95 ms, max ms]
+/// over the last `window_ms` of requestAnimationFrame timestamps.
+#[wasm_bindgen]
+pub fn frame_stats(window_ms: f64) -> Vec<f64> {
+    with(|a| {
+        let last = a.frame_ms.last().copied().unwrap_or(0.0);
+        let ts: Vec<f64> = a
+            .frame_ms
+            .iter()
+            .copied()
+            .filter(|t| *t >= last - window_ms)
+            .collect();
+        let mut d: Vec<f64> = ts.windows(2).map(|w| w[1] - w[0]).collect();
+        if d.is_empty() {
+            return vec![0.0; 5];
+        }
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        d.sort_by(|a, b| a.total_cmp(b));
+        let q = |p: f64| d[((d.len() - 1) as f64 * p).round() as usize];
+        vec![
+            d.len() as f64,
+            mean,
+            q(0.5),
+            q(0.95),
+            *d.last().expect("non-empty"),
+        ]
+    })
+    .unwrap_or_default()
+}
+
+/// Measurement mode: `n` synthetic latent points drawn beside the 3D scene while the
+/// loaded trial plays in a loop.
+#[wasm_bindgen]
+pub fn bench_mode(n: usize) {
+    with(|a| {
+        a.bench = true;
+        a.latent.load_synthetic(&a.gpu, n);
+        if let Some(t) = a.scene.timeline_mut() {
+            t.playing = true;
+            t.looping = true;
+        }
+    });
+}
+
+/// Whether the app has started (for tests waiting on the page).
+#[wasm_bindgen]
+pub fn ready() -> bool {
+    with(|_| true).unwrap_or(false)
+}
+
+/// Client (CSS pixel) coordinates of the floor point (x, y) in the 3D view, for tests
+/// that click the floor.
+#[wasm_bindgen]
+pub fn floor_point_on_screen(x_m: f64, y_m: f64) -> Vec<f64> {
+    let r = dom::by_id("gl").get_bounding_client_rect();
+    with(|a| {
+        let c = a
+            .scene
+            .camera
+            .clip_from_world(r.width() / r.height().max(1.0))
+            * nalgebra::Vector4::new(x_m, y_m, 0.0, 1.0);
+        let (u, v) = (c.x / c.w, c.y / c.w);
+        vec![
+            r.left() + (u + 1.0) / 2.0 * r.width(),
+            r.top() + (1.0 - v) / 2.0 * r.height(),
+        ]
+    })
+    .unwrap_or_default()
+}
