@@ -30,7 +30,7 @@ impl Default for CameraConfig {
     fn default() -> Self {
         Self {
             fov_y_rad: 0.8,
-            near_m: 0.02,
+            near_m: 0.05,
             far_m: 60.0,
             orbit_rad_per_px: 0.008,
             zoom_per_unit: 0.0012,
@@ -53,13 +53,13 @@ pub struct OrbitCamera {
 }
 
 impl Default for OrbitCamera {
-    /// Looks from behind-left of the arm towards the throwing direction (+x).
+    /// Looks from behind the arm, to its right, over the whole target range (+x).
     fn default() -> Self {
         Self {
-            target_m: [1.0, 0.0, 0.3],
-            yaw_rad: -2.4,
-            pitch_rad: 0.45,
-            distance_m: 3.6,
+            target_m: [1.1, 0.0, 0.35],
+            yaw_rad: -2.5,
+            pitch_rad: 0.5,
+            distance_m: 4.6,
             config: CameraConfig::default(),
         }
     }

@@ -51,7 +51,7 @@ impl Default for SceneStyle {
 pub fn static_scene(scene: &SceneConfig, style: &SceneStyle) -> Mesh {
     let mut m = Mesh::default();
     let h = style.floor_half_m;
-    let z = -0.001;
+    let z = -0.005;
     m.quad(
         [[-h, -h, z], [h, -h, z], [h, h, z], [-h, h, z]].map(nalgebra::Point3::from),
         style.floor,

@@ -10,7 +10,7 @@ use crate::mesh::{pack, Mesh, Vertex, VERTEX_FLOATS};
 const UNIFORM_STRIDE: u64 = 256;
 /// Most draws in one frame.
 const MAX_DRAWS: u64 = 64;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// GPU buffers of one mesh (and optional point sprites).
 #[derive(Default)]
