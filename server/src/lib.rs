@@ -3,8 +3,10 @@
 //! Domain modules (kinematics, planning, simulation, safety, motion, learning)
 //! never import the command-line, HTTP or job layers; `store` holds plain records.
 
+pub mod api;
 pub mod cli;
 pub mod config;
+pub mod jobs;
 pub mod kinematics;
 pub mod learning;
 pub mod motion;
@@ -12,3 +14,4 @@ pub mod planning;
 pub mod safety;
 pub mod simulation;
 pub mod store;
+pub mod throwing;

@@ -32,3 +32,5 @@ pub fn run_dammp(args: &[&str]) -> (i32, String) {
         String::from_utf8(out.stdout).expect("utf-8 output"),
     )
 }
+
+pub mod server;

@@ -78,7 +78,14 @@ fn wait_port(port: u16, what: &str, child: &mut Child) {
 fn start_server(data: &Path) -> (Proc, u16) {
     let port = free_port();
     let mut child = Command::new(dammp_bin())
-        .args(["serve", "--addr", &format!("127.0.0.1:{port}"), "--data"])
+        .args([
+            "serve",
+            "--bootstrap",
+            "off",
+            "--addr",
+            &format!("127.0.0.1:{port}"),
+            "--data",
+        ])
         .arg(data)
         .stdout(Stdio::null())
         .stderr(Stdio::inherit())

@@ -1,4 +1,4 @@
-//! `dammp bench-learn`: timings of the learning stack on the paper's networks with
+//! `dammp bench learn`: timings of the learning stack on the paper's networks with
 //! random inputs (timings do not depend on the values): autoencoder seconds per epoch,
 //! flow-matching seconds per 1000 optimizer steps at batch 450, and sampling latency
 //! of 1000 midpoint steps at batch 1 and 64, with and without guidance.
@@ -113,7 +113,7 @@ fn bench_sampling(
     Ok(t0.elapsed().as_secs_f64())
 }
 
-/// `dammp bench-learn`.
+/// `dammp bench learn`.
 pub fn run(args: BenchLearnArgs) -> Result<Report, CliError> {
     let rows_list = parse_list(&args.ae_rows, args.ae_rows.split(',').count(), "--ae-rows")?;
     let batches = parse_list(

@@ -119,8 +119,15 @@ impl Thrower<'_> {
 /// `dammp evaluate`.
 pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
     super::learn::check_name("model", &args.model)?;
-    let methods: Vec<String> = args.methods.split(',').map(|m| m.trim().to_string()).collect();
-    if let Some(m) = methods.iter().find(|m| !["dammp", "planning"].contains(&m.as_str())) {
+    let methods: Vec<String> = args
+        .methods
+        .split(',')
+        .map(|m| m.trim().to_string())
+        .collect();
+    if let Some(m) = methods
+        .iter()
+        .find(|m| !["dammp", "planning"].contains(&m.as_str()))
+    {
         return Err(CliError::invalid(format!(
             "unknown method `{m}` (dammp, planning)"
         )));
@@ -132,7 +139,9 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
         .collect::<Result<_, _>>()
         .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{}`", args.seeds)))?;
     if args.n == 0 || args.n > 10_000 || seeds.is_empty() {
-        return Err(CliError::invalid("--n must be in 1..=10000 and --seeds non-empty"));
+        return Err(CliError::invalid(
+            "--n must be in 1..=10000 and --seeds non-empty",
+        ));
     }
     if !(args.r_min.is_finite() && args.r_max.is_finite() && 0.5 <= args.r_min)
         || args.r_min > args.r_max
@@ -143,8 +152,13 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
-    let planner = Planner::new(&setup, &collision, PipelineConfig::default(), Some(&stability))
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+    let planner = Planner::new(
+        &setup,
+        &collision,
+        PipelineConfig::default(),
+        Some(&stability),
+    )
+    .map_err(|e| CliError::new("config", e.to_string()))?;
     let mut store = Store::open(data).map_err(store_err)?;
     let policy = if methods.iter().any(|m| m == "dammp") {
         let (mut p, _) = load_policy(data, &store, &args.model)?;
@@ -213,7 +227,8 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
             }
             let trials = store.trials(&set).map_err(store_err)?.unwrap_or_default();
             let hits = trials.iter().filter(|t| t.success).count();
-            let mean_err = trials.iter().map(|t| t.error_m).sum::<f64>() / trials.len().max(1) as f64;
+            let mean_err =
+                trials.iter().map(|t| t.error_m).sum::<f64>() / trials.len().max(1) as f64;
             let rate = hits as f64 / args.n as f64;
             rates.push(rate);
             text += &format!(
@@ -224,12 +239,18 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
                 trials.len(),
                 if no_throw.is_empty() { String::new() } else { format!(", {} targets without a throw", no_throw.len()) }
             );
-            rows.push(json!({"method": method, "seed": seed, "trial_set": set, "successes": hits,
+            rows.push(
+                json!({"method": method, "seed": seed, "trial_set": set, "successes": hits,
                 "targets": args.n, "executed": trials.len(), "success_rate": rate,
-                "mean_error_m": mean_err, "no_throw": no_throw}));
+                "mean_error_m": mean_err, "no_throw": no_throw}),
+            );
         }
         let mean = rates.iter().sum::<f64>() / rates.len() as f64;
-        text += &format!("{method:<9} mean success {:.1} % over {} seeds\n", 100.0 * mean, rates.len());
+        text += &format!(
+            "{method:<9} mean success {:.1} % over {} seeds\n",
+            100.0 * mean,
+            rates.len()
+        );
         rows.push(json!({"method": method, "mean_success_rate": mean, "seeds": seeds}));
     }
     Ok(Report {

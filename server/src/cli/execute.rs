@@ -43,6 +43,11 @@ impl From<DragArg> for Drag {
 pub enum BenchCommand {
     /// Planned throws per second per core and the time split between the stages.
     Plan(super::bench_plan::BenchPlanArgs),
+    /// Timings of autoencoder training, flow training and sampling (candle CPU).
+    Learn(super::bench_learn::BenchLearnArgs),
+    /// Throughput and latency of `sim` throw requests to the HTTP server at several
+    /// client counts.
+    Serve(super::bench_serve::BenchServeArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -180,10 +185,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// `dammp bench sim`.
-pub fn bench(command: BenchCommand) -> Result<Report, CliError> {
+pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
     let (throws, seed) = match command {
         BenchCommand::Sim { throws, seed } => (throws, seed),
         BenchCommand::Plan(args) => return super::bench_plan::run(args),
+        BenchCommand::Learn(args) => return super::bench_learn::run(args),
+        BenchCommand::Serve(args) => return super::bench_serve::run(args, as_json),
     };
     if throws == 0 || throws > 1000 {
         return Err(CliError::invalid("--throws must be in 1..=1000"));

@@ -17,12 +17,12 @@ use serde_json::json;
 
 use super::output::{CliError, Report};
 use crate::learning::policy::encode_latents;
+use crate::learning::training::PlateauDecay;
 use crate::learning::{
     split_rows, train, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, CheckpointDir,
     FlowConfig, FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig,
     TrainConfig, VelocityNet,
 };
-use crate::learning::training::PlateauDecay;
 use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
 
 /// Scale of a training run.
@@ -201,7 +201,7 @@ pub(super) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
     }
 }
 
-pub(super) fn model_dir(data: &Path, model: &str) -> PathBuf {
+pub(crate) fn model_dir(data: &Path, model: &str) -> PathBuf {
     data.join("models").join(model)
 }
 
@@ -255,9 +255,10 @@ fn run_loop(
             ),
             None => format!("loss {:.3e}", r.train_loss),
         });
-        if as_json && r.epoch.is_multiple_of(config.checkpoint_every) {
+        if as_json {
             super::output::print_line(
-                json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "train_loss": r.train_loss, "val_loss": r.val_loss}),
+                json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "max_epochs": config.max_epochs,
+                       "train_loss": r.train_loss, "val_loss": r.val_loss}),
             );
         }
         Ok(())
@@ -366,7 +367,7 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
 }
 
 /// Loads a ready model's autoencoder and normalizer.
-pub(super) fn load_autoencoder(
+pub(crate) fn load_autoencoder(
     data: &Path,
     store: &Store,
     model: &str,

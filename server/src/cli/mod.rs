@@ -3,6 +3,7 @@
 
 mod bench_learn;
 mod bench_plan;
+mod bench_serve;
 mod datasets;
 mod eval_ae;
 mod evaluate;
@@ -13,9 +14,18 @@ mod learn;
 mod output;
 mod plan;
 mod robot;
+mod serve;
 mod steer;
 mod throw;
 
+/// What the HTTP layer reuses of the commands' building blocks.
+pub(crate) mod throw_support {
+    pub(crate) use super::execute::{backend, BackendArg};
+    pub(crate) use super::learn::load_autoencoder;
+    pub(crate) use super::throw::{load_policy, planner_parts, sample_safe_throw};
+}
+
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
@@ -32,6 +42,10 @@ pub struct Cli {
     /// Print one JSON object (or JSON lines for streaming commands) on stdout.
     #[arg(long, global = true)]
     pub json: bool,
+    /// Exit when standard input closes (set by the server for the jobs it runs, so a
+    /// stopped server leaves no work behind).
+    #[arg(long, global = true, hide = true)]
+    pub lifeline: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -104,16 +118,19 @@ pub enum Command {
     TrainFm(learn::TrainFmArgs),
     /// Throw at a target with DA-MMP or the motion-planning baseline.
     Throw(throw::ThrowArgs),
-    /// Timings of autoencoder training, flow training and sampling (candle CPU).
-    BenchLearn(bench_learn::BenchLearnArgs),
     /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
     EvalAe(eval_ae::EvalAeArgs),
     /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
     Evaluate(evaluate::EvaluateArgs),
+    /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
+    Serve(serve::ServeArgs),
 }
 
 /// Runs a parsed command line and returns the process exit code.
 pub fn run(cli: Cli) -> i32 {
+    if cli.lifeline {
+        watch_lifeline();
+    }
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
         Command::ExportTrajectory(args) => export::run(&cli.data, args),
@@ -135,14 +152,25 @@ pub fn run(cli: Cli) -> i32 {
             seed,
             out,
         } => execute::test_throw(r, index, seed, out.as_ref()),
-        Command::Bench { command } => execute::bench(command),
+        Command::Bench { command } => execute::bench(command, cli.json),
         Command::TrainAe(args) => learn::train_ae(&cli.data, cli.json, args),
         Command::Collect(args) => throw::collect(&cli.data, cli.json, args),
         Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
         Command::Throw(args) => throw::throw(&cli.data, args),
-        Command::BenchLearn(args) => bench_learn::run(args),
         Command::EvalAe(args) => eval_ae::run(&cli.data, args),
         Command::Evaluate(args) => evaluate::run(&cli.data, args),
+        Command::Serve(args) => serve::run(&cli.data, cli.json, args),
     };
     output::emit(result, cli.json)
+}
+
+/// Exits the process once standard input reaches its end (the parent went away).
+fn watch_lifeline() {
+    std::thread::spawn(|| {
+        let mut sink = Vec::new();
+        let _ = std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut sink);
+        // The parent's end of standard error may be gone too: never panic writing it.
+        let _ = writeln!(std::io::stderr(), "dammp: parent process gone, stopping");
+        std::process::exit(130);
+    });
 }

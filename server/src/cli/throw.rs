@@ -99,7 +99,7 @@ pub(super) fn drag_name(d: DragArg) -> &'static str {
 
 /// The collision model and the `sim` backend (for the stability filter) a
 /// [`Planner`] borrows.
-pub(super) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
+pub(crate) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
     let collision = CollisionModel::new(setup, &CollisionConfig::default())
         .map_err(|e| CliError::new("config", e.to_string()))?;
     let sim = SimBackend::from_setup(setup).map_err(|e| CliError::new("config", e.to_string()))?;
@@ -171,6 +171,12 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
             .map_err(store_err)?;
         bar.inc(1);
         bar.set_message(format!("{successes} hits"));
+        if as_json {
+            super::output::print_line(
+                json!({"event": "progress", "done": args.n - todo.len() + bar.position() as usize,
+                       "total": args.n, "successes": successes}),
+            );
+        }
     }
     bar.finish_and_clear();
     let all = store

@@ -75,7 +75,10 @@ impl Coder {
     pub fn detached(&self) -> Self {
         Self {
             mlp: self.mlp.detached(),
-            skip: self.skip.as_ref().map(|l| Linear::new(l.weight().detach(), None)),
+            skip: self
+                .skip
+                .as_ref()
+                .map(|l| Linear::new(l.weight().detach(), None)),
         }
     }
 }
@@ -111,13 +114,25 @@ impl Autoencoder {
             let a = params.linear_weight("encoder.skip.weight", k, d)?;
             let b = params.linear_weight("decoder.skip.weight", d, k)?;
             (
-                Coder { mlp: encoder, skip: Some(a) },
-                Coder { mlp: decoder, skip: Some(b) },
+                Coder {
+                    mlp: encoder,
+                    skip: Some(a),
+                },
+                Coder {
+                    mlp: decoder,
+                    skip: Some(b),
+                },
             )
         } else {
             (
-                Coder { mlp: encoder, skip: None },
-                Coder { mlp: decoder, skip: None },
+                Coder {
+                    mlp: encoder,
+                    skip: None,
+                },
+                Coder {
+                    mlp: decoder,
+                    skip: None,
+                },
             )
         };
         Ok(Self {
@@ -172,7 +187,8 @@ impl Autoencoder {
         let dt = self.params.dtype;
         let a = Tensor::from_vec(axes, (k, d), &Device::Cpu)?.to_dtype(dt)?;
         self.params.set("encoder.skip.weight", &a)?;
-        self.params.set("decoder.skip.weight", &a.t()?.contiguous()?)?;
+        self.params
+            .set("decoder.skip.weight", &a.t()?.contiguous()?)?;
         let last = self.config.hidden.len();
         for half in ["encoder", "decoder"] {
             for part in ["weight", "bias"] {

@@ -14,7 +14,7 @@
 //! velocity v_null + w (v_cond - v_null) (Ho & Salimans' classifier-free guidance; w = 1
 //! is the plain conditional field). Conditional and unconditional rows are evaluated in
 //! one batched pass, except for a single sample, where two one-row passes are faster
-//! (matrix-vector kernels; measured in `dammp bench-learn`).
+//! (matrix-vector kernels; measured in `dammp bench learn`).
 
 use candle_core::{DType, Device, Tensor};
 use rand::Rng;

@@ -30,7 +30,7 @@ pub use flow::{midpoint_integrate, FlowConfig, GuidedSampler, SamplerConfig, Vel
 pub use manifold::{split_rows, AeObjective, ReconstructionMetrics};
 pub use mlp::{Activation, Mlp, ParamSet};
 pub use normalization::Normalizer;
-pub use policy::{FlowObjective, LatentPolicy};
+pub use policy::{encode_latents, FlowObjective, LatentPolicy};
 pub use training::{train, CheckpointDir, EpochRecord, TrainConfig, TrainOutcome, TrainState};
 
 use std::path::PathBuf;

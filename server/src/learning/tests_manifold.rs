@@ -18,7 +18,10 @@ fn plane_rows(n: usize) -> (Vec<f32>, [[f64; 6]; 2]) {
     let mut out = Vec::new();
     // Pairs t, -t keep the sample mean exactly zero.
     for _ in 0..n / 2 {
-        let t = [3.0 * rng.random_range(-1.7..1.7), rng.random_range(-1.7..1.7)];
+        let t = [
+            3.0 * rng.random_range(-1.7..1.7),
+            rng.random_range(-1.7..1.7),
+        ];
         for sign in [1.0, -1.0] {
             for j in 0..6 {
                 out.push((sign * (t[0] * u[0][j] + t[1] * u[1][j])) as f32);
@@ -123,7 +126,9 @@ fn the_rate_halves_after_each_stall_of_patience_epochs_and_survives_resume() {
     train(&objective, &config, &dir, None, &mut record).unwrap();
     // Epoch 1 sets the best; epochs 2-4 stall -> 0.05 from epoch 5; 5-7 -> 0.025 from
     // epoch 8; 8-10 -> clamped at 0.02 from epoch 11.
-    let expected = [0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.025, 0.025, 0.025, 0.02, 0.02];
+    let expected = [
+        0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.025, 0.025, 0.025, 0.02, 0.02,
+    ];
     assert_eq!(rates.len(), 12);
     for (got, want) in rates.iter().zip(expected) {
         assert!((got - want).abs() < 1e-15, "{rates:?}");

@@ -1,17 +1,24 @@
 //! The project's storage: one SQLite database file `dammp.sqlite` in the data
-//! directory. Datasets of planned throws live here (and, with later stages, models,
-//! trials and jobs).
+//! directory. Datasets of planned throws, models and their loss curves, trial sets, the
+//! server's single throws and jobs live here.
 //!
 //! Writes go in batched transactions in WAL mode, so a crash loses at most the batch in
 //! flight and never leaves a half-written row.
 
+mod dataset_pages;
 mod datasets;
+mod jobs;
 mod models;
+mod projections;
 mod schema;
+mod throw_trials;
 mod trials;
 
+pub use dataset_pages::ThrowSummary;
 pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
+pub use jobs::{JobRecord, JobStatus};
 pub use models::{EpochRow, FlowRecord, ModelRecord};
+pub use throw_trials::{NewThrowTrial, ThrowTrialFilter, ThrowTrialRecord};
 pub use trials::{StoredTrial, TrialSetInfo};
 
 use std::path::{Path, PathBuf};

@@ -84,6 +84,48 @@ const MIGRATIONS: &[&str] = &[
         params BLOB NOT NULL,
         PRIMARY KEY (trial_set, idx)
     );",
+    // 3: the server's jobs, single throws (with their trajectories, for playback) and
+    // cached 2-D projections of latent codes.
+    "CREATE TABLE jobs (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        kind TEXT NOT NULL,
+        params_json TEXT NOT NULL,
+        status TEXT NOT NULL,
+        progress_json TEXT NOT NULL DEFAULT '{}',
+        losses_json TEXT NOT NULL DEFAULT '[]',
+        error TEXT,
+        result_json TEXT,
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+        started_at TEXT,
+        finished_at TEXT
+    );
+    CREATE TABLE throw_trials (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+        method TEXT NOT NULL,
+        backend TEXT NOT NULL,
+        drag TEXT NOT NULL,
+        seed INTEGER NOT NULL,
+        model TEXT,
+        target_x REAL NOT NULL,
+        target_y REAL NOT NULL,
+        landing_x REAL NOT NULL,
+        landing_y REAL NOT NULL,
+        error_m REAL NOT NULL,
+        success INTEGER NOT NULL,
+        resamples INTEGER NOT NULL,
+        attempts_json TEXT NOT NULL,
+        detail_json TEXT NOT NULL,
+        measured_x REAL,
+        measured_y REAL
+    );
+    CREATE INDEX throw_trials_method ON throw_trials (method, backend);
+    CREATE TABLE latent_projections (
+        model TEXT NOT NULL REFERENCES models(name) ON DELETE CASCADE,
+        dataset TEXT NOT NULL,
+        projection_json TEXT NOT NULL,
+        PRIMARY KEY (model, dataset)
+    );",
 ];
 
 /// Brings the schema up to date. Safe when several processes open a new database at

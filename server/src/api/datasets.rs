@@ -1,0 +1,201 @@
+//! Datasets of planned throws: list, summary, pages, one throw with its evaluated
+//! trajectory, export of a throw and of a whole dataset.
+
+use axum::extract::{Path, State};
+use axum::http::header;
+use axum::response::IntoResponse;
+use axum::Json;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::IntoParams;
+
+use super::error::ApiQuery;
+use super::npz::{self, Array};
+use super::{ApiError, SharedState};
+use crate::motion::request_from_vector;
+use crate::simulation::ExportedThrow;
+use crate::store::Store;
+use crate::throwing::trajectory_json;
+
+/// List all datasets.
+#[utoipa::path(get, path = "/api/datasets", tag = "datasets",
+    responses((status = 200, description = "`{datasets: [{name, created_at, target_count, stored, settings}]}`", body = Value)))]
+pub async fn list_datasets(State(state): State<SharedState>) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            let list = Store::open(&data)?.datasets()?;
+            Ok(Json(json!({"datasets": list})))
+        })
+        .await
+}
+
+/// Summary of one dataset (counts, rejections, lengths, throughput).
+#[utoipa::path(get, path = "/api/datasets/{name}", tag = "datasets",
+    params(("name" = String, Path, description = "Dataset name")),
+    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+pub async fn get_dataset(
+    State(state): State<SharedState>,
+    Path(name): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || Ok(Json(json!(Store::open(&data)?.dataset_summary(&name)?))))
+        .await
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+pub struct ThrowPage {
+    /// First row (0-based).
+    #[serde(default)]
+    pub offset: Option<usize>,
+    /// Rows per page, 1..=500 (default 50).
+    #[serde(default)]
+    pub limit: Option<usize>,
+    /// Smallest target distance (m).
+    #[serde(default)]
+    pub r_min: Option<f64>,
+    /// Largest target distance (m).
+    #[serde(default)]
+    pub r_max: Option<f64>,
+}
+
+pub(super) fn page_bounds(
+    offset: Option<usize>,
+    limit: Option<usize>,
+) -> Result<(usize, usize), ApiError> {
+    let limit = limit.unwrap_or(50);
+    if !(1..=500).contains(&limit) {
+        return Err(ApiError::invalid(format!(
+            "limit must be in 1..=500 (got {limit})"
+        )));
+    }
+    let offset = offset.unwrap_or(0);
+    if offset > 10_000_000 {
+        return Err(ApiError::invalid("offset is beyond any dataset"));
+    }
+    Ok((offset, limit))
+}
+
+/// A page of a dataset's throws, optionally filtered by target distance.
+#[utoipa::path(get, path = "/api/datasets/{name}/throws", tag = "datasets",
+    params(("name" = String, Path, description = "Dataset name"), ThrowPage),
+    responses((status = 200, description = "`{total, offset, limit, throws: [{index, target, r, steps, stable}]}`", body = Value),
+              (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
+pub async fn list_throws(
+    State(state): State<SharedState>,
+    Path(name): Path<String>,
+    ApiQuery(q): ApiQuery<ThrowPage>,
+) -> Result<Json<Value>, ApiError> {
+    let (offset, limit) = page_bounds(q.offset, q.limit)?;
+    for r in [q.r_min, q.r_max].into_iter().flatten() {
+        if !r.is_finite() || !(0.0..=100.0).contains(&r) {
+            return Err(ApiError::invalid(
+                "r_min and r_max must be finite distances in 0..=100 m",
+            ));
+        }
+    }
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            let (total, throws) =
+                Store::open(&data)?.throw_page(&name, offset, limit, q.r_min, q.r_max)?;
+            Ok(Json(
+                json!({"total": total, "offset": offset, "limit": limit, "throws": throws}),
+            ))
+        })
+        .await
+}
+
+/// One throw: its parameters and the trajectory they evaluate to (with the tail).
+#[utoipa::path(get, path = "/api/datasets/{name}/throws/{index}", tag = "datasets",
+    params(("name" = String, Path, description = "Dataset name"), ("index" = usize, Path, description = "Throw index")),
+    responses((status = 200, description = "`{index, target, r, steps, params, throw_state, stats, trajectory}`", body = Value),
+              (status = 404, body = super::error::ErrorBody)))]
+pub async fn get_throw(
+    State(state): State<SharedState>,
+    Path((name, index)): Path<(String, usize)>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    let thrower = state.thrower.clone();
+    state
+        .blocking(move || {
+            let t = Store::open(&data)?.throw(&name, index)?;
+            let (request, release) = request_from_vector(&thrower.setup, &t.params, t.target)
+                .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
+            Ok(Json(json!({
+                "index": t.index, "target": t.target, "r": t.target[0].hypot(t.target[1]),
+                "steps": t.steps, "stable": t.stable, "params": t.params,
+                "throw_state": t.throw_state, "stats": t.stats, "planned_release": release,
+                "trajectory": trajectory_json(&request.trajectory, request.release_step, false),
+            })))
+        })
+        .await
+}
+
+/// One throw as a `dammp.joint_trajectory.v1` document (for another controller).
+#[utoipa::path(get, path = "/api/datasets/{name}/throws/{index}/export", tag = "datasets",
+    params(("name" = String, Path, description = "Dataset name"), ("index" = usize, Path, description = "Throw index")),
+    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = Value), (status = 404, body = super::error::ErrorBody)))]
+pub async fn export_throw(
+    State(state): State<SharedState>,
+    Path((name, index)): Path<(String, usize)>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    let thrower = state.thrower.clone();
+    state
+        .blocking(move || {
+            let t = Store::open(&data)?.throw(&name, index)?;
+            let setup = &thrower.setup;
+            let (request, release) = request_from_vector(setup, &t.params, t.target)
+                .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
+            let doc = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
+            Ok(Json(
+                serde_json::to_value(&doc).map_err(|e| ApiError::internal(e.to_string()))?,
+            ))
+        })
+        .await
+}
+
+/// The whole dataset as NumPy arrays: `params` (N, 193), `targets` (N, 2), `index` (N,).
+#[utoipa::path(get, path = "/api/datasets/{name}/export.npz", tag = "datasets",
+    params(("name" = String, Path, description = "Dataset name")),
+    responses((status = 200, description = "NumPy .npz archive", content_type = "application/octet-stream"),
+              (status = 404, body = super::error::ErrorBody)))]
+pub async fn export_npz(
+    State(state): State<SharedState>,
+    Path(name): Path<String>,
+) -> Result<impl IntoResponse, ApiError> {
+    let data = state.data_dir.clone();
+    let safe: String = name
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || "_.-".contains(*c))
+        .collect();
+    let file = format!("attachment; filename=\"{safe}.npz\"");
+    let bytes = state
+        .blocking(move || {
+            let rows = Store::open(&data)?.all_params(&name)?;
+            let n = rows.len();
+            let width = rows
+                .first()
+                .map_or(dammp_shared::vmp::PARAM_LEN, |r| r.2.len());
+            let params: Vec<f64> = rows.iter().flat_map(|r| r.2.iter().copied()).collect();
+            let targets: Vec<f64> = rows.iter().flat_map(|r| r.1).collect();
+            let index: Vec<i64> = rows.iter().map(|r| r.0 as i64).collect();
+            npz::write(&[
+                Array::F64("params", vec![n, width], &params),
+                Array::F64("targets", vec![n, 2], &targets),
+                Array::I64("index", vec![n], &index),
+            ])
+            .map_err(ApiError::internal)
+        })
+        .await?;
+    Ok((
+        [
+            (header::CONTENT_TYPE, "application/octet-stream".to_string()),
+            (header::CONTENT_DISPOSITION, file),
+        ],
+        bytes,
+    ))
+}

@@ -1,0 +1,262 @@
+//! The latent-space view's data: a model's latent codes of a dataset projected to 2-D
+//! by PCA (computed once, then cached in the database), and flow samples for a target
+//! projected the same way.
+
+use axum::extract::{Path, State};
+use axum::Json;
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::IntoParams;
+
+use super::error::ApiQuery;
+use super::{ApiError, SharedState};
+use crate::cli::throw_support::load_autoencoder;
+use crate::learning::encode_latents;
+use crate::store::Store;
+
+/// Rows encoded per batch (bounds memory for 90 000-throw datasets).
+const ENCODE_BATCH: usize = 4096;
+
+/// Principal axes of a set of points: mean and the two leading unit directions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Projection {
+    pub mean: Vec<f64>,
+    pub axes: [Vec<f64>; 2],
+    /// Variance along each axis.
+    pub variance: [f64; 2],
+}
+
+impl Projection {
+    /// PCA of `rows` (all the same width, at least one row).
+    pub fn fit(rows: &[Vec<f64>]) -> Projection {
+        let d = rows[0].len();
+        let n = rows.len() as f64;
+        let mut mean = vec![0.0; d];
+        for r in rows {
+            for (m, v) in mean.iter_mut().zip(r) {
+                *m += v / n;
+            }
+        }
+        let mut cov = DMatrix::<f64>::zeros(d, d);
+        for r in rows {
+            let c = DVector::from_iterator(d, r.iter().zip(&mean).map(|(v, m)| v - m));
+            cov.ger(1.0 / n, &c, &c, 1.0);
+        }
+        let eig = SymmetricEigen::new(cov);
+        let mut order: Vec<usize> = (0..d).collect();
+        order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+        let axis = |k: usize| -> Vec<f64> {
+            let i = order[k.min(d - 1)];
+            let col = eig.eigenvectors.column(i);
+            // A fixed sign: the largest component positive.
+            let big = col
+                .iter()
+                .copied()
+                .fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
+            let s = if big < 0.0 { -1.0 } else { 1.0 };
+            col.iter().map(|v| v * s).collect()
+        };
+        let var = |k: usize| eig.eigenvalues[order[k.min(d - 1)]].max(0.0);
+        Projection {
+            mean,
+            axes: [axis(0), axis(1)],
+            variance: [var(0), var(1)],
+        }
+    }
+
+    pub fn project(&self, row: &[f64]) -> [f64; 2] {
+        let dot = |a: &[f64]| -> f64 {
+            row.iter()
+                .zip(&self.mean)
+                .zip(a)
+                .map(|((v, m), w)| (v - m) * w)
+                .sum()
+        };
+        [dot(&self.axes[0]), dot(&self.axes[1])]
+    }
+
+    fn to_json(&self) -> Value {
+        json!({"mean": self.mean, "axes": self.axes, "variance": self.variance})
+    }
+
+    fn from_json(v: &Value) -> Option<Projection> {
+        let vec =
+            |v: &Value| -> Option<Vec<f64>> { v.as_array()?.iter().map(|x| x.as_f64()).collect() };
+        Some(Projection {
+            mean: vec(&v["mean"])?,
+            axes: [vec(&v["axes"][0])?, vec(&v["axes"][1])?],
+            variance: [v["variance"][0].as_f64()?, v["variance"][1].as_f64()?],
+        })
+    }
+}
+
+fn round5(v: f64) -> f64 {
+    (v * 1e5).round() / 1e5
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+pub struct LatentQuery {
+    /// Dataset to encode (default: the model's own).
+    pub dataset: Option<String>,
+}
+
+/// The projection of a model's latents of a dataset, computing and caching it once.
+fn projection_of(
+    data: &std::path::Path,
+    model: &str,
+    dataset: Option<String>,
+) -> Result<Value, ApiError> {
+    let store = Store::open(data)?;
+    let rec = store
+        .model(model)?
+        .ok_or_else(|| ApiError::not_found(format!("no model named `{model}`")))?;
+    let dataset = dataset.unwrap_or(rec.dataset.clone());
+    if let Some(cached) = store.latent_projection(model, &dataset)? {
+        return Ok(cached);
+    }
+    let (_, ae, p_norm) = load_autoencoder(data, &store, model).map_err(|e| match e.kind {
+        "not_found" => ApiError::not_found(e.message),
+        "invalid_input" => ApiError::conflict(e.message),
+        _ => ApiError::internal(e.message),
+    })?;
+    let rows = store.all_params(&dataset)?;
+    if rows.is_empty() {
+        return Err(ApiError::conflict(format!(
+            "dataset `{dataset}` has no throws yet"
+        )));
+    }
+    let mut latents = Vec::with_capacity(rows.len());
+    for chunk in rows.chunks(ENCODE_BATCH) {
+        let params: Vec<Vec<f64>> = chunk.iter().map(|r| r.2.clone()).collect();
+        latents.extend(
+            encode_latents(&ae, &p_norm, &params).map_err(|e| ApiError::internal(e.to_string()))?,
+        );
+    }
+    let proj = Projection::fit(&latents);
+    let xy: Vec<[f64; 2]> = latents.iter().map(|z| proj.project(z)).collect();
+    let out = json!({
+        "model": model, "dataset": dataset, "count": rows.len(),
+        "x": xy.iter().map(|p| round5(p[0])).collect::<Vec<_>>(),
+        "y": xy.iter().map(|p| round5(p[1])).collect::<Vec<_>>(),
+        "r": rows.iter().map(|r| round5(r.1[0].hypot(r.1[1]))).collect::<Vec<_>>(),
+        "index": rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "projection": proj.to_json(),
+    });
+    store.put_latent_projection(model, &dataset, &out)?;
+    Ok(out)
+}
+
+/// Latent codes of a dataset projected to 2-D (PCA), with each throw's target distance.
+#[utoipa::path(get, path = "/api/models/{name}/latents", tag = "models",
+    params(("name" = String, Path, description = "Model name"), LatentQuery),
+    responses((status = 200, description = "`{model, dataset, count, x, y, r, index, projection}`", body = Value),
+              (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
+pub async fn latents(
+    State(state): State<SharedState>,
+    Path(name): Path<String>,
+    ApiQuery(q): ApiQuery<LatentQuery>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || projection_of(&data, &name, q.dataset).map(Json))
+        .await
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+pub struct SampleQuery {
+    /// Target distance (m), default 1.8.
+    pub r: Option<f64>,
+    /// Number of samples, 1..=64 (default 8).
+    pub n: Option<usize>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// Flow samples for a target (on the x axis), re-encoded and projected like the
+/// model's latents of its own dataset.
+#[utoipa::path(get, path = "/api/models/{name}/samples", tag = "models",
+    params(("name" = String, Path, description = "Model name"), SampleQuery),
+    responses((status = 200, description = "`{count, r, x, y}`", body = Value),
+              (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
+              (status = 503, body = super::error::ErrorBody)))]
+pub async fn samples(
+    State(state): State<SharedState>,
+    Path(name): Path<String>,
+    ApiQuery(q): ApiQuery<SampleQuery>,
+) -> Result<Json<Value>, ApiError> {
+    let r = q.r.unwrap_or(1.8);
+    let n = q.n.unwrap_or(8);
+    if !r.is_finite() || !(0.5..=3.0).contains(&r) {
+        return Err(ApiError::invalid("r must be a distance in 0.5..=3.0 m"));
+    }
+    if !(1..=64).contains(&n) {
+        return Err(ApiError::invalid("n must be in 1..=64"));
+    }
+    let data = state.data_dir.clone();
+    let thrower = state.thrower.clone();
+    let permits = state.throw_permits.clone();
+    let _permit = permits
+        .acquire_owned()
+        .await
+        .map_err(|e| ApiError::internal(e.to_string()))?;
+    state
+        .blocking(move || {
+            let base = projection_of(&data, &name, None)?;
+            let proj = Projection::from_json(&base["projection"])
+                .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
+            let store = Store::open(&data)?;
+            let policy = thrower.policy(&store, &name)?;
+            let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));
+            let params = policy
+                .sample_params([r, 0.0], n, &mut rng)
+                .map_err(|e| ApiError::internal(e.to_string()))?;
+            let (_, ae, p_norm) = load_autoencoder(&data, &store, &name)?;
+            let z = encode_latents(&ae, &p_norm, &params)
+                .map_err(|e| ApiError::internal(e.to_string()))?;
+            let xy: Vec<[f64; 2]> = z.iter().map(|z| proj.project(z)).collect();
+            Ok(Json(json!({
+                "count": n, "r": r,
+                "x": xy.iter().map(|p| round5(p[0])).collect::<Vec<_>>(),
+                "y": xy.iter().map(|p| round5(p[1])).collect::<Vec<_>>(),
+            })))
+        })
+        .await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pca_finds_the_axis_of_a_stretched_cloud() {
+        // Points along (1, 2, 2)/3 with a small spread across it.
+        let dir = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+        let across = [2.0 / 3.0, 1.0 / 3.0, -2.0 / 3.0];
+        let rows: Vec<Vec<f64>> = (0..200)
+            .map(|i| {
+                let t = i as f64 / 20.0 - 5.0;
+                let s = ((i * 7) % 11) as f64 / 11.0 - 0.5;
+                (0..3)
+                    .map(|k| 1.0 + t * dir[k] + 0.1 * s * across[k])
+                    .collect()
+            })
+            .collect();
+        let p = Projection::fit(&rows);
+        let dot: f64 = p.axes[0].iter().zip(dir).map(|(a, b)| a * b).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-9, "{:?}", p.axes[0]);
+        let dot2: f64 = p.axes[1].iter().zip(across).map(|(a, b)| a * b).sum();
+        assert!((dot2.abs() - 1.0).abs() < 1e-6);
+        assert!(p.variance[0] > 100.0 * p.variance[1]);
+        // The mean projects to the origin; a point one unit along the axis to ±1.
+        assert!(p.project(&p.mean).iter().all(|v| v.abs() < 1e-12));
+        let one: Vec<f64> = (0..3).map(|k| p.mean[k] + dir[k]).collect();
+        assert!((p.project(&one)[0].abs() - 1.0).abs() < 1e-9);
+        let back = Projection::from_json(&p.to_json()).unwrap();
+        assert_eq!(back, p);
+    }
+}

@@ -1,0 +1,181 @@
+//! Throwing: `POST /api/throws` runs one throw by a method on a backend and answers
+//! the stored trial; `POST /api/execute` runs an uploaded `dammp.joint_trajectory.v1`
+//! document after the same checks the CLI applies.
+
+use axum::extract::State;
+use axum::http::StatusCode;
+use axum::Json;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::ToSchema;
+
+use super::error::ApiJson;
+use super::{ApiError, SharedState};
+use crate::simulation::{Drag, ExportedThrow};
+use crate::throwing::{BackendKind, ThrowMethod, ThrowSpec};
+
+/// A throw request: the target as `r` (+ `angle_deg`) or as `x`, `y`.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ThrowBody {
+    /// Target distance from the base axis (m), with `angle_deg`.
+    pub r: Option<f64>,
+    /// Target angle about the base axis (degrees, default 0).
+    pub angle_deg: Option<f64>,
+    /// Target world x (m), with `y`.
+    pub x: Option<f64>,
+    /// Target world y (m), with `x`.
+    pub y: Option<f64>,
+    pub method: ThrowMethod,
+    pub backend: BackendKind,
+    /// Air drag, default on (an evaluation throw). `reality` always has its air.
+    pub drag: Option<String>,
+    #[serde(default)]
+    pub seed: u64,
+    /// Model with a trained flow (DA-MMP; default the newest one).
+    pub model: Option<String>,
+}
+
+fn target_of(b: &ThrowBody) -> Result<[f64; 2], ApiError> {
+    match (b.r, b.angle_deg, b.x, b.y) {
+        (Some(r), angle, None, None) => {
+            let a = angle.unwrap_or(0.0);
+            if !(r.is_finite() && a.is_finite()) {
+                return Err(ApiError::invalid("r and angle_deg must be finite numbers"));
+            }
+            if r < 0.0 {
+                return Err(ApiError::invalid(format!(
+                    "r is a distance and cannot be negative (got {r}); turn with angle_deg"
+                )));
+            }
+            if a.abs() > 180.0 {
+                return Err(ApiError::invalid("angle_deg must be within ±180"));
+            }
+            Ok(dammp_shared::task::target_xy(r, a.to_radians()))
+        }
+        (None, None, Some(x), Some(y)) => Ok([x, y]),
+        _ => Err(ApiError::invalid(
+            "give the target either as r (and angle_deg) or as x and y",
+        )),
+    }
+}
+
+fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
+    match d.unwrap_or("on") {
+        "on" => Ok(Drag::On),
+        "off" => Ok(Drag::Off),
+        other => Err(ApiError::invalid(format!(
+            "drag must be on or off (got `{other}`)"
+        ))),
+    }
+}
+
+/// Throw at a target and answer the stored trial (as `GET /api/trials/{id}`).
+#[utoipa::path(post, path = "/api/throws", tag = "throws", request_body = ThrowBody,
+    security((), ("bearer" = [])),
+    responses((status = 201, description = "The trial", body = Value),
+              (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
+              (status = 404, body = super::error::ErrorBody), (status = 413, body = super::error::ErrorBody),
+              (status = 422, description = "unsafe_trajectory or planning", body = super::error::ErrorBody),
+              (status = 503, description = "no trained model yet", body = super::error::ErrorBody)))]
+pub async fn post_throw(
+    State(state): State<SharedState>,
+    ApiJson(body): ApiJson<ThrowBody>,
+) -> Result<(StatusCode, Json<Value>), ApiError> {
+    let target = target_of(&body)?;
+    crate::throwing::check_target(target)?;
+    if let Some(m) = &body.model {
+        if m.is_empty() || m.len() > 64 {
+            return Err(ApiError::invalid("model must be 1-64 characters"));
+        }
+    }
+    let spec = ThrowSpec {
+        target,
+        method: body.method,
+        backend: body.backend,
+        drag: drag_of(body.drag.as_deref())?,
+        seed: body.seed,
+        model: body.model,
+    };
+    let permit = state
+        .throw_permits
+        .clone()
+        .acquire_owned()
+        .await
+        .map_err(|e| ApiError::internal(e.to_string()))?;
+    let thrower = state.thrower.clone();
+    let data = state.data_dir.clone();
+    let trial = state
+        .blocking(move || {
+            let _permit = permit;
+            let outcome = thrower.throw(&spec)?;
+            let (t, d) = crate::store::Store::open(&data)?
+                .throw_trial(outcome.id)?
+                .ok_or_else(|| ApiError::internal("stored trial vanished"))?;
+            Ok(super::trials::trial_json(&t, d))
+        })
+        .await?;
+    Ok((StatusCode::CREATED, Json(trial)))
+}
+
+/// An uploaded throw document to execute.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExecuteBody {
+    /// A `dammp.joint_trajectory.v1` document.
+    #[schema(value_type = Object)]
+    pub trajectory: Value,
+    pub backend: BackendKind,
+    pub drag: Option<String>,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// Execute an uploaded `dammp.joint_trajectory.v1` throw after the safety checks
+/// (format, robot, limits, collisions); answers the landing. Nothing is stored.
+#[utoipa::path(post, path = "/api/execute", tag = "throws", request_body = ExecuteBody,
+    security((), ("bearer" = [])),
+    responses((status = 200, description = "`{landing, target, error_m, success, backend, seed, drag, landing_kind, release}`", body = Value),
+              (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
+              (status = 413, body = super::error::ErrorBody),
+              (status = 422, description = "unsafe_trajectory", body = super::error::ErrorBody)))]
+pub async fn post_execute(
+    State(state): State<SharedState>,
+    ApiJson(body): ApiJson<ExecuteBody>,
+) -> Result<Json<Value>, ApiError> {
+    let drag = drag_of(body.drag.as_deref())?;
+    let thrower = state.thrower.clone();
+    let permit = state
+        .throw_permits
+        .clone()
+        .acquire_owned()
+        .await
+        .map_err(|e| ApiError::internal(e.to_string()))?;
+    state
+        .blocking(move || {
+            let _permit = permit;
+            let setup = &thrower.setup;
+            let text = body.trajectory.to_string();
+            let doc = ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(|e| {
+                match e {
+                    crate::simulation::ExportError::Limit(_)
+                    | crate::simulation::ExportError::NotAtRest { .. }
+                    | crate::simulation::ExportError::NotFinite { .. } => ApiError::new(
+                        StatusCode::UNPROCESSABLE_ENTITY,
+                        "unsafe_trajectory",
+                        e.to_string(),
+                    ),
+                    _ => ApiError::invalid(e.to_string()),
+                }
+            })?;
+            let request = doc.to_request();
+            let e = thrower.execute_checked(&request, body.backend, drag, body.seed)?;
+            Ok(Json(json!({
+                "landing": e.landing.xy, "target": e.target, "error_m": e.error_m, "success": e.success,
+                "backend": e.backend, "seed": e.seed, "drag": if drag.is_on() { "on" } else { "off" },
+                "landing_kind": e.landing.kind, "release": e.release,
+                "max_tracking_error_rad": e.max_tracking_error_rad,
+            })))
+        })
+        .await
+}

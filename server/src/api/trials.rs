@@ -1,0 +1,188 @@
+//! Throws run through the server: list and filter, one with its planned and executed
+//! trajectories, ring flight and landing, export, and import of a measured landing.
+
+use axum::extract::{Path, State};
+use axum::Json;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::{IntoParams, ToSchema};
+
+use super::error::{ApiJson, ApiQuery};
+use super::{ApiError, SharedState};
+use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use crate::store::{Store, ThrowTrialFilter, ThrowTrialRecord};
+
+pub(super) fn summary_json(t: &ThrowTrialRecord) -> Value {
+    let mut v = serde_json::to_value(t).unwrap_or_else(|_| json!({}));
+    v["r"] = json!(t.target[0].hypot(t.target[1]));
+    v
+}
+
+/// The full trial: summary plus detail.
+pub(super) fn trial_json(t: &ThrowTrialRecord, detail: Value) -> Value {
+    let mut v = summary_json(t);
+    if let (Some(obj), Value::Object(d)) = (v.as_object_mut(), detail) {
+        for (k, val) in d {
+            obj.insert(k, val);
+        }
+    }
+    v
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+pub struct TrialQuery {
+    /// dammp, planning or residual.
+    pub method: Option<String>,
+    /// kinematic, sim or reality.
+    pub backend: Option<String>,
+    pub offset: Option<usize>,
+    /// 1..=500, default 50.
+    pub limit: Option<usize>,
+}
+
+/// Throws, newest first, filtered by method and backend.
+#[utoipa::path(get, path = "/api/trials", tag = "trials", params(TrialQuery),
+    responses((status = 200, description = "`{total, offset, limit, trials: [TrialSummary]}`", body = Value),
+              (status = 400, body = super::error::ErrorBody)))]
+pub async fn list_trials(
+    State(state): State<SharedState>,
+    ApiQuery(q): ApiQuery<TrialQuery>,
+) -> Result<Json<Value>, ApiError> {
+    let (offset, limit) = super::datasets::page_bounds(q.offset, q.limit)?;
+    if let Some(m) = &q.method {
+        if !["dammp", "planning", "residual"].contains(&m.as_str()) {
+            return Err(ApiError::invalid(format!(
+                "method must be dammp, planning or residual (got `{m}`)"
+            )));
+        }
+    }
+    if let Some(b) = &q.backend {
+        if !["kinematic", "sim", "reality"].contains(&b.as_str()) {
+            return Err(ApiError::invalid(format!(
+                "backend must be kinematic, sim or reality (got `{b}`)"
+            )));
+        }
+    }
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            let filter = ThrowTrialFilter {
+                method: q.method,
+                backend: q.backend,
+            };
+            let (total, list) = Store::open(&data)?.throw_trials(&filter, offset, limit)?;
+            let trials: Vec<Value> = list.iter().map(summary_json).collect();
+            Ok(Json(
+                json!({"total": total, "offset": offset, "limit": limit, "trials": trials}),
+            ))
+        })
+        .await
+}
+
+fn load(data: &std::path::Path, id: i64) -> Result<(ThrowTrialRecord, Value), ApiError> {
+    Store::open(data)?
+        .throw_trial(id)?
+        .ok_or_else(|| ApiError::not_found(format!("no trial with id {id}")))
+}
+
+/// One trial with planned and executed trajectories, ring flight, release and landing.
+#[utoipa::path(get, path = "/api/trials/{id}", tag = "trials",
+    params(("id" = i64, Path, description = "Trial id")),
+    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+pub async fn get_trial(
+    State(state): State<SharedState>,
+    Path(id): Path<i64>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            let (t, d) = load(&data, id)?;
+            Ok(Json(trial_json(&t, d)))
+        })
+        .await
+}
+
+/// The trial's executed motion as a `dammp.joint_trajectory.v1` document.
+#[utoipa::path(get, path = "/api/trials/{id}/export", tag = "trials",
+    params(("id" = i64, Path, description = "Trial id")),
+    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = Value), (status = 404, body = super::error::ErrorBody)))]
+pub async fn export_trial(
+    State(state): State<SharedState>,
+    Path(id): Path<i64>,
+) -> Result<Json<Value>, ApiError> {
+    let data = state.data_dir.clone();
+    let thrower = state.thrower.clone();
+    state
+        .blocking(move || {
+            let (t, d) = load(&data, id)?;
+            let traj: dammp_shared::JointTrajectory = serde_json::from_value(json!({
+                "rate_hz": d["planned"]["rate_hz"], "q": d["planned"]["q"], "qd": d["planned"]["qd"],
+            }))
+            .map_err(|e| ApiError::internal(format!("stored trajectory: {e}")))?;
+            let release_step = d["planned"]["release_step"]
+                .as_u64()
+                .ok_or_else(|| ApiError::internal("stored trajectory lacks its release step"))?
+                as usize;
+            let planned: ReleaseState = serde_json::from_value(d["planned_release"].clone())
+                .map_err(|e| ApiError::internal(format!("stored release: {e}")))?;
+            let request = ThrowRequest {
+                trajectory: traj,
+                release_step,
+                target: t.target,
+            };
+            let setup = &thrower.setup;
+            let doc = ExportedThrow::new(&setup.robot, &setup.scene, &request, &planned);
+            Ok(Json(serde_json::to_value(&doc).map_err(|e| ApiError::internal(e.to_string()))?))
+        })
+        .await
+}
+
+/// A landing measured outside the program (a camera over a real arm's throw).
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LandingBody {
+    /// World x of the landing (m).
+    pub x: f64,
+    /// World y of the landing (m).
+    pub y: f64,
+}
+
+/// Attaches a measured landing to a trial; answers the updated trial summary with the
+/// measured error and success.
+#[utoipa::path(post, path = "/api/trials/{id}/landing", tag = "trials",
+    params(("id" = i64, Path, description = "Trial id")), request_body = LandingBody,
+    security((), ("bearer" = [])),
+    responses((status = 200, body = Value), (status = 400, body = super::error::ErrorBody),
+              (status = 401, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
+pub async fn import_landing(
+    State(state): State<SharedState>,
+    Path(id): Path<i64>,
+    ApiJson(body): ApiJson<LandingBody>,
+) -> Result<Json<Value>, ApiError> {
+    if !(body.x.is_finite() && body.y.is_finite()) || body.x.abs() > 20.0 || body.y.abs() > 20.0 {
+        return Err(ApiError::invalid(
+            "landing coordinates must be finite and within 20 m of the base",
+        ));
+    }
+    let data = state.data_dir.clone();
+    let radius = state.thrower.setup.scene.success_radius_m();
+    state
+        .blocking(move || {
+            let store = Store::open(&data)?;
+            if !store.set_measured_landing(id, [body.x, body.y])? {
+                return Err(ApiError::not_found(format!("no trial with id {id}")));
+            }
+            let (t, _) = load(&data, id)?;
+            let mut v = summary_json(&t);
+            let err = (body.x - t.target[0]).hypot(body.y - t.target[1]);
+            v["measured_error_m"] = json!(err);
+            v["measured_success"] = json!(dammp_shared::task::is_success(
+                [body.x, body.y],
+                t.target,
+                radius
+            ));
+            Ok(Json(v))
+        })
+        .await
+}

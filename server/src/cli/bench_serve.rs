@@ -1,0 +1,213 @@
+//! `dammp bench serve`: a bounded load test of the HTTP server on loopback. It starts a
+//! real `dammp serve` on a fresh temporary data directory and, for each client count,
+//! sends a fixed number of `sim` throw requests (motion planning, drag on, random
+//! targets in 1.5-2.0 m) from that many concurrent clients, then prints throughput and
+//! latency percentiles.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+use super::output::{print_line, CliError, Report};
+
+#[derive(Debug, Args)]
+pub struct BenchServeArgs {
+    /// Client counts to measure, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,4,16")]
+    pub clients: Vec<usize>,
+    /// Throw requests per client count.
+    #[arg(long, default_value_t = 48)]
+    pub requests: usize,
+    /// Seed of the targets.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+/// The server child, killed when dropped; its data directory removed.
+struct ServerProc {
+    child: Child,
+    dir: std::path::PathBuf,
+}
+
+impl Drop for ServerProc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn start_server() -> Result<(ServerProc, String), CliError> {
+    let io = |e: std::io::Error| CliError::new("io", e.to_string());
+    let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(io)?;
+    let exe = std::env::current_exe().map_err(io)?;
+    let mut child = Command::new(exe)
+        .args([
+            "serve",
+            "--addr",
+            "127.0.0.1:0",
+            "--bootstrap",
+            "off",
+            "--json",
+            "--data",
+        ])
+        .arg(&dir)
+        .env("RUST_LOG", "warn")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .map_err(io)?;
+    let stdout = child.stdout.take().expect("piped");
+    let proc = ServerProc { child, dir };
+    let mut line = String::new();
+    let mut reader = BufReader::new(stdout);
+    loop {
+        line.clear();
+        if reader.read_line(&mut line).map_err(io)? == 0 {
+            return Err(CliError::new("io", "the server exited before listening"));
+        }
+        if let Ok(v) = serde_json::from_str::<Value>(&line) {
+            if let Some(url) = v["url"].as_str() {
+                // Keep draining its output so it never blocks on a full pipe.
+                std::thread::spawn(move || for _ in reader.lines() {});
+                return Ok((proc, url.to_string()));
+            }
+        }
+    }
+}
+
+/// Percentile by nearest rank of sorted values.
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+struct Level {
+    clients: usize,
+    seconds: f64,
+    latencies_ms: Vec<f64>,
+    failures: usize,
+}
+
+fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
+    let next = Arc::new(AtomicUsize::new(0));
+    let t0 = Instant::now();
+    let handles: Vec<_> = (0..clients)
+        .map(|_| {
+            let next = next.clone();
+            let url = format!("{url}/api/throws");
+            std::thread::spawn(move || {
+                let agent = ureq::Agent::config_builder()
+                    .http_status_as_error(false)
+                    .timeout_global(Some(Duration::from_secs(300)))
+                    .build()
+                    .new_agent();
+                let mut lat = Vec::new();
+                let mut failures = 0;
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= requests {
+                        break;
+                    }
+                    let mut rng =
+                        ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003) + i as u64);
+                    let body = json!({"r": rng.random_range(1.5..2.0),
+                        "angle_deg": rng.random_range(-20.0..20.0),
+                        "method": "planning", "backend": "sim", "seed": i});
+                    let t = Instant::now();
+                    let ok = agent
+                        .post(&url)
+                        .header("content-type", "application/json")
+                        .send(body.to_string().as_bytes())
+                        .is_ok_and(|r| r.status().as_u16() == 201);
+                    lat.push(t.elapsed().as_secs_f64() * 1e3);
+                    failures += usize::from(!ok);
+                }
+                (lat, failures)
+            })
+        })
+        .collect();
+    let mut latencies_ms = Vec::new();
+    let mut failures = 0;
+    for h in handles {
+        let (l, f) = h.join().expect("client thread");
+        latencies_ms.extend(l);
+        failures += f;
+    }
+    latencies_ms.sort_by(f64::total_cmp);
+    Level {
+        clients,
+        seconds: t0.elapsed().as_secs_f64(),
+        latencies_ms,
+        failures,
+    }
+}
+
+pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, CliError> {
+    if args.clients.is_empty() || args.clients.iter().any(|&c| c == 0 || c > 64) {
+        return Err(CliError::invalid("--clients must list counts in 1..=64"));
+    }
+    if !(1..=10_000).contains(&args.requests) {
+        return Err(CliError::invalid("--requests must be in 1..=10000"));
+    }
+    let (_server, url) = start_server()?;
+    // Warm-up: the first throw loads the planner's tables.
+    run_level(&url, 1, 2, args.seed.wrapping_add(99));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut rows = Vec::new();
+    let mut text = format!(
+        "POST /api/throws (planning, sim, drag on), {} requests per level, {cores} cores\n\
+         clients  throws/s   p50 ms   p99 ms   failures\n",
+        args.requests
+    );
+    for &c in &args.clients {
+        let l = run_level(&url, c, args.requests, args.seed);
+        let (p50, p99) = (
+            percentile(&l.latencies_ms, 50.0),
+            percentile(&l.latencies_ms, 99.0),
+        );
+        let rate = l.latencies_ms.len() as f64 / l.seconds;
+        let row = json!({"clients": l.clients, "requests": l.latencies_ms.len(),
+            "seconds": l.seconds, "throws_per_s": rate, "p50_ms": p50, "p99_ms": p99,
+            "failures": l.failures});
+        if as_json {
+            print_line(json!({"event": "level", "level": row}));
+        }
+        text.push_str(&format!(
+            "{:>7}  {:>8.2}  {:>7.1}  {:>7.1}  {:>9}\n",
+            l.clients, rate, p50, p99, l.failures
+        ));
+        rows.push(row);
+    }
+    Ok(Report {
+        json: json!({"cores": cores, "requests_per_level": args.requests, "levels": rows}),
+        text: text.trim_end().to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::percentile;
+
+    #[test]
+    fn nearest_rank_percentiles() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(percentile(&v, 50.0), 50.0);
+        assert_eq!(percentile(&v, 99.0), 99.0);
+        assert_eq!(percentile(&v, 100.0), 100.0);
+        assert_eq!(percentile(&[7.0], 99.0), 7.0);
+        assert!(percentile(&[], 50.0).is_nan());
+    }
+}

@@ -1,0 +1,158 @@
+//! `dammp serve`: the HTTP server with the web app (see [`crate::api`]).
+//!
+//! On a data directory that has never run a job and has no trained model, the server
+//! queues the quick pipeline (plan -> train-ae -> collect -> train-fm) as a visible
+//! job, so DA-MMP throws become available a few minutes after the first start;
+//! motion-planning throws work at once.
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use clap::Args;
+use serde_json::json;
+
+use super::output::{print_line, CliError, Report};
+use crate::api::{app, AppState};
+use crate::jobs::spec::PipelineParams;
+use crate::jobs::{JobManager, JobSpec};
+use crate::store::Store;
+use crate::throwing::Thrower;
+
+/// An on/off flag value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// Address to listen on (loopback by default; port 0 picks a free one).
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+    /// Bearer token required for every POST (also from DAMMP_TOKEN).
+    #[arg(long, env = "DAMMP_TOKEN", hide_env_values = true)]
+    pub token: Option<String>,
+    /// Queue the quick pipeline on a fresh data directory.
+    #[arg(long, value_enum, default_value = "on")]
+    pub bootstrap: Switch,
+    /// Jobs that run at once (each uses every core).
+    #[arg(long, default_value_t = 1)]
+    pub workers: usize,
+    /// Directory of the web bundle (default: `web` in the assets directory).
+    #[arg(long)]
+    pub web_dir: Option<PathBuf>,
+}
+
+fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), CliError> {
+    let store = Store::open(data)?;
+    let trained = store
+        .newest_model_with_flow()
+        .map_err(|e| CliError::new("store", e.to_string()))?
+        .is_some();
+    let ran_before = jobs
+        .has_any()
+        .map_err(|e| CliError::new("store", e.to_string()))?;
+    if !trained && !ran_before {
+        let job = jobs
+            .submit(JobSpec::Pipeline(PipelineParams::default()))
+            .map_err(|e| CliError::new("jobs", e.to_string()))?;
+        tracing::info!(
+            job = job.id,
+            "fresh data directory: queued the quick pipeline"
+        );
+    }
+    Ok(())
+}
+
+pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliError> {
+    if args.workers == 0 || args.workers > 16 {
+        return Err(CliError::invalid("--workers must be in 1..=16"));
+    }
+    if args.token.as_deref().is_some_and(|t| t.len() < 8) {
+        return Err(CliError::invalid("--token must be at least 8 characters"));
+    }
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .try_init();
+    let data = std::path::absolute(data).map_err(|e| CliError::new("io", e.to_string()))?;
+    Store::open(&data)?;
+    let thrower =
+        Arc::new(Thrower::new(&data).map_err(|e| CliError::new("config", e.to_string()))?);
+    let web_dir = args
+        .web_dir
+        .unwrap_or_else(|| thrower.setup.assets_dir.join("web"));
+    let exe = std::env::current_exe().map_err(|e| CliError::new("io", e.to_string()))?;
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| CliError::new("io", e.to_string()))?;
+    runtime.block_on(async move {
+        let jobs = JobManager::new(data.clone(), exe, args.workers)
+            .map_err(|e| CliError::new("jobs", e.to_string()))?;
+        if args.bootstrap == Switch::On {
+            bootstrap(&jobs, &data)?;
+        }
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        let state = Arc::new(AppState {
+            data_dir: data.clone(),
+            thrower,
+            jobs,
+            token: args.token,
+            web_dir,
+            throw_permits: Arc::new(tokio::sync::Semaphore::new(cores)),
+        });
+        let listener = tokio::net::TcpListener::bind(args.addr)
+            .await
+            .map_err(|e| CliError::new("io", format!("cannot listen on {}: {e}", args.addr)))?;
+        let addr = listener
+            .local_addr()
+            .map_err(|e| CliError::new("io", e.to_string()))?;
+        let url = format!("http://{addr}");
+        if as_json {
+            print_line(json!({"event": "listening", "url": url, "data": data}));
+        } else {
+            print_line(format!(
+                "DA-MMP workbench on {url} (data in {})",
+                data.display()
+            ));
+        }
+        tracing::info!(%url, "listening");
+        axum::serve(listener, app(state))
+            .with_graceful_shutdown(shutdown_signal())
+            .await
+            .map_err(|e| CliError::new("io", e.to_string()))?;
+        let interrupted = Store::open(&data)
+            .and_then(|s| s.interrupt_unfinished_jobs())
+            .unwrap_or(0);
+        Ok(Report {
+            json: json!({"event": "stopped", "interrupted_jobs": interrupted}),
+            text: format!("stopped ({interrupted} unfinished jobs marked interrupted)"),
+        })
+    })
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        if let Ok(mut s) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+        {
+            s.recv().await;
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+    tracing::info!("shutting down");
+}

@@ -1,0 +1,248 @@
+//! Runs one job's stages as child processes and turns their JSON lines into progress.
+
+use std::path::PathBuf;
+use std::process::Stdio;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use serde_json::{json, Value};
+use tokio::io::{AsyncBufReadExt, AsyncReadExt, BufReader};
+use tokio::process::Command;
+use tokio::sync::{watch, Notify, Semaphore};
+
+use super::spec::{JobSpec, Stage};
+use super::JobError;
+use crate::store::{JobRecord, JobStatus, Store};
+
+pub(super) struct RunContext {
+    pub data_dir: PathBuf,
+    pub exe: PathBuf,
+    pub updates: watch::Sender<JobRecord>,
+    pub cancel: Arc<Notify>,
+    pub workers: Arc<Semaphore>,
+}
+
+/// How a stage ended.
+enum StageEnd {
+    Done(Value),
+    Failed(String),
+    Cancelled,
+}
+
+/// Loss entries kept per job (older ones are thinned out).
+const MAX_LOSSES: usize = 2000;
+/// Seconds between progress writes to the database (events go out at once).
+const STORE_EVERY: Duration = Duration::from_millis(500);
+
+struct Tracker {
+    job: JobRecord,
+    store: Store,
+    updates: watch::Sender<JobRecord>,
+    last_store: Instant,
+}
+
+impl Tracker {
+    fn publish(&mut self, force_store: bool) -> Result<(), JobError> {
+        if force_store || self.last_store.elapsed() >= STORE_EVERY {
+            self.store
+                .set_job_progress(self.job.id, &self.job.progress, &self.job.losses)?;
+            self.last_store = Instant::now();
+        }
+        self.updates.send_replace(self.job.clone());
+        Ok(())
+    }
+
+    fn set_status(&mut self, status: JobStatus, error: Option<String>) -> Result<(), JobError> {
+        self.store
+            .set_job_status(self.job.id, status, error.as_deref())?;
+        self.store
+            .set_job_progress(self.job.id, &self.job.progress, &self.job.losses)?;
+        if let Some(fresh) = self.store.job(self.job.id)? {
+            self.job = fresh;
+        }
+        self.updates.send_replace(self.job.clone());
+        Ok(())
+    }
+
+    /// Folds one output line of a stage into the job's progress.
+    fn line(&mut self, stage: &Stage, index: usize, count: usize, line: &Value) {
+        let p = &mut self.job.progress;
+        match line["event"].as_str() {
+            Some("progress") => {
+                let done = line["done"].as_u64().unwrap_or(0);
+                let total = line["total"].as_u64().or(stage.total.map(|t| t as u64));
+                p["done"] = json!(done);
+                p["total"] = json!(total);
+                p["message"] = json!(format!(
+                    "{}: {done}{}",
+                    stage.name,
+                    total.map(|t| format!(" of {t}")).unwrap_or_default()
+                ));
+            }
+            Some("epoch") => {
+                let epoch = line["epoch"].as_u64().unwrap_or(0);
+                let total = line["max_epochs"]
+                    .as_u64()
+                    .or(stage.total.map(|t| t as u64));
+                p["done"] = json!(epoch);
+                p["total"] = json!(total);
+                p["message"] = json!(format!(
+                    "{}: epoch {epoch}, loss {:.5}",
+                    stage.name,
+                    line["train_loss"].as_f64().unwrap_or(f64::NAN)
+                ));
+                let losses = self.job.losses.as_array_mut();
+                if let Some(losses) = losses {
+                    losses.push(json!({"stage": line["stage"], "epoch": epoch,
+                        "train_loss": line["train_loss"], "val_loss": line["val_loss"]}));
+                    if losses.len() > MAX_LOSSES {
+                        let thinned: Vec<Value> = losses
+                            .iter()
+                            .enumerate()
+                            .filter(|(i, _)| i % 2 == 0 || *i + 1 == losses.len())
+                            .map(|(_, v)| v.clone())
+                            .collect();
+                        *losses = thinned;
+                    }
+                }
+            }
+            _ => return,
+        }
+        let within = match (p["done"].as_f64(), p["total"].as_f64()) {
+            (Some(d), Some(t)) if t > 0.0 => (d / t).min(1.0),
+            _ => 0.0,
+        };
+        p["fraction"] = json!((index as f64 + within) / count as f64);
+    }
+}
+
+pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Result<(), JobError> {
+    let store = Store::open(&ctx.data_dir)?;
+    let mut t = Tracker {
+        job,
+        store,
+        updates: ctx.updates.clone(),
+        last_store: Instant::now(),
+    };
+    // Wait for a worker (or a cancel while queued).
+    let permit = tokio::select! {
+        p = ctx.workers.clone().acquire_owned() => p.expect("semaphore open"),
+        _ = ctx.cancel.notified() => {
+            return t.set_status(JobStatus::Cancelled, None);
+        }
+    };
+    t.job.losses = json!([]);
+    t.set_status(JobStatus::Running, None)?;
+    let stages = spec.stages();
+    let mut results = Vec::new();
+    for (i, stage) in stages.iter().enumerate() {
+        t.job.progress = json!({"stage": stage.name, "step": i + 1, "steps": stages.len(),
+            "done": 0, "total": stage.total, "fraction": i as f64 / stages.len() as f64,
+            "message": format!("{}: starting", stage.name)});
+        t.publish(true)?;
+        match run_stage(&ctx, &mut t, stage, i, stages.len()).await? {
+            StageEnd::Done(v) => results.push(json!({"stage": stage.name, "result": v})),
+            StageEnd::Failed(msg) => {
+                drop(permit);
+                return t.set_status(JobStatus::Failed, Some(format!("{}: {msg}", stage.name)));
+            }
+            StageEnd::Cancelled => {
+                drop(permit);
+                return t.set_status(JobStatus::Cancelled, None);
+            }
+        }
+    }
+    t.job.progress["fraction"] = json!(1.0);
+    t.job.progress["message"] = json!("done");
+    t.store.set_job_result(t.job.id, &json!(results))?;
+    drop(permit);
+    t.set_status(JobStatus::Done, None)
+}
+
+async fn run_stage(
+    ctx: &RunContext,
+    t: &mut Tracker,
+    stage: &Stage,
+    index: usize,
+    count: usize,
+) -> Result<StageEnd, JobError> {
+    let mut child = match Command::new(&ctx.exe)
+        .arg("--data")
+        .arg(&ctx.data_dir)
+        .arg("--json")
+        .arg("--lifeline")
+        .args(&stage.args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .kill_on_drop(true)
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => {
+            return Ok(StageEnd::Failed(format!(
+                "cannot start {}: {e}",
+                ctx.exe.display()
+            )))
+        }
+    };
+    // Keep the child's standard input open for as long as this server lives.
+    let _lifeline = child.stdin.take();
+    let mut lines = BufReader::new(child.stdout.take().expect("piped")).lines();
+    let mut stderr = child.stderr.take().expect("piped");
+    let stderr_task = tokio::spawn(async move {
+        let mut text = String::new();
+        let _ = stderr.read_to_string(&mut text).await;
+        text
+    });
+    let mut last: Option<Value> = None;
+    loop {
+        tokio::select! {
+            line = lines.next_line() => match line {
+                Ok(Some(line)) => {
+                    if let Ok(v) = serde_json::from_str::<Value>(&line) {
+                        t.line(stage, index, count, &v);
+                        t.publish(false)?;
+                        last = Some(v);
+                    }
+                }
+                _ => break,
+            },
+            _ = ctx.cancel.notified() => {
+                let _ = child.kill().await;
+                return Ok(StageEnd::Cancelled);
+            }
+        }
+    }
+    let status = child.wait().await;
+    let err_text = stderr_task.await.unwrap_or_default();
+    let code_ok = status.as_ref().is_ok_and(|s| s.success());
+    match last {
+        Some(v) if code_ok && v.get("error").is_none() => Ok(StageEnd::Done(v)),
+        Some(v) if v.get("error").is_some() => Ok(StageEnd::Failed(
+            v["error"]["message"]
+                .as_str()
+                .unwrap_or("failed")
+                .to_string(),
+        )),
+        _ => {
+            let tail: String = err_text
+                .lines()
+                .rev()
+                .take(3)
+                .collect::<Vec<_>>()
+                .join(" / ");
+            Ok(StageEnd::Failed(format!(
+                "exited with {}{}",
+                status
+                    .map(|s| s.to_string())
+                    .unwrap_or_else(|e| e.to_string()),
+                if tail.is_empty() {
+                    String::new()
+                } else {
+                    format!(": {tail}")
+                }
+            )))
+        }
+    }
+}

@@ -1,0 +1,470 @@
+//! What a job does: its kind and parameters (validated before anything is stored) and
+//! the `dammp` command lines that carry it out, one per stage.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use utoipa::ToSchema;
+
+/// A job request: `{"kind": "...", "params": {...}}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(tag = "kind", content = "params", rename_all = "kebab-case")]
+pub enum JobSpec {
+    /// Plan a dataset of throws.
+    Plan(PlanParams),
+    /// Train a model's autoencoder on a dataset.
+    TrainAe(TrainAeParams),
+    /// Plan throws, execute them on a backend, store the trials.
+    Collect(CollectParams),
+    /// Train a model's latent flow on a trial set.
+    TrainFm(TrainFmParams),
+    /// plan -> train-ae -> collect -> train-fm with one set of names.
+    Pipeline(PipelineParams),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlanParams {
+    pub dataset: String,
+    /// Throws to plan (1..=100000).
+    pub n: usize,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default = "default_r_min")]
+    pub r_min: f64,
+    #[serde(default = "default_r_max")]
+    pub r_max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum PresetName {
+    Quick,
+    Paper,
+}
+
+impl PresetName {
+    fn arg(&self) -> &'static str {
+        match self {
+            PresetName::Quick => "quick",
+            PresetName::Paper => "paper",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrainAeParams {
+    pub dataset: String,
+    pub model: String,
+    #[serde(default = "default_preset")]
+    pub preset: PresetName,
+    #[serde(default)]
+    pub seed: u64,
+    /// Override of the preset's epoch budget (1..=100000).
+    #[serde(default)]
+    pub max_epochs: Option<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum BackendName {
+    Kinematic,
+    Sim,
+    Reality,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum DragName {
+    On,
+    Off,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CollectParams {
+    pub trials: String,
+    pub backend: BackendName,
+    #[serde(default = "default_drag")]
+    pub drag: DragName,
+    /// Trials to collect (1..=100000).
+    pub n: usize,
+    #[serde(default = "default_r_min")]
+    pub r_min: f64,
+    #[serde(default = "default_r_max")]
+    pub r_max: f64,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrainFmParams {
+    pub model: String,
+    pub trials: String,
+    #[serde(default = "default_preset")]
+    pub preset: PresetName,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default)]
+    pub max_epochs: Option<usize>,
+}
+
+/// The whole quick pipeline. Names default to `quick`, `quick`, `quick-sim`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PipelineParams {
+    #[serde(default = "default_preset")]
+    pub preset: PresetName,
+    #[serde(default = "default_pipeline_name")]
+    pub dataset: String,
+    #[serde(default = "default_pipeline_name")]
+    pub model: String,
+    #[serde(default = "default_pipeline_trials")]
+    pub trials: String,
+    /// Planned throws for the autoencoder.
+    #[serde(default = "default_pipeline_n")]
+    pub n: usize,
+    /// Executed `sim` trials (drag on) for the flow.
+    #[serde(default = "default_collect_n")]
+    pub collect_n: usize,
+    #[serde(default = "default_pipeline_seed")]
+    pub seed: u64,
+    #[serde(default)]
+    pub ae_max_epochs: Option<usize>,
+    #[serde(default)]
+    pub fm_max_epochs: Option<usize>,
+}
+
+fn default_r_min() -> f64 {
+    1.5
+}
+fn default_r_max() -> f64 {
+    2.0
+}
+fn default_preset() -> PresetName {
+    PresetName::Quick
+}
+fn default_drag() -> DragName {
+    DragName::On
+}
+fn default_pipeline_name() -> String {
+    "quick".into()
+}
+fn default_pipeline_trials() -> String {
+    "quick-sim".into()
+}
+fn default_pipeline_n() -> usize {
+    900
+}
+fn default_collect_n() -> usize {
+    60
+}
+fn default_pipeline_seed() -> u64 {
+    1
+}
+
+impl Default for PipelineParams {
+    fn default() -> Self {
+        serde_json::from_value(Value::Object(Default::default())).expect("all defaults")
+    }
+}
+
+/// One stage of a job: a name and the `dammp` arguments after the global flags.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    pub name: &'static str,
+    pub args: Vec<String>,
+    /// Expected number of progress units (throws, trials or epochs) when known.
+    pub total: Option<usize>,
+}
+
+fn check_name(what: &str, name: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name.len() <= 64
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)"
+        ))
+    }
+}
+
+fn check_count(what: &str, n: usize) -> Result<(), String> {
+    if (1..=100_000).contains(&n) {
+        Ok(())
+    } else {
+        Err(format!("{what} must be in 1..=100000 (got {n})"))
+    }
+}
+
+fn check_range(r_min: f64, r_max: f64) -> Result<(), String> {
+    if r_min.is_finite()
+        && r_max.is_finite()
+        && (0.5..=3.0).contains(&r_min)
+        && (r_min..=3.0).contains(&r_max)
+    {
+        Ok(())
+    } else {
+        Err(format!(
+            "r_min and r_max must satisfy 0.5 <= r_min <= r_max <= 3.0 m (got {r_min}, {r_max})"
+        ))
+    }
+}
+
+fn check_epochs(e: Option<usize>) -> Result<(), String> {
+    match e {
+        Some(n) if !(1..=100_000).contains(&n) => {
+            Err(format!("max_epochs must be in 1..=100000 (got {n})"))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn s(v: impl ToString) -> String {
+    v.to_string()
+}
+
+impl JobSpec {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            JobSpec::Plan(_) => "plan",
+            JobSpec::TrainAe(_) => "train-ae",
+            JobSpec::Collect(_) => "collect",
+            JobSpec::TrainFm(_) => "train-fm",
+            JobSpec::Pipeline(_) => "pipeline",
+        }
+    }
+
+    /// The parameters as stored (defaults filled in).
+    pub fn params(&self) -> Value {
+        let full = serde_json::to_value(self).expect("plain data");
+        full["params"].clone()
+    }
+
+    /// Rebuilds a spec from a stored job.
+    pub fn from_stored(kind: &str, params: &Value) -> Result<Self, String> {
+        serde_json::from_value(serde_json::json!({"kind": kind, "params": params}))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Every check of the parameters, first failure reported.
+    pub fn validate(&self) -> Result<(), String> {
+        match self {
+            JobSpec::Plan(p) => {
+                check_name("dataset", &p.dataset)?;
+                check_count("n", p.n)?;
+                check_range(p.r_min, p.r_max)
+            }
+            JobSpec::TrainAe(p) => {
+                check_name("dataset", &p.dataset)?;
+                check_name("model", &p.model)?;
+                check_epochs(p.max_epochs)
+            }
+            JobSpec::Collect(p) => {
+                check_name("trials", &p.trials)?;
+                check_count("n", p.n)?;
+                check_range(p.r_min, p.r_max)
+            }
+            JobSpec::TrainFm(p) => {
+                check_name("model", &p.model)?;
+                check_name("trials", &p.trials)?;
+                check_epochs(p.max_epochs)
+            }
+            JobSpec::Pipeline(p) => {
+                check_name("dataset", &p.dataset)?;
+                check_name("model", &p.model)?;
+                check_name("trials", &p.trials)?;
+                check_count("n", p.n)?;
+                check_count("collect_n", p.collect_n)?;
+                check_epochs(p.ae_max_epochs)?;
+                check_epochs(p.fm_max_epochs)
+            }
+        }
+    }
+
+    /// The stages, in order.
+    pub fn stages(&self) -> Vec<Stage> {
+        match self {
+            JobSpec::Plan(p) => vec![plan_stage(p)],
+            JobSpec::TrainAe(p) => vec![train_ae_stage(p)],
+            JobSpec::Collect(p) => vec![collect_stage(p)],
+            JobSpec::TrainFm(p) => vec![train_fm_stage(p)],
+            JobSpec::Pipeline(p) => vec![
+                plan_stage(&PlanParams {
+                    dataset: p.dataset.clone(),
+                    n: p.n,
+                    seed: p.seed,
+                    r_min: 1.0,
+                    r_max: 2.5,
+                }),
+                train_ae_stage(&TrainAeParams {
+                    dataset: p.dataset.clone(),
+                    model: p.model.clone(),
+                    preset: p.preset.clone(),
+                    seed: p.seed,
+                    max_epochs: p.ae_max_epochs,
+                }),
+                collect_stage(&CollectParams {
+                    trials: p.trials.clone(),
+                    backend: BackendName::Sim,
+                    drag: DragName::On,
+                    n: p.collect_n,
+                    r_min: 1.5,
+                    r_max: 2.0,
+                    seed: p.seed + 1,
+                }),
+                train_fm_stage(&TrainFmParams {
+                    model: p.model.clone(),
+                    trials: p.trials.clone(),
+                    preset: p.preset.clone(),
+                    seed: p.seed,
+                    max_epochs: p.fm_max_epochs,
+                }),
+            ],
+        }
+    }
+}
+
+fn plan_stage(p: &PlanParams) -> Stage {
+    Stage {
+        name: "plan",
+        args: vec![
+            s("plan"),
+            s("--dataset"),
+            s(&p.dataset),
+            s("--n"),
+            s(p.n),
+            s("--seed"),
+            s(p.seed),
+            s("--r-min"),
+            s(p.r_min),
+            s("--r-max"),
+            s(p.r_max),
+        ],
+        total: Some(p.n),
+    }
+}
+
+fn train_ae_stage(p: &TrainAeParams) -> Stage {
+    let mut args = vec![
+        s("train-ae"),
+        s("--dataset"),
+        s(&p.dataset),
+        s("--model"),
+        s(&p.model),
+        s("--preset"),
+        s(p.preset.arg()),
+        s("--seed"),
+        s(p.seed),
+    ];
+    if let Some(e) = p.max_epochs {
+        args.extend([s("--max-epochs"), s(e)]);
+    }
+    Stage {
+        name: "train-ae",
+        args,
+        total: p.max_epochs,
+    }
+}
+
+fn collect_stage(p: &CollectParams) -> Stage {
+    let backend = match p.backend {
+        BackendName::Kinematic => "kinematic",
+        BackendName::Sim => "sim",
+        BackendName::Reality => "reality",
+    };
+    let drag = match p.drag {
+        DragName::On => "on",
+        DragName::Off => "off",
+    };
+    Stage {
+        name: "collect",
+        args: vec![
+            s("collect"),
+            s("--trials"),
+            s(&p.trials),
+            s("--backend"),
+            s(backend),
+            s("--drag"),
+            s(drag),
+            s("--n"),
+            s(p.n),
+            s("--r-min"),
+            s(p.r_min),
+            s("--r-max"),
+            s(p.r_max),
+            s("--seed"),
+            s(p.seed),
+        ],
+        total: Some(p.n),
+    }
+}
+
+fn train_fm_stage(p: &TrainFmParams) -> Stage {
+    let mut args = vec![
+        s("train-fm"),
+        s("--model"),
+        s(&p.model),
+        s("--trials"),
+        s(&p.trials),
+        s("--preset"),
+        s(p.preset.arg()),
+        s("--seed"),
+        s(p.seed),
+    ];
+    if let Some(e) = p.max_epochs {
+        args.extend([s("--max-epochs"), s(e)]);
+    }
+    Stage {
+        name: "train-fm",
+        args,
+        total: p.max_epochs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn specs_parse_validate_and_round_trip() {
+        let spec: JobSpec =
+            serde_json::from_value(json!({"kind": "plan", "params": {"dataset": "d", "n": 20}}))
+                .unwrap();
+        spec.validate().unwrap();
+        assert_eq!(spec.params()["r_min"], 1.5);
+        let again = JobSpec::from_stored(spec.kind(), &spec.params()).unwrap();
+        assert_eq!(again, spec);
+        assert_eq!(
+            spec.stages()[0].args[..3],
+            [s("plan"), s("--dataset"), s("d")]
+        );
+
+        let bad = [
+            json!({"kind": "plan", "params": {"dataset": "d", "n": 0}}),
+            json!({"kind": "plan", "params": {"dataset": "../x", "n": 5}}),
+            json!({"kind": "plan", "params": {"dataset": "d", "n": 5, "r_min": 2.5, "r_max": 1.0}}),
+            json!({"kind": "train-ae", "params": {"dataset": "d", "model": "m", "max_epochs": 0}}),
+        ];
+        for b in bad {
+            let spec: JobSpec = serde_json::from_value(b.clone()).unwrap();
+            assert!(spec.validate().is_err(), "{b}");
+        }
+        assert!(serde_json::from_value::<JobSpec>(
+            json!({"kind": "plan", "params": {"dataset": "d", "n": 5, "extra": 1}})
+        )
+        .is_err());
+        assert!(serde_json::from_value::<JobSpec>(json!({"kind": "dance", "params": {}})).is_err());
+        let pipeline = JobSpec::Pipeline(PipelineParams::default());
+        pipeline.validate().unwrap();
+        let names: Vec<_> = pipeline.stages().iter().map(|s| s.name).collect();
+        assert_eq!(names, ["plan", "train-ae", "collect", "train-fm"]);
+    }
+}

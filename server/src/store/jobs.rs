@@ -1,0 +1,225 @@
+//! The server's jobs: long work (planning, training, collection) with its parameters,
+//! status, last progress and loss history. A job row is written when the job is
+//! accepted and updated as it runs, so a restarted server knows what was running.
+
+use rusqlite::{params, OptionalExtension, Row};
+use serde::Serialize;
+use serde_json::Value;
+
+use super::{Store, StoreError};
+
+/// Lifecycle of a job.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JobStatus {
+    Queued,
+    Running,
+    Done,
+    Failed,
+    Cancelled,
+    /// It was running when the server stopped; what it had committed is kept.
+    Interrupted,
+}
+
+impl JobStatus {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobStatus::Queued => "queued",
+            JobStatus::Running => "running",
+            JobStatus::Done => "done",
+            JobStatus::Failed => "failed",
+            JobStatus::Cancelled => "cancelled",
+            JobStatus::Interrupted => "interrupted",
+        }
+    }
+
+    pub fn parse(text: &str) -> Result<Self, StoreError> {
+        Ok(match text {
+            "queued" => JobStatus::Queued,
+            "running" => JobStatus::Running,
+            "done" => JobStatus::Done,
+            "failed" => JobStatus::Failed,
+            "cancelled" => JobStatus::Cancelled,
+            "interrupted" => JobStatus::Interrupted,
+            other => return Err(StoreError::Corrupt(format!("job status `{other}`"))),
+        })
+    }
+
+    /// Whether the job will not change any more by itself.
+    pub fn is_final(self) -> bool {
+        !matches!(self, JobStatus::Queued | JobStatus::Running)
+    }
+}
+
+/// One job as stored.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JobRecord {
+    pub id: i64,
+    pub kind: String,
+    pub params: Value,
+    pub status: JobStatus,
+    pub progress: Value,
+    pub losses: Value,
+    pub error: Option<String>,
+    pub result: Option<Value>,
+    pub created_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+}
+
+const COLUMNS: &str = "id, kind, params_json, status, progress_json, losses_json, error, \
+                       result_json, created_at, started_at, finished_at";
+
+fn parse_json(text: &str) -> rusqlite::Result<Value> {
+    serde_json::from_str(text).map_err(|e| {
+        rusqlite::Error::FromSqlConversionFailure(0, rusqlite::types::Type::Text, Box::new(e))
+    })
+}
+
+fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
+    let status: String = r.get(3)?;
+    let result: Option<String> = r.get(7)?;
+    Ok((
+        JobRecord {
+            id: r.get(0)?,
+            kind: r.get(1)?,
+            params: parse_json(&r.get::<_, String>(2)?)?,
+            status: JobStatus::Queued,
+            progress: parse_json(&r.get::<_, String>(4)?)?,
+            losses: parse_json(&r.get::<_, String>(5)?)?,
+            error: r.get(6)?,
+            result: result.as_deref().map(parse_json).transpose()?,
+            created_at: r.get(8)?,
+            started_at: r.get(9)?,
+            finished_at: r.get(10)?,
+        },
+        status,
+    ))
+}
+
+fn finish_row(row: (JobRecord, String)) -> Result<JobRecord, StoreError> {
+    let (mut job, status) = row;
+    job.status = JobStatus::parse(&status)?;
+    Ok(job)
+}
+
+impl Store {
+    /// Records a new job as queued and returns it.
+    pub fn insert_job(&self, kind: &str, params: &Value) -> Result<JobRecord, StoreError> {
+        self.conn().execute(
+            "INSERT INTO jobs (kind, params_json, status) VALUES (?1, ?2, 'queued')",
+            params![kind, params.to_string()],
+        )?;
+        let id = self.conn().last_insert_rowid();
+        self.job(id)?
+            .ok_or_else(|| StoreError::Corrupt(format!("job {id} vanished after insert")))
+    }
+
+    pub fn job(&self, id: i64) -> Result<Option<JobRecord>, StoreError> {
+        let row = self
+            .conn()
+            .query_row(
+                &format!("SELECT {COLUMNS} FROM jobs WHERE id = ?1"),
+                params![id],
+                job_from_row,
+            )
+            .optional()?;
+        row.map(finish_row).transpose()
+    }
+
+    /// Jobs, newest first.
+    pub fn jobs(&self, limit: usize) -> Result<Vec<JobRecord>, StoreError> {
+        let mut stmt = self.conn().prepare(&format!(
+            "SELECT {COLUMNS} FROM jobs ORDER BY id DESC LIMIT ?1"
+        ))?;
+        let rows = stmt.query_map(params![limit as i64], job_from_row)?;
+        rows.map(|r| finish_row(r?)).collect()
+    }
+
+    /// Moves a job to `status`, stamping start or finish times as they apply.
+    pub fn set_job_status(
+        &self,
+        id: i64,
+        status: JobStatus,
+        error: Option<&str>,
+    ) -> Result<(), StoreError> {
+        let stamp = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+        let sql = match status {
+            JobStatus::Running => format!(
+                "UPDATE jobs SET status = ?1, error = ?2, started_at = {stamp}, finished_at = NULL WHERE id = ?3"
+            ),
+            JobStatus::Queued => {
+                "UPDATE jobs SET status = ?1, error = ?2, finished_at = NULL WHERE id = ?3".into()
+            }
+            _ => format!(
+                "UPDATE jobs SET status = ?1, error = ?2, finished_at = {stamp} WHERE id = ?3"
+            ),
+        };
+        self.conn()
+            .execute(&sql, params![status.as_str(), error, id])?;
+        Ok(())
+    }
+
+    /// Stores the latest progress and loss history of a running job.
+    pub fn set_job_progress(
+        &self,
+        id: i64,
+        progress: &Value,
+        losses: &Value,
+    ) -> Result<(), StoreError> {
+        self.conn().execute(
+            "UPDATE jobs SET progress_json = ?1, losses_json = ?2 WHERE id = ?3",
+            params![progress.to_string(), losses.to_string(), id],
+        )?;
+        Ok(())
+    }
+
+    pub fn set_job_result(&self, id: i64, result: &Value) -> Result<(), StoreError> {
+        self.conn().execute(
+            "UPDATE jobs SET result_json = ?1 WHERE id = ?2",
+            params![result.to_string(), id],
+        )?;
+        Ok(())
+    }
+
+    /// Marks every job that was queued or running as interrupted (a server start after
+    /// a stop or crash) and returns how many there were.
+    pub fn interrupt_unfinished_jobs(&self) -> Result<usize, StoreError> {
+        Ok(self.conn().execute(
+            "UPDATE jobs SET status = 'interrupted', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now')
+             WHERE status IN ('queued', 'running')",
+            [],
+        )?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn job_lifecycle_round_trips() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let job = store.insert_job("plan", &json!({"n": 5})).unwrap();
+        assert_eq!(job.status, JobStatus::Queued);
+        assert_eq!(job.params, json!({"n": 5}));
+        store
+            .set_job_status(job.id, JobStatus::Running, None)
+            .unwrap();
+        store
+            .set_job_progress(job.id, &json!({"done": 2}), &json!([1.0]))
+            .unwrap();
+        let running = store.job(job.id).unwrap().unwrap();
+        assert_eq!(running.status, JobStatus::Running);
+        assert!(running.started_at.is_some());
+        assert_eq!(running.progress, json!({"done": 2}));
+        assert_eq!(store.interrupt_unfinished_jobs().unwrap(), 1);
+        let after = store.job(job.id).unwrap().unwrap();
+        assert_eq!(after.status, JobStatus::Interrupted);
+        assert!(after.finished_at.is_some());
+        assert!(store.job(job.id + 1).unwrap().is_none());
+        assert_eq!(store.jobs(10).unwrap().len(), 1);
+    }
+}

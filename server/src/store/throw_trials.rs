@@ -1,0 +1,217 @@
+//! Single throws run through the server (or any caller that wants them replayable):
+//! the method, backend and seed, every attempt's landing, and the planned and executed
+//! trajectories with the ring's flight, so a throw can be played back and exported.
+//! A landing measured by a camera on a real arm can be attached afterwards.
+
+use rusqlite::{params, OptionalExtension, Row};
+use serde::Serialize;
+use serde_json::Value;
+
+use super::{Store, StoreError};
+
+/// What a caller stores for one throw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewThrowTrial {
+    pub method: String,
+    pub backend: String,
+    pub drag: String,
+    pub seed: u64,
+    pub model: Option<String>,
+    pub target: [f64; 2],
+    /// Landing of the last attempt (world x, y, m).
+    pub landing: [f64; 2],
+    pub error_m: f64,
+    pub success: bool,
+    /// Flow samples refused by the safety check before the executed one.
+    pub resamples: usize,
+    /// Every attempt (one for most methods, two for residual correction).
+    pub attempts: Value,
+    /// Trajectories, flight path and release of the last attempt.
+    pub detail: Value,
+}
+
+/// A stored throw without its bulky detail.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThrowTrialRecord {
+    pub id: i64,
+    pub created_at: String,
+    pub method: String,
+    pub backend: String,
+    pub drag: String,
+    pub seed: u64,
+    pub model: Option<String>,
+    pub target: [f64; 2],
+    pub landing: [f64; 2],
+    pub error_m: f64,
+    pub success: bool,
+    pub resamples: usize,
+    pub attempts: Value,
+    /// A landing measured outside the program (camera), when one was imported.
+    pub measured_landing: Option<[f64; 2]>,
+}
+
+/// Which throws to list.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ThrowTrialFilter {
+    pub method: Option<String>,
+    pub backend: Option<String>,
+}
+
+const COLUMNS: &str = "id, created_at, method, backend, drag, seed, model, target_x, target_y, \
+                       landing_x, landing_y, error_m, success, resamples, attempts_json, measured_x, measured_y";
+
+fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
+    let attempts: String = r.get(14)?;
+    let measured_x: Option<f64> = r.get(15)?;
+    let measured_y: Option<f64> = r.get(16)?;
+    Ok(ThrowTrialRecord {
+        id: r.get(0)?,
+        created_at: r.get(1)?,
+        method: r.get(2)?,
+        backend: r.get(3)?,
+        drag: r.get(4)?,
+        seed: r.get::<_, i64>(5)? as u64,
+        model: r.get(6)?,
+        target: [r.get(7)?, r.get(8)?],
+        landing: [r.get(9)?, r.get(10)?],
+        error_m: r.get(11)?,
+        success: r.get(12)?,
+        resamples: r.get::<_, i64>(13)? as usize,
+        attempts: serde_json::from_str(&attempts).map_err(|e| {
+            rusqlite::Error::FromSqlConversionFailure(14, rusqlite::types::Type::Text, Box::new(e))
+        })?,
+        measured_landing: measured_x.zip(measured_y).map(|(x, y)| [x, y]),
+    })
+}
+
+impl Store {
+    /// Stores a throw and returns its id.
+    pub fn insert_throw_trial(&self, t: &NewThrowTrial) -> Result<i64, StoreError> {
+        self.conn().execute(
+            "INSERT INTO throw_trials (method, backend, drag, seed, model, target_x, target_y,
+                 landing_x, landing_y, error_m, success, resamples, attempts_json, detail_json)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
+            params![
+                t.method,
+                t.backend,
+                t.drag,
+                t.seed as i64,
+                t.model,
+                t.target[0],
+                t.target[1],
+                t.landing[0],
+                t.landing[1],
+                t.error_m,
+                t.success,
+                t.resamples as i64,
+                t.attempts.to_string(),
+                t.detail.to_string()
+            ],
+        )?;
+        Ok(self.conn().last_insert_rowid())
+    }
+
+    /// One throw with its detail (trajectories, flight, release).
+    pub fn throw_trial(&self, id: i64) -> Result<Option<(ThrowTrialRecord, Value)>, StoreError> {
+        let row = self
+            .conn()
+            .query_row(
+                &format!("SELECT {COLUMNS}, detail_json FROM throw_trials WHERE id = ?1"),
+                params![id],
+                |r| Ok((record_from_row(r)?, r.get::<_, String>(17)?)),
+            )
+            .optional()?;
+        row.map(|(rec, detail)| {
+            let detail =
+                serde_json::from_str(&detail).map_err(|e| StoreError::Corrupt(e.to_string()))?;
+            Ok((rec, detail))
+        })
+        .transpose()
+    }
+
+    /// Throws matching `filter`, newest first, and how many match in all.
+    pub fn throw_trials(
+        &self,
+        filter: &ThrowTrialFilter,
+        offset: usize,
+        limit: usize,
+    ) -> Result<(usize, Vec<ThrowTrialRecord>), StoreError> {
+        let cond = "(?1 IS NULL OR method = ?1) AND (?2 IS NULL OR backend = ?2)";
+        let total: i64 = self.conn().query_row(
+            &format!("SELECT COUNT(*) FROM throw_trials WHERE {cond}"),
+            params![filter.method, filter.backend],
+            |r| r.get(0),
+        )?;
+        let mut stmt = self.conn().prepare(&format!(
+            "SELECT {COLUMNS} FROM throw_trials WHERE {cond} ORDER BY id DESC LIMIT ?3 OFFSET ?4"
+        ))?;
+        let rows = stmt.query_map(
+            params![filter.method, filter.backend, limit as i64, offset as i64],
+            record_from_row,
+        )?;
+        let list = rows.collect::<rusqlite::Result<Vec<_>>>()?;
+        Ok((total as usize, list))
+    }
+
+    /// Attaches a measured landing to a throw; false when there is no such throw.
+    pub fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
+        let n = self.conn().execute(
+            "UPDATE throw_trials SET measured_x = ?1, measured_y = ?2 WHERE id = ?3",
+            params![landing[0], landing[1], id],
+        )?;
+        Ok(n == 1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn trial(method: &str, backend: &str) -> NewThrowTrial {
+        NewThrowTrial {
+            method: method.into(),
+            backend: backend.into(),
+            drag: "on".into(),
+            seed: 3,
+            model: None,
+            target: [1.8, 0.0],
+            landing: [1.75, 0.01],
+            error_m: 0.051,
+            success: false,
+            resamples: 0,
+            attempts: json!([{"landing": [1.75, 0.01]}]),
+            detail: json!({"flight_path": [[0.0, 0.0, 1.0]]}),
+        }
+    }
+
+    #[test]
+    fn throws_store_filter_page_and_take_a_measured_landing() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let a = store.insert_throw_trial(&trial("planning", "sim")).unwrap();
+        let b = store.insert_throw_trial(&trial("dammp", "sim")).unwrap();
+        let c = store
+            .insert_throw_trial(&trial("dammp", "reality"))
+            .unwrap();
+        let (total, all) = store
+            .throw_trials(&ThrowTrialFilter::default(), 0, 10)
+            .unwrap();
+        assert_eq!(total, 3);
+        assert_eq!(all.iter().map(|t| t.id).collect::<Vec<_>>(), vec![c, b, a]);
+        let filter = ThrowTrialFilter {
+            method: Some("dammp".into()),
+            backend: None,
+        };
+        let (n, page) = store.throw_trials(&filter, 1, 1).unwrap();
+        assert_eq!((n, page.len(), page[0].id), (2, 1, b));
+        let (rec, detail) = store.throw_trial(a).unwrap().unwrap();
+        assert_eq!(rec.seed, 3);
+        assert_eq!(detail["flight_path"][0][2], 1.0);
+        assert!(rec.measured_landing.is_none());
+        assert!(store.set_measured_landing(a, [1.7, 0.02]).unwrap());
+        assert!(!store.set_measured_landing(999, [1.7, 0.02]).unwrap());
+        let (rec, _) = store.throw_trial(a).unwrap().unwrap();
+        assert_eq!(rec.measured_landing, Some([1.7, 0.02]));
+    }
+}

@@ -1,0 +1,239 @@
+//! A real `dammp serve` process on a free loopback port with its own data directory,
+//! and a small blocking HTTP client for it (status codes are answers, not errors).
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+use crate::dammp_bin;
+
+/// A running server, killed (SIGKILL) when dropped.
+pub struct Server {
+    child: Child,
+    /// `http://127.0.0.1:PORT`.
+    pub url: String,
+    pub data: PathBuf,
+    agent: ureq::Agent,
+    token: Option<String>,
+}
+
+/// One HTTP answer.
+#[derive(Debug, Clone)]
+pub struct Answer {
+    pub status: u16,
+    pub content_type: String,
+    pub body: Vec<u8>,
+}
+
+impl Answer {
+    /// The body as JSON (panics with the body when it is not).
+    pub fn json(&self) -> Value {
+        serde_json::from_slice(&self.body).unwrap_or_else(|e| {
+            panic!(
+                "status {} body is not JSON ({e}): {}",
+                self.status,
+                String::from_utf8_lossy(&self.body)
+            )
+        })
+    }
+
+    pub fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).into_owned()
+    }
+}
+
+impl Server {
+    /// Starts `dammp serve` on `data` with `extra` arguments (no first-run pipeline
+    /// unless `extra` asks for it) and waits for its `listening` line.
+    pub fn start(data: &Path, extra: &[&str]) -> Server {
+        let mut args = vec!["serve", "--addr", "127.0.0.1:0", "--json"];
+        if !extra.contains(&"--bootstrap") {
+            args.extend(["--bootstrap", "off"]);
+        }
+        args.extend(extra);
+        let mut child = Command::new(dammp_bin())
+            .args(&args)
+            .arg("--data")
+            .arg(data)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("dammp serve starts");
+        let stdout = child.stdout.take().unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                let Ok(line) = line else { break };
+                if let Ok(v) = serde_json::from_str::<Value>(&line) {
+                    if v["event"] == "listening" {
+                        let _ = tx.send(v["url"].as_str().unwrap_or("").to_string());
+                    }
+                }
+            }
+        });
+        let url = rx
+            .recv_timeout(Duration::from_secs(60))
+            .expect("dammp serve printed its listening line");
+        let token = extra
+            .iter()
+            .position(|a| *a == "--token")
+            .map(|i| extra[i + 1].to_string());
+        let agent = ureq::Agent::config_builder()
+            .http_status_as_error(false)
+            .timeout_global(Some(Duration::from_secs(300)))
+            .build()
+            .new_agent();
+        Server {
+            child,
+            url: url.trim_end_matches('/').to_string(),
+            data: data.to_path_buf(),
+            agent,
+            token,
+        }
+    }
+
+    /// Kills the process with SIGKILL and waits for it.
+    pub fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    fn answer(r: Result<ureq::http::Response<ureq::Body>, ureq::Error>) -> Answer {
+        let mut r = r.expect("HTTP exchange");
+        let content_type = r
+            .headers()
+            .get("content-type")
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_string();
+        let body = r
+            .body_mut()
+            .with_config()
+            .limit(256 * 1024 * 1024)
+            .read_to_vec()
+            .expect("body");
+        Answer {
+            status: r.status().as_u16(),
+            content_type,
+            body,
+        }
+    }
+
+    pub fn get(&self, path: &str) -> Answer {
+        Self::answer(self.agent.get(format!("{}{path}", self.url)).call())
+    }
+
+    /// POSTs raw bytes as JSON, with the server's token when it has one.
+    pub fn post_raw(&self, path: &str, body: &[u8]) -> Answer {
+        let mut req = self
+            .agent
+            .post(format!("{}{path}", self.url))
+            .header("content-type", "application/json");
+        if let Some(t) = &self.token {
+            req = req.header("authorization", format!("Bearer {t}"));
+        }
+        Self::answer(req.send(body))
+    }
+
+    /// POSTs raw bytes without any token.
+    pub fn post_anonymous(&self, path: &str, body: &[u8]) -> Answer {
+        let req = self
+            .agent
+            .post(format!("{}{path}", self.url))
+            .header("content-type", "application/json");
+        Self::answer(req.send(body))
+    }
+
+    pub fn post(&self, path: &str, body: &Value) -> Answer {
+        self.post_raw(path, body.to_string().as_bytes())
+    }
+
+    /// DELETE (no route has it), with the server's token when it has one.
+    pub fn delete(&self, path: &str) -> Answer {
+        let mut req = self.agent.delete(format!("{}{path}", self.url));
+        if let Some(t) = &self.token {
+            req = req.header("authorization", format!("Bearer {t}"));
+        }
+        Self::answer(req.call())
+    }
+
+    /// Follows a job's event stream to its end; returns every `job` event.
+    pub fn job_events(&self, id: i64) -> Vec<Value> {
+        let mut r = self
+            .agent
+            .get(format!("{}/api/jobs/{id}/events", self.url))
+            .call()
+            .expect("event stream");
+        assert_eq!(r.status().as_u16(), 200);
+        let reader = BufReader::new(r.body_mut().as_reader());
+        let mut events = Vec::new();
+        for line in reader.lines() {
+            let line = line.expect("event stream line");
+            if let Some(data) = line.strip_prefix("data:") {
+                events.push(serde_json::from_str(data.trim()).expect("event data is JSON"));
+            }
+        }
+        events
+    }
+
+    /// Polls a job until it reaches a final status.
+    pub fn wait_job(&self, id: i64, timeout: Duration) -> Value {
+        let t0 = Instant::now();
+        loop {
+            let job = self.get(&format!("/api/jobs/{id}")).json();
+            let s = job["status"].as_str().unwrap_or("").to_string();
+            if ["done", "failed", "cancelled", "interrupted"].contains(&s.as_str()) {
+                return job;
+            }
+            assert!(
+                t0.elapsed() < timeout,
+                "job {id} still {job} after {timeout:?}"
+            );
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
+
+    /// A digest of every row of every table of the server's database (read-only).
+    pub fn database_digest(&self) -> String {
+        database_digest(&self.data.join("dammp.sqlite"))
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Every row of every table of an SQLite file, in rowid order, as one string.
+pub fn database_digest(path: &Path) -> String {
+    let db =
+        rusqlite::Connection::open_with_flags(path, rusqlite::OpenFlags::SQLITE_OPEN_READ_ONLY)
+            .expect("open database read-only");
+    let tables: Vec<String> = db
+        .prepare("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name")
+        .unwrap()
+        .query_map([], |r| r.get(0))
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    let mut out = String::new();
+    for t in tables {
+        let mut stmt = db.prepare(&format!("SELECT * FROM \"{t}\"")).unwrap();
+        let cols = stmt.column_count();
+        let mut rows = stmt.query([]).unwrap();
+        out.push_str(&format!("# {t}\n"));
+        while let Some(row) = rows.next().unwrap() {
+            for c in 0..cols {
+                let v: rusqlite::types::Value = row.get(c).unwrap();
+                out.push_str(&format!("{v:?}|"));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}

@@ -1,0 +1,293 @@
+//! Bad requests to the real `dammp serve` get 4xx answers in the documented error
+//! shape and leave the database file's contents exactly as they were.
+
+use std::time::Duration;
+
+use dammp_tests::server::{Answer, Server};
+use serde_json::{json, Value};
+
+const TOKEN: &str = "bad-input-suite-token";
+
+fn assert_error_shape(what: &str, a: &Answer, status: u16, kind: &str) {
+    assert_eq!(a.status, status, "{what}: {} {}", a.status, a.text());
+    assert!(
+        a.content_type.starts_with("application/json"),
+        "{what}: content type {}",
+        a.content_type
+    );
+    let v = a.json();
+    assert_eq!(v["error"]["kind"], kind, "{what}: {v}");
+    let msg = v["error"]["message"].as_str().unwrap_or("");
+    assert!(!msg.is_empty(), "{what}: empty message: {v}");
+}
+
+#[test]
+fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = Server::start(dir.path(), &["--token", TOKEN]);
+
+    // Something to refer to: a tiny planned dataset and one planning trial.
+    let job = s.post(
+        "/api/jobs",
+        &json!({"kind": "plan", "params": {"dataset": "d", "n": 4, "seed": 1}}),
+    );
+    assert_eq!(job.status, 202, "{}", job.text());
+    let job = s.wait_job(job.json()["id"].as_i64().unwrap(), Duration::from_secs(120));
+    assert_eq!(job["status"], "done", "{job}");
+    let trial = s.post(
+        "/api/throws",
+        &json!({"r": 1.7, "method": "planning", "backend": "sim", "seed": 1}),
+    );
+    assert_eq!(trial.status, 201, "{}", trial.text());
+    let doc: Value = s.get("/api/datasets/d/throws/0/export").json();
+    assert_eq!(doc["format"], "dammp.joint_trajectory.v1");
+
+    let before = s.database_digest();
+    let throw = |body: Value| s.post("/api/throws", &body);
+    let ok_throw = json!({"r": 1.8, "method": "planning", "backend": "sim", "seed": 2});
+
+    // Targets: out of range, non-finite, contradictory.
+    for (what, body) in [
+        (
+            "too close",
+            json!({"r": 0.2, "method": "planning", "backend": "sim"}),
+        ),
+        (
+            "too far",
+            json!({"r": 7.5, "method": "planning", "backend": "sim"}),
+        ),
+        (
+            "negative",
+            json!({"r": -1.8, "method": "planning", "backend": "sim"}),
+        ),
+        (
+            "angle",
+            json!({"r": 1.8, "angle_deg": 400.0, "method": "planning", "backend": "sim"}),
+        ),
+        (
+            "huge x",
+            json!({"x": 1e308, "y": 1e308, "method": "planning", "backend": "sim"}),
+        ),
+        (
+            "r and x",
+            json!({"r": 1.8, "x": 1.8, "y": 0.0, "method": "planning", "backend": "sim"}),
+        ),
+        ("no target", json!({"method": "planning", "backend": "sim"})),
+        (
+            "drag",
+            json!({"r": 1.8, "method": "planning", "backend": "sim", "drag": "maybe"}),
+        ),
+        (
+            "unknown field",
+            json!({"r": 1.8, "method": "planning", "backend": "sim", "speed": 9}),
+        ),
+        (
+            "model",
+            json!({"r": 1.8, "method": "dammp", "backend": "sim", "model": "../../etc"}),
+        ),
+    ] {
+        let a = throw(body);
+        assert!(
+            a.status == 400 || a.status == 404,
+            "{what}: {} {}",
+            a.status,
+            a.text()
+        );
+        let kind = if a.status == 404 {
+            "not_found"
+        } else {
+            "invalid_input"
+        };
+        assert_error_shape(what, &a, a.status, kind);
+    }
+    // Non-finite numbers cannot be written in JSON; the attempts are malformed bodies.
+    for raw in [
+        r#"{"r": NaN, "method": "planning", "backend": "sim"}"#,
+        r#"{"r": Infinity, "method": "planning", "backend": "sim"}"#,
+        r#"{"r": 1e999, "method": "planning", "backend": "sim"}"#,
+        r#"{"r": 1.8, "method": "planning", "#,
+        r#"[1, 2, 3]"#,
+        "",
+    ] {
+        assert_error_shape(
+            raw,
+            &s.post_raw("/api/throws", raw.as_bytes()),
+            400,
+            "invalid_input",
+        );
+    }
+    // Wrong method and backend names.
+    for (what, body) in [
+        (
+            "method",
+            json!({"r": 1.8, "method": "catapult", "backend": "sim"}),
+        ),
+        (
+            "backend",
+            json!({"r": 1.8, "method": "planning", "backend": "moon"}),
+        ),
+    ] {
+        assert_error_shape(what, &throw(body), 400, "invalid_input");
+    }
+    // DA-MMP with no trained model is unavailable, not a crash.
+    let a = throw(json!({"r": 1.8, "method": "dammp", "backend": "sim"}));
+    assert!(
+        a.status == 404 || a.status == 409 || a.status == 503,
+        "{}",
+        a.text()
+    );
+
+    // Oversized body (the limit is 2 MiB).
+    let big = format!(
+        r#"{{"r": 1.8, "method": "planning", "backend": "sim", "pad": "{}"}}"#,
+        "x".repeat(3 << 20)
+    );
+    assert_error_shape(
+        "oversized",
+        &s.post_raw("/api/throws", big.as_bytes()),
+        413,
+        "payload_too_large",
+    );
+
+    // Unknown ids and names.
+    for path in [
+        "/api/trials/999999",
+        "/api/trials/999999/export",
+        "/api/datasets/nope",
+        "/api/datasets/nope/throws",
+        "/api/datasets/d/throws/99999",
+        "/api/datasets/d/throws/99999/export",
+        "/api/models/nope",
+        "/api/models/nope/latents",
+        "/api/models/nope/loss",
+        "/api/jobs/999999",
+        "/api/jobs/999999/events",
+        "/api/no/such/route",
+    ] {
+        assert_error_shape(path, &s.get(path), 404, "not_found");
+    }
+    for path in [
+        "/api/trials/999999/landing",
+        "/api/jobs/999999/cancel",
+        "/api/jobs/999999/resume",
+    ] {
+        assert_error_shape(
+            path,
+            &s.post(path, &json!({"x": 1.0, "y": 0.0})),
+            404,
+            "not_found",
+        );
+    }
+    // Bad query and path parameters.
+    for path in [
+        "/api/datasets/d/throws?limit=0",
+        "/api/datasets/d/throws?limit=many",
+        "/api/datasets/d/throws?r_min=-5",
+        "/api/trials?method=catapult",
+        "/api/trials?colour=red",
+        "/api/trials/abc",
+        "/api/models/nope/loss?stage=xyz",
+    ] {
+        let a = s.get(path);
+        assert!(
+            a.status == 400 || a.status == 404,
+            "{path}: {} {}",
+            a.status,
+            a.text()
+        );
+        let kind = if a.status == 404 {
+            "not_found"
+        } else {
+            "invalid_input"
+        };
+        assert_error_shape(path, &a, a.status, kind);
+    }
+    // Landings that are not numbers on the floor.
+    let tid = trial.json()["id"].as_i64().unwrap();
+    for raw in [
+        r#"{"x": 1e400, "y": 0}"#,
+        r#"{"x": 50, "y": 0}"#,
+        r#"{"x": "far", "y": 0}"#,
+    ] {
+        let a = s.post_raw(&format!("/api/trials/{tid}/landing"), raw.as_bytes());
+        assert_error_shape(raw, &a, 400, "invalid_input");
+    }
+    // Jobs with bad parameters.
+    for spec in [
+        json!({"kind": "plan", "params": {"dataset": "../escape", "n": 5}}),
+        json!({"kind": "plan", "params": {"dataset": "ok", "n": 0}}),
+        json!({"kind": "plan", "params": {"dataset": "ok", "n": 5, "r_min": 2.5, "r_max": 1.5}}),
+        json!({"kind": "plan", "params": {"dataset": "ok", "n": 5, "r_min": 0.1}}),
+        json!({"kind": "bake", "params": {}}),
+        json!({"kind": "train-ae", "params": {"dataset": "d", "model": "m", "preset": "huge"}}),
+        json!({"kind": "collect", "params": {"trials": "t", "backend": "moon", "n": 5}}),
+    ] {
+        assert_error_shape(
+            &spec.to_string(),
+            &s.post("/api/jobs", &spec),
+            400,
+            "invalid_input",
+        );
+    }
+    // Wrong HTTP methods.
+    assert_error_shape(
+        "DELETE throws",
+        &s.delete("/api/throws"),
+        405,
+        "method_not_allowed",
+    );
+    assert_error_shape(
+        "GET throws",
+        &s.get("/api/throws"),
+        405,
+        "method_not_allowed",
+    );
+    assert_error_shape(
+        "DELETE trial",
+        &s.delete(&format!("/api/trials/{tid}")),
+        405,
+        "method_not_allowed",
+    );
+
+    // Unsafe trajectories are refused with the reason, before any execution.
+    let mut fast = doc.clone();
+    let rows = fast["velocities"].as_array_mut().expect("velocities");
+    let mid = rows.len() / 2;
+    let v = rows[mid][1].as_f64().unwrap();
+    rows[mid][1] = json!(v * 40.0 + 40.0);
+    let a = s.post(
+        "/api/execute",
+        &json!({"trajectory": fast, "backend": "sim"}),
+    );
+    assert_error_shape("too fast", &a, 422, "unsafe_trajectory");
+    let a = s.post(
+        "/api/execute",
+        &json!({"trajectory": {"format": "something.else"}, "backend": "sim"}),
+    );
+    assert_error_shape("not a throw document", &a, 400, "invalid_input");
+
+    // Missing or wrong token: refused before anything runs.
+    assert_error_shape(
+        "no token",
+        &s.post_anonymous("/api/throws", ok_throw.to_string().as_bytes()),
+        401,
+        "unauthorized",
+    );
+    assert_error_shape(
+        "no token (job)",
+        &s.post_anonymous(
+            "/api/jobs",
+            br#"{"kind": "plan", "params": {"dataset": "x", "n": 3}}"#,
+        ),
+        401,
+        "unauthorized",
+    );
+
+    assert!(
+        s.database_digest() == before,
+        "the bad requests changed the database"
+    );
+    // And the server still works.
+    let a = s.post("/api/throws", &ok_throw);
+    assert_eq!(a.status, 201, "{}", a.text());
+}
