@@ -9,12 +9,14 @@ use crate::throwing::THROW_RANGE_M;
 
 /// Server status.
 #[utoipa::path(get, path = "/api/health", tag = "meta",
-    responses((status = 200, description = "`{status, version, token_required}`", body = Value)))]
+    responses((status = 200, description = "`{status, version, token_required, throw_range_m, success_radius_m}`", body = Value)))]
 pub async fn health(State(state): State<SharedState>) -> Json<Value> {
     Json(json!({
         "status": "ok",
         "version": env!("CARGO_PKG_VERSION"),
         "token_required": state.token.is_some(),
+        "throw_range_m": [THROW_RANGE_M.0, THROW_RANGE_M.1],
+        "success_radius_m": state.thrower.setup.scene.success_radius_m(),
     }))
 }
 
@@ -46,13 +48,11 @@ pub async fn robot(State(state): State<SharedState>) -> Json<Value> {
     }))
 }
 
-/// The scene constants (table, peg, ring, control, success radius) and the throwable range.
+/// The scene constants exactly as `assets/config/scene.toml` holds them (robot, table,
+/// ring, peg, world, control); the throwable range and success radius are in
+/// `/api/health`.
 #[utoipa::path(get, path = "/api/scene", tag = "meta",
-    responses((status = 200, description = "Scene configuration plus `throw_range_m` and `success_radius_m`", body = Value)))]
+    responses((status = 200, description = "The scene configuration", body = Value)))]
 pub async fn scene(State(state): State<SharedState>) -> Json<Value> {
-    let scene = &state.thrower.setup.scene;
-    let mut v = serde_json::to_value(scene).unwrap_or_else(|_| json!({}));
-    v["throw_range_m"] = json!([THROW_RANGE_M.0, THROW_RANGE_M.1]);
-    v["success_radius_m"] = json!(scene.success_radius_m());
-    Json(v)
+    Json(serde_json::to_value(&state.thrower.setup.scene).unwrap_or_else(|_| json!({})))
 }

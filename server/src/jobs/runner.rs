@@ -72,7 +72,7 @@ impl Tracker {
                 let done = line["done"].as_u64().unwrap_or(0);
                 let total = line["total"].as_u64().or(stage.total.map(|t| t as u64));
                 p["done"] = json!(done);
-                p["total"] = json!(total);
+                set_total(p, total);
                 p["message"] = json!(format!(
                     "{}: {done}{}",
                     stage.name,
@@ -85,7 +85,7 @@ impl Tracker {
                     .as_u64()
                     .or(stage.total.map(|t| t as u64));
                 p["done"] = json!(epoch);
-                p["total"] = json!(total);
+                set_total(p, total);
                 p["message"] = json!(format!(
                     "{}: epoch {epoch}, loss {:.5}",
                     stage.name,
@@ -116,6 +116,19 @@ impl Tracker {
     }
 }
 
+/// Sets the progress total, leaving the key out while it is unknown (never `null`).
+fn set_total(p: &mut Value, total: Option<u64>) {
+    match (total, p.as_object_mut()) {
+        (Some(t), Some(o)) => {
+            o.insert("total".into(), json!(t));
+        }
+        (None, Some(o)) => {
+            o.remove("total");
+        }
+        _ => {}
+    }
+}
+
 pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Result<(), JobError> {
     let store = Store::open(&ctx.data_dir)?;
     let mut t = Tracker {
@@ -137,8 +150,9 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
     let mut results = Vec::new();
     for (i, stage) in stages.iter().enumerate() {
         t.job.progress = json!({"stage": stage.name, "step": i + 1, "steps": stages.len(),
-            "done": 0, "total": stage.total, "fraction": i as f64 / stages.len() as f64,
+            "done": 0, "fraction": i as f64 / stages.len() as f64,
             "message": format!("{}: starting", stage.name)});
+        set_total(&mut t.job.progress, stage.total.map(|n| n as u64));
         t.publish(true)?;
         match run_stage(&ctx, &mut t, stage, i, stages.len()).await? {
             StageEnd::Done(v) => results.push(json!({"stage": stage.name, "result": v})),
