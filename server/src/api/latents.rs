@@ -213,7 +213,7 @@ pub async fn samples(
             let policy = thrower.policy(&store, &name)?;
             let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));
             let params = policy
-                .sample_params([r, 0.0], n, &mut rng)
+                .sample_params(policy.condition_at(r), n, &mut rng)
                 .map_err(|e| ApiError::internal(e.to_string()))?;
             let (_, ae, p_norm) = load_autoencoder(&data, &store, &name)?;
             let z = encode_latents(&ae, &p_norm, &params)

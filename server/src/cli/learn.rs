@@ -89,11 +89,12 @@ pub struct FlowSettings {
 
 impl FlowSettings {
     /// paper: [256, 512, 1024, 1024, 512, 256] Swish, Adam lr 3e-4 wd 1e-6, batch 450,
-    /// 20 000 epochs. quick: [256, 512, 512, 256], lr 1e-3, 1500 epochs.
+    /// 20 000 epochs. quick: [256, 512, 512, 256], lr 1e-3, 6000 epochs (one batch of 60
+    /// trials per epoch: 1500 left the flow visibly undertrained).
     pub fn preset(preset: Preset, latent_dim: usize, seed: u64) -> Self {
         let (hidden, lr, max_epochs) = match preset {
             Preset::Paper => (FlowConfig::default().hidden, 3e-4, 20_000),
-            Preset::Quick => (vec![256, 512, 512, 256], 1e-3, 1500),
+            Preset::Quick => (vec![256, 512, 512, 256], 1e-3, 6000),
         };
         Self {
             flow: FlowConfig {

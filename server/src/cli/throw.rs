@@ -257,9 +257,11 @@ pub fn sample_safe_throw(
     let scene = &setup.scene;
     let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
     let mut refusals = Vec::new();
+    // Condition where the training landings lie, then turn joint 1 onto the target.
+    let turn = angle - policy.landing_azimuth();
     for k in 0..max_samples {
         let p = policy
-            .sample_params([r, 0.0], 1, rng)
+            .sample_params(policy.condition_at(r), 1, rng)
             .map_err(learn_err)?
             .remove(0);
         let params = match VmpParams::from_slice(&p) {
@@ -271,7 +273,7 @@ pub fn sample_safe_throw(
         };
         let mut traj = params.evaluate(&basis, scene.control.rate_hz);
         for q in traj.q.iter_mut() {
-            q[0] += angle;
+            q[0] += turn;
         }
         let motion = with_tail(&traj, scene);
         let release = params.step_count();

@@ -134,6 +134,20 @@ impl LatentPolicy {
         })
     }
 
+    /// Mean azimuth of the training landings (rad about the base axis). Trials thrown
+    /// along +x land with a small systematic sideways offset, so a condition at
+    /// azimuth 0 would lie outside the data; targets are conditioned at this azimuth
+    /// and reached by turning joint 1 (the task's rotational symmetry).
+    pub fn landing_azimuth(&self) -> f64 {
+        mean_azimuth(&self.c_norm.mean)
+    }
+
+    /// The condition for a target at distance `r`: the point at distance `r` on the
+    /// training landings' mean azimuth.
+    pub fn condition_at(&self, r: f64) -> [f64; 2] {
+        on_azimuth(r, self.landing_azimuth())
+    }
+
     /// `count` parameter vectors for a landing at `target` (world x, y, m), in the order
     /// sampled (batched in one integration).
     pub fn sample_params(
@@ -159,5 +173,39 @@ impl LatentPolicy {
             .forward(&rows_tensor(z_raw, self.latent_dim)?)?;
         let p: Vec<Vec<f32>> = p.to_vec2()?;
         p.iter().map(|r| self.p_norm.denormalize(r)).collect()
+    }
+}
+
+/// Azimuth (rad) of a mean landing (x, y).
+pub fn mean_azimuth(mean_xy: &[f64]) -> f64 {
+    mean_xy[1].atan2(mean_xy[0])
+}
+
+/// The floor point at distance `r` and azimuth `phi`.
+pub fn on_azimuth(r: f64, phi: f64) -> [f64; 2] {
+    [r * phi.cos(), r * phi.sin()]
+}
+
+#[cfg(test)]
+mod azimuth_tests {
+    use super::*;
+
+    #[test]
+    fn conditions_sit_on_the_landings_azimuth_at_the_target_distance() {
+        // Landings centred 5 cm to the right of +x at 1.7 m.
+        let phi = mean_azimuth(&[1.7, -0.05]);
+        assert!((phi - (-0.05f64).atan2(1.7)).abs() < 1e-15);
+        for r in [1.2, 1.5, 2.0] {
+            let c = on_azimuth(r, phi);
+            assert!((c[0].hypot(c[1]) - r).abs() < 1e-12);
+            assert!((c[1].atan2(c[0]) - phi).abs() < 1e-12);
+            // Turning joint 1 by (target angle - phi) maps the condition onto the target.
+            let target_angle = 0.3f64;
+            let turn = target_angle - phi;
+            let (s, co) = turn.sin_cos();
+            let rotated = [co * c[0] - s * c[1], s * c[0] + co * c[1]];
+            let want = on_azimuth(r, target_angle);
+            assert!((rotated[0] - want[0]).abs() < 1e-12 && (rotated[1] - want[1]).abs() < 1e-12);
+        }
     }
 }
