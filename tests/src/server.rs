@@ -138,6 +138,68 @@ impl Server {
         Self::answer(req.send(body))
     }
 
+    /// POSTs a body larger than the server accepts over a plain socket: the server may
+    /// answer and close before the whole body is sent, so write errors are expected
+    /// and ignored; the answer is whatever came back.
+    pub fn post_oversized(&self, path: &str, body: &[u8]) -> Answer {
+        use std::io::{Read, Write};
+        let addr = self.url.trim_start_matches("http://").to_string();
+        let mut s = std::net::TcpStream::connect(&addr).expect("connect");
+        s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+        let mut head = format!(
+            "POST {path} HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n",
+            body.len()
+        );
+        if let Some(t) = &self.token {
+            head.push_str(&format!("Authorization: Bearer {t}\r\n"));
+        }
+        head.push_str("\r\n");
+        s.write_all(head.as_bytes()).expect("request head");
+        let writer = {
+            let mut w = s.try_clone().unwrap();
+            let body = body.to_vec();
+            std::thread::spawn(move || {
+                let _ = w.write_all(&body);
+            })
+        };
+        let mut raw = Vec::new();
+        let mut buf = [0u8; 8192];
+        loop {
+            match s.read(&mut buf) {
+                Ok(0) => break,
+                Ok(n) => raw.extend_from_slice(&buf[..n]),
+                Err(_) => break,
+            }
+        }
+        let _ = s.shutdown(std::net::Shutdown::Both);
+        let _ = writer.join();
+        let text = String::from_utf8_lossy(&raw).into_owned();
+        let (head, rest) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+        let status = head
+            .split_whitespace()
+            .nth(1)
+            .and_then(|c| c.parse().ok())
+            .unwrap_or_else(|| panic!("no HTTP answer to the oversized body: {text:?}"));
+        let content_type = head
+            .lines()
+            .find_map(|l| {
+                let (k, v) = l.split_once(':')?;
+                k.eq_ignore_ascii_case("content-type")
+                    .then(|| v.trim().to_string())
+            })
+            .unwrap_or_default();
+        // A chunked body: take the JSON object between the first '{' and the last '}'.
+        let body = match (rest.find('{'), rest.rfind('}')) {
+            (Some(a), Some(b)) if b > a => rest[a..=b].as_bytes().to_vec(),
+            _ => rest.as_bytes().to_vec(),
+        };
+        Answer {
+            status,
+            content_type,
+            body,
+        }
+    }
+
     /// POSTs raw bytes without any token.
     pub fn post_anonymous(&self, path: &str, body: &[u8]) -> Answer {
         let req = self

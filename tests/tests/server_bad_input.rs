@@ -144,7 +144,7 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
     );
     assert_error_shape(
         "oversized",
-        &s.post_raw("/api/throws", big.as_bytes()),
+        &s.post_oversized("/api/throws", big.as_bytes()),
         413,
         "payload_too_large",
     );
