@@ -190,7 +190,7 @@ impl Server {
             .unwrap_or_default();
         // A chunked body: take the JSON object between the first '{' and the last '}'.
         let body = match (rest.find('{'), rest.rfind('}')) {
-            (Some(a), Some(b)) if b > a => rest[a..=b].as_bytes().to_vec(),
+            (Some(a), Some(b)) if b > a => rest.as_bytes()[a..=b].to_vec(),
             _ => rest.as_bytes().to_vec(),
         };
         Answer {
