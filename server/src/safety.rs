@@ -51,6 +51,12 @@ pub enum SafetyViolation {
     Collision { step: usize, a: String, b: String },
 }
 
+/// Steps between collision checks of a motion at `scene`'s control rate: about 30
+/// checks per second.
+pub fn collision_stride(scene: &SceneConfig) -> usize {
+    (scene.control.rate_hz / 30.0).round().max(1.0) as usize
+}
+
 /// Checks limits at every step and collisions at every `collision_stride`-th step (and
 /// the last). `collision` may be None to check limits only. Steps after
 /// `release_step` are checked without the ring, which has left the gripper.

@@ -129,12 +129,14 @@ pub fn check_target(target: [f64; 2]) -> Result<(), ThrowError> {
     Ok(())
 }
 
-/// The parts every throw shares (scene, robot, collision model), loaded once, and a
-/// cache of loaded models.
+/// The parts every throw shares (scene, robot, collision model, the execution
+/// backends), loaded once, and a cache of loaded models.
 pub struct Thrower {
     pub setup: Setup,
     collision: CollisionModel,
     sim: SimBackend,
+    kinematic: Box<dyn ExecutionBackend>,
+    reality: Box<dyn ExecutionBackend>,
     data_dir: PathBuf,
     policies: Mutex<HashMap<String, Arc<LatentPolicy>>>,
 }
@@ -143,22 +145,25 @@ impl Thrower {
     pub fn new(data_dir: &Path) -> Result<Self, ThrowError> {
         let setup = Setup::load_default().map_err(|e| ThrowError::Internal(e.to_string()))?;
         let (collision, sim) = planner_parts(&setup)?;
+        let kinematic = backend(&setup, BackendArg::Kinematic)?;
+        let reality = backend(&setup, BackendArg::Reality)?;
         Ok(Self {
             setup,
             collision,
             sim,
+            kinematic,
+            reality,
             data_dir: data_dir.to_path_buf(),
             policies: Mutex::new(HashMap::new()),
         })
     }
 
-    fn backend(&self, kind: BackendKind) -> Result<Box<dyn ExecutionBackend>, ThrowError> {
-        let which = match kind {
-            BackendKind::Kinematic => BackendArg::Kinematic,
-            BackendKind::Sim => BackendArg::Sim,
-            BackendKind::Reality => BackendArg::Reality,
-        };
-        Ok(backend(&self.setup, which)?)
+    fn backend(&self, kind: BackendKind) -> &dyn ExecutionBackend {
+        match kind {
+            BackendKind::Kinematic => self.kinematic.as_ref(),
+            BackendKind::Sim => &self.sim,
+            BackendKind::Reality => self.reality.as_ref(),
+        }
     }
 
     /// The model's policy, loaded once per model and flow.
@@ -195,7 +200,7 @@ impl Thrower {
 
     fn check(&self, request: &ThrowRequest) -> Result<(), ThrowError> {
         let scene = &self.setup.scene;
-        let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
+        let stride = crate::safety::collision_stride(scene);
         crate::safety::check_trajectory(
             &self.setup.robot,
             scene,
@@ -235,7 +240,7 @@ impl Thrower {
     pub fn throw(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, ThrowError> {
         check_target(spec.target)?;
         let store = Store::open(&self.data_dir).map_err(|e| ThrowError::Internal(e.to_string()))?;
-        let exec = self.backend(spec.backend)?;
+        let exec = self.backend(spec.backend);
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut attempts = Vec::new();
         let mut resamples = 0;
@@ -263,29 +268,22 @@ impl Thrower {
                 )?;
                 resamples = s.resamples;
                 refusals = s.refusals;
-                self.run(
-                    exec.as_ref(),
-                    s.request,
-                    spec,
-                    spec.target,
-                    0,
-                    &mut attempts,
-                )?
+                self.run(exec, s.request, spec, spec.target, 0, &mut attempts)?
             }
             ThrowMethod::Planning => {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
-                self.run(exec.as_ref(), req, spec, spec.target, 0, &mut attempts)?
+                self.run(exec, req, spec, spec.target, 0, &mut attempts)?
             }
             ThrowMethod::Residual => {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
-                let first = self.run(exec.as_ref(), req, spec, spec.target, 0, &mut attempts)?;
+                let first = self.run(exec, req, spec, spec.target, 0, &mut attempts)?;
                 if first.1.success {
                     first
                 } else {
                     let l = first.1.landing.xy;
                     let aim = [2.0 * spec.target[0] - l[0], 2.0 * spec.target[1] - l[1]];
                     let req = self.plan(aim, spec.target, &mut rng)?;
-                    self.run(exec.as_ref(), req, spec, aim, 1, &mut attempts)?
+                    self.run(exec, req, spec, aim, 1, &mut attempts)?
                 }
             }
         };
@@ -329,7 +327,7 @@ impl Thrower {
         seed: u64,
     ) -> Result<Execution, ThrowError> {
         self.check(request)?;
-        self.backend(backend)?
+        self.backend(backend)
             .execute(request, seed, drag)
             .map_err(|e| ThrowError::Invalid(format!("execution: {e}")))
     }

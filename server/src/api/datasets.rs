@@ -13,7 +13,7 @@ use super::error::ApiQuery;
 use super::npz::{self, Array};
 use super::{ApiError, SharedState};
 use crate::motion::request_from_vector;
-use crate::simulation::ExportedThrow;
+use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use crate::store::Store;
 use crate::throwing::trajectory_json;
 
@@ -108,6 +108,19 @@ pub async fn list_throws(
         .await
 }
 
+/// A stored throw and the motion its parameters evaluate to (with the tail).
+fn stored_motion(
+    data: &std::path::Path,
+    setup: &crate::config::Setup,
+    name: &str,
+    index: usize,
+) -> Result<(crate::store::StoredThrow, ThrowRequest, ReleaseState), ApiError> {
+    let t = Store::open(data)?.throw(name, index)?;
+    let (request, release) = request_from_vector(setup, &t.params, t.target)
+        .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
+    Ok((t, request, release))
+}
+
 /// One throw: its parameters and the trajectory they evaluate to (with the tail).
 #[utoipa::path(get, path = "/api/datasets/{name}/throws/{index}", tag = "datasets",
     params(("name" = String, Path, description = "Dataset name"), ("index" = usize, Path, description = "Throw index")),
@@ -121,9 +134,7 @@ pub async fn get_throw(
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let t = Store::open(&data)?.throw(&name, index)?;
-            let (request, release) = request_from_vector(&thrower.setup, &t.params, t.target)
-                .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
+            let (t, request, release) = stored_motion(&data, &thrower.setup, &name, index)?;
             Ok(Json(json!({
                 "index": t.index, "target": t.target, "r": t.target[0].hypot(t.target[1]),
                 "steps": t.steps, "stable": t.stable, "params": t.params,
@@ -146,10 +157,8 @@ pub async fn export_throw(
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let t = Store::open(&data)?.throw(&name, index)?;
             let setup = &thrower.setup;
-            let (request, release) = request_from_vector(setup, &t.params, t.target)
-                .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
+            let (_, request, release) = stored_motion(&data, setup, &name, index)?;
             let doc = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
             Ok(Json(
                 serde_json::to_value(&doc).map_err(|e| ApiError::internal(e.to_string()))?,

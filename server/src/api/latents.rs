@@ -199,13 +199,8 @@ pub async fn samples(
     }
     let data = state.data_dir.clone();
     let thrower = state.thrower.clone();
-    let permits = state.throw_permits.clone();
-    let _permit = permits
-        .acquire_owned()
-        .await
-        .map_err(|e| ApiError::internal(e.to_string()))?;
     state
-        .blocking(move || {
+        .cpu(move || {
             let base = projection_of(&data, &name, None)?;
             let proj = Projection::from_json(&base["projection"])
                 .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;

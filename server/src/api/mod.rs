@@ -61,6 +61,26 @@ pub struct AppState {
 pub type SharedState = Arc<AppState>;
 
 impl AppState {
+    /// Runs CPU-heavy work (a throw, flow sampling) on a blocking thread once one of
+    /// the core-count permits is free.
+    pub async fn cpu<T, F>(&self, f: F) -> Result<T, ApiError>
+    where
+        F: FnOnce() -> Result<T, ApiError> + Send + 'static,
+        T: Send + 'static,
+    {
+        let permit = self
+            .throw_permits
+            .clone()
+            .acquire_owned()
+            .await
+            .map_err(|e| ApiError::internal(e.to_string()))?;
+        self.blocking(move || {
+            let _permit = permit;
+            f()
+        })
+        .await
+    }
+
     /// Runs blocking work (database, simulation) off the async runtime.
     pub async fn blocking<T, F>(&self, f: F) -> Result<T, ApiError>
     where

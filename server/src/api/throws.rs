@@ -85,8 +85,10 @@ pub async fn post_throw(
     let target = target_of(&body)?;
     crate::throwing::check_target(target)?;
     if let Some(m) = &body.model {
-        if m.is_empty() || m.len() > 64 {
-            return Err(ApiError::invalid("model must be 1-64 characters"));
+        if !crate::store::is_valid_name(m) {
+            return Err(ApiError::invalid(format!(
+                "model must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{m}`)"
+            )));
         }
     }
     let spec = ThrowSpec {
@@ -97,17 +99,10 @@ pub async fn post_throw(
         seed: body.seed,
         model: body.model,
     };
-    let permit = state
-        .throw_permits
-        .clone()
-        .acquire_owned()
-        .await
-        .map_err(|e| ApiError::internal(e.to_string()))?;
     let thrower = state.thrower.clone();
     let data = state.data_dir.clone();
     let trial = state
-        .blocking(move || {
-            let _permit = permit;
+        .cpu(move || {
             let outcome = thrower.throw(&spec)?;
             let (t, d) = crate::store::Store::open(&data)?
                 .throw_trial(outcome.id)?
@@ -145,15 +140,8 @@ pub async fn post_execute(
 ) -> Result<Json<Value>, ApiError> {
     let drag = drag_of(body.drag.as_deref())?;
     let thrower = state.thrower.clone();
-    let permit = state
-        .throw_permits
-        .clone()
-        .acquire_owned()
-        .await
-        .map_err(|e| ApiError::internal(e.to_string()))?;
     state
-        .blocking(move || {
-            let _permit = permit;
+        .cpu(move || {
             let setup = &thrower.setup;
             let text = body.trajectory.to_string();
             let doc = ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(|e| {

@@ -187,13 +187,7 @@ pub(super) fn learn_err(e: LearningError) -> CliError {
 
 /// Model names become directory names: 1-64 of [A-Za-z0-9_.-], not starting with a dot.
 pub(super) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
-    let ok = !name.is_empty()
-        && name.len() <= 64
-        && !name.starts_with('.')
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
-    if ok {
+    if crate::store::is_valid_name(name) {
         Ok(())
     } else {
         Err(CliError::invalid(format!(

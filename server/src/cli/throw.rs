@@ -255,7 +255,7 @@ pub fn sample_safe_throw(
     let (r, angle) = (target[0].hypot(target[1]), target[1].atan2(target[0]));
     let basis = Basis::default();
     let scene = &setup.scene;
-    let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
+    let stride = crate::safety::collision_stride(scene);
     let mut refusals = Vec::new();
     // Condition where the training landings lie, then turn joint 1 onto the target.
     let turn = angle - policy.landing_azimuth();

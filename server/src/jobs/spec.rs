@@ -180,13 +180,7 @@ pub struct Stage {
 }
 
 fn check_name(what: &str, name: &str) -> Result<(), String> {
-    let ok = !name.is_empty()
-        && name.len() <= 64
-        && !name.starts_with('.')
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
-    if ok {
+    if crate::store::is_valid_name(name) {
         Ok(())
     } else {
         Err(format!(

@@ -381,7 +381,7 @@ impl<'a> Planner<'a> {
         let trajectory = resample_to_release(&smoothed, scene.control.rate_hz);
         let steps = trajectory.len() - 1;
         let motion = with_tail(&trajectory, scene);
-        let stride = (scene.control.rate_hz / 30.0).round().max(1.0) as usize;
+        let stride = crate::safety::collision_stride(scene);
         if check_trajectory(
             &self.setup.robot,
             scene,

@@ -167,7 +167,7 @@ impl ThrowRequest {
 }
 
 /// The execution interface: one throw, reproducible from `seed`.
-pub trait ExecutionBackend {
+pub trait ExecutionBackend: Send + Sync {
     /// Short name (`kinematic`, `sim`, `reality`).
     fn name(&self) -> &'static str;
 
