@@ -150,7 +150,10 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     }
 
     // Export a trial's throw, then import a measured landing for it.
+    let all = s.get("/api/trials?method=&backend=").json();
+    assert_eq!(all["total"], 2, "empty filters list every trial: {all}");
     let trials = s.get("/api/trials?method=planning").json();
+    assert_eq!(trials["total"], 1, "{trials}");
     let id = trials["trials"][0]["id"].as_i64().unwrap();
     let doc = s.get(&format!("/api/trials/{id}/export"));
     assert_eq!(doc.status, 200);

@@ -32,9 +32,9 @@ pub(super) fn trial_json(t: &ThrowTrialRecord, detail: Value) -> Value {
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 pub struct TrialQuery {
-    /// dammp, planning or residual.
+    /// dammp, planning or residual (empty: all).
     pub method: Option<String>,
-    /// kinematic, sim or reality.
+    /// kinematic, sim or reality (empty: all).
     pub backend: Option<String>,
     pub offset: Option<usize>,
     /// 1..=500, default 50.
@@ -47,9 +47,12 @@ pub struct TrialQuery {
               (status = 400, body = super::error::ErrorBody)))]
 pub async fn list_trials(
     State(state): State<SharedState>,
-    ApiQuery(q): ApiQuery<TrialQuery>,
+    ApiQuery(mut q): ApiQuery<TrialQuery>,
 ) -> Result<Json<Value>, ApiError> {
     let (offset, limit) = super::datasets::page_bounds(q.offset, q.limit)?;
+    // An empty filter (the page's "all" choice sends `method=`) filters nothing.
+    q.method = q.method.filter(|m| !m.is_empty());
+    q.backend = q.backend.filter(|b| !b.is_empty());
     if let Some(m) = &q.method {
         if !["dammp", "planning", "residual"].contains(&m.as_str()) {
             return Err(ApiError::invalid(format!(
