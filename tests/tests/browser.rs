@@ -248,6 +248,10 @@ async fn click_floor(c: &Client, x: f64, y: f64) {
 
 async fn run_job(c: &Client, kind: &str, params: &Value, timeout_s: u64) -> Value {
     goto_view(c, "#/jobs").await;
+    // The newest job is listed first; the new one is the first that was not there.
+    let first = "(document.querySelector('#job-list .job') ? document.querySelector('#job-list .job').dataset.job : '')";
+    let before = js(c, &format!("return {first};")).await;
+    let before = before.as_str().unwrap_or("").to_string();
     js(
         c,
         &format!(
@@ -258,7 +262,7 @@ async fn run_job(c: &Client, kind: &str, params: &Value, timeout_s: u64) -> Valu
         ),
     )
     .await;
-    let id = wait_for(c, "document.querySelector('#job-list .job') && document.querySelector('#job-list .job').dataset.job", 20).await;
+    let id = wait_for(c, &format!("{first} !== '{before}' && {first}"), 20).await;
     let id = id.as_str().unwrap().to_string();
     // Progress shows while it runs, then the final state.
     let sel = format!("document.getElementById('job-{id}')");
