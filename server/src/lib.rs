@@ -11,6 +11,7 @@ pub mod kinematics;
 pub mod learning;
 pub mod motion;
 pub mod planning;
+pub mod reproduce;
 pub mod safety;
 pub mod simulation;
 pub mod store;

@@ -5,6 +5,8 @@
 //! - `dammp`: sample the model's flow for the target, decode, evaluate; candidates
 //!   that fail the safety check are redrawn (a bounded number of times).
 //! - `planning`: the motion-planning baseline: plan for the target, execute.
+//! - `planning2`: the baseline with two attempts: after a miss, plan a second throw for
+//!   the same target (the planner's next random draws) and execute it.
 //! - `residual`: residual correction: plan and execute; after a miss, plan a second
 //!   throw for `target - (landing - target)` and execute it. Success is judged on the
 //!   second landing against the real target.
@@ -43,6 +45,8 @@ pub const MAX_SAMPLES: usize = 16;
 pub enum ThrowMethod {
     Dammp,
     Planning,
+    /// Motion planning with a second planned throw for the same target after a miss.
+    Planning2,
     Residual,
 }
 
@@ -51,6 +55,7 @@ impl ThrowMethod {
         match self {
             ThrowMethod::Dammp => "dammp",
             ThrowMethod::Planning => "planning",
+            ThrowMethod::Planning2 => "planning2",
             ThrowMethod::Residual => "residual",
         }
     }
@@ -274,14 +279,18 @@ impl Thrower {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
                 self.run(exec, req, spec, spec.target, 0, &mut attempts)?
             }
-            ThrowMethod::Residual => {
+            ThrowMethod::Planning2 | ThrowMethod::Residual => {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
                 let first = self.run(exec, req, spec, spec.target, 0, &mut attempts)?;
                 if first.1.success {
                     first
                 } else {
                     let l = first.1.landing.xy;
-                    let aim = [2.0 * spec.target[0] - l[0], 2.0 * spec.target[1] - l[1]];
+                    let aim = if spec.method == ThrowMethod::Residual {
+                        [2.0 * spec.target[0] - l[0], 2.0 * spec.target[1] - l[1]]
+                    } else {
+                        spec.target
+                    };
                     let req = self.plan(aim, spec.target, &mut rng)?;
                     self.run(exec, req, spec, aim, 1, &mut attempts)?
                 }

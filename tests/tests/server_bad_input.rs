@@ -221,6 +221,9 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
         json!({"kind": "bake", "params": {}}),
         json!({"kind": "train-ae", "params": {"dataset": "d", "model": "m", "preset": "huge"}}),
         json!({"kind": "collect", "params": {"trials": "t", "backend": "moon", "n": 5}}),
+        json!({"kind": "reproduce", "params": {"only": "table9"}}),
+        json!({"kind": "reproduce", "params": {"preset": "huge"}}),
+        json!({"kind": "reproduce", "params": {"flow_epochs": 0}}),
     ] {
         assert_error_shape(
             &spec.to_string(),

@@ -9,9 +9,9 @@ use std::path::Path;
 use clap::Args;
 use serde_json::json;
 
-use super::learn::{learn_err, load_autoencoder, store_err};
+use super::learn::{learn_err, load_autoencoder, model_parameterization, store_err};
 use super::output::{CliError, Report};
-use crate::learning::manifold::{mssd, reconstruct_rows};
+use crate::learning::manifold::reconstruct_rows;
 use crate::learning::ReconstructionMetrics;
 use crate::store::{Store, StoreError};
 
@@ -43,6 +43,9 @@ pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, CliError> {
         .into_iter()
         .map(|t| t.params)
         .collect();
+    let layout = model_parameterization(&record);
+    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
+    let rows = layout.from_vmp_rows(&rows, rate_hz).map_err(learn_err)?;
     if rows.is_empty() {
         return Err(CliError::invalid(format!(
             "dataset `{}` holds no throws",
@@ -50,10 +53,12 @@ pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, CliError> {
         )));
     }
     let metrics = ReconstructionMetrics::measure(&ae, &norm, &rows).map_err(learn_err)?;
-    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
     let rec = reconstruct_rows(&ae, &norm, &rows).map_err(learn_err)?;
     let mean_mssd = |set: &[Vec<f64>]| -> Option<f64> {
-        let values: Vec<f64> = set.iter().filter_map(|p| mssd(p, rate_hz).ok()).collect();
+        let values: Vec<f64> = set
+            .iter()
+            .filter_map(|p| layout.mssd(p, rate_hz).ok())
+            .collect();
         (values.len() == set.len()).then(|| values.iter().sum::<f64>() / values.len() as f64)
     };
     let (mssd_rec, mssd_data) = (mean_mssd(&rec), mean_mssd(&rows));
@@ -79,7 +84,7 @@ pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, CliError> {
             "lre_percent": metrics.lre_percent,
             "max_length_error_steps": metrics.max_length_error_steps,
             "mssd_reconstructed": mssd_rec, "mssd_dataset": mssd_data,
-            "includes_training_rows": same_data,
+            "includes_training_rows": same_data, "parameterization": layout.name(),
         }),
         text,
     })

@@ -1,23 +1,31 @@
-//! `dammp evaluate`: success rates of DA-MMP and the motion-planning baseline on the
-//! same random targets, over several seeds (the paper's Table I protocol, one attempt
-//! per target).
+//! `dammp evaluate`: success rates of throw methods on the same random targets, over
+//! several seeds (the paper's Table I protocol).
+//!
+//! Methods: `dammp` (one sampled throw), `planning` (motion planning, one attempt),
+//! `planning2` (motion planning, a second planned throw for the same target after a
+//! miss) and `residual` (after a miss, the second throw is planned for
+//! `target - (landing - target)`). A target counts as hit when any of its attempts lands
+//! within the success radius of the real target.
 //!
 //! For seed S, target i has r uniform in [r_min, r_max] (angle 0) from the ChaCha stream
-//! (S, 0), identical for every method. Each method's throw for target i draws its own
+//! (S, 0), identical for every method. The first attempt at target i draws its
 //! randomness from the stream (S, 1 + i) (DA-MMP: noise of the flow; planning: the
-//! planner's sampling), and the throw is executed with backend seed
-//! `S * 1_000_003 + i`, so both methods meet the same execution randomness. Every
-//! executed throw is stored as a trial in the set `MODEL.eval.METHOD.sS`; rerunning the
-//! command resumes the missing targets and recomputes the rates from the store. A
-//! target for which a method produces no throw (planning finds no plan, or every DA-MMP
-//! candidate fails the safety check) counts as a miss and is reported as such.
+//! planner's sampling), a second attempt from (S, 1 + n + i), so `planning`,
+//! `planning2` and `residual` share their first throw. Attempt a at target i is executed
+//! with backend seed `S * 1_000_003 + a * n + i` and stored as trial index `a * n + i`
+//! in the set `MODEL.eval[.TAG].METHOD.sS`; rerunning the command resumes what is
+//! missing and recomputes the rates from the store ([`target_outcomes`]). A target for
+//! which a method produces no throw (planning finds no plan, or every DA-MMP candidate
+//! fails the safety check) counts as a miss and is reported as such.
 
 use std::path::Path;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde_json::json;
+use serde::Serialize;
+use serde_json::{json, Value};
 
 use super::execute::{backend, BackendArg, DragArg};
 use super::learn::store_err;
@@ -28,12 +36,59 @@ use crate::planning::{with_tail, PipelineConfig, Planner};
 use crate::simulation::{SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
 
+/// A method of the evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EvalMethod {
+    Dammp,
+    Planning,
+    Planning2,
+    Residual,
+}
+
+impl EvalMethod {
+    pub const ALL: [EvalMethod; 4] = [
+        EvalMethod::Planning,
+        EvalMethod::Planning2,
+        EvalMethod::Residual,
+        EvalMethod::Dammp,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            EvalMethod::Dammp => "dammp",
+            EvalMethod::Planning => "planning",
+            EvalMethod::Planning2 => "planning2",
+            EvalMethod::Residual => "residual",
+        }
+    }
+
+    pub fn parse(text: &str) -> Result<Self, CliError> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .ok_or_else(|| {
+                CliError::invalid(format!(
+                    "unknown method `{text}` (dammp, planning, planning2, residual)"
+                ))
+            })
+    }
+
+    /// Attempts per target.
+    pub fn attempts(self) -> usize {
+        match self {
+            EvalMethod::Dammp | EvalMethod::Planning => 1,
+            EvalMethod::Planning2 | EvalMethod::Residual => 2,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
-    /// Model with a trained flow (needed for the `dammp` method).
+    /// Model with a trained flow (needed for the `dammp` method; names the trial sets).
     #[arg(long)]
     pub model: String,
-    /// Methods to compare, comma-separated (dammp, planning).
+    /// Methods to compare, comma-separated (dammp, planning, planning2, residual).
     #[arg(long, default_value = "dammp,planning")]
     pub methods: String,
     #[arg(long, value_enum)]
@@ -57,6 +112,81 @@ pub struct EvaluateArgs {
     /// Override the guidance weight recorded with the flow.
     #[arg(long)]
     pub guidance: Option<f64>,
+    /// Extra name part of the trial sets (`MODEL.eval.TAG.METHOD.sS`), to keep
+    /// evaluations with other settings apart.
+    #[arg(long)]
+    pub tag: Option<String>,
+}
+
+/// What one method scored with one seed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeedResult {
+    pub method: EvalMethod,
+    pub seed: u64,
+    pub trial_set: String,
+    pub targets: usize,
+    pub successes: usize,
+    /// Executed throws (all attempts).
+    pub executed: usize,
+    pub second_attempts: usize,
+    pub success_rate: f64,
+    /// Mean landing error of each target's last executed attempt (None: none executed).
+    pub mean_error_m: Option<f64>,
+    /// Attempts for which the method produced no throw, with the reason.
+    pub no_throw: Vec<Value>,
+}
+
+/// Per target (index order), whether any attempt hit and the error of its last executed
+/// attempt; `None` for a target with no executed throw. Trial index `a * n + i` is
+/// attempt `a` at target `i`.
+pub fn target_outcomes(trials: &[StoredTrial], n: usize) -> Vec<Option<(bool, f64)>> {
+    let mut out: Vec<Option<(bool, f64)>> = vec![None; n];
+    let mut sorted: Vec<&StoredTrial> = trials.iter().collect();
+    sorted.sort_by_key(|t| t.index);
+    for t in sorted {
+        let i = t.index % n.max(1);
+        if i < n {
+            let hit = out[i].is_some_and(|o| o.0) || t.success;
+            out[i] = Some((hit, t.error_m));
+        }
+    }
+    out
+}
+
+/// The attempt still to run at target `i`, if any: the first when neither a trial nor a
+/// gap (an attempt that produced no throw) is stored at index `i`; the second (of a
+/// two-attempt method) after a stored miss with nothing stored at `n + i`.
+pub fn next_attempt(
+    stored: &[StoredTrial],
+    gaps: &[usize],
+    n: usize,
+    i: usize,
+    attempts: usize,
+) -> Option<usize> {
+    let has = |index: usize| stored.iter().any(|t| t.index == index) || gaps.contains(&index);
+    match stored.iter().find(|t| t.index == i) {
+        None if gaps.contains(&i) => None,
+        None => Some(0),
+        Some(t) if attempts > 1 && !t.success && !has(n + i) => Some(1),
+        Some(_) => None,
+    }
+}
+
+/// Whether every target of a stored evaluation set is finished.
+pub fn is_complete(
+    store: &Store,
+    set: &str,
+    n: usize,
+    method: EvalMethod,
+) -> Result<bool, CliError> {
+    let stored = store.trials(set).map_err(store_err)?.unwrap_or_default();
+    let gaps: Vec<usize> = store
+        .trial_gaps(set)
+        .map_err(store_err)?
+        .into_iter()
+        .map(|g| g.0)
+        .collect();
+    Ok((0..n).all(|i| next_attempt(&stored, &gaps, n, i, method.attempts()).is_none()))
 }
 
 /// The target radii of seed `seed`.
@@ -64,6 +194,14 @@ pub fn evaluation_radii(seed: u64, n: usize, r_min: f64, r_max: f64) -> Vec<f64>
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(0);
     (0..n).map(|_| rng.random_range(r_min..=r_max)).collect()
+}
+
+/// The trial set of a method and seed.
+pub fn trial_set_name(model: &str, tag: Option<&str>, method: EvalMethod, seed: u64) -> String {
+    match tag {
+        Some(t) => format!("{model}.eval.{t}.{}.s{seed}", method.name()),
+        None => format!("{model}.eval.{}.s{seed}", method.name()),
+    }
 }
 
 struct Thrower<'a> {
@@ -75,72 +213,63 @@ struct Thrower<'a> {
 }
 
 impl Thrower<'_> {
-    /// The throw of `method` for radius `r` (angle 0) and its parameters, or (inner
-    /// error) why the method produced none.
+    /// A throw at `target` (judged there) and its parameters, or (inner error) why the
+    /// method produced none. Planning throws are planned for `aim`.
     fn throw(
         &self,
-        method: &str,
-        r: f64,
+        dammp: bool,
+        target: [f64; 2],
+        aim: [f64; 2],
         rng: &mut ChaCha8Rng,
     ) -> Result<Result<(ThrowRequest, Vec<f64>), String>, CliError> {
-        let target = [r, 0.0];
-        match method {
-            "dammp" => {
-                let policy = self.policy.as_ref().expect("loaded for dammp");
-                match sample_safe_throw(
-                    self.setup,
-                    self.collision,
-                    policy,
-                    target,
-                    self.max_samples,
-                    rng,
-                ) {
-                    Ok(s) => Ok(Ok((s.request, s.params))),
-                    Err(e) if e.kind == "unsafe" => Ok(Err(e.message)),
-                    Err(e) => Err(e),
-                }
-            }
-            _ => {
-                let plan = match self.planner.plan_target(r, 0.0, rng) {
-                    Ok(p) => p,
-                    Err(e) => return Ok(Err(e.to_string())),
-                };
-                let request = ThrowRequest {
-                    trajectory: with_tail(&plan.trajectory, &self.setup.scene),
-                    release_step: plan.params.step_count(),
-                    target,
-                };
-                Ok(Ok((request, plan.params.to_vec())))
-            }
+        if dammp {
+            let policy = self.policy.as_ref().expect("loaded for dammp");
+            return match sample_safe_throw(
+                self.setup,
+                self.collision,
+                policy,
+                target,
+                self.max_samples,
+                rng,
+            ) {
+                Ok(s) => Ok(Ok((s.request, s.params))),
+                Err(e) if e.kind == "unsafe" => Ok(Err(e.message)),
+                Err(e) => Err(e),
+            };
         }
+        let (r, angle) = (aim[0].hypot(aim[1]), aim[1].atan2(aim[0]));
+        let plan = match self.planner.plan_target(r, angle, rng) {
+            Ok(p) => p,
+            Err(e) => return Ok(Err(e.to_string())),
+        };
+        let request = ThrowRequest {
+            trajectory: with_tail(&plan.trajectory, &self.setup.scene),
+            release_step: plan.params.step_count(),
+            target,
+        };
+        Ok(Ok((request, plan.params.to_vec())))
     }
 }
 
-/// `dammp evaluate`.
-pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
+fn parse_args(args: &EvaluateArgs) -> Result<(Vec<EvalMethod>, Vec<u64>), CliError> {
     super::learn::check_name("model", &args.model)?;
-    let methods: Vec<String> = args
+    if let Some(t) = &args.tag {
+        super::learn::check_name("tag", t)?;
+    }
+    let methods: Vec<EvalMethod> = args
         .methods
         .split(',')
-        .map(|m| m.trim().to_string())
-        .collect();
-    if let Some(m) = methods
-        .iter()
-        .find(|m| !["dammp", "planning"].contains(&m.as_str()))
-    {
-        return Err(CliError::invalid(format!(
-            "unknown method `{m}` (dammp, planning)"
-        )));
-    }
+        .map(|m| EvalMethod::parse(m.trim()))
+        .collect::<Result<_, _>>()?;
     let seeds: Vec<u64> = args
         .seeds
         .split(',')
         .map(|s| s.trim().parse::<u64>())
         .collect::<Result<_, _>>()
         .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{}`", args.seeds)))?;
-    if args.n == 0 || args.n > 10_000 || seeds.is_empty() {
+    if args.n == 0 || args.n > 10_000 || seeds.is_empty() || methods.is_empty() {
         return Err(CliError::invalid(
-            "--n must be in 1..=10000 and --seeds non-empty",
+            "--n must be in 1..=10000, --seeds and --methods non-empty",
         ));
     }
     if !(args.r_min.is_finite() && args.r_max.is_finite() && 0.5 <= args.r_min)
@@ -149,6 +278,20 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
     {
         return Err(CliError::invalid("need 0.5 <= --r-min <= --r-max <= 3.0"));
     }
+    if args.max_samples == 0 || args.max_samples > 1000 {
+        return Err(CliError::invalid("--max-samples must be in 1..=1000"));
+    }
+    Ok((methods, seeds))
+}
+
+/// Runs what is missing of an evaluation and returns every (method, seed) result,
+/// recomputed from the stored trials.
+pub fn evaluate(
+    data: &Path,
+    as_json: bool,
+    args: &EvaluateArgs,
+) -> Result<Vec<SeedResult>, CliError> {
+    let (methods, seeds) = parse_args(args)?;
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
@@ -160,7 +303,7 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
     )
     .map_err(|e| CliError::new("config", e.to_string()))?;
     let mut store = Store::open(data).map_err(store_err)?;
-    let policy = if methods.iter().any(|m| m == "dammp") {
+    let policy = if methods.contains(&EvalMethod::Dammp) {
         let (mut p, _) = load_policy(data, &store, &args.model)?;
         if let Some(w) = args.guidance {
             p.sampler.guidance_weight = w;
@@ -179,82 +322,267 @@ pub fn run(data: &Path, args: EvaluateArgs) -> Result<Report, CliError> {
     };
     let exec = backend(&setup, args.backend)?;
     let drag = super::throw::drag_name(args.drag);
-    let mut rows = Vec::new();
-    let mut text = String::new();
-    for method in &methods {
-        let mut rates = Vec::new();
+    let n = args.n;
+    let total = methods.len() * seeds.len() * n;
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if as_json {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("evaluate {bar:30} {pos}/{len} targets  eta {eta}  {msg}")
+            .expect("valid template"),
+    );
+    let mut results = Vec::new();
+    for &method in &methods {
         for &seed in &seeds {
-            let set = format!("{}.eval.{method}.s{seed}", args.model);
-            let settings = json!({"model": args.model, "method": method, "seed": seed,
+            let set = trial_set_name(&args.model, args.tag.as_deref(), method, seed);
+            bar.set_message(set.clone());
+            let mut settings = json!({"model": args.model, "method": method.name(), "seed": seed,
                 "backend": exec.name(), "drag": drag, "r_min": args.r_min, "r_max": args.r_max,
-                "max_samples": args.max_samples, "guidance": thrower.policy.as_ref().map(|p| p.sampler.guidance_weight)});
+                "attempts": method.attempts()});
+            if method == EvalMethod::Dammp {
+                settings["max_samples"] = json!(args.max_samples);
+                settings["guidance"] =
+                    json!(thrower.policy.as_ref().map(|p| p.sampler.guidance_weight));
+            }
             store
-                .create_or_resume_trials(&set, &settings, args.n)
+                .create_or_resume_trials(&set, &settings, n)
                 .map_err(store_err)?;
-            let done = store.trial_indices(&set).map_err(store_err)?;
-            let radii = evaluation_radii(seed, args.n, args.r_min, args.r_max);
-            let mut no_throw = Vec::new();
+            let radii = evaluation_radii(seed, n, args.r_min, args.r_max);
             for (i, &r) in radii.iter().enumerate() {
-                if done.contains(&i) {
+                let target = [r, 0.0];
+                let stored = store.trials(&set).map_err(store_err)?.unwrap_or_default();
+                let gaps: Vec<usize> = store
+                    .trial_gaps(&set)
+                    .map_err(store_err)?
+                    .into_iter()
+                    .map(|g| g.0)
+                    .collect();
+                let Some(attempt) = next_attempt(&stored, &gaps, n, i, method.attempts()) else {
+                    bar.inc(1);
                     continue;
-                }
-                let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                rng.set_stream(1 + i as u64);
-                let (request, params) = match thrower.throw(method, r, &mut rng)? {
-                    Ok(t) => t,
-                    Err(why) => {
-                        no_throw.push(json!({"index": i, "r": r, "reason": why}));
-                        continue;
+                };
+                let first = stored.iter().find(|t| t.index == i).cloned();
+                let mut prev = first;
+                for a in attempt..method.attempts() {
+                    let aim = match (&prev, method) {
+                        (Some(t), EvalMethod::Residual) if a == 1 => residual_aim(target, t),
+                        _ => target,
+                    };
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                    rng.set_stream(1 + (a * n + i) as u64);
+                    let (request, params) =
+                        match thrower.throw(method == EvalMethod::Dammp, target, aim, &mut rng)? {
+                            Ok(t) => t,
+                            Err(why) => {
+                                store
+                                    .record_trial_gap(&set, a * n + i, &why)
+                                    .map_err(store_err)?;
+                                break;
+                            }
+                        };
+                    let index = a * n + i;
+                    let exec_seed = seed.wrapping_mul(1_000_003).wrapping_add(index as u64);
+                    let e = exec
+                        .execute(&request, exec_seed, args.drag.into())
+                        .map_err(|e| CliError::new("execution", e.to_string()))?;
+                    let trial = StoredTrial {
+                        index,
+                        backend: e.backend.clone(),
+                        seed: exec_seed,
+                        drag: drag.into(),
+                        target: e.target,
+                        landing: e.landing.xy,
+                        error_m: e.error_m,
+                        success: e.success,
+                        steps: request.release_step,
+                        params,
+                    };
+                    store
+                        .insert_trials(&set, std::slice::from_ref(&trial))
+                        .map_err(store_err)?;
+                    let hit = trial.success;
+                    prev = Some(trial);
+                    if hit {
+                        break;
                     }
-                };
-                let exec_seed = seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
-                let e = exec
-                    .execute(&request, exec_seed, args.drag.into())
-                    .map_err(|e| CliError::new("execution", e.to_string()))?;
-                let trial = StoredTrial {
-                    index: i,
-                    backend: e.backend.clone(),
-                    seed: exec_seed,
-                    drag: drag.into(),
-                    target: e.target,
-                    landing: e.landing.xy,
-                    error_m: e.error_m,
-                    success: e.success,
-                    steps: request.release_step,
-                    params,
-                };
-                store.insert_trials(&set, &[trial]).map_err(store_err)?;
+                }
+                bar.inc(1);
+                if as_json {
+                    super::output::print_line(json!({"event": "progress", "done": bar.position(),
+                        "total": total, "trial_set": set}));
+                }
             }
             let trials = store.trials(&set).map_err(store_err)?.unwrap_or_default();
-            let hits = trials.iter().filter(|t| t.success).count();
-            let mean_err =
-                trials.iter().map(|t| t.error_m).sum::<f64>() / trials.len().max(1) as f64;
-            let rate = hits as f64 / args.n as f64;
-            rates.push(rate);
-            text += &format!(
-                "{method:<9} seed {seed}: {hits}/{} successes ({:.1} %), mean landing error {:.3} m over {} executed{}\n",
-                args.n,
-                100.0 * rate,
-                mean_err,
-                trials.len(),
-                if no_throw.is_empty() { String::new() } else { format!(", {} targets without a throw", no_throw.len()) }
-            );
-            rows.push(
-                json!({"method": method, "seed": seed, "trial_set": set, "successes": hits,
-                "targets": args.n, "executed": trials.len(), "success_rate": rate,
-                "mean_error_m": mean_err, "no_throw": no_throw}),
-            );
+            let no_throw: Vec<Value> = store
+                .trial_gaps(&set)
+                .map_err(store_err)?
+                .into_iter()
+                .map(|(index, reason)| {
+                    json!({"index": index % n, "attempt": index / n,
+                    "r": radii[index % n], "reason": reason})
+                })
+                .collect();
+            let outcomes = target_outcomes(&trials, n);
+            let hits = outcomes.iter().filter(|o| o.is_some_and(|o| o.0)).count();
+            let errors: Vec<f64> = outcomes.iter().flatten().map(|o| o.1).collect();
+            results.push(SeedResult {
+                method,
+                seed,
+                trial_set: set,
+                targets: n,
+                successes: hits,
+                executed: trials.len(),
+                second_attempts: trials.iter().filter(|t| t.index >= n).count(),
+                success_rate: hits as f64 / n as f64,
+                mean_error_m: (!errors.is_empty())
+                    .then(|| errors.iter().sum::<f64>() / errors.len() as f64),
+                no_throw,
+            });
         }
-        let mean = rates.iter().sum::<f64>() / rates.len() as f64;
+    }
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+/// The name a backend reports.
+pub fn backend_name(b: BackendArg) -> &'static str {
+    match b {
+        BackendArg::Kinematic => "kinematic",
+        BackendArg::Sim => "sim",
+        BackendArg::Reality => "reality",
+    }
+}
+
+/// The aim of a residual second throw after the first landed at `first.landing`.
+fn residual_aim(target: [f64; 2], first: &StoredTrial) -> [f64; 2] {
+    [
+        2.0 * target[0] - first.landing[0],
+        2.0 * target[1] - first.landing[1],
+    ]
+}
+
+/// `dammp evaluate`.
+pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, CliError> {
+    let results = evaluate(data, as_json, &args)?;
+    let mut rows = Vec::new();
+    let mut text = String::new();
+    let mut methods: Vec<EvalMethod> = results.iter().map(|r| r.method).collect();
+    methods.dedup();
+    for method in methods {
+        let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
+        for r in &of {
+            text += &format!(
+                "{:<9} seed {}: {}/{} successes ({:.1} %), mean landing error {} m, {} throws executed{}\n",
+                method.name(),
+                r.seed,
+                r.successes,
+                r.targets,
+                100.0 * r.success_rate,
+                r.mean_error_m.map_or("-".into(), |e| format!("{e:.3}")),
+                r.executed,
+                if r.no_throw.is_empty() { String::new() } else { format!(", {} attempts without a throw", r.no_throw.len()) }
+            );
+            rows.push(serde_json::to_value(r).expect("plain data"));
+        }
+        let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len() as f64;
         text += &format!(
-            "{method:<9} mean success {:.1} % over {} seeds\n",
+            "{:<9} mean success {:.1} % over {} seeds\n",
+            method.name(),
             100.0 * mean,
-            rates.len()
+            of.len()
         );
-        rows.push(json!({"method": method, "mean_success_rate": mean, "seeds": seeds}));
+        rows.push(json!({"method": method.name(), "mean_success_rate": mean,
+                         "seeds": of.iter().map(|r| r.seed).collect::<Vec<_>>()}));
     }
     Ok(Report {
-        json: json!({"model": args.model, "backend": exec.name(), "drag": drag, "results": rows}),
+        json: json!({"model": args.model, "backend": backend_name(args.backend),
+                     "drag": super::throw::drag_name(args.drag), "results": rows}),
         text: text.trim_end().to_string(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(index: usize, success: bool, error_m: f64) -> StoredTrial {
+        StoredTrial {
+            index,
+            backend: "sim".into(),
+            seed: 0,
+            drag: "on".into(),
+            target: [1.8, 0.0],
+            landing: [1.8 + error_m, 0.0],
+            error_m,
+            success,
+            steps: 200,
+            params: vec![],
+        }
+    }
+
+    #[test]
+    fn a_target_is_hit_when_any_attempt_hits_and_reports_its_last_error() {
+        let n = 3;
+        // Target 0: miss then hit; target 1: hit at once; target 2: nothing executed.
+        let trials = [
+            trial(0, false, 0.2),
+            trial(1, true, 0.01),
+            trial(n, true, 0.02),
+        ];
+        let o = target_outcomes(&trials, n);
+        assert_eq!(o, vec![Some((true, 0.02)), Some((true, 0.01)), None]);
+        // Order of storage does not matter.
+        let mut rev = trials.to_vec();
+        rev.reverse();
+        assert_eq!(target_outcomes(&rev, n), o);
+    }
+
+    #[test]
+    fn next_attempts_follow_the_protocol() {
+        let n = 2;
+        let none: [StoredTrial; 0] = [];
+        assert_eq!(next_attempt(&none, &[], n, 0, 2), Some(0));
+        // A gap at the first attempt ends the target (a miss, not retried).
+        assert_eq!(next_attempt(&none, &[0], n, 0, 2), None);
+        let miss = [trial(0, false, 0.3)];
+        assert_eq!(next_attempt(&miss, &[], n, 0, 1), None, "one attempt only");
+        assert_eq!(next_attempt(&miss, &[], n, 0, 2), Some(1));
+        assert_eq!(
+            next_attempt(&miss, &[n], n, 0, 2),
+            None,
+            "second attempt had no throw"
+        );
+        let hit = [trial(0, true, 0.01)];
+        assert_eq!(
+            next_attempt(&hit, &[], n, 0, 2),
+            None,
+            "no second throw after a hit"
+        );
+        let both = [trial(0, false, 0.3), trial(n, false, 0.2)];
+        assert_eq!(next_attempt(&both, &[], n, 0, 2), None);
+    }
+
+    #[test]
+    fn residual_aim_mirrors_the_landing_about_the_target() {
+        let t = [1.8, 0.0];
+        let first = StoredTrial {
+            landing: [1.7, -0.05],
+            ..trial(0, false, 0.11)
+        };
+        let aim = residual_aim(t, &first);
+        assert!((aim[0] - 1.9).abs() < 1e-12 && (aim[1] - 0.05).abs() < 1e-12);
+        assert!(EvalMethod::parse("planning3").is_err());
+        for m in EvalMethod::ALL {
+            assert_eq!(EvalMethod::parse(m.name()).unwrap(), m);
+        }
+        assert_eq!(
+            trial_set_name("m", Some("r1.2"), EvalMethod::Dammp, 2),
+            "m.eval.r1.2.dammp.s2"
+        );
+        assert_eq!(
+            trial_set_name("m", None, EvalMethod::Planning2, 1),
+            "m.eval.planning2.s1"
+        );
+    }
 }

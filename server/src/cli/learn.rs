@@ -20,8 +20,8 @@ use crate::learning::policy::encode_latents;
 use crate::learning::training::PlateauDecay;
 use crate::learning::{
     split_rows, train, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, CheckpointDir,
-    FlowConfig, FlowObjective, LearningError, Normalizer, ReconstructionMetrics, SamplerConfig,
-    TrainConfig, VelocityNet,
+    FlowConfig, FlowObjective, LearningError, Normalizer, Parameterization, ReconstructionMetrics,
+    SamplerConfig, TrainConfig, VelocityNet,
 };
 use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
 
@@ -42,6 +42,10 @@ pub struct AeSettings {
     pub training: TrainConfig,
     /// Fraction of the dataset held out for early stopping and the metrics.
     pub val_fraction: f64,
+    /// Layout of the vectors the autoencoder learns (VMP unless the smoothness ablation
+    /// asks for waypoints).
+    #[serde(default)]
+    pub parameterization: Parameterization,
 }
 
 impl AeSettings {
@@ -75,6 +79,7 @@ impl AeSettings {
                 }),
             },
             val_fraction: 0.1,
+            parameterization: Parameterization::Vmp,
         }
     }
 }
@@ -140,6 +145,17 @@ pub struct TrainAeArgs {
     /// The paper's plain MLP autoencoder (no linear path started at the principal axes).
     #[arg(long)]
     pub plain: bool,
+    /// Encoder hidden widths, comma-separated (the decoder mirrors them); default the
+    /// paper's 256,512,256. Smaller sets train scaled-down networks.
+    #[arg(long)]
+    pub hidden: Option<String>,
+    /// Latent size d_z (default 64).
+    #[arg(long)]
+    pub latent_dim: Option<usize>,
+    /// Vectors to learn: the stored VMP parameters, or 32 linear waypoints + L sampled
+    /// from each stored throw's path (the smoothness ablation).
+    #[arg(long, value_enum, default_value = "vmp")]
+    pub parameterization: Parameterization,
     /// End this run after N epochs (resume later with the same command).
     #[arg(long)]
     pub stop_after: Option<usize>,
@@ -169,14 +185,14 @@ pub struct TrainFmArgs {
     pub stop_after: Option<usize>,
 }
 
-pub(super) fn store_err(e: StoreError) -> CliError {
+pub(crate) fn store_err(e: StoreError) -> CliError {
     match e {
         StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
         _ => CliError::new("store", e.to_string()),
     }
 }
 
-pub(super) fn learn_err(e: LearningError) -> CliError {
+pub(crate) fn learn_err(e: LearningError) -> CliError {
     match e {
         LearningError::Setting(_) | LearningError::Architecture(_) => {
             CliError::invalid(e.to_string())
@@ -186,7 +202,7 @@ pub(super) fn learn_err(e: LearningError) -> CliError {
 }
 
 /// Model names become directory names: 1-64 of [A-Za-z0-9_.-], not starting with a dot.
-pub(super) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
+pub(crate) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
     if crate::store::is_valid_name(name) {
         Ok(())
     } else {
@@ -211,7 +227,7 @@ fn bar(len: usize, hidden: bool, what: &str) -> ProgressBar {
 }
 
 /// Runs the training loop with a progress bar and the loss curve going to the store.
-fn run_loop(
+pub(crate) fn run_loop(
     store: &mut Store,
     model: &str,
     stage: &str,
@@ -276,6 +292,24 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
     if args.plain {
         settings.autoencoder.linear_skip = false;
     }
+    if let Some(h) = &args.hidden {
+        let widths: Vec<usize> = h
+            .split(',')
+            .map(|w| w.trim().parse::<usize>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| CliError::invalid(format!("--hidden: {e} in `{h}`")))?;
+        if widths.is_empty() || widths.iter().any(|&w| w == 0 || w > 8192) {
+            return Err(CliError::invalid("--hidden widths must be in 1..=8192"));
+        }
+        settings.autoencoder.hidden = widths;
+    }
+    if let Some(d) = args.latent_dim {
+        if d == 0 || d > 1024 {
+            return Err(CliError::invalid("--latent-dim must be in 1..=1024"));
+        }
+        settings.autoencoder.latent_dim = d;
+    }
+    settings.parameterization = args.parameterization;
     let mut store = Store::open(data).map_err(store_err)?;
     let info = store.dataset(&args.dataset).map_err(|e| match e {
         StoreError::UnknownDataset(_) => CliError::new("not_found", e.to_string()),
@@ -288,6 +322,11 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
         .into_iter()
         .map(|t| t.params)
         .collect();
+    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
+    let rows = settings
+        .parameterization
+        .from_vmp_rows(&rows, rate_hz)
+        .map_err(learn_err)?;
     if rows.len() < 4 {
         return Err(CliError::invalid(format!(
             "dataset `{}` holds {} throws; at least 4 are needed",
@@ -388,11 +427,32 @@ pub(crate) fn load_autoencoder(
     Ok((rec, ae, norm))
 }
 
+/// The vector layout a stored model learned.
+pub(crate) fn model_parameterization(rec: &ModelRecord) -> Parameterization {
+    serde_json::from_value::<AeSettings>(rec.config["settings"].clone())
+        .map(|s| s.parameterization)
+        .unwrap_or_default()
+}
+
+/// Refuses a model whose autoencoder does not decode VMP vectors (a waypoint model of
+/// the smoothness ablation cannot drive throws).
+pub(crate) fn require_vmp(rec: &ModelRecord) -> Result<(), CliError> {
+    match model_parameterization(rec) {
+        Parameterization::Vmp => Ok(()),
+        p => Err(CliError::invalid(format!(
+            "model `{}` learned {} vectors; flows and throws need a VMP model",
+            rec.name,
+            p.name()
+        ))),
+    }
+}
+
 /// `dammp train-fm`.
 pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report, CliError> {
     check_name("model", &args.model)?;
     let mut store = Store::open(data).map_err(store_err)?;
-    let (_, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
+    let (rec, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
+    require_vmp(&rec)?;
     let trials = store
         .trials(&args.trials)
         .map_err(store_err)?

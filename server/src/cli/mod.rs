@@ -5,18 +5,19 @@ mod bench_learn;
 mod bench_plan;
 mod bench_serve;
 mod datasets;
-mod eval_ae;
-mod evaluate;
-mod execute;
+pub(crate) mod eval_ae;
+pub(crate) mod evaluate;
+pub(crate) mod execute;
 mod export;
 mod import;
-mod learn;
-mod output;
-mod plan;
+pub(crate) mod learn;
+pub(crate) mod output;
+pub(crate) mod plan;
+mod reproduce;
 mod robot;
 mod serve;
 mod steer;
-mod throw;
+pub(crate) mod throw;
 
 /// What the HTTP layer reuses of the commands' building blocks.
 pub(crate) mod throw_support {
@@ -122,6 +123,8 @@ pub enum Command {
     EvalAe(eval_ae::EvalAeArgs),
     /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
     Evaluate(evaluate::EvaluateArgs),
+    /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) as a report
+    Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
     Serve(serve::ServeArgs),
 }
@@ -158,7 +161,8 @@ pub fn run(cli: Cli) -> i32 {
         Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
         Command::Throw(args) => throw::throw(&cli.data, args),
         Command::EvalAe(args) => eval_ae::run(&cli.data, args),
-        Command::Evaluate(args) => evaluate::run(&cli.data, args),
+        Command::Evaluate(args) => evaluate::run(&cli.data, cli.json, args),
+        Command::Reproduce(args) => reproduce::run(&cli.data, cli.json, args),
         Command::Serve(args) => serve::run(&cli.data, cli.json, args),
     };
     output::emit(result, cli.json)

@@ -90,7 +90,7 @@ pub struct ThrowArgs {
     pub step_size: Option<f64>,
 }
 
-pub(super) fn drag_name(d: DragArg) -> &'static str {
+pub(crate) fn drag_name(d: DragArg) -> &'static str {
     match d {
         DragArg::On => "on",
         DragArg::Off => "off",
@@ -201,7 +201,8 @@ pub fn load_policy(
     store: &Store,
     model: &str,
 ) -> Result<(LatentPolicy, FlowSettings), CliError> {
-    let (_, ae, p_norm) = load_autoencoder(data, store, model)?;
+    let (rec, ae, p_norm) = load_autoencoder(data, store, model)?;
+    super::learn::require_vmp(&rec)?;
     let flow = store
         .flow(model)
         .map_err(store_err)?

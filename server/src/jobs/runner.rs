@@ -106,6 +106,16 @@ impl Tracker {
                     }
                 }
             }
+            Some("stage") => {
+                // A new step of a multi-step command: its own progress follows.
+                p["done"] = json!(0);
+                set_total(p, None);
+                p["message"] = json!(format!(
+                    "{}: {}",
+                    stage.name,
+                    line["message"].as_str().unwrap_or("")
+                ));
+            }
             _ => return,
         }
         let within = match (p["done"].as_f64(), p["total"].as_f64()) {

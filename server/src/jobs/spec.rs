@@ -19,6 +19,24 @@ pub enum JobSpec {
     TrainFm(TrainFmParams),
     /// plan -> train-ae -> collect -> train-fm with one set of names.
     Pipeline(PipelineParams),
+    /// `dammp reproduce`: the paper's tables and figures as a report under `reports/`.
+    Reproduce(ReproduceParams),
+}
+
+/// What `dammp reproduce` runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ReproduceParams {
+    #[serde(default = "default_preset")]
+    pub preset: PresetName,
+    /// Parts, comma-separated (table1, table2, table3, ablation, scatter,
+    /// generalization); all when absent.
+    #[serde(default)]
+    pub only: Option<String>,
+    #[serde(default)]
+    pub flow_epochs: Option<usize>,
+    #[serde(default)]
+    pub max_train_rows: Option<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -232,6 +250,7 @@ impl JobSpec {
             JobSpec::Collect(_) => "collect",
             JobSpec::TrainFm(_) => "train-fm",
             JobSpec::Pipeline(_) => "pipeline",
+            JobSpec::Reproduce(_) => "reproduce",
         }
     }
 
@@ -279,6 +298,18 @@ impl JobSpec {
                 check_epochs(p.ae_max_epochs)?;
                 check_epochs(p.fm_max_epochs)
             }
+            JobSpec::Reproduce(p) => {
+                if let Some(only) = &p.only {
+                    crate::reproduce::Part::parse_list(Some(only)).map_err(|e| e.message)?;
+                }
+                check_epochs(p.flow_epochs)?;
+                match p.max_train_rows {
+                    Some(n) if !(1..=10_000_000).contains(&n) => {
+                        Err(format!("max_train_rows must be in 1..=10000000 (got {n})"))
+                    }
+                    _ => Ok(()),
+                }
+            }
         }
     }
 
@@ -289,6 +320,23 @@ impl JobSpec {
             JobSpec::TrainAe(p) => vec![train_ae_stage(p)],
             JobSpec::Collect(p) => vec![collect_stage(p)],
             JobSpec::TrainFm(p) => vec![train_fm_stage(p)],
+            JobSpec::Reproduce(p) => {
+                let mut args = vec![s("reproduce"), s("--preset"), s(p.preset.arg())];
+                if let Some(o) = &p.only {
+                    args.extend([s("--only"), o.clone()]);
+                }
+                if let Some(e) = p.flow_epochs {
+                    args.extend([s("--flow-epochs"), s(e)]);
+                }
+                if let Some(m) = p.max_train_rows {
+                    args.extend([s("--max-train-rows"), s(m)]);
+                }
+                vec![Stage {
+                    name: "reproduce",
+                    args,
+                    total: None,
+                }]
+            }
             JobSpec::Pipeline(p) => vec![
                 plan_stage(&PlanParams {
                     dataset: p.dataset.clone(),

@@ -10,6 +10,7 @@
 //! - [`training`]: the epoch loop with early stopping, checkpoints and resume.
 //! - [`manifold`]: training data, held-out split and reconstruction metrics of the
 //!   autoencoder.
+//! - [`parameterization`]: VMP vectors or linear waypoints (the smoothness ablation).
 //! - [`policy`]: flow training on executed trials and target -> parameter sampling.
 //!
 //! Everything runs on candle's CPU backend in f32 (f64 for gradient checks). Nothing
@@ -21,6 +22,7 @@ pub mod flow;
 pub mod manifold;
 pub mod mlp;
 pub mod normalization;
+pub mod parameterization;
 pub mod policy;
 pub mod training;
 
@@ -30,6 +32,7 @@ pub use flow::{midpoint_integrate, FlowConfig, GuidedSampler, SamplerConfig, Vel
 pub use manifold::{split_rows, AeObjective, ReconstructionMetrics};
 pub use mlp::{Activation, Mlp, ParamSet};
 pub use normalization::Normalizer;
+pub use parameterization::Parameterization;
 pub use policy::{encode_latents, FlowObjective, LatentPolicy};
 pub use training::{train, CheckpointDir, EpochRecord, TrainConfig, TrainOutcome, TrainState};
 

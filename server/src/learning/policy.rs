@@ -157,14 +157,36 @@ impl LatentPolicy {
         rng: &mut ChaCha8Rng,
     ) -> Result<Vec<Vec<f64>>, LearningError> {
         let c = self.c_norm.normalize(&target)?;
-        let cond = vec![[c[0], c[1]]; count];
+        self.draw(&vec![[c[0], c[1]]; count], self.sampler, rng)
+    }
+
+    /// `count` parameter vectors drawn without a condition: guidance weight 0 leaves
+    /// only the null-condition velocity (the ablation's unconditional samples).
+    pub fn sample_unconditional(
+        &self,
+        count: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Vec<Vec<f64>>, LearningError> {
+        let config = SamplerConfig {
+            guidance_weight: 0.0,
+            ..self.sampler
+        };
+        self.draw(&vec![[0.0, 0.0]; count], config, rng)
+    }
+
+    fn draw(
+        &self,
+        cond: &[[f32; 2]],
+        config: SamplerConfig,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Vec<Vec<f64>>, LearningError> {
         let sampler = GuidedSampler {
             net: &self.velocity,
             latent_dim: self.latent_dim,
-            config: self.sampler,
+            config,
         };
-        let z: Vec<Vec<f32>> = sampler.sample(&cond, rng)?.to_vec2()?;
-        let mut z_raw = Vec::with_capacity(count);
+        let z: Vec<Vec<f32>> = sampler.sample(cond, rng)?.to_vec2()?;
+        let mut z_raw = Vec::with_capacity(cond.len() * self.latent_dim);
         for row in &z {
             z_raw.extend(self.z_norm.denormalize(row)?.into_iter().map(|v| v as f32));
         }

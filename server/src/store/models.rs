@@ -120,6 +120,25 @@ impl Store {
         }))
     }
 
+    /// Registers `dst` as a copy of the model `src` (same dataset, configuration,
+    /// normalization, metrics and status) with its files in `dir`; the caller copies
+    /// the files. Used to give one autoencoder several flows (one per backend).
+    pub fn copy_model(&self, src: &str, dst: &str, dir: &str) -> Result<ModelRecord, StoreError> {
+        let n = self.conn().execute(
+            "INSERT INTO models (name, dataset, seed, config_json, normalization_json,
+                                 metrics_json, status, dir)
+             SELECT ?2, dataset, seed, config_json, normalization_json, metrics_json, status, ?3
+             FROM models WHERE name = ?1",
+            params![src, dst, dir],
+        )?;
+        if n == 0 {
+            return Err(StoreError::Corrupt(format!(
+                "no model named `{src}` to copy"
+            )));
+        }
+        Ok(self.model(dst)?.expect("just inserted"))
+    }
+
     /// Marks a model ready with its metrics.
     pub fn finish_model(&self, name: &str, metrics: &Value) -> Result<(), StoreError> {
         self.conn().execute(

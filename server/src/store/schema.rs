@@ -126,6 +126,14 @@ const MIGRATIONS: &[&str] = &[
         projection_json TEXT NOT NULL,
         PRIMARY KEY (model, dataset)
     );",
+    // 3: attempts of an evaluation that produced no throw (no plan, or every sampled
+    // candidate refused by the safety check), so a rerun does not retry them.
+    "CREATE TABLE trial_gaps (
+        trial_set TEXT NOT NULL REFERENCES trial_sets(name) ON DELETE CASCADE,
+        idx INTEGER NOT NULL,
+        reason TEXT NOT NULL,
+        PRIMARY KEY (trial_set, idx)
+    );",
 ];
 
 /// Brings the schema up to date. Safe when several processes open a new database at

@@ -101,6 +101,31 @@ impl Store {
             .collect()
     }
 
+    /// Records that attempt `index` of a trial set produced no throw, and why.
+    pub fn record_trial_gap(
+        &self,
+        name: &str,
+        index: usize,
+        reason: &str,
+    ) -> Result<(), StoreError> {
+        self.conn().execute(
+            "INSERT OR REPLACE INTO trial_gaps (trial_set, idx, reason) VALUES (?1, ?2, ?3)",
+            params![name, index as i64, reason],
+        )?;
+        Ok(())
+    }
+
+    /// The attempts of a trial set that produced no throw: (index, reason), by index.
+    pub fn trial_gaps(&self, name: &str) -> Result<Vec<(usize, String)>, StoreError> {
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT idx, reason FROM trial_gaps WHERE trial_set = ?1 ORDER BY idx")?;
+        let rows = stmt.query_map([name], |r| {
+            Ok((r.get::<_, i64>(0)? as usize, r.get::<_, String>(1)?))
+        })?;
+        rows.map(|r| r.map_err(StoreError::from)).collect()
+    }
+
     /// Stores trials in one transaction (all or nothing).
     pub fn insert_trials(&mut self, name: &str, trials: &[StoredTrial]) -> Result<(), StoreError> {
         let tx = self.conn_mut().transaction()?;
@@ -242,6 +267,39 @@ mod tests {
             .finish_model("m", &serde_json::json!({"rmse": 0.01}))
             .unwrap();
         assert_eq!(store.model("m").unwrap().unwrap().status, "ready");
+        // A copy has everything but the name and directory of the original.
+        let copy = store.copy_model("m", "m2", "models/m2").unwrap();
+        let orig = store.model("m").unwrap().unwrap();
+        assert_eq!((copy.name.as_str(), copy.dir.as_str()), ("m2", "models/m2"));
+        assert_eq!(
+            (
+                &copy.dataset,
+                copy.seed,
+                &copy.config,
+                &copy.metrics,
+                &copy.status
+            ),
+            (
+                &orig.dataset,
+                orig.seed,
+                &orig.config,
+                &orig.metrics,
+                &orig.status
+            )
+        );
+        assert!(store.copy_model("missing", "m3", "models/m3").is_err());
+        assert!(
+            store.copy_model("m", "m2", "models/m2").is_err(),
+            "name taken"
+        );
+        // Gaps: attempts without a throw, by index.
+        store.record_trial_gap("t", 5, "no plan").unwrap();
+        store.record_trial_gap("t", 3, "unsafe").unwrap();
+        assert_eq!(
+            store.trial_gaps("t").unwrap(),
+            vec![(3, "unsafe".to_string()), (5, "no plan".to_string())]
+        );
+        assert!(store.trial_gaps("missing").unwrap().is_empty());
         let rows = [
             crate::store::EpochRow {
                 epoch: 1,

@@ -1,0 +1,98 @@
+//! `dammp reproduce --preset quick|paper [--only table1,...] [--out DIR]`: the paper's
+//! Tables I-III, the autoencoder ablation, the landing scatter and the generalization
+//! test, as a report directory (see [`crate::reproduce`]).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde_json::json;
+
+use super::learn::Preset;
+use super::output::{CliError, Report};
+use crate::reproduce::{self, Part, ReproducePreset};
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    #[arg(long, value_enum, default_value = "quick")]
+    pub preset: Preset,
+    /// Parts to run, comma-separated: table1, table2, table3, ablation, scatter,
+    /// generalization (default: all).
+    #[arg(long)]
+    pub only: Option<String>,
+    /// Report directory (default: DATA/reports/PRESET).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override the preset's flow training epochs (recorded in the report).
+    #[arg(long)]
+    pub flow_epochs: Option<usize>,
+    /// Leave out the autoencoders of Tables II and III trained on more throws than this
+    /// (listed as not run; a later run without the limit adds them).
+    #[arg(long)]
+    pub max_train_rows: Option<usize>,
+}
+
+/// `dammp reproduce`.
+pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, CliError> {
+    let parts = Part::parse_list(args.only.as_deref())?;
+    let mut preset = ReproducePreset::by_name(args.preset);
+    if let Some(e) = args.flow_epochs {
+        if e == 0 || e > 1_000_000 {
+            return Err(CliError::invalid("--flow-epochs must be in 1..=1000000"));
+        }
+        preset.flow_epochs = Some(e);
+    }
+    if let Some(m) = args.max_train_rows {
+        if m < preset.policy_rows {
+            return Err(CliError::invalid(format!(
+                "--max-train-rows {m} is below the {} throws the DA-MMP autoencoder needs",
+                preset.policy_rows
+            )));
+        }
+        preset.max_train_rows = Some(m);
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| data.join("reports").join(preset.name));
+    let mut command = format!("dammp reproduce --preset {}", preset.name);
+    if let Some(o) = &args.only {
+        command += &format!(" --only {o}");
+    }
+    if let Some(e) = args.flow_epochs {
+        command += &format!(" --flow-epochs {e}");
+    }
+    if let Some(m) = args.max_train_rows {
+        command += &format!(" --max-train-rows {m}");
+    }
+    let results = reproduce::run(data, as_json, &preset, &parts, &out, &command)?;
+    let steps = results["computed_steps"].as_u64().unwrap_or(0);
+    let mut text = format!(
+        "report written to {} ({} parts, {} steps computed)",
+        out.join("report.md").display(),
+        parts.len(),
+        steps
+    );
+    if let Some(t1) = results["table1"].as_object() {
+        for (backend, v) in t1 {
+            let rates: Vec<String> = ["planning", "planning2", "residual", "dammp"]
+                .iter()
+                .map(|m| {
+                    format!(
+                        "{m} {:.1} %",
+                        100.0
+                            * v["methods"][m]["mean_success_rate"]
+                                .as_f64()
+                                .unwrap_or(f64::NAN)
+                    )
+                })
+                .collect();
+            text += &format!("\nTable I {backend}: {}", rates.join(", "));
+        }
+    }
+    Ok(Report {
+        json: json!({"event": "done", "report": out.join("report.md").display().to_string(),
+                     "out": out.display().to_string(), "computed_steps": steps,
+                     "parts": parts.iter().map(|p| p.key()).collect::<Vec<_>>(), "results": results}),
+        text,
+    })
+}

@@ -1,0 +1,367 @@
+//! `dammp reproduce`: the paper's section IV from one command. Each part runs what the
+//! data directory does not hold yet (through the same steps as the individual
+//! commands, so everything is stored and resumable), then recomputes its numbers from
+//! the store and writes `results.json`, `report.md` and the figures into the report
+//! directory. A second run with nothing new to compute only reads and redraws.
+//!
+//! - [`preset`]: sizes, seeds and names of the `quick` and `paper` scales.
+//! - [`stages`]: datasets, autoencoders, per-backend flows and evaluations on demand.
+//! - [`ablation`]: raw-parameter flow vs latent flow, unconditional samples.
+//! - [`report`]: markdown, paper values, qualitative claims, figures.
+//! - [`plots`]: the figures (plotters; PNG and SVG).
+
+pub mod ablation;
+pub mod plots;
+pub mod preset;
+pub mod report;
+pub mod stages;
+
+use std::path::Path;
+use std::time::Instant;
+
+use serde_json::{json, Value};
+
+pub use preset::ReproducePreset;
+use stages::{Ctx, Evaluation};
+
+use crate::cli::evaluate::{EvalMethod, SeedResult};
+use crate::cli::learn::store_err;
+use crate::cli::output::CliError;
+use crate::learning::Parameterization;
+
+/// A part of the reproduction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    Table1,
+    Table2,
+    Table3,
+    Ablation,
+    Scatter,
+    Generalization,
+}
+
+impl Part {
+    pub const ALL: [Part; 6] = [
+        Part::Table2,
+        Part::Table3,
+        Part::Table1,
+        Part::Ablation,
+        Part::Scatter,
+        Part::Generalization,
+    ];
+
+    pub fn key(self) -> &'static str {
+        match self {
+            Part::Table1 => "table1",
+            Part::Table2 => "table2",
+            Part::Table3 => "table3",
+            Part::Ablation => "ablation",
+            Part::Scatter => "scatter",
+            Part::Generalization => "generalization",
+        }
+    }
+
+    /// Parses `--only` (comma-separated keys); `None` means every part.
+    pub fn parse_list(text: Option<&str>) -> Result<Vec<Part>, CliError> {
+        let Some(text) = text else {
+            return Ok(Self::ALL.to_vec());
+        };
+        let mut parts = Vec::new();
+        for key in text.split(',').map(str::trim) {
+            let p = Self::ALL.into_iter().find(|p| p.key() == key).ok_or_else(|| {
+                CliError::invalid(format!(
+                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization)"
+                ))
+            })?;
+            if !parts.contains(&p) {
+                parts.push(p);
+            }
+        }
+        if parts.is_empty() {
+            return Err(CliError::invalid("--only names no part"));
+        }
+        Ok(parts)
+    }
+}
+
+/// The UTC time as `YYYY-MM-DDTHH:MM:SSZ`.
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (days, rem) = (secs / 86_400, secs % 86_400);
+    // Civil date from days since 1970-01-01 (proleptic Gregorian).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+fn hardware() -> Value {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    json!({"cores": cores, "description": format!("{model}, {cores} cores, no GPU used")})
+}
+
+/// Summary of (method, seed) results: per seed and the mean.
+fn method_summary(results: &[SeedResult], method: EvalMethod) -> Value {
+    let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
+    let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len().max(1) as f64;
+    let errs: Vec<f64> = of.iter().filter_map(|r| r.mean_error_m).collect();
+    let err = (!errs.is_empty()).then(|| errs.iter().sum::<f64>() / errs.len() as f64);
+    json!({
+        "mean_success_rate": mean,
+        "mean_error_m": err,
+        "per_seed": of.iter().map(|r| json!({
+            "seed": r.seed, "trial_set": r.trial_set, "successes": r.successes,
+            "targets": r.targets, "success_rate": r.success_rate, "executed": r.executed,
+            "second_attempts": r.second_attempts, "no_throw": r.no_throw.len(),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
+    let p = ctx.preset;
+    let mut out = json!({});
+    for backend in ["sim", "reality"] {
+        let model = stages::policy(ctx, backend)?;
+        let results = stages::evaluate(
+            ctx,
+            &Evaluation {
+                model: &model,
+                backend,
+                methods: &EvalMethod::ALL,
+                targets: p.targets,
+                seeds: &p.seeds,
+                r: (1.5, 2.0),
+                tag: None,
+            },
+        )?;
+        let mut methods = json!({});
+        for m in EvalMethod::ALL {
+            methods[m.name()] = method_summary(&results, m);
+        }
+        out[backend] = json!({"model": model, "trials": p.trials(backend), "drag": "on",
+                              "targets_per_seed": p.targets, "seeds": p.seeds, "methods": methods});
+    }
+    Ok(out)
+}
+
+fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value, CliError> {
+    let model = stages::autoencoder(ctx, rows, layout)?;
+    let m = stages::eval_ae(ctx, &model)?;
+    let store = ctx.store()?;
+    let rec = store.model(&model).map_err(store_err)?;
+    let metrics = rec
+        .as_ref()
+        .and_then(|r| r.metrics.clone())
+        .unwrap_or(Value::Null);
+    let spec = ctx.preset.ae_spec(rows).cloned();
+    Ok(json!({
+        "rows": rows, "model": model, "dataset": ctx.preset.dataset(),
+        "heldout": ctx.preset.heldout(), "parameterization": layout.name(),
+        "hidden": spec.as_ref().map(|s| s.hidden.clone()),
+        "latent_dim": spec.as_ref().map(|s| s.latent_dim),
+        "rmse_normalized": m["rmse_normalized"], "lre_percent": m["lre_percent"],
+        "mssd_reconstructed": m["mssd_reconstructed"], "mssd_dataset": m["mssd_dataset"],
+        "epochs": metrics["epochs"], "best_epoch": metrics["best_epoch"],
+        "training_seconds": metrics["seconds_this_run"],
+    }))
+}
+
+/// A Table II / III row left out by `--max-train-rows`.
+fn not_run(rows: usize) -> Value {
+    json!({"rows": rows, "status": "not run (over --max-train-rows)"})
+}
+
+fn table2(ctx: &mut Ctx) -> Result<Value, CliError> {
+    let sizes: Vec<usize> = ctx.preset.table2.iter().map(|a| a.rows).collect();
+    let mut rows = Vec::new();
+    for n in sizes {
+        if !ctx.preset.trains(n) {
+            rows.push(not_run(n));
+            continue;
+        }
+        rows.push(ae_row(ctx, n, Parameterization::Vmp)?);
+    }
+    Ok(Value::Array(rows))
+}
+
+fn table3(ctx: &mut Ctx) -> Result<Value, CliError> {
+    let sizes = ctx.preset.table3_rows.clone();
+    let mut rows = Vec::new();
+    for n in sizes {
+        if !ctx.preset.trains(n) {
+            rows.push(not_run(n));
+            continue;
+        }
+        let rbf = ae_row(ctx, n, Parameterization::Vmp)?;
+        let wp = ae_row(ctx, n, Parameterization::Waypoints)?;
+        rows.push(json!({
+            "rows": n, "rbf_model": rbf["model"], "waypoint_model": wp["model"],
+            "rbf_mssd": rbf["mssd_reconstructed"], "waypoint_mssd": wp["mssd_reconstructed"],
+            "heldout_rbf_mssd": rbf["mssd_dataset"], "heldout_waypoint_mssd": wp["mssd_dataset"],
+            "rbf_rmse_normalized": rbf["rmse_normalized"], "waypoint_rmse_normalized": wp["rmse_normalized"],
+        }));
+    }
+    Ok(Value::Array(rows))
+}
+
+fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
+    let p = ctx.preset;
+    let setup = crate::config::Setup::load_default()?;
+    let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
+    for backend in ["sim", "reality"] {
+        let model = p.policy_model(backend);
+        let results = stages::evaluate(
+            ctx,
+            &Evaluation {
+                model: &model,
+                backend,
+                methods: &[EvalMethod::Planning],
+                targets: p.scatter_throws,
+                seeds: &[1],
+                r: (1.8, 1.8),
+                tag: Some("scatter"),
+            },
+        )?;
+        let set = &results[0].trial_set;
+        let trials = ctx
+            .store()?
+            .trials(set)
+            .map_err(store_err)?
+            .unwrap_or_default();
+        let pts: Vec<[f64; 2]> = trials.iter().map(|t| t.landing).collect();
+        let k = pts.len().max(1) as f64;
+        let mean = [
+            pts.iter().map(|p| p[0]).sum::<f64>() / k,
+            pts.iter().map(|p| p[1]).sum::<f64>() / k,
+        ];
+        let spread = (pts
+            .iter()
+            .map(|p| (p[0] - mean[0]).powi(2) + (p[1] - mean[1]).powi(2))
+            .sum::<f64>()
+            / k)
+            .sqrt();
+        out[backend] = json!({
+            "trial_set": set, "landings": pts, "mean": mean,
+            "bias_m": mean[0].hypot(mean[1]) - 1.8, "spread_m": spread,
+            "successes": trials.iter().filter(|t| t.success).count(),
+        });
+    }
+    Ok(out)
+}
+
+fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
+    let p = ctx.preset;
+    let mut out = json!({"r": 1.2});
+    for backend in ["sim", "reality"] {
+        let model = stages::policy(ctx, backend)?;
+        let results = stages::evaluate(
+            ctx,
+            &Evaluation {
+                model: &model,
+                backend,
+                methods: &[EvalMethod::Dammp],
+                targets: p.generalization_targets,
+                seeds: &p.seeds,
+                r: (1.2, 1.2),
+                tag: Some("r1.2"),
+            },
+        )?;
+        let mut s = method_summary(&results, EvalMethod::Dammp);
+        s["model"] = json!(model);
+        out[backend] = s;
+    }
+    Ok(out)
+}
+
+/// Runs the parts and writes the report into `out`; returns the results object.
+pub fn run(
+    data: &Path,
+    as_json: bool,
+    preset: &ReproducePreset,
+    parts: &[Part],
+    out: &Path,
+    command: &str,
+) -> Result<Value, CliError> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::new("io", format!("{}: {e}", out.display())))?;
+    let results_path = out.join("results.json");
+    let mut results: Value = std::fs::read_to_string(&results_path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .filter(|v: &Value| v["preset"] == preset.name)
+        .unwrap_or_else(|| json!({}));
+    results["preset"] = json!(preset.name);
+    results["settings"] = serde_json::to_value(preset).expect("plain data");
+    results["command"] = json!(command);
+    results["hardware"] = hardware();
+    results["data_dir"] = json!(data.display().to_string());
+    let mut ctx = Ctx {
+        data,
+        json: as_json,
+        preset,
+        computed: 0,
+    };
+    let mut figure_paths = None;
+    for &part in parts {
+        let before = ctx.computed;
+        let start = Instant::now();
+        let value = match part {
+            Part::Table1 => table1(&mut ctx)?,
+            Part::Table2 => table2(&mut ctx)?,
+            Part::Table3 => table3(&mut ctx)?,
+            Part::Scatter => scatter(&mut ctx)?,
+            Part::Generalization => generalization(&mut ctx)?,
+            Part::Ablation => {
+                let model = stages::policy(&mut ctx, "sim")?;
+                let (v, paths) = ablation::run(&mut ctx, &model, &preset.trials("sim"), 10)?;
+                figure_paths = Some(paths);
+                v
+            }
+        };
+        results[part.key()] = value;
+        if part == Part::Table2 || part == Part::Table3 {
+            results["heldout_rows"] = json!(preset.heldout_n);
+        }
+        let key = part.key();
+        if ctx.computed > before || results["parts"][key].is_null() {
+            results["parts"][key] = json!({"computed_at": utc_now(),
+                "seconds": start.elapsed().as_secs_f64()});
+        }
+        // Every finished part is on disk before the next starts.
+        std::fs::write(
+            &results_path,
+            serde_json::to_string_pretty(&results).expect("plain data"),
+        )
+        .map_err(|e| CliError::new("io", format!("{}: {e}", results_path.display())))?;
+    }
+    if let Some(paths) = &figure_paths {
+        let setup = crate::config::Setup::load_default()?;
+        let (lo, hi) = setup.robot.position_limits();
+        report::fig7(out, paths, [1, 2], (lo, hi, setup.robot.velocity_limits()))?;
+    }
+    report::write(out, &results)?;
+    results["computed_steps"] = json!(ctx.computed);
+    Ok(results)
+}

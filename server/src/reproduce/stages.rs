@@ -1,0 +1,305 @@
+//! The steps of a reproduction, each of which does only what the data directory does
+//! not hold yet: datasets, autoencoders, per-backend flows, evaluations. They call the
+//! same code as the `plan`, `train-ae`, `collect`, `train-fm`, `evaluate` and
+//! `eval-ae` commands, so every intermediate result is stored (and resumable) exactly
+//! as those commands store it.
+
+use std::path::Path;
+
+use serde_json::{json, Value};
+
+use super::preset::ReproducePreset;
+use crate::cli::evaluate::{self, EvalMethod, EvaluateArgs, SeedResult};
+use crate::cli::execute::{BackendArg, DragArg};
+use crate::cli::learn::{self, learn_err, store_err, TrainAeArgs, TrainFmArgs};
+use crate::cli::output::CliError;
+use crate::cli::plan::{self, PlanArgs};
+use crate::cli::throw::{self, CollectArgs};
+use crate::learning::{Parameterization, SamplerConfig};
+use crate::store::{Store, StoreError};
+
+/// Where a reproduction runs and how it reports.
+pub struct Ctx<'a> {
+    pub data: &'a Path,
+    pub json: bool,
+    pub preset: &'a ReproducePreset,
+    /// Steps that computed something (a rerun with nothing new reports 0).
+    pub computed: usize,
+}
+
+impl Ctx<'_> {
+    /// Announces a step that computes something.
+    pub fn step(&mut self, what: &str) {
+        self.computed += 1;
+        if self.json {
+            crate::cli::output::print_line(json!({"event": "stage", "message": what}));
+        } else {
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "reproduce: {what}");
+        }
+    }
+
+    pub fn store(&self) -> Result<Store, CliError> {
+        Store::open(self.data).map_err(store_err)
+    }
+}
+
+/// Makes the preset's dataset hold throws 0..n (planning what is missing).
+pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), CliError> {
+    let missing = {
+        let store = ctx.store()?;
+        match store.stored_indices(name) {
+            Ok(done) => (0..n).filter(|i| !done.contains(i)).count(),
+            Err(StoreError::UnknownDataset(_)) => n,
+            Err(e) => return Err(store_err(e)),
+        }
+    };
+    if missing == 0 {
+        return Ok(());
+    }
+    ctx.step(&format!(
+        "plan dataset {name}: {missing} of {n} throws missing"
+    ));
+    plan::run(
+        ctx.data,
+        ctx.json,
+        PlanArgs {
+            dataset: name.into(),
+            n,
+            seed,
+            r_min: 1.0,
+            r_max: 2.5,
+            angle: 0.0,
+            no_stability_filter: false,
+            batch: 32,
+        },
+    )?;
+    Ok(())
+}
+
+fn model_ready(store: &Store, name: &str) -> Result<bool, CliError> {
+    Ok(store
+        .model(name)
+        .map_err(store_err)?
+        .is_some_and(|m| m.status == "ready"))
+}
+
+/// Trains (or resumes) the autoencoder on the first `rows` throws; returns its name.
+pub fn autoencoder(
+    ctx: &mut Ctx,
+    rows: usize,
+    layout: Parameterization,
+) -> Result<String, CliError> {
+    let p = ctx.preset;
+    let name = p.ae_model(rows, layout == Parameterization::Waypoints);
+    if model_ready(&ctx.store()?, &name)? {
+        return Ok(name);
+    }
+    let spec = p.ae_spec(rows).ok_or_else(|| {
+        CliError::invalid(format!(
+            "preset {} has no autoencoder of {rows} rows",
+            p.name
+        ))
+    })?;
+    dataset(ctx, &p.dataset(), rows, p.dataset_seed)?;
+    ctx.step(&format!(
+        "train autoencoder {name} ({rows} throws, {} layout, hidden {:?}, d_z {})",
+        layout.name(),
+        spec.hidden,
+        spec.latent_dim
+    ));
+    learn::train_ae(
+        ctx.data,
+        ctx.json,
+        TrainAeArgs {
+            dataset: p.dataset(),
+            model: name.clone(),
+            preset: p.ae_schedule,
+            seed: p.model_seed,
+            rows: Some(rows),
+            max_epochs: None,
+            lr: None,
+            plain: false,
+            hidden: Some(
+                spec.hidden
+                    .iter()
+                    .map(|w| w.to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            ),
+            latent_dim: Some(spec.latent_dim),
+            parameterization: layout,
+            stop_after: None,
+        },
+    )?;
+    if !model_ready(&ctx.store()?, &name)? {
+        return Err(CliError::new(
+            "learning",
+            format!("autoencoder {name} did not finish training"),
+        ));
+    }
+    Ok(name)
+}
+
+/// The held-out dataset.
+pub fn heldout(ctx: &mut Ctx) -> Result<String, CliError> {
+    let p = ctx.preset;
+    dataset(ctx, &p.heldout(), p.heldout_n, p.heldout_seed)?;
+    Ok(p.heldout())
+}
+
+/// Metrics of `model` on the held-out throws (`dammp eval-ae`'s JSON).
+pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, CliError> {
+    let heldout = heldout(ctx)?;
+    Ok(crate::cli::eval_ae::run(
+        ctx.data,
+        crate::cli::eval_ae::EvalAeArgs {
+            model: model.into(),
+            dataset: heldout,
+            rows: None,
+        },
+    )?
+    .json)
+}
+
+pub fn backend_arg(name: &str) -> BackendArg {
+    match name {
+        "reality" => BackendArg::Reality,
+        "kinematic" => BackendArg::Kinematic,
+        _ => BackendArg::Sim,
+    }
+}
+
+/// The DA-MMP model of one backend: a copy of the policy autoencoder with a flow
+/// trained on trials collected on that backend (drag on). Returns the model name.
+pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
+    let p = ctx.preset;
+    let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
+    let model = p.policy_model(backend);
+    let trials = p.trials(backend);
+    let store = ctx.store()?;
+    if store.model(&model).map_err(store_err)?.is_none() {
+        ctx.step(&format!("copy autoencoder {ae} to {model}"));
+        let src = learn::model_dir(ctx.data, &ae).join("autoencoder.safetensors");
+        let dst_dir = learn::model_dir(ctx.data, &model);
+        std::fs::create_dir_all(&dst_dir)
+            .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
+            .map_err(|e| CliError::new("io", format!("{}: {e}", src.display())))?;
+        store
+            .copy_model(&ae, &model, &format!("models/{model}"))
+            .map_err(store_err)?;
+    }
+    let stored = store
+        .trial_set(&trials)
+        .map_err(store_err)?
+        .map_or(0, |t| t.stored);
+    if stored < p.collect_n {
+        ctx.step(&format!(
+            "collect {trials}: {} {backend} trials with drag",
+            p.collect_n - stored
+        ));
+        throw::collect(
+            ctx.data,
+            ctx.json,
+            CollectArgs {
+                trials: trials.clone(),
+                backend: backend_arg(backend),
+                drag: DragArg::On,
+                n: p.collect_n,
+                r_min: 1.5,
+                r_max: 2.0,
+                seed: p.collect_seed,
+            },
+        )?;
+    }
+    let flow_ready = store
+        .flow(&model)
+        .map_err(store_err)?
+        .is_some_and(|f| f.status == "ready" && f.trials == trials);
+    if !flow_ready {
+        ctx.step(&format!("train the flow of {model} on {trials}"));
+        learn::train_fm(
+            ctx.data,
+            ctx.json,
+            TrainFmArgs {
+                model: model.clone(),
+                trials,
+                preset: p.flow_schedule,
+                seed: p.model_seed,
+                guidance: SamplerConfig::default().guidance_weight,
+                step_size: SamplerConfig::default().step_size,
+                max_epochs: p.flow_epochs,
+                stop_after: None,
+            },
+        )?;
+    }
+    let _ = learn_err;
+    Ok(model)
+}
+
+/// One evaluation protocol run (resuming what is stored).
+pub struct Evaluation<'a> {
+    pub model: &'a str,
+    pub backend: &'a str,
+    pub methods: &'a [EvalMethod],
+    pub targets: usize,
+    pub seeds: &'a [u64],
+    pub r: (f64, f64),
+    pub tag: Option<&'a str>,
+}
+
+/// Runs an evaluation; announces a step only when some trial set is incomplete.
+pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliError> {
+    let store = ctx.store()?;
+    let mut incomplete = false;
+    for &m in e.methods {
+        for &s in e.seeds {
+            let set = evaluate::trial_set_name(e.model, e.tag, m, s);
+            if !evaluate::is_complete(&store, &set, e.targets, m)? {
+                incomplete = true;
+            }
+        }
+    }
+    drop(store);
+    if incomplete {
+        ctx.step(&format!(
+            "evaluate {} on {} ({} x {} targets{})",
+            e.methods
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", "),
+            e.backend,
+            e.seeds.len(),
+            e.targets,
+            e.tag.map(|t| format!(", {t}")).unwrap_or_default()
+        ));
+    }
+    evaluate::evaluate(
+        ctx.data,
+        ctx.json,
+        &EvaluateArgs {
+            model: e.model.into(),
+            methods: e
+                .methods
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(","),
+            backend: backend_arg(e.backend),
+            drag: DragArg::On,
+            n: e.targets,
+            seeds: e
+                .seeds
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            r_min: e.r.0,
+            r_max: e.r.1,
+            max_samples: ctx.preset.max_samples,
+            guidance: None,
+            tag: e.tag.map(str::to_string),
+        },
+    )
+}

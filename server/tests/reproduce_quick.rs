@@ -1,0 +1,198 @@
+//! `dammp reproduce --preset quick` end to end through the binary: every part runs, the
+//! report directory holds the markdown, `results.json` and the figures, and the
+//! report's numbers are recomputed here from the stored trials and models (not compared
+//! with fixed values). A second run computes nothing.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn dammp(data: &Path, args: &[&str]) -> (bool, Value) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dammp"))
+        .arg("--data")
+        .arg(data)
+        .arg("--json")
+        .args(args)
+        .output()
+        .expect("binary runs");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let last = stdout.lines().last().unwrap_or_else(|| {
+        panic!(
+            "no output for {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (out.status.success(), serde_json::from_str(last).unwrap())
+}
+
+/// Successes per target from a trial set's rows: attempt a at target i is index a*n+i.
+fn hits_from_trials(data: &Path, set: &str, n: usize) -> usize {
+    let (ok, v) = dammp(data, &["trials", set]);
+    assert!(ok, "{v}");
+    let mut hit: BTreeMap<usize, bool> = BTreeMap::new();
+    for row in v["rows"].as_array().unwrap() {
+        let i = row["index"].as_u64().unwrap() as usize % n;
+        *hit.entry(i).or_default() |= row["success"].as_bool().unwrap();
+    }
+    hit.values().filter(|h| **h).count()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path();
+
+    // Bad input first: an unknown part is refused and creates nothing.
+    let (ok, err) = dammp(
+        data,
+        &["reproduce", "--preset", "quick", "--only", "table9"],
+    );
+    assert!(!ok);
+    assert_eq!(err["error"]["kind"], "invalid_input", "{err}");
+    assert!(!data.join("reports").exists());
+
+    let (ok, done) = dammp(data, &["reproduce", "--preset", "quick"]);
+    assert!(ok, "{done}");
+    let out = Path::new(done["out"].as_str().unwrap()).to_path_buf();
+    assert_eq!(out, data.join("reports").join("quick"));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let results: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    for fig in ["table1", "table2", "table3", "scatter", "fig7"] {
+        for ext in ["png", "svg"] {
+            let p = out.join("figures").join(format!("{fig}.{ext}"));
+            assert!(
+                std::fs::metadata(&p).unwrap().len() > 1000,
+                "{}",
+                p.display()
+            );
+        }
+    }
+
+    // Table I: every (backend, method, seed) rate from its stored trial set, and the
+    // means as printed in the report.
+    let labels = [
+        ("planning", "Motion planning (1 attempt)"),
+        ("planning2", "Motion planning (2 attempts)"),
+        ("residual", "Residual correction"),
+        ("dammp", "DA-MMP"),
+    ];
+    for backend in ["sim", "reality"] {
+        let t = &results["table1"][backend];
+        for (m, label) in labels {
+            let e = &t["methods"][m];
+            let per = e["per_seed"].as_array().unwrap();
+            assert!(!per.is_empty());
+            let mut rates = Vec::new();
+            for s in per {
+                let n = s["targets"].as_u64().unwrap() as usize;
+                let hits = hits_from_trials(data, s["trial_set"].as_str().unwrap(), n);
+                assert_eq!(s["successes"].as_u64().unwrap() as usize, hits, "{s}");
+                rates.push(hits as f64 / n as f64);
+            }
+            let mean = rates.iter().sum::<f64>() / rates.len() as f64;
+            assert!(close(e["mean_success_rate"].as_f64().unwrap(), mean), "{e}");
+            let row = report
+                .lines()
+                .find(|l| l.starts_with(&format!("| {label} |")))
+                .unwrap_or_else(|| panic!("no Table I row for {label}"));
+            assert!(row.contains(&format!("{:.1} %", 100.0 * mean)), "{row}");
+        }
+        // One attempt per target for the single-attempt methods.
+        let p1 = &t["methods"]["planning"]["per_seed"][0];
+        assert!(p1["executed"].as_u64().unwrap() <= p1["targets"].as_u64().unwrap());
+    }
+
+    // Tables II / III: the autoencoders' held-out metrics, re-measured by eval-ae.
+    let heldout = results["settings"]["heldout_n"].as_u64().unwrap();
+    for row in results["table2"].as_array().unwrap() {
+        let model = row["model"].as_str().unwrap();
+        let (ok, m) = dammp(
+            data,
+            &["eval-ae", "--model", model, "--dataset", "quick-heldout"],
+        );
+        assert!(ok, "{m}");
+        assert_eq!(m["rows"].as_u64().unwrap(), heldout);
+        assert!(close(
+            m["rmse_normalized"].as_f64().unwrap(),
+            row["rmse_normalized"].as_f64().unwrap()
+        ));
+        assert!(close(
+            m["lre_percent"].as_f64().unwrap(),
+            row["lre_percent"].as_f64().unwrap()
+        ));
+        assert!(report.contains(&format!("{:.4}", row["rmse_normalized"].as_f64().unwrap())));
+    }
+    for row in results["table3"].as_array().unwrap() {
+        let (ok, wp) = dammp(
+            data,
+            &[
+                "eval-ae",
+                "--model",
+                row["waypoint_model"].as_str().unwrap(),
+                "--dataset",
+                "quick-heldout",
+            ],
+        );
+        assert!(ok, "{wp}");
+        assert_eq!(wp["parameterization"], "waypoints");
+        assert!(close(
+            wp["mssd_reconstructed"].as_f64().unwrap(),
+            row["waypoint_mssd"].as_f64().unwrap()
+        ));
+    }
+
+    // Scatter: the plotted landings are the stored ones.
+    for backend in ["sim", "reality"] {
+        let s = &results["scatter"][backend];
+        let (ok, v) = dammp(data, &["trials", s["trial_set"].as_str().unwrap()]);
+        assert!(ok);
+        let stored: Vec<Value> = v["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["landing"].clone())
+            .collect();
+        assert_eq!(&Value::Array(stored), &s["landings"]);
+    }
+
+    // Ablation: counts are consistent.
+    for k in ["raw", "latent"] {
+        let a = &results["ablation"][k];
+        let (n, valid, safe) = (
+            a["samples"].as_u64().unwrap(),
+            a["valid"].as_u64().unwrap(),
+            a["safe"].as_u64().unwrap(),
+        );
+        assert_eq!(n, results["settings"]["ablation_samples"].as_u64().unwrap());
+        assert!(safe <= valid && valid <= n);
+    }
+
+    // Generalization: targets at 1.2 m.
+    for backend in ["sim", "reality"] {
+        let g = &results["generalization"][backend];
+        for s in g["per_seed"].as_array().unwrap() {
+            let (ok, v) = dammp(data, &["trials", s["trial_set"].as_str().unwrap()]);
+            assert!(ok);
+            for r in v["rows"].as_array().unwrap() {
+                let t = &r["target"];
+                assert!(close(
+                    t[0].as_f64().unwrap().hypot(t[1].as_f64().unwrap()),
+                    1.2
+                ));
+            }
+        }
+    }
+
+    // Nothing new to compute: the rerun only reads, and reports the same Table I.
+    let (ok, again) = dammp(data, &["reproduce", "--preset", "quick"]);
+    assert!(ok, "{again}");
+    assert_eq!(again["computed_steps"], 0, "{again}");
+    assert_eq!(again["results"]["table1"], results["table1"]);
+}
