@@ -35,6 +35,15 @@ pub enum Preset {
     Paper,
 }
 
+impl Preset {
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+}
+
 /// Autoencoder settings of a preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AeSettings {

@@ -295,6 +295,40 @@ fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
     Ok(out)
 }
 
+/// What the preset's numbers mean beside the paper's, said in the report.
+fn notes(p: &ReproducePreset) -> Vec<String> {
+    let mut n = vec![
+        "Success: the ring crosses the peg-top plane within the success radius of the target. \
+         The `reality` backend is `sim` with hidden gaps (servos, friction, gripper latency, \
+         quadratic drag, wind, a noisy offset camera); it stands in for the physical arm."
+            .to_string(),
+        "Table II / III held-out throws are planned with another seed; the autoencoders never \
+         saw them. The DA-MMP flows use a copy of one autoencoder per backend."
+            .to_string(),
+    ];
+    if p.name == "paper" {
+        n.push(
+            "Autoencoders train with the `quick` schedule (Adam 1e-3, at most 400 epochs, \
+             patience 50) instead of the paper's 1e-4: on two CPU cores an epoch of the paper's \
+             network on 9000 throws takes seconds, and the 1e-4 schedule needs thousands."
+                .to_string(),
+        );
+    }
+    if let Some(e) = p.flow_epochs {
+        n.push(format!(
+            "Flows train {e} epochs, not the `{}` schedule's budget.",
+            p.flow_schedule.name()
+        ));
+    }
+    if let Some(m) = p.max_train_rows {
+        n.push(format!(
+            "Autoencoders on more than {m} throws are not run here (`--max-train-rows`); \
+             rerunning without the limit adds them."
+        ));
+    }
+    n
+}
+
 /// Runs the parts and writes the report into `out`; returns the results object.
 pub fn run(
     data: &Path,
@@ -317,6 +351,7 @@ pub fn run(
     results["command"] = json!(command);
     results["hardware"] = hardware();
     results["data_dir"] = json!(data.display().to_string());
+    results["notes"] = json!(notes(preset));
     let mut ctx = Ctx {
         data,
         json: as_json,
