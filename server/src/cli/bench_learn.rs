@@ -105,6 +105,7 @@ fn bench_sampling(
         config: SamplerConfig {
             step_size: 1.0 / steps as f64,
             guidance_weight: w,
+            noise_scale: 1.0,
         },
     };
     let cond = vec![[0.1f32, -0.2]; batch];

@@ -112,6 +112,9 @@ pub struct EvaluateArgs {
     /// Override the guidance weight recorded with the flow.
     #[arg(long)]
     pub guidance: Option<f64>,
+    /// Override the initial-noise scale recorded with the flow.
+    #[arg(long)]
+    pub noise_scale: Option<f64>,
     /// Extra name part of the trial sets (`MODEL.eval.TAG.METHOD.sS`), to keep
     /// evaluations with other settings apart.
     #[arg(long)]
@@ -308,6 +311,9 @@ pub fn evaluate(
         if let Some(w) = args.guidance {
             p.sampler.guidance_weight = w;
         }
+        if let Some(s) = args.noise_scale {
+            p.sampler.noise_scale = s;
+        }
         p.sampler.steps().map_err(super::learn::learn_err)?;
         Some(p)
     } else {
@@ -341,6 +347,10 @@ pub fn evaluate(
                 "backend": exec.name(), "drag": drag, "r_min": args.r_min, "r_max": args.r_max,
                 "attempts": method.attempts()});
             if method == EvalMethod::Dammp {
+                // The flow's identity: a retrained flow does not resume old results.
+                let flow = store.flow(&args.model).map_err(store_err)?;
+                settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
+                    "config": f.config})));
                 settings["max_samples"] = json!(args.max_samples);
                 settings["guidance"] =
                     json!(thrower.policy.as_ref().map(|p| p.sampler.guidance_weight));

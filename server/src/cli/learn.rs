@@ -188,6 +188,9 @@ pub struct TrainFmArgs {
     /// Midpoint step recorded for sampling (the paper: 0.001).
     #[arg(long, default_value_t = SamplerConfig::default().step_size)]
     pub step_size: f64,
+    /// Scale of the initial noise recorded for sampling (1: the learned distribution).
+    #[arg(long, default_value_t = SamplerConfig::default().noise_scale)]
+    pub noise_scale: f64,
     #[arg(long)]
     pub max_epochs: Option<usize>,
     #[arg(long)]
@@ -479,6 +482,7 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     settings.sampler = SamplerConfig {
         step_size: args.step_size,
         guidance_weight: args.guidance,
+        noise_scale: args.noise_scale,
     };
     settings.sampler.steps().map_err(learn_err)?;
     if let Some(n) = args.max_epochs {

@@ -509,4 +509,37 @@ mod tests {
         let names: Vec<_> = pipeline.stages().iter().map(|s| s.name).collect();
         assert_eq!(names, ["plan", "train-ae", "collect", "train-fm"]);
     }
+
+    #[test]
+    fn reproduce_jobs_run_the_reproduce_command_with_their_options() {
+        let spec: JobSpec = serde_json::from_value(json!({"kind": "reproduce",
+            "params": {"preset": "paper", "only": "table1,table3", "flow_epochs": 500}}))
+        .unwrap();
+        spec.validate().unwrap();
+        assert_eq!(spec.kind(), "reproduce");
+        assert_eq!(
+            spec.stages()[0].args,
+            [
+                "reproduce",
+                "--preset",
+                "paper",
+                "--only",
+                "table1,table3",
+                "--flow-epochs",
+                "500"
+            ]
+        );
+        let default: JobSpec =
+            serde_json::from_value(json!({"kind": "reproduce", "params": {}})).unwrap();
+        assert_eq!(default.stages()[0].args, ["reproduce", "--preset", "quick"]);
+        for bad in [
+            json!({"only": "table1,tableX"}),
+            json!({"flow_epochs": 0}),
+            json!({"max_train_rows": 0}),
+        ] {
+            let spec: JobSpec =
+                serde_json::from_value(json!({"kind": "reproduce", "params": bad})).unwrap();
+            assert!(spec.validate().is_err(), "{bad}");
+        }
+    }
 }

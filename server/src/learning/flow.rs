@@ -58,6 +58,14 @@ pub struct SamplerConfig {
     /// Guidance weight w in v_null + w (v_cond - v_null); 1 is unguided conditional
     /// sampling. Default 1.5: mild guidance (the paper gives no figure).
     pub guidance_weight: f64,
+    /// Scale of the initial noise z0 ~ N(0, s² I); 1 samples the learned distribution,
+    /// smaller values concentrate samples near its centre (a temperature).
+    #[serde(default = "unit")]
+    pub noise_scale: f64,
+}
+
+fn unit() -> f64 {
+    1.0
 }
 
 impl Default for SamplerConfig {
@@ -65,6 +73,7 @@ impl Default for SamplerConfig {
         Self {
             step_size: 0.001,
             guidance_weight: 1.5,
+            noise_scale: 1.0,
         }
     }
 }
@@ -82,6 +91,12 @@ impl SamplerConfig {
             return Err(LearningError::Setting(format!(
                 "guidance weight {} must be finite and |w| <= 100",
                 self.guidance_weight
+            )));
+        }
+        if !(self.noise_scale.is_finite() && (0.0..=10.0).contains(&self.noise_scale)) {
+            return Err(LearningError::Setting(format!(
+                "noise scale {} must be in [0, 10]",
+                self.noise_scale
             )));
         }
         Ok((1.0 / self.step_size).round().max(1.0) as usize)
@@ -191,7 +206,8 @@ impl GuidedSampler<'_> {
         }
         let d = self.latent_dim;
         let dev = Device::Cpu;
-        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
+        let scale = self.config.noise_scale as f32;
+        let noise: Vec<f32> = (0..n * d).map(|_| scale * standard_normal(rng)).collect();
         let z0 = Tensor::from_vec(noise, (n, d), &dev)?;
         let with_flag: Vec<f32> = cond.iter().flat_map(|c| [c[0], c[1], 1.0]).collect();
         let c_cond = Tensor::from_vec(with_flag, (n, 3), &dev)?;

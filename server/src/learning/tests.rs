@@ -249,6 +249,7 @@ fn flow_learns_a_conditional_gaussian() {
         config: SamplerConfig {
             step_size: 0.02,
             guidance_weight: 1.0,
+            noise_scale: 1.0,
         },
     };
     let cond = [0.4f32, -0.6];
@@ -363,13 +364,20 @@ fn early_stopping_keeps_the_best_held_out_weights() {
 fn bad_settings_are_refused() {
     assert!(SamplerConfig {
         step_size: 0.0,
-        guidance_weight: 1.0
+        ..SamplerConfig::default()
     }
     .steps()
     .is_err());
     assert!(SamplerConfig {
         step_size: 0.01,
-        guidance_weight: f64::NAN
+        guidance_weight: f64::NAN,
+        ..SamplerConfig::default()
+    }
+    .steps()
+    .is_err());
+    assert!(SamplerConfig {
+        noise_scale: -0.5,
+        ..SamplerConfig::default()
     }
     .steps()
     .is_err());

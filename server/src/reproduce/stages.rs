@@ -217,6 +217,15 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
         .map_err(store_err)?
         .is_some_and(|f| f.status == "ready" && f.trials == trials);
     if !flow_ready {
+        // Evaluations of a replaced flow are stale: start them over.
+        for set in store
+            .trial_sets_with_prefix(&format!("{model}.eval."))
+            .map_err(store_err)?
+        {
+            if set.contains(".dammp.") {
+                store.delete_trial_set(&set).map_err(store_err)?;
+            }
+        }
         ctx.step(&format!("train the flow of {model} on {trials}"));
         learn::train_fm(
             ctx.data,
@@ -228,6 +237,7 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
                 seed: p.model_seed,
                 guidance: SamplerConfig::default().guidance_weight,
                 step_size: SamplerConfig::default().step_size,
+                noise_scale: SamplerConfig::default().noise_scale,
                 max_epochs: p.flow_epochs,
                 stop_after: None,
             },
@@ -299,6 +309,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliErr
             r_max: e.r.1,
             max_samples: ctx.preset.max_samples,
             guidance: None,
+            noise_scale: None,
             tag: e.tag.map(str::to_string),
         },
     )

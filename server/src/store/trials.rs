@@ -101,6 +101,22 @@ impl Store {
             .collect()
     }
 
+    /// Names of the trial sets that start with `prefix`.
+    pub fn trial_sets_with_prefix(&self, prefix: &str) -> Result<Vec<String>, StoreError> {
+        let mut stmt = self.conn().prepare(
+            "SELECT name FROM trial_sets WHERE substr(name, 1, length(?1)) = ?1 ORDER BY name",
+        )?;
+        let rows = stmt.query_map([prefix], |r| r.get::<_, String>(0))?;
+        rows.map(|r| r.map_err(StoreError::from)).collect()
+    }
+
+    /// Deletes a trial set with its trials and gaps (nothing if it does not exist).
+    pub fn delete_trial_set(&self, name: &str) -> Result<(), StoreError> {
+        self.conn()
+            .execute("DELETE FROM trial_sets WHERE name = ?1", [name])?;
+        Ok(())
+    }
+
     /// Records that attempt `index` of a trial set produced no throw, and why.
     pub fn record_trial_gap(
         &self,
@@ -300,6 +316,15 @@ mod tests {
             vec![(3, "unsafe".to_string()), (5, "no plan".to_string())]
         );
         assert!(store.trial_gaps("missing").unwrap().is_empty());
+        // Deleting a set takes its trials and gaps with it.
+        assert_eq!(
+            store.trial_sets_with_prefix("t").unwrap(),
+            vec!["t".to_string()]
+        );
+        assert!(store.trial_sets_with_prefix("u").unwrap().is_empty());
+        store.delete_trial_set("t").unwrap();
+        assert!(store.trials("t").unwrap().is_none());
+        assert!(store.trial_gaps("t").unwrap().is_empty());
         let rows = [
             crate::store::EpochRow {
                 epoch: 1,
