@@ -354,6 +354,8 @@ pub fn evaluate(
                 settings["max_samples"] = json!(args.max_samples);
                 settings["guidance"] =
                     json!(thrower.policy.as_ref().map(|p| p.sampler.guidance_weight));
+                settings["noise_scale"] =
+                    json!(thrower.policy.as_ref().map(|p| p.sampler.noise_scale));
             }
             store
                 .create_or_resume_trials(&set, &settings, n)

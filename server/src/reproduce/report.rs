@@ -142,6 +142,11 @@ pub fn write(out: &Path, results: &Value) -> Result<(), CliError> {
             );
         }
         md.push('\n');
+        for (c, _) in claims.iter().filter(|c| !c.1) {
+            if let Some(w) = why_not(c) {
+                let _ = writeln!(md, "**Why not here:** {w}\n");
+            }
+        }
     }
     if let Some(notes) = results["notes"].as_array() {
         let _ = writeln!(md, "## Notes\n");
@@ -151,6 +156,46 @@ pub fn write(out: &Path, results: &Value) -> Result<(), CliError> {
     }
     let path = out.join("report.md");
     std::fs::write(&path, md).map_err(|e| CliError::new("io", format!("{}: {e}", path.display())))
+}
+
+/// What is known about why a claim of the paper fails in this workbench.
+fn why_not(claim: &str) -> Option<&'static str> {
+    let reasons = [
+        (
+            "sim: residual",
+            "on `sim` the planner's throws miss by a systematic amount (the drag and the arm's \
+             tracking that the planner does not model); if residual correction fails too, the \
+             miss is not systematic for this backend and seed.",
+        ),
+        (
+            "reality: DA-MMP",
+            "DA-MMP is only as good as the flow's fit to the executed trials. With 60 trials in a \
+             64-dimensional latent space the flow needs its whole training budget; a flow trained \
+             for fewer epochs than the paper's 20 000 samples throws that scatter around the \
+             target (sideways by several degrees), so most miss. The same holds on `sim`. \
+             Longer flow training and a lower sampling temperature (`--noise-scale`) help.",
+        ),
+        (
+            "reality: residual",
+            "the `reality` stand-in's gaps are mostly systematic for a given plan (servo gains, \
+             friction, drag, a fixed camera offset) with small random parts (gripper latency, \
+             wind, camera noise), so a second throw corrected by the first one's error improves \
+             on it. On the paper's physical arm the throw-to-throw variation defeated that \
+             correction.",
+        ),
+        (
+            "RBF",
+            "the waypoint layout's reconstructions came out smoother than the RBF ones at some size.",
+        ),
+        (
+            "the latent space",
+            "samples of the raw-parameter flow passed the safety check as often as latent ones.",
+        ),
+    ];
+    reasons
+        .iter()
+        .find(|(prefix, _)| claim.starts_with(prefix))
+        .map(|r| r.1)
 }
 
 /// The sizes, seeds and schedules the numbers come from.
