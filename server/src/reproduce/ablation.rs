@@ -19,12 +19,12 @@ use serde_json::{json, Value};
 use super::stages::Ctx;
 use crate::cli::learn::{self, learn_err, model_dir, store_err, FlowSettings};
 use crate::cli::output::CliError;
-use crate::cli::throw::{load_policy, planner_parts};
+use crate::cli::throw::load_policy;
 use crate::config::Setup;
 use crate::learning::{
     CheckpointDir, FlowObjective, GuidedSampler, Normalizer, SamplerConfig, VelocityNet,
 };
-use crate::planning::with_tail;
+use crate::planning::{with_tail, CollisionConfig, CollisionModel};
 
 /// What the raw flow was trained with (kept beside its weights).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -190,10 +190,10 @@ pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSampl
 /// Scores one flow's samples and returns the paths of the first `keep` valid ones.
 pub fn score(
     setup: &Setup,
+    collision: &CollisionModel,
     samples: &[Vec<f64>],
     keep: usize,
 ) -> Result<(SampleScore, Vec<Path6>), CliError> {
-    let (collision, _) = planner_parts(setup)?;
     let scene = &setup.scene;
     let stride = crate::safety::collision_stride(scene);
     let basis = Basis::default();
@@ -215,7 +215,7 @@ pub fn score(
         match crate::safety::check_trajectory(
             &setup.robot,
             scene,
-            Some(&collision),
+            Some(collision),
             stride,
             Some(vmp.step_count()),
             &motion,
@@ -255,8 +255,10 @@ pub fn run(
 ) -> Result<(Value, Paths), CliError> {
     let s = samples(ctx, model, trials)?;
     let setup = Setup::load_default()?;
-    let (raw, raw_paths) = score(&setup, &s.raw, keep)?;
-    let (latent, latent_paths) = score(&setup, &s.latent, keep)?;
+    let collision = CollisionModel::new(&setup, &CollisionConfig::default())
+        .map_err(|e| CliError::new("config", e.to_string()))?;
+    let (raw, raw_paths) = score(&setup, &collision, &s.raw, keep)?;
+    let (latent, latent_paths) = score(&setup, &collision, &s.latent, keep)?;
     Ok((
         json!({"model": model, "trials": trials, "raw": raw, "latent": latent,
                "samples_file": model_dir(ctx.data, model)

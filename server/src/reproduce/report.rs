@@ -72,6 +72,19 @@ fn paper_t1(backend: &str, method: &str) -> Option<f64> {
         .map(|m| m.1)
 }
 
+/// A method summary's per-seed hits as "k/n, k/n, ...".
+fn per_seed(summary: &Value) -> String {
+    summary["per_seed"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|s| format!("{}/{}", s["successes"], s["targets"]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default()
+}
+
 /// The mean success rate of a method on a backend in `results["table1"]`.
 fn t1_mean(results: &Value, backend: &str, method: &str) -> Option<f64> {
     results["table1"][backend]["methods"][method]["mean_success_rate"].as_f64()
@@ -274,18 +287,10 @@ fn table1(
         let mut row = format!("| {label} |");
         for b in &backends {
             let e = &r["table1"][*b]["methods"][m];
-            let per: Vec<String> = e["per_seed"]
-                .as_array()
-                .map(|a| {
-                    a.iter()
-                        .map(|s| format!("{}/{}", s["successes"], s["targets"]))
-                        .collect()
-                })
-                .unwrap_or_default();
             row += &format!(
                 " {} | {} | {:.1} % |",
                 pct(e["mean_success_rate"].as_f64()),
-                per.join(", "),
+                per_seed(e),
                 paper_t1(b, m).unwrap_or(f64::NAN)
             );
         }
@@ -663,14 +668,6 @@ fn generalization(md: &mut String, r: &Value) {
         if !e.is_object() {
             continue;
         }
-        let per: Vec<String> = e["per_seed"]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .map(|s| format!("{}/{}", s["successes"], s["targets"]))
-                    .collect()
-            })
-            .unwrap_or_default();
         let gaps: u64 = e["per_seed"]
             .as_array()
             .map(|a| a.iter().filter_map(|s| s["no_throw"].as_u64()).sum())
@@ -679,7 +676,7 @@ fn generalization(md: &mut String, r: &Value) {
             md,
             "| {b} | {} | {} | {} m | {gaps} |",
             pct(e["mean_success_rate"].as_f64()),
-            per.join(", "),
+            per_seed(e),
             num(&e["mean_error_m"], 3)
         );
     }

@@ -11,7 +11,7 @@ use serde_json::{json, Value};
 use super::preset::ReproducePreset;
 use crate::cli::evaluate::{self, EvalMethod, EvaluateArgs, SeedResult};
 use crate::cli::execute::{BackendArg, DragArg};
-use crate::cli::learn::{self, learn_err, store_err, TrainAeArgs, TrainFmArgs};
+use crate::cli::learn::{self, store_err, TrainAeArgs, TrainFmArgs};
 use crate::cli::output::CliError;
 use crate::cli::plan::{self, PlanArgs};
 use crate::cli::throw::{self, CollectArgs};
@@ -243,7 +243,6 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
             },
         )?;
     }
-    let _ = learn_err;
     Ok(model)
 }
 
