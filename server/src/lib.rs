@@ -6,8 +6,10 @@
 pub mod api;
 pub mod cli;
 pub mod config;
+pub mod generator;
 pub mod jobs;
 pub mod kinematics;
+pub mod landing_model;
 pub mod learning;
 pub mod motion;
 pub mod planning;

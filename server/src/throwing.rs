@@ -2,8 +2,9 @@
 //! behind `POST /api/throws`.
 //!
 //! Methods:
-//! - `dammp`: sample the model's flow for the target, decode, evaluate; candidates
-//!   that fail the safety check are redrawn (a bounded number of times).
+//! - `dammp`: the model's generator ([`crate::generator`], default choices): sample
+//!   candidates from the flow for the target, decode, turn joint 1 onto the target,
+//!   execute the best-predicted candidate that passes the safety check.
 //! - `planning`: the motion-planning baseline: plan for the target, execute.
 //! - `planning2`: the baseline with two attempts: after a miss, plan a second throw for
 //!   the same target (the planner's next random draws) and execute it.
@@ -25,10 +26,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use crate::cli::throw_support::{
-    backend, load_policy, planner_parts, sample_safe_throw, BackendArg,
+    backend, load_generator, planner_parts, sample_safe_throw, BackendArg,
 };
 use crate::config::Setup;
-use crate::learning::LatentPolicy;
+use crate::generator::{Generator, GeneratorConfig};
 use crate::planning::{with_tail, CollisionModel, PipelineConfig, Planner};
 use crate::simulation::{
     Drag, Execution, ExecutionBackend, ReleaseState, SimBackend, SimStability, ThrowRequest,
@@ -143,7 +144,7 @@ pub struct Thrower {
     kinematic: Box<dyn ExecutionBackend>,
     reality: Box<dyn ExecutionBackend>,
     data_dir: PathBuf,
-    policies: Mutex<HashMap<String, Arc<LatentPolicy>>>,
+    policies: Mutex<HashMap<String, Arc<Generator>>>,
 }
 
 impl Thrower {
@@ -171,8 +172,8 @@ impl Thrower {
         }
     }
 
-    /// The model's policy, loaded once per model and flow.
-    pub fn policy(&self, store: &Store, model: &str) -> Result<Arc<LatentPolicy>, ThrowError> {
+    /// The model's generator (policy and landing model), loaded once per model and flow.
+    pub fn policy(&self, store: &Store, model: &str) -> Result<Arc<Generator>, ThrowError> {
         let flow = store
             .flow(model)
             .map_err(|e| ThrowError::Internal(e.to_string()))?;
@@ -187,8 +188,17 @@ impl Thrower {
         if let Some(p) = self.policies.lock().expect("policy cache").get(&key) {
             return Ok(p.clone());
         }
-        let (policy, _) = load_policy(&self.data_dir, store, model)?;
-        let policy = Arc::new(policy);
+        let config = GeneratorConfig {
+            candidates: MAX_SAMPLES,
+            ..GeneratorConfig::default()
+        };
+        let policy = Arc::new(load_generator(
+            &self.data_dir,
+            store,
+            &self.setup,
+            model,
+            config,
+        )?);
         self.policies
             .lock()
             .expect("policy cache")
@@ -250,6 +260,7 @@ impl Thrower {
         let mut attempts = Vec::new();
         let mut resamples = 0;
         let mut refusals = Vec::new();
+        let mut generated = Value::Null;
         let mut model = None;
         let (request, execution) = match spec.method {
             ThrowMethod::Dammp => {
@@ -261,18 +272,20 @@ impl Thrower {
                         )
                     })?,
                 };
-                let policy = self.policy(&store, &name)?;
+                let generator = self.policy(&store, &name)?;
                 model = Some(name);
                 let s = sample_safe_throw(
                     &self.setup,
                     &self.collision,
-                    &policy,
+                    &generator,
                     spec.target,
-                    MAX_SAMPLES,
                     &mut rng,
                 )?;
-                resamples = s.resamples;
+                resamples = s.refused;
                 refusals = s.refusals;
+                generated = json!({"drawn": s.drawn, "refused": s.refused,
+                    "turn_rad": s.turn_rad, "predicted_landing": s.predicted,
+                    "aim": generator.config.aim, "selection": generator.config.selection});
                 self.run(exec, s.request, spec, spec.target, 0, &mut attempts)?
             }
             ThrowMethod::Planning => {
@@ -307,6 +320,7 @@ impl Thrower {
             "landing_kind": e.landing.kind,
             "max_tracking_error_rad": e.max_tracking_error_rad,
             "refusals": refusals,
+            "generator": generated,
         });
         let id = store
             .insert_throw_trial(&NewThrowTrial {

@@ -205,7 +205,8 @@ pub async fn samples(
             let proj = Projection::from_json(&base["projection"])
                 .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
             let store = Store::open(&data)?;
-            let policy = thrower.policy(&store, &name)?;
+            let generator = thrower.policy(&store, &name)?;
+            let policy = &generator.policy;
             let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));
             let params = policy
                 .sample_params(policy.condition_at(r), n, &mut rng)

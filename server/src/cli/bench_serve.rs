@@ -3,6 +3,13 @@
 //! sends a fixed number of `sim` throw requests (motion planning, drag on, random
 //! targets in 1.5-2.0 m) from that many concurrent clients, then prints throughput and
 //! latency percentiles.
+//!
+//! With `--dammp-targets N` the server instead starts with its bootstrap (the quick
+//! pipeline a fresh user gets), the bench waits for that job to finish, and then throws
+//! DA-MMP (sim, drag on, the server's default generator) at N random targets in
+//! 1.5-2.0 m within +-20 degrees, one at a time after a warm-up throw: it prints the
+//! hit rate, the landing errors and the click-to-landing time (request to stored
+//! result) p50 / p95.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
@@ -28,6 +35,13 @@ pub struct BenchServeArgs {
     /// Seed of the targets.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// DA-MMP throws after the bootstrap pipeline (0: skip; the server then starts
+    /// without bootstrap).
+    #[arg(long, default_value_t = 0)]
+    pub dammp_targets: usize,
+    /// Seconds to wait for the bootstrap pipeline.
+    #[arg(long, default_value_t = 3600)]
+    pub bootstrap_timeout: u64,
 }
 
 /// The server child, killed when dropped; its data directory removed.
@@ -44,7 +58,7 @@ impl Drop for ServerProc {
     }
 }
 
-fn start_server() -> Result<(ServerProc, String), CliError> {
+fn start_server(bootstrap: bool) -> Result<(ServerProc, String), CliError> {
     let io = |e: std::io::Error| CliError::new("io", e.to_string());
     let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(io)?;
@@ -55,7 +69,7 @@ fn start_server() -> Result<(ServerProc, String), CliError> {
             "--addr",
             "127.0.0.1:0",
             "--bootstrap",
-            "off",
+            if bootstrap { "on" } else { "off" },
             "--json",
             "--data",
         ])
@@ -155,6 +169,109 @@ fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
     }
 }
 
+fn agent() -> ureq::Agent {
+    ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .timeout_global(Some(Duration::from_secs(300)))
+        .build()
+        .new_agent()
+}
+
+/// Waits for the bootstrap pipeline job to finish.
+fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, CliError> {
+    let t0 = Instant::now();
+    let agent = agent();
+    let mut last = String::new();
+    loop {
+        let jobs: Value = agent
+            .get(format!("{url}/api/jobs"))
+            .call()
+            .ok()
+            .and_then(|mut r| r.body_mut().read_json().ok())
+            .unwrap_or(Value::Null);
+        let job = jobs["jobs"]
+            .as_array()
+            .and_then(|a| a.iter().find(|j| j["kind"] == "pipeline").cloned());
+        if let Some(job) = job {
+            let status = job["status"].as_str().unwrap_or("");
+            match status {
+                "done" => return Ok(t0.elapsed().as_secs_f64()),
+                "failed" | "cancelled" | "interrupted" => {
+                    return Err(CliError::new(
+                        "bench",
+                        format!("the bootstrap pipeline ended `{status}`: {}", job["error"]),
+                    ))
+                }
+                _ => {}
+            }
+            let msg = format!("{status} {}", job["progress"]);
+            if msg != last && !as_json {
+                eprintln!("bootstrap: {msg}");
+                last = msg;
+            }
+        }
+        if t0.elapsed().as_secs() > timeout_s {
+            return Err(CliError::new(
+                "bench",
+                "the bootstrap pipeline did not finish in time",
+            ));
+        }
+        std::thread::sleep(Duration::from_secs(2));
+    }
+}
+
+/// What the DA-MMP throws scored.
+struct DammpLevel {
+    latencies_ms: Vec<f64>,
+    hits: usize,
+    errors_m: Vec<f64>,
+    failures: usize,
+}
+
+fn dammp_throw(agent: &ureq::Agent, url: &str, i: usize, seed: u64) -> Option<Value> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003) + i as u64);
+    let body = json!({"r": rng.random_range(1.5..2.0),
+        "angle_deg": rng.random_range(-20.0..20.0),
+        "method": "dammp", "backend": "sim", "seed": i});
+    let mut r = agent
+        .post(format!("{url}/api/throws"))
+        .header("content-type", "application/json")
+        .send(body.to_string().as_bytes())
+        .ok()?;
+    if r.status().as_u16() != 201 {
+        return None;
+    }
+    r.body_mut().read_json::<Value>().ok()
+}
+
+fn run_dammp(url: &str, targets: usize, seed: u64) -> DammpLevel {
+    let agent = agent();
+    // Warm-up: the first DA-MMP throw loads the model and fits its landing model.
+    let _ = dammp_throw(&agent, url, usize::MAX / 2, seed);
+    let mut out = DammpLevel {
+        latencies_ms: Vec::new(),
+        hits: 0,
+        errors_m: Vec::new(),
+        failures: 0,
+    };
+    for i in 0..targets {
+        let t = Instant::now();
+        let trial = dammp_throw(&agent, url, i, seed);
+        out.latencies_ms.push(t.elapsed().as_secs_f64() * 1e3);
+        match trial {
+            Some(v) => {
+                out.hits += usize::from(v["success"] == true);
+                if let Some(e) = v["error_m"].as_f64() {
+                    out.errors_m.push(e);
+                }
+            }
+            None => out.failures += 1,
+        }
+    }
+    out.latencies_ms.sort_by(f64::total_cmp);
+    out
+}
+
 pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, CliError> {
     if args.clients.is_empty() || args.clients.iter().any(|&c| c == 0 || c > 64) {
         return Err(CliError::invalid("--clients must list counts in 1..=64"));
@@ -162,13 +279,46 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, CliError> {
     if !(1..=10_000).contains(&args.requests) {
         return Err(CliError::invalid("--requests must be in 1..=10000"));
     }
-    let (_server, url) = start_server()?;
+    if args.dammp_targets > 1000 {
+        return Err(CliError::invalid("--dammp-targets must be in 0..=1000"));
+    }
+    let (_server, url) = start_server(args.dammp_targets > 0)?;
+    let mut dammp = Value::Null;
+    let mut dammp_text = String::new();
+    if args.dammp_targets > 0 {
+        let bootstrap_s = wait_for_pipeline(&url, args.bootstrap_timeout, as_json)?;
+        let d = run_dammp(&url, args.dammp_targets, args.seed);
+        let n = args.dammp_targets;
+        let mut errs = d.errors_m.clone();
+        errs.sort_by(f64::total_cmp);
+        let (p50, p95) = (
+            percentile(&d.latencies_ms, 50.0),
+            percentile(&d.latencies_ms, 95.0),
+        );
+        let median_err = percentile(&errs, 50.0);
+        dammp = json!({"targets": n, "hits": d.hits, "hit_rate": d.hits as f64 / n as f64,
+            "median_error_m": median_err, "failures": d.failures,
+            "click_to_landing_p50_ms": p50, "click_to_landing_p95_ms": p95,
+            "bootstrap_seconds": bootstrap_s});
+        if as_json {
+            print_line(json!({"event": "dammp", "dammp": dammp}));
+        }
+        dammp_text = format!(
+            "DA-MMP after the bootstrap pipeline ({bootstrap_s:.0} s): {}/{n} hits ({:.0} %), \
+             median landing error {:.1} cm, {} failed requests; click-to-landing p50 {p50:.0} ms, \
+             p95 {p95:.0} ms\n",
+            d.hits,
+            100.0 * d.hits as f64 / n as f64,
+            100.0 * median_err,
+            d.failures
+        );
+    }
     // Warm-up: the first throw loads the planner's tables.
     run_level(&url, 1, 2, args.seed.wrapping_add(99));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut rows = Vec::new();
     let mut text = format!(
-        "POST /api/throws (planning, sim, drag on), {} requests per level, {cores} cores\n\
+        "{dammp_text}POST /api/throws (planning, sim, drag on), {} requests per level, {cores} cores\n\
          clients  throws/s   p50 ms   p99 ms   failures\n",
         args.requests
     );
@@ -192,7 +342,8 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, CliError> {
         rows.push(row);
     }
     Ok(Report {
-        json: json!({"cores": cores, "requests_per_level": args.requests, "levels": rows}),
+        json: json!({"cores": cores, "requests_per_level": args.requests, "levels": rows,
+                     "dammp": dammp}),
         text: text.trim_end().to_string(),
     })
 }

@@ -30,7 +30,7 @@ use serde_json::{json, Value};
 use super::execute::{backend, BackendArg, DragArg};
 use super::learn::store_err;
 use super::output::{CliError, Report};
-use super::throw::{load_policy, planner_parts, sample_safe_throw};
+use super::throw::{load_generator, planner_parts, sample_safe_throw, GeneratorArgs};
 use crate::config::Setup;
 use crate::planning::{with_tail, PipelineConfig, Planner};
 use crate::simulation::{SimStability, ThrowRequest};
@@ -106,15 +106,15 @@ pub struct EvaluateArgs {
     pub r_min: f64,
     #[arg(long, default_value_t = 2.0)]
     pub r_max: f64,
-    /// DA-MMP candidates drawn at most per target when samples fail the safety check.
+    /// Targets' angles are uniform in +-this many degrees (0: all on the x axis).
+    #[arg(long, default_value_t = 0.0)]
+    pub angle_max: f64,
+    /// DA-MMP candidates per target (ranked with `--selection predicted`, drawn until
+    /// one is safe with `first`).
     #[arg(long, default_value_t = 16)]
     pub max_samples: usize,
-    /// Override the guidance weight recorded with the flow.
-    #[arg(long)]
-    pub guidance: Option<f64>,
-    /// Override the initial-noise scale recorded with the flow.
-    #[arg(long)]
-    pub noise_scale: Option<f64>,
+    #[command(flatten)]
+    pub generator: GeneratorArgs,
     /// Extra name part of the trial sets (`MODEL.eval.TAG.METHOD.sS`), to keep
     /// evaluations with other settings apart.
     #[arg(long)]
@@ -135,8 +135,61 @@ pub struct SeedResult {
     pub success_rate: f64,
     /// Mean landing error of each target's last executed attempt (None: none executed).
     pub mean_error_m: Option<f64>,
+    /// Median of the same errors.
+    pub median_error_m: Option<f64>,
+    /// Landing errors of the last attempts split along the target's direction: mean
+    /// signed distance error (positive: long) and RMS, and RMS sideways error, m.
+    pub radial_error_mean_m: Option<f64>,
+    pub radial_error_rms_m: Option<f64>,
+    pub lateral_error_rms_m: Option<f64>,
+    /// Learned-generator candidates drawn and refused by the safety check, summed over
+    /// the executed throws (0 for planned throws).
+    pub candidates_drawn: usize,
+    pub candidates_refused: usize,
+    /// Targets and hits inside and outside the distance range the model's training
+    /// trials landed in (None without a trained flow).
+    pub inside_range: Option<RangeSplit>,
+    pub outside_range: Option<RangeSplit>,
     /// Attempts for which the method produced no throw, with the reason.
     pub no_throw: Vec<Value>,
+    /// Landing error of every target's last executed attempt, m.
+    pub last_errors_m: Vec<f64>,
+    /// The same split into (signed distance, sideways) errors, m.
+    pub last_polar_errors_m: Vec<[f64; 2]>,
+}
+
+/// Targets and successes of one part of an evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RangeSplit {
+    pub targets: usize,
+    pub successes: usize,
+}
+
+/// (signed distance error, sideways error) of a landing relative to its target, m.
+pub fn polar_error(landing: [f64; 2], target: [f64; 2]) -> (f64, f64) {
+    let r_t = target[0].hypot(target[1]);
+    let (ux, uy) = if r_t > 0.0 {
+        (target[0] / r_t, target[1] / r_t)
+    } else {
+        (1.0, 0.0)
+    };
+    let (dx, dy) = (landing[0] - target[0], landing[1] - target[1]);
+    (dx * ux + dy * uy, -dx * uy + dy * ux)
+}
+
+/// Median of a non-empty list.
+pub fn median(values: &[f64]) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    Some(if v.len().is_multiple_of(2) {
+        0.5 * (v[m - 1] + v[m])
+    } else {
+        v[m]
+    })
 }
 
 /// Per target (index order), whether any attempt hit and the error of its last executed
@@ -199,6 +252,33 @@ pub fn evaluation_radii(seed: u64, n: usize, r_min: f64, r_max: f64) -> Vec<f64>
     (0..n).map(|_| rng.random_range(r_min..=r_max)).collect()
 }
 
+/// Stream of the targets' angles (far above the attempts' streams 1..=2n).
+const ANGLE_STREAM: u64 = 1 << 40;
+
+/// The targets of seed `seed`: [`evaluation_radii`] at angles uniform in
+/// +-`angle_max_deg` (all 0 when it is 0, so the radii's targets stay as they were).
+pub fn evaluation_targets(
+    seed: u64,
+    n: usize,
+    r_min: f64,
+    r_max: f64,
+    angle_max_deg: f64,
+) -> Vec<[f64; 2]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(ANGLE_STREAM);
+    evaluation_radii(seed, n, r_min, r_max)
+        .into_iter()
+        .map(|r| {
+            let a = if angle_max_deg > 0.0 {
+                rng.random_range(-angle_max_deg..=angle_max_deg)
+            } else {
+                0.0
+            };
+            dammp_shared::task::target_xy(r, a.to_radians())
+        })
+        .collect()
+}
+
 /// The trial set of a method and seed.
 pub fn trial_set_name(model: &str, tag: Option<&str>, method: EvalMethod, seed: u64) -> String {
     match tag {
@@ -211,8 +291,16 @@ struct Thrower<'a> {
     setup: &'a Setup,
     planner: Planner<'a>,
     collision: &'a crate::planning::CollisionModel,
-    policy: Option<crate::learning::LatentPolicy>,
-    max_samples: usize,
+    generator: Option<crate::generator::Generator>,
+}
+
+/// A motion to execute with what produced it.
+struct Thrown {
+    request: ThrowRequest,
+    params: Vec<f64>,
+    drawn: usize,
+    refused: usize,
+    predicted: Option<[f64; 2]>,
 }
 
 impl Thrower<'_> {
@@ -224,18 +312,17 @@ impl Thrower<'_> {
         target: [f64; 2],
         aim: [f64; 2],
         rng: &mut ChaCha8Rng,
-    ) -> Result<Result<(ThrowRequest, Vec<f64>), String>, CliError> {
+    ) -> Result<Result<Thrown, String>, CliError> {
         if dammp {
-            let policy = self.policy.as_ref().expect("loaded for dammp");
-            return match sample_safe_throw(
-                self.setup,
-                self.collision,
-                policy,
-                target,
-                self.max_samples,
-                rng,
-            ) {
-                Ok(s) => Ok(Ok((s.request, s.params))),
+            let generator = self.generator.as_ref().expect("loaded for dammp");
+            return match sample_safe_throw(self.setup, self.collision, generator, target, rng) {
+                Ok(s) => Ok(Ok(Thrown {
+                    request: s.request,
+                    params: s.params,
+                    drawn: s.drawn,
+                    refused: s.refused,
+                    predicted: s.predicted,
+                })),
                 Err(e) if e.kind == "unsafe" => Ok(Err(e.message)),
                 Err(e) => Err(e),
             };
@@ -250,7 +337,13 @@ impl Thrower<'_> {
             release_step: plan.params.step_count(),
             target,
         };
-        Ok(Ok((request, plan.params.to_vec())))
+        Ok(Ok(Thrown {
+            request,
+            params: plan.params.to_vec(),
+            drawn: 0,
+            refused: 0,
+            predicted: None,
+        }))
     }
 }
 
@@ -284,6 +377,9 @@ fn parse_args(args: &EvaluateArgs) -> Result<(Vec<EvalMethod>, Vec<u64>), CliErr
     if args.max_samples == 0 || args.max_samples > 1000 {
         return Err(CliError::invalid("--max-samples must be in 1..=1000"));
     }
+    if !(args.angle_max.is_finite() && (0.0..=90.0).contains(&args.angle_max)) {
+        return Err(CliError::invalid("--angle-max must be in 0..=90 degrees"));
+    }
     Ok((methods, seeds))
 }
 
@@ -306,25 +402,25 @@ pub fn evaluate(
     )
     .map_err(|e| CliError::new("config", e.to_string()))?;
     let mut store = Store::open(data).map_err(store_err)?;
-    let policy = if methods.contains(&EvalMethod::Dammp) {
-        let (mut p, _) = load_policy(data, &store, &args.model)?;
-        if let Some(w) = args.guidance {
-            p.sampler.guidance_weight = w;
-        }
-        if let Some(s) = args.noise_scale {
-            p.sampler.noise_scale = s;
-        }
-        p.sampler.steps().map_err(super::learn::learn_err)?;
-        Some(p)
+    let generator = if methods.contains(&EvalMethod::Dammp) {
+        let mut g = load_generator(
+            data,
+            &store,
+            &setup,
+            &args.model,
+            args.generator.config(args.max_samples),
+        )?;
+        args.generator.apply(&mut g.policy)?;
+        Some(g)
     } else {
         None
     };
+    let landing_range = trials_landing_range(&store, &args.model)?;
     let thrower = Thrower {
         setup: &setup,
         planner,
         collision: &collision,
-        policy,
-        max_samples: args.max_samples,
+        generator,
     };
     let exec = backend(&setup, args.backend)?;
     let drag = super::throw::drag_name(args.drag);
@@ -346,23 +442,27 @@ pub fn evaluate(
             let mut settings = json!({"model": args.model, "method": method.name(), "seed": seed,
                 "backend": exec.name(), "drag": drag, "r_min": args.r_min, "r_max": args.r_max,
                 "attempts": method.attempts()});
+            if args.angle_max > 0.0 {
+                settings["angle_max_deg"] = json!(args.angle_max);
+            }
             if method == EvalMethod::Dammp {
                 // The flow's identity: a retrained flow does not resume old results.
                 let flow = store.flow(&args.model).map_err(store_err)?;
                 settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
                     "config": f.config})));
                 settings["max_samples"] = json!(args.max_samples);
-                settings["guidance"] =
-                    json!(thrower.policy.as_ref().map(|p| p.sampler.guidance_weight));
-                settings["noise_scale"] =
-                    json!(thrower.policy.as_ref().map(|p| p.sampler.noise_scale));
+                let g = thrower.generator.as_ref();
+                settings["guidance"] = json!(g.map(|g| g.policy.sampler.guidance_weight));
+                settings["noise_scale"] = json!(g.map(|g| g.policy.sampler.noise_scale));
+                settings["step_size"] = json!(g.map(|g| g.policy.sampler.step_size));
+                settings["generator"] = json!(g.map(|g| g.config));
             }
             store
                 .create_or_resume_trials(&set, &settings, n)
                 .map_err(store_err)?;
-            let radii = evaluation_radii(seed, n, args.r_min, args.r_max);
-            for (i, &r) in radii.iter().enumerate() {
-                let target = [r, 0.0];
+            let targets = evaluation_targets(seed, n, args.r_min, args.r_max, args.angle_max);
+            let radii: Vec<f64> = targets.iter().map(|t| t[0].hypot(t[1])).collect();
+            for (i, &target) in targets.iter().enumerate() {
                 let stored = store.trials(&set).map_err(store_err)?.unwrap_or_default();
                 let gaps: Vec<usize> = store
                     .trial_gaps(&set)
@@ -383,7 +483,7 @@ pub fn evaluate(
                     };
                     let mut rng = ChaCha8Rng::seed_from_u64(seed);
                     rng.set_stream(1 + (a * n + i) as u64);
-                    let (request, params) =
+                    let thrown =
                         match thrower.throw(method == EvalMethod::Dammp, target, aim, &mut rng)? {
                             Ok(t) => t,
                             Err(why) => {
@@ -396,7 +496,7 @@ pub fn evaluate(
                     let index = a * n + i;
                     let exec_seed = seed.wrapping_mul(1_000_003).wrapping_add(index as u64);
                     let e = exec
-                        .execute(&request, exec_seed, args.drag.into())
+                        .execute(&thrown.request, exec_seed, args.drag.into())
                         .map_err(|e| CliError::new("execution", e.to_string()))?;
                     let trial = StoredTrial {
                         index,
@@ -407,8 +507,11 @@ pub fn evaluate(
                         landing: e.landing.xy,
                         error_m: e.error_m,
                         success: e.success,
-                        steps: request.release_step,
-                        params,
+                        steps: thrown.request.release_step,
+                        params: thrown.params,
+                        drawn: thrown.drawn,
+                        refused: thrown.refused,
+                        predicted: thrown.predicted,
                     };
                     store
                         .insert_trials(&set, std::slice::from_ref(&trial))
@@ -435,26 +538,109 @@ pub fn evaluate(
                     "r": radii[index % n], "reason": reason})
                 })
                 .collect();
-            let outcomes = target_outcomes(&trials, n);
-            let hits = outcomes.iter().filter(|o| o.is_some_and(|o| o.0)).count();
-            let errors: Vec<f64> = outcomes.iter().flatten().map(|o| o.1).collect();
-            results.push(SeedResult {
+            results.push(seed_result(
                 method,
                 seed,
-                trial_set: set,
-                targets: n,
-                successes: hits,
-                executed: trials.len(),
-                second_attempts: trials.iter().filter(|t| t.index >= n).count(),
-                success_rate: hits as f64 / n as f64,
-                mean_error_m: (!errors.is_empty())
-                    .then(|| errors.iter().sum::<f64>() / errors.len() as f64),
+                set,
+                n,
+                &trials,
+                &radii,
+                landing_range,
                 no_throw,
-            });
+            ));
         }
     }
     bar.finish_and_clear();
     Ok(results)
+}
+
+/// The figures of one (method, seed) from its stored trials.
+fn seed_result(
+    method: EvalMethod,
+    seed: u64,
+    trial_set: String,
+    n: usize,
+    trials: &[StoredTrial],
+    radii: &[f64],
+    landing_range: Option<(f64, f64)>,
+    no_throw: Vec<Value>,
+) -> SeedResult {
+    let outcomes = target_outcomes(trials, n);
+    let hits = outcomes.iter().filter(|o| o.is_some_and(|o| o.0)).count();
+    let errors: Vec<f64> = outcomes.iter().flatten().map(|o| o.1).collect();
+    // The last executed attempt per target.
+    let mut last: Vec<Option<&StoredTrial>> = vec![None; n];
+    for t in trials {
+        let i = t.index % n.max(1);
+        if last[i].is_none_or(|p| p.index < t.index) {
+            last[i] = Some(t);
+        }
+    }
+    let polar: Vec<(f64, f64)> = last
+        .iter()
+        .flatten()
+        .map(|t| polar_error(t.landing, t.target))
+        .collect();
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let rms = |v: Vec<f64>| mean(&v.iter().map(|x| x * x).collect::<Vec<_>>()).map(f64::sqrt);
+    let radial: Vec<f64> = polar.iter().map(|p| p.0).collect();
+    let split = |inside: bool| {
+        landing_range.map(|(lo, hi)| {
+            let idx: Vec<usize> = (0..n)
+                .filter(|&i| (lo..=hi).contains(&radii[i]) == inside)
+                .collect();
+            RangeSplit {
+                targets: idx.len(),
+                successes: idx
+                    .iter()
+                    .filter(|&&i| outcomes[i].is_some_and(|o| o.0))
+                    .count(),
+            }
+        })
+    };
+    SeedResult {
+        method,
+        seed,
+        trial_set,
+        targets: n,
+        successes: hits,
+        executed: trials.len(),
+        second_attempts: trials.iter().filter(|t| t.index >= n).count(),
+        success_rate: hits as f64 / n as f64,
+        mean_error_m: mean(&errors),
+        median_error_m: median(&errors),
+        radial_error_mean_m: mean(&radial),
+        radial_error_rms_m: rms(radial.clone()),
+        lateral_error_rms_m: rms(polar.iter().map(|p| p.1).collect()),
+        candidates_drawn: trials.iter().map(|t| t.drawn).sum(),
+        candidates_refused: trials.iter().map(|t| t.refused).sum(),
+        inside_range: split(true),
+        outside_range: split(false),
+        no_throw,
+        last_errors_m: errors,
+        last_polar_errors_m: polar.iter().map(|p| [p.0, p.1]).collect(),
+    }
+}
+
+/// Distances (min, max) the model's flow trials landed at, if it has a flow.
+pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f64)>, CliError> {
+    let Some(flow) = store.flow(model).map_err(store_err)? else {
+        return Ok(None);
+    };
+    let trials = store
+        .trials(&flow.trials)
+        .map_err(store_err)?
+        .unwrap_or_default();
+    let r: Vec<f64> = trials
+        .iter()
+        .map(|t| t.landing[0].hypot(t.landing[1]))
+        .collect();
+    Ok((!r.is_empty()).then(|| {
+        (
+            r.iter().copied().fold(f64::INFINITY, f64::min),
+            r.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    }))
 }
 
 /// The name a backend reports.
@@ -484,16 +670,41 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, Cli
     for method in methods {
         let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
         for r in &of {
+            let cm = |v: Option<f64>| v.map_or("-".into(), |e| format!("{:.1}", 100.0 * e));
             text += &format!(
-                "{:<9} seed {}: {}/{} successes ({:.1} %), mean landing error {} m, {} throws executed{}\n",
+                "{:<9} seed {}: {}/{} successes ({:.1} %), landing error mean {} / median {} cm, \
+                 radial mean {} / rms {} cm, lateral rms {} cm, {} throws executed{}{}{}\n",
                 method.name(),
                 r.seed,
                 r.successes,
                 r.targets,
                 100.0 * r.success_rate,
-                r.mean_error_m.map_or("-".into(), |e| format!("{e:.3}")),
+                cm(r.mean_error_m),
+                cm(r.median_error_m),
+                cm(r.radial_error_mean_m),
+                cm(r.radial_error_rms_m),
+                cm(r.lateral_error_rms_m),
                 r.executed,
-                if r.no_throw.is_empty() { String::new() } else { format!(", {} attempts without a throw", r.no_throw.len()) }
+                if r.candidates_drawn > 0 {
+                    format!(
+                        ", {} candidates drawn, {} refused",
+                        r.candidates_drawn, r.candidates_refused
+                    )
+                } else {
+                    String::new()
+                },
+                match (r.inside_range, r.outside_range) {
+                    (Some(i), Some(o)) if o.targets > 0 => format!(
+                        ", inside the trials' landings {}/{}, outside {}/{}",
+                        i.successes, i.targets, o.successes, o.targets
+                    ),
+                    _ => String::new(),
+                },
+                if r.no_throw.is_empty() {
+                    String::new()
+                } else {
+                    format!(", {} attempts without a throw", r.no_throw.len())
+                }
             );
             rows.push(serde_json::to_value(r).expect("plain data"));
         }
@@ -530,6 +741,7 @@ mod tests {
             success,
             steps: 200,
             params: vec![],
+            ..Default::default()
         }
     }
 
@@ -596,5 +808,64 @@ mod tests {
             trial_set_name("m", None, EvalMethod::Planning2, 1),
             "m.eval.planning2.s1"
         );
+    }
+
+    #[test]
+    fn landing_errors_split_along_and_across_the_target_direction() {
+        // Target at 45 degrees, landing 0.1 m long and 0.05 m to the left.
+        let t = [1.0f64.sqrt(), 1.0f64.sqrt()];
+        let u = [t[0] / t[0].hypot(t[1]), t[1] / t[0].hypot(t[1])];
+        let l = [
+            t[0] + 0.1 * u[0] - 0.05 * u[1],
+            t[1] + 0.1 * u[1] + 0.05 * u[0],
+        ];
+        let (radial, lateral) = polar_error(l, t);
+        assert!((radial - 0.1).abs() < 1e-12 && (lateral - 0.05).abs() < 1e-12);
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&[]), None);
+    }
+
+    #[test]
+    fn seed_figures_use_each_targets_last_attempt_and_the_trials_range() {
+        let n = 2;
+        let mut first = trial(0, false, 0.2);
+        first.landing = [1.6, 0.0];
+        first.target = [1.8, 0.0];
+        let mut second = trial(n, true, 0.01);
+        second.landing = [1.8, 0.01];
+        second.target = [1.8, 0.0];
+        let mut other = trial(1, true, 0.02);
+        other.landing = [1.22, 0.0];
+        other.target = [1.2, 0.0];
+        other.drawn = 16;
+        other.refused = 2;
+        let trials = [first, second, other];
+        let r = seed_result(
+            EvalMethod::Residual,
+            1,
+            "s".into(),
+            n,
+            &trials,
+            &[1.8, 1.2],
+            Some((1.4, 2.0)),
+            vec![],
+        );
+        assert_eq!(r.successes, 2);
+        assert_eq!(r.last_errors_m, vec![0.01, 0.02]);
+        let radial = r.radial_error_mean_m.unwrap();
+        assert!((radial - 0.01).abs() < 1e-12, "{radial}");
+        assert!((r.lateral_error_rms_m.unwrap() - (0.01f64.powi(2) / 2.0).sqrt()).abs() < 1e-12);
+        assert_eq!((r.candidates_drawn, r.candidates_refused), (16, 2));
+        assert_eq!(r.inside_range.unwrap().targets, 1);
+        assert_eq!(r.outside_range.unwrap().successes, 1);
+        // Angles of the targets stay 0 unless asked for, and the radii do not move.
+        let plain = evaluation_targets(3, 5, 1.5, 2.0, 0.0);
+        let turned = evaluation_targets(3, 5, 1.5, 2.0, 20.0);
+        for (a, b) in plain.iter().zip(&turned) {
+            assert_eq!(a[1], 0.0);
+            assert!((a[0] - b[0].hypot(b[1])).abs() < 1e-12);
+            assert!(b[1].atan2(b[0]).abs() <= 20f64.to_radians() + 1e-12);
+        }
     }
 }

@@ -80,6 +80,7 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, CliError> {
         success: is_success(landing, throw.target, setup.scene.success_radius_m()),
         steps: throw.steps,
         params: throw.params.clone(),
+        ..Default::default()
     };
     store.insert_trials(&args.trials, std::slice::from_ref(&trial))?;
     Ok(Report {

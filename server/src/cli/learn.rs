@@ -86,11 +86,27 @@ impl AeSettings {
                     patience: decay_patience,
                     min_lr: 1e-6,
                 }),
+                fill_batch: false,
+                cosine_final_fraction: None,
             },
             val_fraction: 0.1,
             parameterization: Parameterization::Vmp,
         }
     }
+}
+
+/// How landing conditions are scaled before the flow sees them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConditionScale {
+    /// One scale for x and y (the larger spread): distances keep their proportions.
+    Isotropic,
+    /// x and y each standardised on its own spread.
+    PerAxis,
+}
+
+fn per_axis() -> ConditionScale {
+    ConditionScale::PerAxis
 }
 
 /// Flow settings of a preset.
@@ -99,6 +115,9 @@ pub struct FlowSettings {
     pub flow: FlowConfig,
     pub training: TrainConfig,
     pub sampler: SamplerConfig,
+    /// Flows stored before this setting existed scaled per axis.
+    #[serde(default = "per_axis")]
+    pub condition_scale: ConditionScale,
 }
 
 impl FlowSettings {
@@ -124,8 +143,11 @@ impl FlowSettings {
                 checkpoint_every: 100,
                 seed,
                 lr_decay: None,
+                fill_batch: false,
+                cosine_final_fraction: None,
             },
             sampler: SamplerConfig::default(),
+            condition_scale: ConditionScale::Isotropic,
         }
     }
 }
@@ -195,6 +217,15 @@ pub struct TrainFmArgs {
     pub max_epochs: Option<usize>,
     #[arg(long)]
     pub stop_after: Option<usize>,
+    /// Scale of the landing conditions (isotropic, or per axis as before).
+    #[arg(long, value_enum)]
+    pub condition_scale: Option<ConditionScale>,
+    /// Fill each step's batch to the batch size by repeating the trials (true/false).
+    #[arg(long)]
+    pub fill_batch: Option<bool>,
+    /// Cosine learning-rate schedule down to this fraction of the initial rate.
+    #[arg(long)]
+    pub cosine_final: Option<f64>,
 }
 
 pub(crate) fn store_err(e: StoreError) -> CliError {
@@ -488,11 +519,24 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     if let Some(n) = args.max_epochs {
         settings.training.max_epochs = n;
     }
+    if let Some(c) = args.condition_scale {
+        settings.condition_scale = c;
+    }
+    if let Some(f) = args.fill_batch {
+        settings.training.fill_batch = f;
+    }
+    if let Some(f) = args.cosine_final {
+        settings.training.cosine_final_fraction = Some(f);
+    }
     let params: Vec<Vec<f64>> = trials.iter().map(|t| t.params.clone()).collect();
     let landings: Vec<Vec<f64>> = trials.iter().map(|t| t.landing.to_vec()).collect();
     let latents = encode_latents(&ae, &p_norm, &params).map_err(learn_err)?;
     let z_norm = Normalizer::fit(&latents).map_err(learn_err)?;
-    let c_norm = Normalizer::fit(&landings).map_err(learn_err)?;
+    let c_norm = match settings.condition_scale {
+        ConditionScale::Isotropic => Normalizer::fit_isotropic(&landings),
+        ConditionScale::PerAxis => Normalizer::fit(&landings),
+    }
+    .map_err(learn_err)?;
     let (_, resumed) = store
         .create_or_resume_flow(&FlowRecord {
             model: args.model.clone(),

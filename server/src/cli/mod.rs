@@ -23,7 +23,7 @@ pub(crate) mod throw;
 pub(crate) mod throw_support {
     pub(crate) use super::execute::{backend, BackendArg};
     pub(crate) use super::learn::load_autoencoder;
-    pub(crate) use super::throw::{load_policy, planner_parts, sample_safe_throw};
+    pub(crate) use super::throw::{load_generator, planner_parts, sample_safe_throw};
 }
 
 use std::io::Write;

@@ -5,17 +5,23 @@
 //! throw i of a dataset, and executed with backend seed `seed * 1_000_003 + i`, so a
 //! set is reproducible and an interrupted collection resumes with the missing indices.
 //!
-//! DA-MMP throws draw candidates from the flow one at a time in sampling order; the
-//! first whose decoded trajectory (plus the settle-and-brake tail) passes the safety
-//! check is executed. The selection uses nothing from the execution backend.
-//! Off-axis targets (angle alpha) are thrown by conditioning on the target rotated onto
-//! the x axis and adding alpha to joint 1 at every step (the scene's symmetry about the
-//! base axis, brief "World frame").
+//! `--r-min/--r-max` of `collect` is the range the trials' *landings* must cover (the
+//! range targets will be asked for). The first [`PILOT_TRIALS`] trials aim uniformly
+//! inside it; they measure the backend's distance ratio k = landing / aim (air drag and
+//! tracking make throws land short), and every later trial aims uniformly in
+//! [(r_min - m) / k, (r_max + m) / k] with m = [`COVER_MARGIN_M`], so that targets at
+//! the ends of the range are interpolation for the flow. Every trial executes exactly
+//! the motion its stored parameters describe (the VMP evaluated at the control rate plus
+//! the settle-and-brake tail), so the flow learns labels of the motion it will emit.
+//!
+//! DA-MMP throws come from [`crate::generator`]: candidates from the flow, a joint-1
+//! turn onto the target, a selection, the safety check. The choices are selectable
+//! (`--aim`, `--selection`); the paper's generator is `--aim condition --selection
+//! first`.
 
 use std::path::Path;
 
 use clap::Args;
-use dammp_shared::vmp::{Basis, VmpParams};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -25,12 +31,21 @@ use super::execute::{backend, BackendArg, DragArg};
 use super::learn::{learn_err, load_autoencoder, model_dir, store_err, FlowSettings};
 use super::output::{CliError, Report};
 use crate::config::Setup;
+use crate::generator::{
+    Aim, GeneratedThrow, Generator, GeneratorConfig, GeneratorError, Selection,
+};
+use crate::landing_model::LandingModel;
 use crate::learning::{LatentPolicy, Normalizer, VelocityNet};
 use crate::planning::{
     with_tail, CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
 };
 use crate::simulation::{Drag, Execution, SimBackend, SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
+
+/// Trials of a collection that aim inside the landing range and measure the ratio.
+pub const PILOT_TRIALS: usize = 10;
+/// How far past each end of the range later trials aim to land, m.
+pub const COVER_MARGIN_M: f64 = 0.05;
 
 #[derive(Debug, Args)]
 pub struct CollectArgs {
@@ -44,8 +59,10 @@ pub struct CollectArgs {
     pub drag: DragArg,
     #[arg(long, default_value_t = 60)]
     pub n: usize,
+    /// Nearest landing distance the trials must cover, m.
     #[arg(long, default_value_t = 1.5)]
     pub r_min: f64,
+    /// Farthest landing distance the trials must cover, m.
     #[arg(long, default_value_t = 2.0)]
     pub r_max: f64,
     #[arg(long, default_value_t = 0)]
@@ -79,15 +96,60 @@ pub struct ThrowArgs {
     pub drag: DragArg,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Candidates drawn at most when samples violate the safety check.
+    /// Candidates drawn (ranked with `--selection predicted`, drawn until one is safe
+    /// with `first`).
     #[arg(long, default_value_t = 16)]
     pub max_samples: usize,
+    #[command(flatten)]
+    pub generator: GeneratorArgs,
+}
+
+/// The generator's choices and sampler overrides on the command line.
+#[derive(Debug, Clone, Args)]
+pub struct GeneratorArgs {
+    /// Joint-1 turn: per candidate onto its predicted landing azimuth (`release`), or
+    /// by the target's angle from the conditioned azimuth (`condition`, the paper).
+    #[arg(long, value_enum, default_value = "release")]
+    pub aim: Aim,
+    /// Which candidate is executed: the one whose predicted landing is closest to the
+    /// target (`predicted`), or the first safe sample (`first`, the paper).
+    #[arg(long, value_enum, default_value = "predicted")]
+    pub selection: Selection,
     /// Override the guidance weight recorded with the flow.
     #[arg(long)]
     pub guidance: Option<f64>,
     /// Override the midpoint step recorded with the flow.
     #[arg(long)]
     pub step_size: Option<f64>,
+    /// Override the initial-noise scale recorded with the flow.
+    #[arg(long)]
+    pub noise_scale: Option<f64>,
+}
+
+impl GeneratorArgs {
+    /// The generator configuration with `candidates` draws.
+    pub fn config(&self, candidates: usize) -> GeneratorConfig {
+        GeneratorConfig {
+            aim: self.aim,
+            selection: self.selection,
+            candidates,
+        }
+    }
+
+    /// Applies the sampler overrides to a loaded policy, checking them.
+    pub fn apply(&self, policy: &mut LatentPolicy) -> Result<(), CliError> {
+        if let Some(w) = self.guidance {
+            policy.sampler.guidance_weight = w;
+        }
+        if let Some(h) = self.step_size {
+            policy.sampler.step_size = h;
+        }
+        if let Some(s) = self.noise_scale {
+            policy.sampler.noise_scale = s;
+        }
+        policy.sampler.steps().map_err(learn_err)?;
+        Ok(())
+    }
 }
 
 pub(crate) fn drag_name(d: DragArg) -> &'static str {
@@ -123,7 +185,10 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
     let exec = backend(&setup, args.backend)?;
     let mut store = Store::open(data).map_err(store_err)?;
     let settings = json!({"backend": exec.name(), "drag": drag_name(args.drag), "seed": args.seed,
-                          "r_min": args.r_min, "r_max": args.r_max, "pipeline": config});
+                          "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
+                          "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,
+                                  "margin_m": COVER_MARGIN_M},
+                          "executes": "vmp"});
     store
         .create_or_resume_trials(&args.trials, &settings, args.n)
         .map_err(store_err)?;
@@ -139,14 +204,31 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
     );
     let mut successes = 0usize;
     for &i in &todo {
-        let plan = planner
-            .plan(args.seed, i as u64, &range)
-            .map_err(|e| CliError::new("planning", e.to_string()))?;
-        let request = ThrowRequest {
-            trajectory: with_tail(&plan.trajectory, &setup.scene),
-            release_step: plan.params.step_count(),
-            target: plan.state.target_xy,
+        let aim = if i < PILOT_TRIALS {
+            range
+        } else {
+            let pilots = store
+                .trials(&args.trials)
+                .map_err(store_err)?
+                .unwrap_or_default();
+            aim_range(&pilots, args.r_min, args.r_max)?
         };
+        let plan = planner
+            .plan(args.seed, i as u64, &aim)
+            .map_err(|e| CliError::new("planning", e.to_string()))?;
+        // Execute the stored parameters' own motion (the VMP fit), not the plan it
+        // was fitted to: the trial's label then belongs to its parameters exactly.
+        let (request, _) =
+            crate::motion::request_from_params(&setup, &plan.params, plan.state.target_xy);
+        crate::safety::check_trajectory(
+            &setup.robot,
+            &setup.scene,
+            Some(&collision),
+            crate::safety::collision_stride(&setup.scene),
+            Some(request.release_step),
+            &request.trajectory,
+        )
+        .map_err(|v| CliError::new("unsafe_trajectory", format!("trial {i}: {v}")))?;
         let seed = args.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
         let e = exec
             .execute(&request, seed, args.drag.into())
@@ -166,6 +248,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
                     success: e.success,
                     steps: plan.params.step_count(),
                     params: plan.params.to_vec(),
+                    ..Default::default()
                 }],
             )
             .map_err(store_err)?;
@@ -185,13 +268,18 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         .unwrap_or_default();
     let hits = all.iter().filter(|t| t.success).count();
     let mean_err = all.iter().map(|t| t.error_m).sum::<f64>() / all.len().max(1) as f64;
+    let cov = coverage(&all, args.r_min, args.r_max);
     Ok(Report {
         text: format!(
-            "trial set {}: {} trials on {} (drag {}), {} added; {} successes, mean landing error {:.3} m",
-            args.trials, all.len(), exec.name(), drag_name(args.drag), todo.len(), hits, mean_err
+            "trial set {}: {} trials on {} (drag {}), {} added; {} successes, mean landing error {:.3} m; \
+             landings {:.3}-{:.3} m cover {:.0} % of {}-{} m (largest gap {:.3} m)",
+            args.trials, all.len(), exec.name(), drag_name(args.drag), todo.len(), hits, mean_err,
+            cov.landing_min_m, cov.landing_max_m, 100.0 * cov.covered_fraction, args.r_min, args.r_max,
+            cov.largest_gap_m
         ),
         json: json!({"event": "done", "trials": args.trials, "stored": all.len(), "added": todo.len(),
-                     "successes": hits, "mean_error_m": mean_err, "backend": exec.name()}),
+                     "successes": hits, "mean_error_m": mean_err, "backend": exec.name(),
+                     "coverage": cov}),
     })
 }
 
@@ -234,80 +322,108 @@ pub fn load_policy(
     Ok((policy, settings))
 }
 
-/// The outcome of a DA-MMP throw before execution.
-pub struct SampledThrow {
-    pub request: ThrowRequest,
-    /// The accepted candidate's 193 decoded VMP parameters.
-    pub params: Vec<f64>,
-    /// Candidates refused by the safety check before the accepted one.
-    pub resamples: usize,
-    pub refusals: Vec<String>,
+/// A model's generator: its policy, the landing model fitted on the flow's trials, and
+/// the choices `config`.
+pub fn load_generator(
+    data: &Path,
+    store: &Store,
+    setup: &Setup,
+    model: &str,
+    config: GeneratorConfig,
+) -> Result<Generator, CliError> {
+    let (policy, _) = load_policy(data, store, model)?;
+    let landing = match store.flow(model).map_err(store_err)? {
+        Some(flow) => {
+            let trials = store
+                .trials(&flow.trials)
+                .map_err(store_err)?
+                .unwrap_or_default();
+            let pairs: Vec<(Vec<f64>, [f64; 2])> =
+                trials.into_iter().map(|t| (t.params, t.landing)).collect();
+            LandingModel::fit(setup, &pairs).map_err(|e| e.to_string())
+        }
+        None => Err("no flow".to_string()),
+    };
+    Ok(Generator {
+        policy,
+        landing,
+        config,
+    })
 }
 
-/// Samples candidates for the target until one passes the safety check.
+/// Draws a safe DA-MMP motion for `target` ([`Generator::generate`]).
 pub fn sample_safe_throw(
     setup: &Setup,
     collision: &CollisionModel,
-    policy: &LatentPolicy,
+    generator: &Generator,
     target: [f64; 2],
-    max_samples: usize,
     rng: &mut ChaCha8Rng,
-) -> Result<SampledThrow, CliError> {
-    let (r, angle) = (target[0].hypot(target[1]), target[1].atan2(target[0]));
-    let basis = Basis::default();
-    let scene = &setup.scene;
-    let stride = crate::safety::collision_stride(scene);
-    let mut refusals = Vec::new();
-    // Condition where the training landings lie, then turn joint 1 onto the target.
-    let turn = angle - policy.landing_azimuth();
-    for k in 0..max_samples {
-        let p = policy
-            .sample_params(policy.condition_at(r), 1, rng)
-            .map_err(learn_err)?
-            .remove(0);
-        let params = match VmpParams::from_slice(&p) {
-            Ok(v) => v,
-            Err(e) => {
-                refusals.push(format!("decoded parameters: {e}"));
-                continue;
-            }
-        };
-        let mut traj = params.evaluate(&basis, scene.control.rate_hz);
-        for q in traj.q.iter_mut() {
-            q[0] += turn;
-        }
-        let motion = with_tail(&traj, scene);
-        let release = params.step_count();
-        match crate::safety::check_trajectory(
-            &setup.robot,
-            scene,
-            Some(collision),
-            stride,
-            Some(release),
-            &motion,
-        ) {
-            Ok(()) => {
-                return Ok(SampledThrow {
-                    request: ThrowRequest {
-                        trajectory: motion,
-                        release_step: release,
-                        target,
-                    },
-                    params: params.to_vec(),
-                    resamples: k,
-                    refusals,
-                })
-            }
-            Err(v) => refusals.push(v.to_string()),
-        }
+) -> Result<GeneratedThrow, CliError> {
+    generator
+        .generate(setup, collision, target, rng)
+        .map_err(|e| match e {
+            GeneratorError::Unsafe { .. } => CliError::new("unsafe", e.to_string()),
+            GeneratorError::NoLandingModel(_) => CliError::invalid(e.to_string()),
+            GeneratorError::Learning(l) => learn_err(l),
+        })
+}
+
+/// Where the trials after the pilot aim: the landing range stretched by the pilots'
+/// mean landing/aim distance ratio, with [`COVER_MARGIN_M`] past each end.
+pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<TargetRange, CliError> {
+    let ratios: Vec<f64> = pilots
+        .iter()
+        .filter(|t| t.index < PILOT_TRIALS)
+        .map(|t| t.landing[0].hypot(t.landing[1]) / t.target[0].hypot(t.target[1]))
+        .filter(|k| k.is_finite() && *k > 0.2 && *k < 5.0)
+        .collect();
+    let k = if ratios.is_empty() {
+        1.0
+    } else {
+        ratios.iter().sum::<f64>() / ratios.len() as f64
+    };
+    let lo = ((r_min - COVER_MARGIN_M) / k).max(0.3);
+    let hi = ((r_max + COVER_MARGIN_M) / k).clamp(lo, 5.0);
+    TargetRange::new(lo, hi, 0.0).map_err(|e| CliError::invalid(e.to_string()))
+}
+
+/// How well a trial set's landing distances cover [r_min, r_max].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Coverage {
+    pub landing_min_m: f64,
+    pub landing_max_m: f64,
+    /// Share of [r_min, r_max] between the nearest and the farthest landing.
+    pub covered_fraction: f64,
+    /// Largest distance interval inside [r_min, r_max] holding no landing, m.
+    pub largest_gap_m: f64,
+}
+
+/// [`Coverage`] of `trials` over [r_min, r_max].
+pub fn coverage(trials: &[StoredTrial], r_min: f64, r_max: f64) -> Coverage {
+    let mut r: Vec<f64> = trials
+        .iter()
+        .map(|t| t.landing[0].hypot(t.landing[1]))
+        .collect();
+    r.sort_by(f64::total_cmp);
+    let (lo, hi) = (
+        r.first().copied().unwrap_or(f64::NAN),
+        r.last().copied().unwrap_or(f64::NAN),
+    );
+    let span = (hi.min(r_max) - lo.max(r_min)).max(0.0);
+    let mut edges = vec![r_min];
+    edges.extend(r.iter().copied().filter(|v| (r_min..=r_max).contains(v)));
+    edges.push(r_max);
+    let gap = edges.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    Coverage {
+        landing_min_m: lo,
+        landing_max_m: hi,
+        covered_fraction: if r_max > r_min {
+            span / (r_max - r_min)
+        } else {
+            1.0
+        },
+        largest_gap_m: gap,
     }
-    Err(CliError::new(
-        "unsafe",
-        format!(
-            "all {max_samples} sampled throws violated the safety check; last: {}",
-            refusals.last().cloned().unwrap_or_default()
-        ),
-    ))
 }
 
 fn execution_json(
@@ -351,24 +467,17 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
                 .as_deref()
                 .ok_or_else(|| CliError::invalid("--method dammp needs --model"))?;
             let store = Store::open(data).map_err(store_err)?;
-            let (mut policy, _) = load_policy(data, &store, model)?;
-            if let Some(w) = args.guidance {
-                policy.sampler.guidance_weight = w;
-            }
-            if let Some(h) = args.step_size {
-                policy.sampler.step_size = h;
-            }
-            policy.sampler.steps().map_err(learn_err)?;
-            let s = sample_safe_throw(
+            let mut generator = load_generator(
+                data,
+                &store,
                 &setup,
-                &collision,
-                &policy,
-                target,
-                args.max_samples,
-                &mut rng,
+                model,
+                args.generator.config(args.max_samples),
             )?;
+            args.generator.apply(&mut generator.policy)?;
+            let s = sample_safe_throw(&setup, &collision, &generator, target, &mut rng)?;
             refusals = s.refusals;
-            (s.request, s.resamples, "dammp")
+            (s.request, s.refused, "dammp")
         }
         Method::Planning => {
             let stability = SimStability { backend: &sim };
@@ -404,4 +513,52 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
         ),
         json,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(index: usize, aim_r: f64, landing_r: f64) -> StoredTrial {
+        StoredTrial {
+            index,
+            target: [aim_r, 0.0],
+            landing: [landing_r, 0.0],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn later_trials_aim_past_the_measured_shortfall() {
+        // Pilots land 5 % short: aims stretch by 1/0.95 beyond the margins.
+        let pilots: Vec<StoredTrial> = (0..PILOT_TRIALS)
+            .map(|i| {
+                let aim = 1.5 + 0.05 * i as f64;
+                trial(i, aim, 0.95 * aim)
+            })
+            .collect();
+        let r = aim_range(&pilots, 1.5, 2.0).unwrap();
+        assert!((r.r_min_m - (1.5 - COVER_MARGIN_M) / 0.95).abs() < 1e-12);
+        assert!((r.r_max_m - (2.0 + COVER_MARGIN_M) / 0.95).abs() < 1e-12);
+        // Trials after the pilot do not change the ratio; without pilots it is 1.
+        let mut more = pilots.clone();
+        more.push(trial(PILOT_TRIALS, 2.0, 1.0));
+        assert_eq!(aim_range(&more, 1.5, 2.0).unwrap(), r);
+        let plain = aim_range(&[], 1.5, 2.0).unwrap();
+        assert!((plain.r_min_m - 1.45).abs() < 1e-12 && (plain.r_max_m - 2.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coverage_reports_the_span_and_the_largest_hole() {
+        let t: Vec<StoredTrial> = [1.4, 1.6, 1.65, 1.9]
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| trial(i, r, r))
+            .collect();
+        let c = coverage(&t, 1.5, 2.0);
+        assert_eq!((c.landing_min_m, c.landing_max_m), (1.4, 1.9));
+        assert!((c.covered_fraction - 0.8).abs() < 1e-12, "{c:?}");
+        // Holes: 1.5-1.6, 1.6-1.65, 1.65-1.9 (the largest), 1.9-2.0.
+        assert!((c.largest_gap_m - 0.25).abs() < 1e-12, "{c:?}");
+    }
 }

@@ -53,13 +53,21 @@ impl Default for FlowConfig {
 /// How samples are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SamplerConfig {
-    /// Midpoint step in flow time; the paper uses 0.001 (1000 steps).
+    /// Midpoint step in flow time. Default 0.05 (20 steps): with the default generator
+    /// 1000, 100, 50, 20 and 10 steps gave the same success (90/90 targets, median
+    /// landing error 0.6-0.8 cm; the report's settings list the measurement). The
+    /// paper's 0.001 (1000 steps) stays selectable (`--step-size 0.001`).
     pub step_size: f64,
     /// Guidance weight w in v_null + w (v_cond - v_null); 1 is unguided conditional
-    /// sampling. Default 1.5: mild guidance (the paper gives no figure).
+    /// sampling (the paper gives no figure). Default 1: on the quick pipeline's flow
+    /// (90 targets, 20 steps) w = 1 / 1.5 gave 100 % / 100 % hits with the default
+    /// generator (median error 0.4 / 0.8 cm at noise scale 0.5) and 76.7 % / 65.6 % with
+    /// the paper's generator.
     pub guidance_weight: f64,
     /// Scale of the initial noise z0 ~ N(0, s² I); 1 samples the learned distribution,
-    /// smaller values concentrate samples near its centre (a temperature).
+    /// smaller values concentrate samples near its centre (a temperature). Default 0.5:
+    /// at w = 1 the paper's generator hit 76.7 % at 0.5 against 36.7 % at 1, the default
+    /// generator 100 % at both (median error 0.4 against 0.8-1.0 cm).
     #[serde(default = "unit")]
     pub noise_scale: f64,
 }
@@ -71,9 +79,9 @@ fn unit() -> f64 {
 impl Default for SamplerConfig {
     fn default() -> Self {
         Self {
-            step_size: 0.001,
-            guidance_weight: 1.5,
-            noise_scale: 1.0,
+            step_size: 0.05,
+            guidance_weight: 1.0,
+            noise_scale: 0.5,
         }
     }
 }

@@ -21,6 +21,17 @@ impl Normalizer {
     /// Spread below which a feature counts as constant.
     pub const MIN_STD: f64 = 1e-9;
 
+    /// Per-feature means with one common scale, the largest feature's standard
+    /// deviation: distances keep their proportions (used for landing conditions, whose
+    /// sideways spread is a small fraction of the distance spread, so a per-axis scale
+    /// would stretch it many times over).
+    pub fn fit_isotropic(rows: &[Vec<f64>]) -> Result<Self, LearningError> {
+        let mut n = Self::fit(rows)?;
+        let s = n.std.iter().copied().fold(0.0, f64::max);
+        n.std.iter_mut().for_each(|v| *v = s);
+        Ok(n)
+    }
+
     /// Population mean and standard deviation of `rows` (all of one width).
     pub fn fit(rows: &[Vec<f64>]) -> Result<Self, LearningError> {
         let width = rows.first().map(Vec::len).ok_or(LearningError::EmptyData)?;

@@ -48,6 +48,8 @@ fn quick_train(lr: f64, epochs: usize, batch: usize) -> TrainConfig {
         checkpoint_every: 1000,
         seed: 3,
         lr_decay: None,
+        fill_batch: false,
+        cosine_final_fraction: None,
     }
 }
 

@@ -114,6 +114,8 @@ fn the_rate_halves_after_each_stall_of_patience_epochs_and_survives_resume() {
             patience: 3,
             min_lr: 0.02,
         }),
+        fill_batch: false,
+        cosine_final_fraction: None,
     };
     let dir = tempfile::Builder::new().prefix("decay").tempdir().unwrap();
     let dir = CheckpointDir(dir.path().to_path_buf());

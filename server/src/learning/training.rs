@@ -42,6 +42,15 @@ pub struct TrainConfig {
     /// Learning-rate reduction when the held-out loss stalls (None: constant rate).
     #[serde(default)]
     pub lr_decay: Option<PlateauDecay>,
+    /// With fewer rows than `batch_size`, fill each epoch's single batch to
+    /// `batch_size` rows by repeating further shuffles of the rows (each repeat draws
+    /// its own noise), instead of stepping on a batch of all rows once.
+    #[serde(default)]
+    pub fill_batch: bool,
+    /// Cosine learning-rate schedule over `max_epochs`, from the initial rate down to
+    /// this fraction of it (None: no schedule).
+    #[serde(default)]
+    pub cosine_final_fraction: Option<f64>,
 }
 
 /// Multiplies the learning rate by `factor` after `patience` epochs without a better
@@ -250,6 +259,13 @@ fn validate(config: &TrainConfig, rows: usize) -> Result<(), LearningError> {
             "batch size, checkpoint interval and epochs must be positive".into(),
         ));
     }
+    if let Some(f) = config.cosine_final_fraction {
+        if !(f.is_finite() && (0.0..=1.0).contains(&f)) || config.lr_decay.is_some() {
+            return Err(LearningError::Setting(format!(
+                "cosine final fraction {f} must be in [0, 1] and excludes plateau decay"
+            )));
+        }
+    }
     if let Some(d) = config.lr_decay {
         if !(d.factor > 0.0 && d.factor < 1.0 && d.patience > 0 && d.min_lr >= 0.0) {
             return Err(LearningError::Setting(format!(
@@ -268,6 +284,18 @@ fn validate(config: &TrainConfig, rows: usize) -> Result<(), LearningError> {
     Ok(())
 }
 
+/// The cosine schedule's rate at `epoch` (1-based) of `max_epochs`: `lr0` at the first
+/// epoch, `lr0 * final_fraction` at the last.
+pub fn cosine_lr(lr0: f64, final_fraction: f64, epoch: usize, max_epochs: usize) -> f64 {
+    let progress = if max_epochs > 1 {
+        (epoch.saturating_sub(1)) as f64 / (max_epochs - 1) as f64
+    } else {
+        1.0
+    };
+    let floor = lr0 * final_fraction;
+    floor + 0.5 * (lr0 - floor) * (1.0 + (std::f64::consts::PI * progress.min(1.0)).cos())
+}
+
 fn run_epoch(
     objective: &dyn Objective,
     config: &TrainConfig,
@@ -276,8 +304,20 @@ fn run_epoch(
 ) -> Result<EpochRecord, LearningError> {
     let t0 = Instant::now();
     let mut rng = epoch_rng(config.seed, epoch);
-    let mut order: Vec<usize> = (0..objective.rows()).collect();
+    let rows = objective.rows();
+    let mut order: Vec<usize> = (0..rows).collect();
     order.shuffle(&mut rng);
+    if config.fill_batch && rows < config.batch_size {
+        while order.len() < config.batch_size {
+            let mut more: Vec<usize> = (0..rows).collect();
+            more.shuffle(&mut rng);
+            order.extend(more);
+        }
+        order.truncate(config.batch_size);
+    }
+    if let Some(f) = config.cosine_final_fraction {
+        adam.config.lr = cosine_lr(config.adam.lr, f, epoch, config.max_epochs);
+    }
     let (mut sum, mut batches) = (0.0, 0usize);
     for batch in order.chunks(config.batch_size) {
         let loss = objective.batch_loss(batch, &mut rng)?;

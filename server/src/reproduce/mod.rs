@@ -24,7 +24,7 @@ use serde_json::{json, Value};
 pub use preset::ReproducePreset;
 use stages::{Ctx, Evaluation};
 
-use crate::cli::evaluate::{EvalMethod, SeedResult};
+use crate::cli::evaluate::{self, EvalMethod, SeedResult};
 use crate::cli::learn::store_err;
 use crate::cli::output::CliError;
 use crate::learning::Parameterization;
@@ -122,15 +122,46 @@ fn hardware() -> Value {
     json!({"cores": cores, "description": format!("{model}, {cores} cores, no GPU used")})
 }
 
-/// Summary of (method, seed) results: per seed and the mean.
+/// Tag of the evaluations of DA-MMP with the paper's generator.
+pub const PAPER_GENERATOR_TAG: &str = "paper-generator";
+/// Key of that method in Table I's results.
+pub const DAMMP_PAPER_KEY: &str = "dammp_paper";
+
+/// Summary of (method, seed) results: per seed, the mean success, and the landing
+/// errors of every target's last attempt pooled over the seeds.
 fn method_summary(results: &[SeedResult], method: EvalMethod) -> Value {
     let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
     let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len().max(1) as f64;
     let errs: Vec<f64> = of.iter().filter_map(|r| r.mean_error_m).collect();
     let err = (!errs.is_empty()).then(|| errs.iter().sum::<f64>() / errs.len() as f64);
+    let pooled: Vec<f64> = of
+        .iter()
+        .flat_map(|r| r.last_errors_m.iter().copied())
+        .collect();
+    let polar: Vec<[f64; 2]> = of
+        .iter()
+        .flat_map(|r| r.last_polar_errors_m.iter().copied())
+        .collect();
+    let k = polar.len().max(1) as f64;
+    let sum = |f: &dyn Fn(&[f64; 2]) -> f64| polar.iter().map(f).sum::<f64>() / k;
+    let split = |f: &dyn Fn(&SeedResult) -> Option<evaluate::RangeSplit>| {
+        let parts: Vec<evaluate::RangeSplit> = of.iter().filter_map(|r| f(r)).collect();
+        (!parts.is_empty()).then(|| {
+            json!({"targets": parts.iter().map(|p| p.targets).sum::<usize>(),
+                   "successes": parts.iter().map(|p| p.successes).sum::<usize>()})
+        })
+    };
     json!({
         "mean_success_rate": mean,
         "mean_error_m": err,
+        "median_error_m": evaluate::median(&pooled),
+        "radial_error_mean_m": (!polar.is_empty()).then(|| sum(&|p| p[0])),
+        "radial_error_rms_m": (!polar.is_empty()).then(|| sum(&|p| p[0] * p[0]).sqrt()),
+        "lateral_error_rms_m": (!polar.is_empty()).then(|| sum(&|p| p[1] * p[1]).sqrt()),
+        "candidates_drawn": of.iter().map(|r| r.candidates_drawn).sum::<usize>(),
+        "candidates_refused": of.iter().map(|r| r.candidates_refused).sum::<usize>(),
+        "inside_range": split(&|r| r.inside_range),
+        "outside_range": split(&|r| r.outside_range),
         "per_seed": of.iter().map(|r| json!({
             "seed": r.seed, "trial_set": r.trial_set, "successes": r.successes,
             "targets": r.targets, "success_rate": r.success_rate, "executed": r.executed,
@@ -154,12 +185,27 @@ fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
                 seeds: &p.seeds,
                 r: (1.5, 2.0),
                 tag: None,
+                paper_generator: false,
+            },
+        )?;
+        let paper = stages::evaluate(
+            ctx,
+            &Evaluation {
+                model: &model,
+                backend,
+                methods: &[EvalMethod::Dammp],
+                targets: p.targets,
+                seeds: &p.seeds,
+                r: (1.5, 2.0),
+                tag: Some(PAPER_GENERATOR_TAG),
+                paper_generator: true,
             },
         )?;
         let mut methods = json!({});
         for m in EvalMethod::ALL {
             methods[m.name()] = method_summary(&results, m);
         }
+        methods[DAMMP_PAPER_KEY] = method_summary(&paper, EvalMethod::Dammp);
         out[backend] = json!({"model": model, "trials": p.trials(backend), "drag": "on",
                               "targets_per_seed": p.targets, "seeds": p.seeds, "methods": methods});
     }
@@ -242,6 +288,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
                 seeds: &[1],
                 r: (1.8, 1.8),
                 tag: Some("scatter"),
+                paper_generator: false,
             },
         )?;
         let set = &results[0].trial_set;
@@ -286,6 +333,7 @@ fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
                 seeds: &p.seeds,
                 r: (1.2, 1.2),
                 tag: Some("r1.2"),
+                paper_generator: false,
             },
         )?;
         let mut s = method_summary(&results, EvalMethod::Dammp);
@@ -304,6 +352,13 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
             .to_string(),
         "Table II / III held-out throws are planned with another seed; the autoencoders never \
          saw them. The DA-MMP flows use a copy of one autoencoder per backend."
+            .to_string(),
+        "DA-MMP samples its flow with 20 midpoint steps (step 0.05), guidance weight 1 and \
+         initial-noise scale 0.5 by default. On the quick pipeline's flow (`sim`, 3 seeds x 30 \
+         targets within +-20 degrees) 1000, 100, 50, 20 and 10 steps all hit 90/90 targets with \
+         median landing errors of 0.6-0.8 cm, so the default takes 20; the paper's step 0.001 \
+         stays selectable (`--step-size 0.001`). The row `DA-MMP, the paper's generator` \
+         samples with the paper's step and executes the first safe sample."
             .to_string(),
     ];
     if p.name == "paper" {

@@ -45,11 +45,12 @@ pub const PAPER_TABLE3: [(usize, f64, f64); 3] = [
     (90_000, 296.3, 555.9),
 ];
 
-const METHOD_LABELS: [(&str, &str); 4] = [
+const METHOD_LABELS: [(&str, &str); 5] = [
     ("planning", "Motion planning (1 attempt)"),
     ("planning2", "Motion planning (2 attempts)"),
     ("residual", "Residual correction"),
     ("dammp", "DA-MMP"),
+    ("dammp_paper", "DA-MMP, the paper's generator"),
 ];
 
 fn plot_err(e: plots::PlotError) -> CliError {
@@ -65,6 +66,12 @@ fn num(v: &Value, digits: usize) -> String {
 }
 
 fn paper_t1(backend: &str, method: &str) -> Option<f64> {
+    // The paper's figure is for its own generator; both DA-MMP rows show it.
+    let method = if method == "dammp_paper" {
+        "dammp"
+    } else {
+        method
+    };
     PAPER_TABLE1
         .iter()
         .find(|b| b.0 == backend)
@@ -182,11 +189,9 @@ fn why_not(claim: &str) -> Option<&'static str> {
         ),
         (
             "reality: DA-MMP",
-            "DA-MMP is only as good as the flow's fit to the executed trials. With 60 trials in a \
-             64-dimensional latent space the flow needs its whole training budget; a flow trained \
-             for fewer epochs than the paper's 20 000 samples throws that scatter around the \
-             target (sideways by several degrees), so most miss. The same holds on `sim`. \
-             Longer flow training and a lower sampling temperature (`--noise-scale`) help.",
+            "DA-MMP can only be as good as what it learned from its 60 executed trials: if the \
+             `reality` backend's gap is not a function of the motion that the trials show, the \
+             landing model that ranks the candidates mispredicts, and the chosen throw misses.",
         ),
         (
             "reality: residual",
@@ -284,6 +289,12 @@ fn table1(
     }
     let _ = writeln!(md, "{head}\n{rule}");
     for (m, label) in METHOD_LABELS {
+        if backends
+            .iter()
+            .all(|b| !r["table1"][*b]["methods"][m].is_object())
+        {
+            continue;
+        }
         let mut row = format!("| {label} |");
         for b in &backends {
             let e = &r["table1"][*b]["methods"][m];
@@ -323,10 +334,16 @@ fn table1(
                 .collect(),
         );
     }
-    let cats: Vec<String> = ["planning ×1", "planning ×2", "residual", "DA-MMP"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let cats: Vec<String> = [
+        "planning ×1",
+        "planning ×2",
+        "residual",
+        "DA-MMP",
+        "DA-MMP (paper gen.)",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     plots::bar_chart(
         &fig.join("table1"),
         "Table I: success rate",
@@ -338,6 +355,7 @@ fn table1(
     )
     .map_err(plot_err)?;
     let _ = writeln!(md, "\n![Table I](figures/table1.png)\n");
+    landing_errors(md, r, &backends);
     let get = |b: &str, m: &str| t1_mean(r, b, m);
     if let (Some(res), Some(pl)) = (get("sim", "residual"), get("sim", "planning")) {
         claims.push((
@@ -374,6 +392,62 @@ fn table1(
         ));
     }
     Ok(())
+}
+
+/// Centimetres with one decimal, or a dash.
+fn cm(v: &Value) -> String {
+    v.as_f64()
+        .map_or("–".into(), |x| format!("{:.1}", 100.0 * x))
+}
+
+/// Table I's landing errors per method (every target's last attempt, pooled over seeds).
+fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
+    let _ = writeln!(
+        md,
+        "Landing errors of Table I (each target's last attempt, all seeds pooled; radial: \
+         signed distance error, positive long; lateral: sideways):\n\n\
+         | backend | method | mean error (cm) | median (cm) | radial mean / RMS (cm) | lateral RMS (cm) | DA-MMP candidates drawn / refused | hits inside / outside the trials' landing range |\n\
+         |---|---|---|---|---|---|---|---|"
+    );
+    for b in backends {
+        for (m, label) in METHOD_LABELS {
+            let e = &r["table1"][*b]["methods"][m];
+            if !e.is_object() {
+                continue;
+            }
+            let range = |k: &str| {
+                let v = &e[k];
+                if v.is_object() {
+                    format!("{}/{}", v["successes"], v["targets"])
+                } else {
+                    "–".into()
+                }
+            };
+            let cands = if m.starts_with("dammp") {
+                format!("{} / {}", e["candidates_drawn"], e["candidates_refused"])
+            } else {
+                "–".into()
+            };
+            let _ = writeln!(
+                md,
+                "| {b} | {label} | {} | {} | {} / {} | {} | {cands} | {} / {} |",
+                cm(&e["mean_error_m"]),
+                cm(&e["median_error_m"]),
+                cm(&e["radial_error_mean_m"]),
+                cm(&e["radial_error_rms_m"]),
+                cm(&e["lateral_error_rms_m"]),
+                range("inside_range"),
+                range("outside_range"),
+            );
+        }
+    }
+    md.push_str(
+        "\nDA-MMP's generator (`dammp throw --aim release --selection predicted`, the default) \
+         turns joint 1 per candidate onto its predicted landing azimuth and executes, of 16 \
+         candidates, the safe one whose predicted landing (a forward model fitted on the flow's \
+         executed trials) is closest to the target; the paper's generator (`--aim condition \
+         --selection first`) executes the first safe sample, turned by the target's angle.\n\n",
+    );
 }
 
 fn table2(md: &mut String, r: &Value, fig: &Path) -> Result<(), CliError> {

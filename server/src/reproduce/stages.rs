@@ -240,6 +240,9 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
                 noise_scale: SamplerConfig::default().noise_scale,
                 max_epochs: p.flow_epochs,
                 stop_after: None,
+                condition_scale: None,
+                fill_batch: None,
+                cosine_final: None,
             },
         )?;
     }
@@ -255,6 +258,9 @@ pub struct Evaluation<'a> {
     pub seeds: &'a [u64],
     pub r: (f64, f64),
     pub tag: Option<&'a str>,
+    /// DA-MMP with the paper's generator (condition-azimuth turn, first safe sample)
+    /// instead of the default one.
+    pub paper_generator: bool,
 }
 
 /// Runs an evaluation; announces a step only when some trial set is incomplete.
@@ -306,9 +312,24 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliErr
                 .join(","),
             r_min: e.r.0,
             r_max: e.r.1,
+            angle_max: 0.0,
             max_samples: ctx.preset.max_samples,
-            guidance: None,
-            noise_scale: None,
+            generator: crate::cli::throw::GeneratorArgs {
+                aim: if e.paper_generator {
+                    crate::generator::Aim::Condition
+                } else {
+                    crate::generator::Aim::Release
+                },
+                selection: if e.paper_generator {
+                    crate::generator::Selection::First
+                } else {
+                    crate::generator::Selection::Predicted
+                },
+                guidance: None,
+                // The paper's generator samples with the paper's step.
+                step_size: e.paper_generator.then_some(0.001),
+                noise_scale: None,
+            },
             tag: e.tag.map(str::to_string),
         },
     )

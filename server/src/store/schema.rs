@@ -134,6 +134,12 @@ const MIGRATIONS: &[&str] = &[
         reason TEXT NOT NULL,
         PRIMARY KEY (trial_set, idx)
     );",
+    // 4: per trial, the generator's candidates (drawn, refused by the safety check) and
+    // the landing its landing model predicted, when a learned generator threw.
+    "ALTER TABLE trials ADD COLUMN drawn INTEGER NOT NULL DEFAULT 0;
+    ALTER TABLE trials ADD COLUMN refused INTEGER NOT NULL DEFAULT 0;
+    ALTER TABLE trials ADD COLUMN predicted_x REAL;
+    ALTER TABLE trials ADD COLUMN predicted_y REAL;",
 ];
 
 /// Brings the schema up to date. Safe when several processes open a new database at

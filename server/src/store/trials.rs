@@ -20,7 +20,7 @@ pub struct TrialSetInfo {
 }
 
 /// One executed throw.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct StoredTrial {
     pub index: usize,
     pub backend: String,
@@ -36,6 +36,12 @@ pub struct StoredTrial {
     pub steps: usize,
     /// The executed throw's 193 VMP parameters.
     pub params: Vec<f64>,
+    /// Candidates a learned generator drew for this throw (0 for planned throws).
+    pub drawn: usize,
+    /// Candidates it refused (safety check, undecodable) before the executed one.
+    pub refused: usize,
+    /// The landing its landing model predicted (world x, y, m), if it used one.
+    pub predicted: Option<[f64; 2]>,
 }
 
 impl Store {
@@ -148,8 +154,10 @@ impl Store {
         {
             let mut stmt = tx.prepare_cached(
                 "INSERT INTO trials (trial_set, idx, backend, seed, drag, target_x, target_y,
-                                     landing_x, landing_y, error_m, success, steps, params)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+                                     landing_x, landing_y, error_m, success, steps, params,
+                                     drawn, refused, predicted_x, predicted_y)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15,
+                         ?16, ?17)",
             )?;
             for t in trials {
                 stmt.execute(params![
@@ -166,6 +174,10 @@ impl Store {
                     t.success,
                     t.steps as i64,
                     encode_f64s(&t.params),
+                    t.drawn as i64,
+                    t.refused as i64,
+                    t.predicted.map(|p| p[0]),
+                    t.predicted.map(|p| p[1]),
                 ])?;
             }
         }
@@ -180,7 +192,7 @@ impl Store {
         }
         let mut stmt = self.conn().prepare(
             "SELECT idx, backend, seed, drag, target_x, target_y, landing_x, landing_y,
-                    error_m, success, steps, params
+                    error_m, success, steps, params, drawn, refused, predicted_x, predicted_y
              FROM trials WHERE trial_set = ?1 ORDER BY idx",
         )?;
         let rows = stmt.query_map([name], |r| {
@@ -203,11 +215,18 @@ impl Store {
                     r.get::<_, i64>(10)?,
                     r.get::<_, Vec<u8>>(11)?,
                 ),
+                (
+                    r.get::<_, i64>(12)?,
+                    r.get::<_, i64>(13)?,
+                    r.get::<_, Option<f64>>(14)?,
+                    r.get::<_, Option<f64>>(15)?,
+                ),
             ))
         })?;
         let mut out = Vec::new();
         for row in rows {
-            let ((idx, backend, seed, drag), f, (success, steps, params)) = row?;
+            let ((idx, backend, seed, drag), f, (success, steps, params), (drawn, refused, px, py)) =
+                row?;
             out.push(StoredTrial {
                 index: idx as usize,
                 backend,
@@ -219,6 +238,9 @@ impl Store {
                 success,
                 steps: steps as usize,
                 params: decode_f64s(&params)?,
+                drawn: drawn as usize,
+                refused: refused as usize,
+                predicted: px.zip(py).map(|(x, y)| [x, y]),
             });
         }
         Ok(Some(out))
@@ -241,6 +263,9 @@ mod tests {
             success: true,
             steps: 210,
             params: (0..193).map(|i| i as f64 * 0.5 - 1.0 / 3.0).collect(),
+            drawn: index + 1,
+            refused: index,
+            predicted: (index == 1).then_some([1.79, 0.01]),
         }
     }
 

@@ -1,0 +1,278 @@
+//! The DA-MMP generator (brief step 12): a target -> a sampled, decoded, checked motion.
+//!
+//! Candidates come from the flow conditioned on the target's distance on the training
+//! landings' mean azimuth ([`LatentPolicy::condition_at`]); each is decoded to its 193
+//! VMP parameters and evaluated at the control rate. Off-axis targets are reached by
+//! turning joint 1, which rotates the whole throw about the base axis. Two choices
+//! make up the generator, each selectable so the paper's method stays reproducible:
+//!
+//! - [`Aim`]: how far joint 1 turns. `condition` (the paper's use of the symmetry): by
+//!   the angle between the target and the conditioned azimuth, assuming every sample
+//!   lands on its condition's azimuth. `release`: per candidate, by the angle between
+//!   the target and the candidate's own predicted landing azimuth (its planned release
+//!   state through FK and the Jacobian, the drag-free flight, and the trials' executed
+//!   offset: [`crate::landing_model`]).
+//! - [`Selection`]: which candidate is executed. `first` (the paper): the first sample
+//!   that passes the safety check. `predicted`: all candidates are drawn in one
+//!   batched integration, ranked by the distance of their predicted landing from the
+//!   target, and the best-ranked one that passes the safety check is executed.
+//!
+//! Nothing here reads the execution backend: the landing model is fitted on the
+//! trials' stored parameters and measured landings only.
+
+use dammp_shared::vmp::{Basis, VmpParams};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::config::Setup;
+use crate::landing_model::{ballistic, wrap_angle, LandingModel};
+use crate::learning::{LatentPolicy, LearningError};
+use crate::planning::{with_tail, CollisionModel};
+use crate::simulation::ThrowRequest;
+
+/// How joint 1 is turned onto the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Aim {
+    /// By the angle between the target and the conditioned azimuth (the paper).
+    Condition,
+    /// Per candidate, onto its predicted landing azimuth.
+    Release,
+}
+
+/// Which candidate is executed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Selection {
+    /// The first sample that passes the safety check (the paper).
+    First,
+    /// The safe sample whose predicted landing is closest to the target.
+    Predicted,
+}
+
+/// The generator's choices.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GeneratorConfig {
+    pub aim: Aim,
+    pub selection: Selection,
+    /// Candidates drawn at most (`first`), or drawn and ranked (`predicted`).
+    pub candidates: usize,
+}
+
+impl Default for GeneratorConfig {
+    /// The improved generator: per-candidate aim, predicted-landing selection among 16.
+    fn default() -> Self {
+        Self {
+            aim: Aim::Release,
+            selection: Selection::Predicted,
+            candidates: 16,
+        }
+    }
+}
+
+impl GeneratorConfig {
+    /// The paper's generator: condition-azimuth turn, first safe sample.
+    pub fn paper(candidates: usize) -> Self {
+        Self {
+            aim: Aim::Condition,
+            selection: Selection::First,
+            candidates,
+        }
+    }
+
+    /// Whether the configuration needs a landing model.
+    pub fn needs_landing_model(&self) -> bool {
+        self.aim == Aim::Release || self.selection == Selection::Predicted
+    }
+}
+
+/// Why no motion came out.
+#[derive(Debug, thiserror::Error)]
+pub enum GeneratorError {
+    #[error("all {drawn} sampled throws violated the safety check; last: {last}")]
+    Unsafe { drawn: usize, last: String },
+    #[error("the flow's trials give no landing model: {0}")]
+    NoLandingModel(String),
+    #[error(transparent)]
+    Learning(#[from] LearningError),
+}
+
+/// The accepted candidate.
+#[derive(Debug, Clone)]
+pub struct GeneratedThrow {
+    pub request: ThrowRequest,
+    /// The candidate's 193 decoded VMP parameters (before the joint-1 turn).
+    pub params: Vec<f64>,
+    /// Candidates drawn from the flow.
+    pub drawn: usize,
+    /// Candidates refused (safety check or undecodable) before the accepted one.
+    pub refused: usize,
+    /// The refusals' reasons, in order.
+    pub refusals: Vec<String>,
+    /// Joint-1 turn applied, rad.
+    pub turn_rad: f64,
+    /// The landing model's prediction for the executed motion (world x, y), if used.
+    pub predicted: Option<[f64; 2]>,
+}
+
+/// A loaded policy with its landing model and choices.
+pub struct Generator {
+    pub policy: LatentPolicy,
+    pub landing: Result<LandingModel, String>,
+    pub config: GeneratorConfig,
+}
+
+struct Candidate {
+    params: VmpParams,
+    turn_rad: f64,
+    predicted: Option<[f64; 2]>,
+    score: f64,
+}
+
+impl Generator {
+    /// A motion for a landing at `target` (world x, y, m).
+    pub fn generate(
+        &self,
+        setup: &Setup,
+        collision: &CollisionModel,
+        target: [f64; 2],
+        rng: &mut ChaCha8Rng,
+    ) -> Result<GeneratedThrow, GeneratorError> {
+        let landing = if self.config.needs_landing_model() {
+            Some(
+                self.landing
+                    .as_ref()
+                    .map_err(|e| GeneratorError::NoLandingModel(e.clone()))?,
+            )
+        } else {
+            None
+        };
+        let r = target[0].hypot(target[1]);
+        let cond = self.policy.condition_at(r);
+        let n = self.config.candidates.max(1);
+        let mut refusals = Vec::new();
+        let mut drawn = 0;
+        let mut ranked = Vec::new();
+        match self.config.selection {
+            Selection::First => {
+                for _ in 0..n {
+                    let p = self.policy.sample_params(cond, 1, rng)?.remove(0);
+                    drawn += 1;
+                    match self.candidate(setup, landing, &p, target) {
+                        Ok(c) => match self.check(setup, collision, &c, target) {
+                            Ok(request) => {
+                                return Ok(accepted(c, request, drawn, refusals));
+                            }
+                            Err(why) => refusals.push(why),
+                        },
+                        Err(why) => refusals.push(why),
+                    }
+                }
+            }
+            Selection::Predicted => {
+                for p in self.policy.sample_params(cond, n, rng)? {
+                    drawn += 1;
+                    match self.candidate(setup, landing, &p, target) {
+                        Ok(c) => ranked.push(c),
+                        Err(why) => refusals.push(why),
+                    }
+                }
+                ranked.sort_by(|a, b| a.score.total_cmp(&b.score));
+                for c in ranked {
+                    match self.check(setup, collision, &c, target) {
+                        Ok(request) => return Ok(accepted(c, request, drawn, refusals)),
+                        Err(why) => refusals.push(why),
+                    }
+                }
+            }
+        }
+        Err(GeneratorError::Unsafe {
+            drawn,
+            last: refusals.last().cloned().unwrap_or_default(),
+        })
+    }
+
+    /// Decodes one sample, turns it and predicts its landing.
+    fn candidate(
+        &self,
+        setup: &Setup,
+        landing: Option<&LandingModel>,
+        p: &[f64],
+        target: [f64; 2],
+    ) -> Result<Candidate, String> {
+        let params = VmpParams::from_slice(p).map_err(|e| format!("decoded parameters: {e}"))?;
+        let angle = target[1].atan2(target[0]);
+        let prediction = match landing {
+            Some(m) => {
+                let b = ballistic(setup, &params)
+                    .ok_or("the release never comes down through the peg-top plane")?;
+                Some(m.predict(&b))
+            }
+            None => None,
+        };
+        let turn_rad = match (self.config.aim, prediction) {
+            (Aim::Release, Some(pred)) => wrap_angle(angle - pred.azimuth_rad),
+            _ => angle - self.policy.landing_azimuth(),
+        };
+        let predicted = prediction.map(|pred| {
+            let phi = pred.azimuth_rad + turn_rad;
+            [pred.r_m * phi.cos(), pred.r_m * phi.sin()]
+        });
+        let score = predicted.map_or(0.0, |xy| dammp_shared::task::landing_error(xy, target));
+        Ok(Candidate {
+            params,
+            turn_rad,
+            predicted,
+            score,
+        })
+    }
+
+    /// The candidate's motion (turned, with the settle-and-brake tail) if it passes the
+    /// safety check.
+    fn check(
+        &self,
+        setup: &Setup,
+        collision: &CollisionModel,
+        c: &Candidate,
+        target: [f64; 2],
+    ) -> Result<ThrowRequest, String> {
+        let scene = &setup.scene;
+        let mut traj = c.params.evaluate(&Basis::default(), scene.control.rate_hz);
+        for q in traj.q.iter_mut() {
+            q[0] += c.turn_rad;
+        }
+        let motion = with_tail(&traj, scene);
+        let release = c.params.step_count();
+        crate::safety::check_trajectory(
+            &setup.robot,
+            scene,
+            Some(collision),
+            crate::safety::collision_stride(scene),
+            Some(release),
+            &motion,
+        )
+        .map_err(|v| v.to_string())?;
+        Ok(ThrowRequest {
+            trajectory: motion,
+            release_step: release,
+            target,
+        })
+    }
+}
+
+fn accepted(
+    c: Candidate,
+    request: ThrowRequest,
+    drawn: usize,
+    refusals: Vec<String>,
+) -> GeneratedThrow {
+    GeneratedThrow {
+        request,
+        params: c.params.to_vec(),
+        drawn,
+        refused: refusals.len(),
+        refusals,
+        turn_rad: c.turn_rad,
+        predicted: c.predicted,
+    }
+}

@@ -1,0 +1,323 @@
+//! A forward model of executed landings, fitted on the executed trials a flow learns
+//! from: throw parameters -> where the ring will land on the execution backend.
+//!
+//! The physical part is exact and cheap: the planned release state of the ring (FK and
+//! the Jacobian at step L through the fixed grasp) and its drag-free ballistic crossing
+//! of the peg-top plane, in polar form (distance `r_b`, azimuth `phi_b` about the base
+//! axis). What the plan does not know (air drag, tracking lag, the release's contact
+//! gap) is learned from the trials as two small least-squares fits:
+//!
+//! - distance: `r = b0 + b1 r_b + b2 r_b^2 + b3 (z_release - z_mean)`,
+//! - azimuth offset: `phi - phi_b = c0 + c1 r_b` (the executed-minus-planned azimuth,
+//!   nearly constant over a set of trials).
+//!
+//! The generator uses it twice (`crate::generator`): to turn joint 1 per candidate so
+//! that its predicted landing lies on the target's azimuth (rotating joint 1 rotates the
+//! whole throw about the base axis), and to choose among sampled candidates the one
+//! whose predicted distance is closest to the target's. The fit reads nothing of the
+//! backend but the trials' measured landings. Leave-one-out residuals give the
+//! model's own error figures.
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+use dammp_shared::vmp::VmpParams;
+
+use crate::config::Setup;
+use crate::simulation::ring_state_in_grasp;
+
+/// Why a landing model could not be fitted.
+#[derive(Debug, thiserror::Error)]
+pub enum LandingModelError {
+    #[error("a landing model needs at least {need} trials with a ballistic release, got {got}")]
+    TooFewTrials { need: usize, got: usize },
+    #[error("trial {index}: {reason}")]
+    BadTrial { index: usize, reason: String },
+}
+
+/// The drag-free flight of a planned release, in polar form about the base axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ballistic {
+    /// Distance of the peg-top crossing from the base axis, m.
+    pub r_m: f64,
+    /// Azimuth of the crossing, rad.
+    pub azimuth_rad: f64,
+    /// Height of the ring centre at release, m.
+    pub release_height_m: f64,
+}
+
+/// The drag-free crossing of the peg-top plane by the ring released at the end of
+/// `params` (None if the ring never comes down through that plane).
+pub fn ballistic(setup: &Setup, params: &VmpParams) -> Option<Ballistic> {
+    let ring = ring_state_in_grasp(
+        &setup.robot,
+        &setup.scene,
+        &params.q_release,
+        &params.qd_release,
+    );
+    let [x, y] = dammp_shared::task::ballistic_crossing(
+        ring.position,
+        ring.velocity,
+        setup.scene.peg.height_m,
+        setup.scene.world.gravity_m_per_s2,
+    )?;
+    Some(Ballistic {
+        r_m: x.hypot(y),
+        azimuth_rad: y.atan2(x),
+        release_height_m: ring.position.z,
+    })
+}
+
+/// A predicted landing in polar form.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PredictedLanding {
+    pub r_m: f64,
+    pub azimuth_rad: f64,
+}
+
+/// How well the model predicts the trials it was fitted on (leave-one-out).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LandingModelFit {
+    pub trials: usize,
+    /// RMS of the leave-one-out distance residuals, m.
+    pub loo_radial_rms_m: f64,
+    /// RMS of the leave-one-out sideways residuals (azimuth error times distance), m.
+    pub loo_lateral_rms_m: f64,
+    /// RMS of the drag-free prediction's distance error, m (what the fit corrects).
+    pub ballistic_radial_rms_m: f64,
+    /// Mean executed-minus-planned azimuth, rad.
+    pub mean_azimuth_offset_rad: f64,
+    /// Distances the trials landed at, m (min, max).
+    pub landing_range_m: (f64, f64),
+}
+
+/// The fitted model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LandingModel {
+    radial: Vec<f64>,
+    azimuth: Vec<f64>,
+    z_mean_m: f64,
+    pub fit: LandingModelFit,
+}
+
+/// Features of the distance fit (four with enough trials, else two).
+fn radial_features(b: &Ballistic, z_mean: f64, width: usize) -> Vec<f64> {
+    let all = [1.0, b.r_m, b.r_m * b.r_m, b.release_height_m - z_mean];
+    all[..width].to_vec()
+}
+
+fn azimuth_features(b: &Ballistic, width: usize) -> Vec<f64> {
+    [1.0, b.r_m][..width].to_vec()
+}
+
+/// Least squares with a tiny ridge (keeps nearly collinear features solvable).
+fn least_squares(rows: &[Vec<f64>], y: &[f64]) -> Vec<f64> {
+    let (n, k) = (rows.len(), rows[0].len());
+    let a = DMatrix::from_fn(n, k, |i, j| rows[i][j]);
+    let b = DVector::from_column_slice(y);
+    let mut ata = a.transpose() * &a;
+    let scale = ata.diagonal().max().max(1e-12);
+    for j in 0..k {
+        ata[(j, j)] += 1e-10 * scale;
+    }
+    let atb = a.transpose() * b;
+    ata.lu()
+        .solve(&atb)
+        .map(|x| x.iter().copied().collect())
+        .unwrap_or_else(|| vec![0.0; k])
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Wraps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let w = a.rem_euclid(t);
+    if w > std::f64::consts::PI {
+        w - t
+    } else {
+        w
+    }
+}
+
+impl LandingModel {
+    /// Fewest trials a fit accepts.
+    pub const MIN_TRIALS: usize = 3;
+
+    /// Fits the model on trials given as (parameters, measured landing (x, y)).
+    /// Trials whose release never comes down through the peg-top plane are skipped.
+    pub fn fit(setup: &Setup, trials: &[(Vec<f64>, [f64; 2])]) -> Result<Self, LandingModelError> {
+        let mut points = Vec::new();
+        for (index, (p, landing)) in trials.iter().enumerate() {
+            let params = VmpParams::from_slice(p).map_err(|e| LandingModelError::BadTrial {
+                index,
+                reason: e.to_string(),
+            })?;
+            if let Some(b) = ballistic(setup, &params) {
+                points.push((b, *landing));
+            }
+        }
+        Self::fit_points(&points)
+    }
+
+    /// [`Self::fit`] on precomputed drag-free flights and measured landings.
+    pub fn fit_points(points: &[(Ballistic, [f64; 2])]) -> Result<Self, LandingModelError> {
+        let n = points.len();
+        if n < Self::MIN_TRIALS {
+            return Err(LandingModelError::TooFewTrials {
+                need: Self::MIN_TRIALS,
+                got: n,
+            });
+        }
+        // Few trials: constant corrections only on top of the ballistic distance.
+        let (rw, aw) = if n >= 12 { (4, 2) } else { (2, 1) };
+        let z_mean = points.iter().map(|p| p.0.release_height_m).sum::<f64>() / n as f64;
+        let fit_on = |keep: &dyn Fn(usize) -> bool| -> (Vec<f64>, Vec<f64>) {
+            let idx: Vec<usize> = (0..n).filter(|&i| keep(i)).collect();
+            let rx: Vec<Vec<f64>> = idx
+                .iter()
+                .map(|&i| radial_features(&points[i].0, z_mean, rw))
+                .collect();
+            let ry: Vec<f64> = idx
+                .iter()
+                .map(|&i| points[i].1[0].hypot(points[i].1[1]))
+                .collect();
+            let ax: Vec<Vec<f64>> = idx
+                .iter()
+                .map(|&i| azimuth_features(&points[i].0, aw))
+                .collect();
+            let ay: Vec<f64> = idx
+                .iter()
+                .map(|&i| {
+                    let (b, l) = (&points[i].0, points[i].1);
+                    wrap_angle(l[1].atan2(l[0]) - b.azimuth_rad)
+                })
+                .collect();
+            (least_squares(&rx, &ry), least_squares(&ax, &ay))
+        };
+        let (radial, azimuth) = fit_on(&|_| true);
+        let mut model = Self {
+            radial,
+            azimuth,
+            z_mean_m: z_mean,
+            fit: LandingModelFit {
+                trials: n,
+                loo_radial_rms_m: 0.0,
+                loo_lateral_rms_m: 0.0,
+                ballistic_radial_rms_m: 0.0,
+                mean_azimuth_offset_rad: 0.0,
+                landing_range_m: (f64::INFINITY, f64::NEG_INFINITY),
+            },
+        };
+        let (mut se_r, mut se_l, mut se_b, mut off) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..n {
+            let (b, l) = (&points[i].0, points[i].1);
+            let r = l[0].hypot(l[1]);
+            let phi = l[1].atan2(l[0]);
+            let (rc, ac) = fit_on(&|j| j != i);
+            let loo = Self {
+                radial: rc,
+                azimuth: ac,
+                ..model.clone()
+            };
+            let p = loo.predict(b);
+            se_r += (p.r_m - r).powi(2);
+            se_l += (wrap_angle(p.azimuth_rad - phi) * r).powi(2);
+            se_b += (b.r_m - r).powi(2);
+            off += wrap_angle(phi - b.azimuth_rad);
+            let range = &mut model.fit.landing_range_m;
+            *range = (range.0.min(r), range.1.max(r));
+        }
+        let nf = n as f64;
+        model.fit.loo_radial_rms_m = (se_r / nf).sqrt();
+        model.fit.loo_lateral_rms_m = (se_l / nf).sqrt();
+        model.fit.ballistic_radial_rms_m = (se_b / nf).sqrt();
+        model.fit.mean_azimuth_offset_rad = off / nf;
+        Ok(model)
+    }
+
+    /// Where a throw with drag-free flight `b` is predicted to land.
+    pub fn predict(&self, b: &Ballistic) -> PredictedLanding {
+        let rf = radial_features(b, self.z_mean_m, self.radial.len());
+        let af = azimuth_features(b, self.azimuth.len());
+        PredictedLanding {
+            r_m: dot(&self.radial, &rf),
+            azimuth_rad: wrap_angle(b.azimuth_rad + dot(&self.azimuth, &af)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(r_b: f64, z: f64, phi_b: f64, r: f64, phi: f64) -> (Ballistic, [f64; 2]) {
+        (
+            Ballistic {
+                r_m: r_b,
+                azimuth_rad: phi_b,
+                release_height_m: z,
+            },
+            [r * phi.cos(), r * phi.sin()],
+        )
+    }
+
+    #[test]
+    fn a_known_correction_is_recovered_exactly() {
+        // Executed landings made from a known law: r = 0.02 + 0.93 r_b - 0.01 r_b^2
+        // + 0.2 (z - 1.1), phi = phi_b - 0.004 + 0.001 r_b.
+        let points: Vec<_> = (0..20)
+            .map(|i| {
+                let r_b = 1.5 + 0.04 * i as f64;
+                let z = 1.0 + 0.01 * ((i * 7) % 20) as f64;
+                let phi_b = -0.01 * (i % 5) as f64;
+                let r = 0.02 + 0.93 * r_b - 0.01 * r_b * r_b + 0.2 * (z - 1.1);
+                point(r_b, z, phi_b, r, phi_b - 0.004 + 0.001 * r_b)
+            })
+            .collect();
+        let m = LandingModel::fit_points(&points).unwrap();
+        assert!(m.fit.loo_radial_rms_m < 1e-6, "{:?}", m.fit);
+        assert!(m.fit.loo_lateral_rms_m < 1e-6, "{:?}", m.fit);
+        assert!(m.fit.ballistic_radial_rms_m > 0.05);
+        let p = m.predict(&Ballistic {
+            r_m: 1.9,
+            azimuth_rad: 0.3,
+            release_height_m: 1.05,
+        });
+        let want_r = 0.02 + 0.93 * 1.9 - 0.01 * 1.9 * 1.9 + 0.2 * (1.05 - 1.1);
+        assert!((p.r_m - want_r).abs() < 1e-6);
+        assert!((p.azimuth_rad - (0.3 - 0.004 + 0.0019)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn noise_shows_in_the_leave_one_out_figures_and_few_trials_fall_back() {
+        let points: Vec<_> = (0..30)
+            .map(|i| {
+                let r_b = 1.5 + 0.02 * i as f64;
+                let jitter = if i % 2 == 0 { 0.01 } else { -0.01 };
+                point(r_b, 1.1, 0.0, 0.95 * r_b + jitter, 0.0)
+            })
+            .collect();
+        let m = LandingModel::fit_points(&points).unwrap();
+        assert!(
+            (0.009..0.013).contains(&m.fit.loo_radial_rms_m),
+            "{:?}",
+            m.fit
+        );
+        let few = LandingModel::fit_points(&points[..5]).unwrap();
+        assert_eq!(few.radial.len(), 2);
+        assert!(matches!(
+            LandingModel::fit_points(&points[..2]),
+            Err(LandingModelError::TooFewTrials { got: 2, .. })
+        ));
+    }
+
+    #[test]
+    fn angles_wrap_into_the_half_open_circle() {
+        assert!((wrap_angle(3.5) - (3.5 - std::f64::consts::TAU)).abs() < 1e-12);
+        assert!((wrap_angle(-3.5) - (-3.5 + std::f64::consts::TAU)).abs() < 1e-12);
+        assert_eq!(wrap_angle(0.25), 0.25);
+    }
+}
