@@ -82,6 +82,7 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
         ("planning2", "Motion planning (2 attempts)"),
         ("residual", "Residual correction"),
         ("dammp", "DA-MMP"),
+        ("dammp_paper", "DA-MMP, the paper's generator"),
     ];
     for backend in ["sim", "reality"] {
         let t = &results["table1"][backend];

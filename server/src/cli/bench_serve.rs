@@ -204,10 +204,11 @@ fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, Cl
                 }
                 _ => {}
             }
-            let msg = format!("{status} {}", job["progress"]);
-            if msg != last && !as_json {
-                eprintln!("bootstrap: {msg}");
-                last = msg;
+            // One line per stage of the pipeline.
+            let stage = format!("{status} {}", job["progress"]["stage"]);
+            if stage != last && !as_json {
+                eprintln!("bootstrap: {stage} ({:.0} s)", t0.elapsed().as_secs_f64());
+                last = stage;
             }
         }
         if t0.elapsed().as_secs() > timeout_s {
