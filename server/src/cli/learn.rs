@@ -570,8 +570,18 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     let curve = store.loss_curve(&args.model, "flow").map_err(store_err)?;
     let tail: Vec<f64> = curve.iter().rev().take(50).map(|r| r.train_loss).collect();
     let final_loss = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
+    // The generator's landing model on the same trials, with its own error figures.
+    let setup = crate::config::Setup::load_default()?;
+    let pairs: Vec<(Vec<f64>, [f64; 2])> = trials
+        .iter()
+        .map(|t| (t.params.clone(), t.landing))
+        .collect();
+    let landing_fit = crate::landing_model::LandingModel::fit(&setup, &pairs)
+        .ok()
+        .map(|m| m.fit);
     let metrics = json!({"epochs": out.state.epochs_done, "final_loss_mean_last_50": final_loss,
-                         "trials": trials.len(), "seconds_this_run": out.seconds});
+                         "trials": trials.len(), "seconds_this_run": out.seconds,
+                         "landing_model": landing_fit});
     if finished {
         net.params
             .save(&model_dir(data, &args.model).join("flow.safetensors"))
@@ -583,8 +593,11 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
     let status = if finished { "ready" } else { "interrupted" };
     Ok(Report {
         text: format!(
-            "flow of model {} on trials {} ({}): {} epochs ({} this run, {:.1} s), loss {:.4} (mean of the last 50 epochs)",
-            args.model, args.trials, status, out.state.epochs_done, out.epochs_run, out.seconds, final_loss
+            "flow of model {} on trials {} ({}): {} epochs ({} this run, {:.1} s), loss {:.4} (mean of the last 50 epochs){}",
+            args.model, args.trials, status, out.state.epochs_done, out.epochs_run, out.seconds, final_loss,
+            landing_fit.map_or(String::new(), |f| format!(
+                "; landing model on the trials (leave-one-out RMS): distance {:.1} cm, sideways {:.1} cm (drag-free prediction {:.1} cm)",
+                100.0 * f.loo_radial_rms_m, 100.0 * f.loo_lateral_rms_m, 100.0 * f.ballistic_radial_rms_m))
         ),
         json: json!({"event": "done", "model": args.model, "status": status, "metrics": metrics}),
     })
