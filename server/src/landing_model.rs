@@ -320,4 +320,56 @@ mod tests {
         assert!((wrap_angle(-3.5) - (-3.5 + std::f64::consts::TAU)).abs() < 1e-12);
         assert_eq!(wrap_angle(0.25), 0.25);
     }
+
+    /// Ground truth from the kinematic backend (exact tracking and release): without
+    /// drag every landing is the drag-free crossing of the planned release, so the fit
+    /// is the identity to well under a millimetre; with the brief's drag law the
+    /// throws land about 10 cm short, by a smooth function of the flight that the fit
+    /// learns to within two centimetres (leave-one-out, hand-built throws of varied
+    /// height and speed).
+    #[test]
+    fn the_kinematic_backend_lands_where_the_model_says() {
+        use crate::simulation::{test_throws::build_throws, Drag, ExecutionBackend};
+        let setup = Setup::load_default().expect("assets load");
+        let exec =
+            crate::simulation::KinematicBackend::new(setup.scene.clone(), setup.robot.clone(), 0.1);
+        let mut throws = Vec::new();
+        for (k, r) in [1.5, 1.7, 1.9, 2.1].into_iter().enumerate() {
+            throws.extend(build_throws(
+                &setup.robot,
+                &setup.scene,
+                r,
+                5,
+                40 + k as u64,
+            ));
+        }
+        assert!(throws.len() >= 16, "{} throws built", throws.len());
+        for (drag, radial_max, ballistic_min) in [(Drag::Off, 1e-3, 0.0), (Drag::On, 0.02, 0.05)] {
+            let mut pairs = Vec::new();
+            for t in &throws {
+                let l = t.request.release_step;
+                let traj = &t.request.trajectory;
+                let params = VmpParams {
+                    weights: vec![[0.0; dammp_shared::DOF]; dammp_shared::vmp::K_BASIS],
+                    q_release: traj.q[l],
+                    qd_release: traj.qd[l],
+                    steps: l as f64,
+                };
+                let e = exec.execute(&t.request, 0, drag).expect("executes");
+                pairs.push((params.to_vec(), e.landing.xy));
+            }
+            let m = LandingModel::fit(&setup, &pairs).unwrap();
+            assert!(m.fit.loo_radial_rms_m < radial_max, "{drag:?}: {:?}", m.fit);
+            assert!(
+                m.fit.loo_lateral_rms_m < radial_max,
+                "{drag:?}: {:?}",
+                m.fit
+            );
+            assert!(
+                m.fit.ballistic_radial_rms_m >= ballistic_min,
+                "{drag:?}: {:?}",
+                m.fit
+            );
+        }
+    }
 }
