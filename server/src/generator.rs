@@ -13,9 +13,13 @@
 //!   state through FK and the Jacobian, the drag-free flight, and the trials' executed
 //!   offset: [`crate::landing_model`]).
 //! - [`Selection`]: which candidate is executed. `first` (the paper): the first sample
-//!   that passes the safety check. `predicted`: all candidates are drawn in one
-//!   batched integration, ranked by the distance of their predicted landing from the
-//!   target, and the best-ranked one that passes the safety check is executed.
+//!   that passes the safety check. `predicted`: a batch of candidates is drawn in one
+//!   integration, ranked by the distance of their predicted landing from the target,
+//!   and the best-ranked one that passes the safety check is kept; while the best kept
+//!   candidate's prediction is farther than `tolerance_m` from the target, another
+//!   batch is drawn (at most `max_batches`), and the best safe candidate of all is
+//!   executed. Many candidates of a batch can fail the safety check, so one batch may
+//!   hold no safe candidate near the target even when the flow can produce one.
 //!
 //! Nothing here reads the execution backend: the landing model is fitted on the
 //! trials' stored parameters and measured landings only.
@@ -55,17 +59,26 @@ pub enum Selection {
 pub struct GeneratorConfig {
     pub aim: Aim,
     pub selection: Selection,
-    /// Candidates drawn at most (`first`), or drawn and ranked (`predicted`).
+    /// Candidates drawn at most (`first`), or drawn and ranked per batch (`predicted`).
     pub candidates: usize,
+    /// Batches drawn at most (`predicted`).
+    pub max_batches: usize,
+    /// A safe candidate predicted this close to the target (m) ends the search
+    /// (`predicted`).
+    pub tolerance_m: f64,
 }
 
 impl Default for GeneratorConfig {
-    /// The improved generator: per-candidate aim, predicted-landing selection among 16.
+    /// The improved generator: per-candidate aim, predicted-landing selection among
+    /// batches of 16 until a safe candidate is predicted within 2 cm (at most 4 batches;
+    /// the landing model's own error is about 1 cm, the success radius 7 cm).
     fn default() -> Self {
         Self {
             aim: Aim::Release,
             selection: Selection::Predicted,
             candidates: 16,
+            max_batches: 4,
+            tolerance_m: 0.02,
         }
     }
 }
@@ -77,6 +90,8 @@ impl GeneratorConfig {
             aim: Aim::Condition,
             selection: Selection::First,
             candidates,
+            max_batches: 1,
+            tolerance_m: 0.0,
         }
     }
 
@@ -152,7 +167,6 @@ impl Generator {
         let n = self.config.candidates.max(1);
         let mut refusals = Vec::new();
         let mut drawn = 0;
-        let mut ranked = Vec::new();
         match self.config.selection {
             Selection::First => {
                 for _ in 0..n {
@@ -170,19 +184,38 @@ impl Generator {
                 }
             }
             Selection::Predicted => {
-                for p in self.policy.sample_params(cond, n, rng)? {
-                    drawn += 1;
-                    match self.candidate(setup, landing, &p, target) {
-                        Ok(c) => ranked.push(c),
-                        Err(why) => refusals.push(why),
+                let mut best: Option<(Candidate, ThrowRequest)> = None;
+                for _ in 0..self.config.max_batches.max(1) {
+                    let mut ranked = Vec::new();
+                    for p in self.policy.sample_params(cond, n, rng)? {
+                        drawn += 1;
+                        match self.candidate(setup, landing, &p, target) {
+                            Ok(c) => ranked.push(c),
+                            Err(why) => refusals.push(why),
+                        }
+                    }
+                    ranked.sort_by(|a, b| a.score.total_cmp(&b.score));
+                    for c in ranked {
+                        if best.as_ref().is_some_and(|b| b.0.score <= c.score) {
+                            break;
+                        }
+                        match self.check(setup, collision, &c, target) {
+                            Ok(request) => {
+                                best = Some((c, request));
+                                break;
+                            }
+                            Err(why) => refusals.push(why),
+                        }
+                    }
+                    if best
+                        .as_ref()
+                        .is_some_and(|b| b.0.score <= self.config.tolerance_m)
+                    {
+                        break;
                     }
                 }
-                ranked.sort_by(|a, b| a.score.total_cmp(&b.score));
-                for c in ranked {
-                    match self.check(setup, collision, &c, target) {
-                        Ok(request) => return Ok(accepted(c, request, drawn, refusals)),
-                        Err(why) => refusals.push(why),
-                    }
+                if let Some((c, request)) = best {
+                    return Ok(accepted(c, request, drawn, refusals));
                 }
             }
         }

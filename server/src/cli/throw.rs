@@ -115,6 +115,13 @@ pub struct GeneratorArgs {
     /// target (`predicted`), or the first safe sample (`first`, the paper).
     #[arg(long, value_enum, default_value = "predicted")]
     pub selection: Selection,
+    /// With `--selection predicted`: batches of candidates drawn at most while no safe
+    /// candidate is predicted within `--tolerance` of the target.
+    #[arg(long, default_value_t = GeneratorConfig::default().max_batches)]
+    pub batches: usize,
+    /// With `--selection predicted`: predicted landing error (m) that ends the search.
+    #[arg(long, default_value_t = GeneratorConfig::default().tolerance_m)]
+    pub tolerance: f64,
     /// Override the guidance weight recorded with the flow.
     #[arg(long)]
     pub guidance: Option<f64>,
@@ -127,17 +134,31 @@ pub struct GeneratorArgs {
 }
 
 impl GeneratorArgs {
-    /// The generator configuration with `candidates` draws.
+    /// The generator configuration with `candidates` draws (per batch).
     pub fn config(&self, candidates: usize) -> GeneratorConfig {
         GeneratorConfig {
             aim: self.aim,
             selection: self.selection,
             candidates,
+            max_batches: self.batches,
+            tolerance_m: self.tolerance,
         }
+    }
+
+    /// Checks the numbers.
+    pub fn check(&self) -> Result<(), CliError> {
+        if !(1..=64).contains(&self.batches) {
+            return Err(CliError::invalid("--batches must be in 1..=64"));
+        }
+        if !(self.tolerance.is_finite() && (0.0..=1.0).contains(&self.tolerance)) {
+            return Err(CliError::invalid("--tolerance must be in 0..=1 m"));
+        }
+        Ok(())
     }
 
     /// Applies the sampler overrides to a loaded policy, checking them.
     pub fn apply(&self, policy: &mut LatentPolicy) -> Result<(), CliError> {
+        self.check()?;
         if let Some(w) = self.guidance {
             policy.sampler.guidance_weight = w;
         }

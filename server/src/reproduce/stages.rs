@@ -326,6 +326,8 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliErr
                     crate::generator::Selection::Predicted
                 },
                 guidance: None,
+                batches: crate::generator::GeneratorConfig::default().max_batches,
+                tolerance: crate::generator::GeneratorConfig::default().tolerance_m,
                 // The paper's generator samples with the paper's step.
                 step_size: e.paper_generator.then_some(0.001),
                 noise_scale: None,
