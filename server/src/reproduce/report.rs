@@ -443,10 +443,11 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
     }
     md.push_str(
         "\nDA-MMP's generator (`dammp throw --aim release --selection predicted`, the default) \
-         turns joint 1 per candidate onto its predicted landing azimuth and executes, of 16 \
-         candidates, the safe one whose predicted landing (a forward model fitted on the flow's \
-         executed trials) is closest to the target; the paper's generator (`--aim condition \
-         --selection first`) executes the first safe sample, turned by the target's angle.\n\n",
+         turns joint 1 per candidate onto its predicted landing azimuth and executes the safe \
+         candidate whose predicted landing (a forward model fitted on the flow's executed \
+         trials) is closest to the target, drawing batches of 16 until one is predicted within \
+         2 cm (at most 4 batches); the paper's generator (`--aim condition --selection first`) \
+         executes the first safe sample, turned by the target's angle.\n\n",
     );
 }
 
