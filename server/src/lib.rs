@@ -1,6 +1,7 @@
 //! The DA-MMP workbench behind the `dammp` binary.
 //!
-//! Domain modules (kinematics, planning, simulation, safety, motion, learning)
+//! Domain modules (kinematics, planning, simulation, safety, motion, learning,
+//! landing_model, generator)
 //! never import the command-line, HTTP or job layers; `store` holds plain records.
 
 pub mod api;
