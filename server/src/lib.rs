@@ -1,8 +1,8 @@
 //! The DA-MMP workbench behind the `dammp` binary.
 //!
 //! Domain modules (kinematics, planning, simulation, safety, motion, learning,
-//! landing_model, generator)
-//! never import the command-line, HTTP or job layers; `store` holds plain records.
+//! landing_model, generator) never import the command-line, HTTP or job layers;
+//! `store` holds plain records.
 
 pub mod api;
 pub mod cli;
