@@ -1,4 +1,5 @@
-//! The DA-MMP generator (brief step 12): a target -> a sampled, decoded, checked motion.
+//! The DA-MMP generator (the paper's section III-C at inference): a target -> a sampled,
+//! decoded, checked motion.
 //!
 //! Candidates come from the flow conditioned on the target's distance on the training
 //! landings' mean azimuth ([`LatentPolicy::condition_at`]); each is decoded to its 193
@@ -276,15 +277,8 @@ impl Generator {
         }
         let motion = with_tail(&traj, scene);
         let release = c.params.step_count();
-        crate::safety::check_trajectory(
-            &setup.robot,
-            scene,
-            Some(collision),
-            crate::safety::collision_stride(scene),
-            Some(release),
-            &motion,
-        )
-        .map_err(|v| v.to_string())?;
+        crate::safety::check_motion(setup, collision, release, &motion)
+            .map_err(|v| v.to_string())?;
         Ok(ThrowRequest {
             trajectory: motion,
             release_step: release,

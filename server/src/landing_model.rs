@@ -323,7 +323,7 @@ mod tests {
 
     /// Ground truth from the kinematic backend (exact tracking and release): without
     /// drag every landing is the drag-free crossing of the planned release, so the fit
-    /// is the identity to well under a millimetre; with the brief's drag law the
+    /// is the identity to well under a millimetre; with the scene's air drag the
     /// throws land about 10 cm short, by a smooth function of the flight that the fit
     /// learns to within two centimetres (leave-one-out, hand-built throws of varied
     /// height and speed).

@@ -57,6 +57,24 @@ pub fn collision_stride(scene: &SceneConfig) -> usize {
     (scene.control.rate_hz / 30.0).round().max(1.0) as usize
 }
 
+/// The check before an execution: limits at every step, collisions (with the ring up to
+/// `release_step`) at [`collision_stride`], for the setup's robot and scene.
+pub fn check_motion(
+    setup: &crate::config::Setup,
+    collision: &CollisionModel,
+    release_step: usize,
+    motion: &JointTrajectory,
+) -> Result<(), SafetyViolation> {
+    check_trajectory(
+        &setup.robot,
+        &setup.scene,
+        Some(collision),
+        collision_stride(&setup.scene),
+        Some(release_step),
+        motion,
+    )
+}
+
 /// Checks limits at every step and collisions at every `collision_stride`-th step (and
 /// the last). `collision` may be None to check limits only. Steps after
 /// `release_step` are checked without the ring, which has left the gripper.

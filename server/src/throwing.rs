@@ -214,14 +214,10 @@ impl Thrower {
     }
 
     fn check(&self, request: &ThrowRequest) -> Result<(), ThrowError> {
-        let scene = &self.setup.scene;
-        let stride = crate::safety::collision_stride(scene);
-        crate::safety::check_trajectory(
-            &self.setup.robot,
-            scene,
-            Some(&self.collision),
-            stride,
-            Some(request.release_step),
+        crate::safety::check_motion(
+            &self.setup,
+            &self.collision,
+            request.release_step,
             &request.trajectory,
         )
         .map_err(|v| ThrowError::Unsafe(v.to_string()))

@@ -123,11 +123,7 @@ fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
             let next = next.clone();
             let url = format!("{url}/api/throws");
             std::thread::spawn(move || {
-                let agent = ureq::Agent::config_builder()
-                    .http_status_as_error(false)
-                    .timeout_global(Some(Duration::from_secs(300)))
-                    .build()
-                    .new_agent();
+                let agent = agent();
                 let mut lat = Vec::new();
                 let mut failures = 0;
                 loop {

@@ -196,17 +196,28 @@ pub fn median(values: &[f64]) -> Option<f64> {
 /// attempt; `None` for a target with no executed throw. Trial index `a * n + i` is
 /// attempt `a` at target `i`.
 pub fn target_outcomes(trials: &[StoredTrial], n: usize) -> Vec<Option<(bool, f64)>> {
-    let mut out: Vec<Option<(bool, f64)>> = vec![None; n];
-    let mut sorted: Vec<&StoredTrial> = trials.iter().collect();
-    sorted.sort_by_key(|t| t.index);
-    for t in sorted {
+    last_attempts(trials, n)
+        .into_iter()
+        .enumerate()
+        .map(|(i, last)| {
+            last.map(|t| {
+                let hit = trials.iter().any(|a| a.index % n.max(1) == i && a.success);
+                (hit, t.error_m)
+            })
+        })
+        .collect()
+}
+
+/// Per target (index order), its last executed attempt (the highest trial index).
+pub fn last_attempts(trials: &[StoredTrial], n: usize) -> Vec<Option<&StoredTrial>> {
+    let mut last: Vec<Option<&StoredTrial>> = vec![None; n];
+    for t in trials {
         let i = t.index % n.max(1);
-        if i < n {
-            let hit = out[i].is_some_and(|o| o.0) || t.success;
-            out[i] = Some((hit, t.error_m));
+        if i < n && last[i].is_none_or(|p| p.index < t.index) {
+            last[i] = Some(t);
         }
     }
-    out
+    last
 }
 
 /// The attempt still to run at target `i`, if any: the first when neither a trial nor a
@@ -568,15 +579,7 @@ fn seed_result(
     let outcomes = target_outcomes(trials, n);
     let hits = outcomes.iter().filter(|o| o.is_some_and(|o| o.0)).count();
     let errors: Vec<f64> = outcomes.iter().flatten().map(|o| o.1).collect();
-    // The last executed attempt per target.
-    let mut last: Vec<Option<&StoredTrial>> = vec![None; n];
-    for t in trials {
-        let i = t.index % n.max(1);
-        if last[i].is_none_or(|p| p.index < t.index) {
-            last[i] = Some(t);
-        }
-    }
-    let polar: Vec<(f64, f64)> = last
+    let polar: Vec<(f64, f64)> = last_attempts(trials, n)
         .iter()
         .flatten()
         .map(|t| polar_error(t.landing, t.target))

@@ -224,15 +224,20 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
             .expect("valid template"),
     );
     let mut successes = 0usize;
+    // Measured once, when the first trial after the pilots is due (indices run in
+    // order, so every pilot is stored by then).
+    let mut after_pilots: Option<TargetRange> = None;
     for &i in &todo {
         let aim = if i < PILOT_TRIALS {
             range
+        } else if let Some(r) = after_pilots {
+            r
         } else {
             let pilots = store
                 .trials(&args.trials)
                 .map_err(store_err)?
                 .unwrap_or_default();
-            aim_range(&pilots, args.r_min, args.r_max)?
+            *after_pilots.insert(aim_range(&pilots, args.r_min, args.r_max)?)
         };
         let plan = planner
             .plan(args.seed, i as u64, &aim)
@@ -241,12 +246,10 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         // was fitted to: the trial's label then belongs to its parameters exactly.
         let (request, _) =
             crate::motion::request_from_params(&setup, &plan.params, plan.state.target_xy);
-        crate::safety::check_trajectory(
-            &setup.robot,
-            &setup.scene,
-            Some(&collision),
-            crate::safety::collision_stride(&setup.scene),
-            Some(request.release_step),
+        crate::safety::check_motion(
+            &setup,
+            &collision,
+            request.release_step,
             &request.trajectory,
         )
         .map_err(|v| CliError::new("unsafe_trajectory", format!("trial {i}: {v}")))?;

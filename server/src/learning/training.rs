@@ -339,3 +339,19 @@ fn run_epoch(
         lr,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::cosine_lr;
+
+    #[test]
+    fn the_cosine_schedule_runs_from_the_initial_rate_to_its_floor() {
+        // lr(e) = f lr0 + (1 - f) lr0 (1 + cos(pi (e - 1) / (E - 1))) / 2.
+        assert!((cosine_lr(1e-3, 0.01, 1, 101) - 1e-3).abs() < 1e-15);
+        assert!((cosine_lr(1e-3, 0.01, 101, 101) - 1e-5).abs() < 1e-15);
+        let mid = 1e-5 + 0.5 * (1e-3 - 1e-5);
+        assert!((cosine_lr(1e-3, 0.01, 51, 101) - mid).abs() < 1e-15);
+        // Past the budget (a resumed run with more epochs) it stays at the floor.
+        assert!((cosine_lr(1e-3, 0.01, 300, 101) - 1e-5).abs() < 1e-15);
+    }
+}
