@@ -261,7 +261,8 @@ pub fn run(
     let (latent, latent_paths) = score(&setup, &collision, &s.latent, keep)?;
     Ok((
         json!({"model": model, "trials": trials, "raw": raw, "latent": latent,
-               "samples_file": model_dir(ctx.data, model)
+               // Relative to the data directory: the report names no local paths.
+               "samples_file": Path::new("models").join(model)
                    .join(format!("ablation-{}-s{}.json", ctx.preset.ablation_samples, ctx.preset.model_seed))
                    .display().to_string()}),
         Paths {

@@ -405,7 +405,10 @@ pub fn run(
     results["settings"] = serde_json::to_value(preset).expect("plain data");
     results["command"] = json!(command);
     results["hardware"] = hardware();
-    results["data_dir"] = json!(data.display().to_string());
+    // The report names no local file-system paths (an older report's key is dropped).
+    if let Some(o) = results.as_object_mut() {
+        o.remove("data_dir");
+    }
     results["notes"] = json!(notes(preset));
     let mut ctx = Ctx {
         data,
