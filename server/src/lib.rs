@@ -14,6 +14,8 @@ pub mod landing_model;
 pub mod learning;
 pub mod motion;
 pub mod planning;
+pub mod protocol;
+pub mod reality_calibration;
 pub mod reproduce;
 pub mod safety;
 pub mod simulation;

@@ -22,7 +22,6 @@ use std::path::Path;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -33,6 +32,7 @@ use super::output::{CliError, Report};
 use super::throw::{load_generator, planner_parts, sample_safe_throw, GeneratorArgs};
 use crate::config::Setup;
 use crate::planning::{with_tail, PipelineConfig, Planner};
+use crate::protocol::{attempt_rng, execution_seed, residual_aim};
 use crate::simulation::{SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
 
@@ -256,39 +256,7 @@ pub fn is_complete(
     Ok((0..n).all(|i| next_attempt(&stored, &gaps, n, i, method.attempts()).is_none()))
 }
 
-/// The target radii of seed `seed`.
-pub fn evaluation_radii(seed: u64, n: usize, r_min: f64, r_max: f64) -> Vec<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(0);
-    (0..n).map(|_| rng.random_range(r_min..=r_max)).collect()
-}
-
-/// Stream of the targets' angles (far above the attempts' streams 1..=2n).
-const ANGLE_STREAM: u64 = 1 << 40;
-
-/// The targets of seed `seed`: [`evaluation_radii`] at angles uniform in
-/// +-`angle_max_deg` (all 0 when it is 0, so the radii's targets stay as they were).
-pub fn evaluation_targets(
-    seed: u64,
-    n: usize,
-    r_min: f64,
-    r_max: f64,
-    angle_max_deg: f64,
-) -> Vec<[f64; 2]> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(ANGLE_STREAM);
-    evaluation_radii(seed, n, r_min, r_max)
-        .into_iter()
-        .map(|r| {
-            let a = if angle_max_deg > 0.0 {
-                rng.random_range(-angle_max_deg..=angle_max_deg)
-            } else {
-                0.0
-            };
-            dammp_shared::task::target_xy(r, a.to_radians())
-        })
-        .collect()
-}
+pub use crate::protocol::evaluation_targets;
 
 /// The trial set of a method and seed.
 pub fn trial_set_name(model: &str, tag: Option<&str>, method: EvalMethod, seed: u64) -> String {
@@ -489,11 +457,12 @@ pub fn evaluate(
                 let mut prev = first;
                 for a in attempt..method.attempts() {
                     let aim = match (&prev, method) {
-                        (Some(t), EvalMethod::Residual) if a == 1 => residual_aim(target, t),
+                        (Some(t), EvalMethod::Residual) if a == 1 => {
+                            residual_aim(target, t.landing)
+                        }
                         _ => target,
                     };
-                    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                    rng.set_stream(1 + (a * n + i) as u64);
+                    let mut rng = attempt_rng(seed, a * n + i);
                     let thrown =
                         match thrower.throw(method == EvalMethod::Dammp, target, aim, &mut rng)? {
                             Ok(t) => t,
@@ -505,7 +474,7 @@ pub fn evaluate(
                             }
                         };
                     let index = a * n + i;
-                    let exec_seed = seed.wrapping_mul(1_000_003).wrapping_add(index as u64);
+                    let exec_seed = execution_seed(seed, index);
                     let e = exec
                         .execute(&thrown.request, exec_seed, args.drag.into())
                         .map_err(|e| CliError::new("execution", e.to_string()))?;
@@ -655,14 +624,6 @@ pub fn backend_name(b: BackendArg) -> &'static str {
     }
 }
 
-/// The aim of a residual second throw after the first landed at `first.landing`.
-fn residual_aim(target: [f64; 2], first: &StoredTrial) -> [f64; 2] {
-    [
-        2.0 * target[0] - first.landing[0],
-        2.0 * target[1] - first.landing[1],
-    ]
-}
-
 /// `dammp evaluate`.
 pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, CliError> {
     let results = evaluate(data, as_json, &args)?;
@@ -797,7 +758,7 @@ mod tests {
             landing: [1.7, -0.05],
             ..trial(0, false, 0.11)
         };
-        let aim = residual_aim(t, &first);
+        let aim = residual_aim(t, first.landing);
         assert!((aim[0] - 1.9).abs() < 1e-12 && (aim[1] - 0.05).abs() < 1e-12);
         assert!(EvalMethod::parse("planning3").is_err());
         for m in EvalMethod::ALL {

@@ -4,6 +4,7 @@
 mod bench_learn;
 mod bench_plan;
 mod bench_serve;
+mod calibrate;
 mod datasets;
 pub(crate) mod eval_ae;
 pub(crate) mod evaluate;
@@ -123,6 +124,9 @@ pub enum Command {
     EvalAe(eval_ae::EvalAeArgs),
     /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
     Evaluate(evaluate::EvaluateArgs),
+    /// The `reality` stand-in's calibration figures from motion-planning throws: bias,
+    /// spread across plans, spread of one plan repeated, and Table I's baselines.
+    CalibrateReality(calibrate::CalibrateArgs),
     /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) as a report
     Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
@@ -162,6 +166,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Throw(args) => throw::throw(&cli.data, args),
         Command::EvalAe(args) => eval_ae::run(&cli.data, args),
         Command::Evaluate(args) => evaluate::run(&cli.data, cli.json, args),
+        Command::CalibrateReality(args) => calibrate::run(cli.json, args),
         Command::Reproduce(args) => reproduce::run(&cli.data, cli.json, args),
         Command::Serve(args) => serve::run(&cli.data, cli.json, args),
     };

@@ -206,10 +206,40 @@ fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
             methods[m.name()] = method_summary(&results, m);
         }
         methods[DAMMP_PAPER_KEY] = method_summary(&paper, EvalMethod::Dammp);
-        out[backend] = json!({"model": model, "trials": p.trials(backend), "drag": "on",
+        out[backend] = json!({"model": model, "trials": p.trials(&ctx.label(backend)), "drag": "on",
                               "targets_per_seed": p.targets, "seeds": p.seeds, "methods": methods});
     }
+    out["reality"]["calibration"] = reality_calibration(ctx.reality_version)?;
     Ok(out)
+}
+
+/// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
+/// about a second, deterministic, so not a step).
+fn reality_calibration(version: u32) -> Result<Value, CliError> {
+    let setup = crate::config::Setup::load_default()?;
+    let (collision, sim) = crate::cli::throw::planner_parts(&setup)?;
+    let stability = crate::simulation::SimStability { backend: &sim };
+    let planner = crate::planning::Planner::new(
+        &setup,
+        &collision,
+        crate::planning::PipelineConfig::default(),
+        Some(&stability),
+    )
+    .map_err(|e| CliError::new("config", e.to_string()))?;
+    let reality = crate::cli::execute::backend(&setup, crate::cli::execute::BackendArg::Reality)?;
+    let s = crate::reality_calibration::spreads(
+        &setup,
+        &planner,
+        reality.as_ref(),
+        Default::default(),
+        &mut || {},
+    )
+    .map_err(|e| CliError::new("execution", e))?;
+    Ok(
+        json!({"version": version, "bias_m": s.bias_m, "plan_spread_m": s.plan_spread_m,
+              "repeat_spread_m": s.repeat_spread_m, "r_m": s.config.r_m, "plans": s.config.plans,
+              "repeats": s.config.repeats, "ranges": crate::reality_calibration::RANGES}),
+    )
 }
 
 fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value, CliError> {
@@ -277,7 +307,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
     let setup = crate::config::Setup::load_default()?;
     let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
     for backend in ["sim", "reality"] {
-        let model = p.policy_model(backend);
+        let model = p.policy_model(&ctx.label(backend));
         let results = stages::evaluate(
             ctx,
             &Evaluation {
@@ -410,11 +440,16 @@ pub fn run(
         o.remove("data_dir");
     }
     results["notes"] = json!(notes(preset));
+    let setup = crate::config::Setup::load_default()?;
+    let reality_version = crate::simulation::RealityBackend::config_version(&setup.assets_dir)
+        .map_err(|e| CliError::new("config", e.to_string()))?;
+    results["reality_version"] = json!(reality_version);
     let mut ctx = Ctx {
         data,
         json: as_json,
         preset,
         computed: 0,
+        reality_version,
     };
     let mut figure_paths = None;
     for &part in parts {

@@ -187,13 +187,15 @@ impl ReproducePreset {
     }
 
     /// The model (a copy of the policy autoencoder) whose flow is trained on one
-    /// backend's trials.
-    pub fn policy_model(&self, backend: &str) -> String {
-        format!("{}-{backend}", self.name)
+    /// backend's trials. `label` is the backend's [`super::stages::Ctx::label`]: its
+    /// name, and for `reality` the config version too (`reality-v2`), so that a
+    /// recalibrated stand-in collects, trains and evaluates afresh.
+    pub fn policy_model(&self, label: &str) -> String {
+        format!("{}-{label}", self.name)
     }
 
-    pub fn trials(&self, backend: &str) -> String {
-        format!("{}-{backend}-trials", self.name)
+    pub fn trials(&self, label: &str) -> String {
+        format!("{}-{label}-trials", self.name)
     }
 }
 
@@ -219,7 +221,7 @@ mod tests {
             }
             assert_ne!(p.heldout_seed, p.dataset_seed);
             assert!(crate::store::is_valid_name(&p.ae_model(90_000, true)));
-            assert!(crate::store::is_valid_name(&p.trials("reality")));
+            assert!(crate::store::is_valid_name(&p.trials("reality-v2")));
         }
         assert_eq!(ReproducePreset::paper().dataset_size(), 90_000);
         assert_eq!(size_label(9000), "9k");

@@ -189,17 +189,18 @@ fn why_not(claim: &str) -> Option<&'static str> {
         ),
         (
             "reality: DA-MMP",
-            "DA-MMP can only be as good as what it learned from its 60 executed trials: if the \
-             `reality` backend's gap is not a function of the motion that the trials show, the \
-             landing model that ranks the candidates mispredicts, and the chosen throw misses.",
+            "DA-MMP can only be as good as what it learned from its 60 executed trials: most of \
+             the `reality` gap is a function of the whole motion (the elbow's filtered command, \
+             the gripper's load-dependent latency), while the landing model that ranks the \
+             candidates sees only the planned release's crossing point and height, so it \
+             mispredicts by about the spread across plans and the chosen throw misses.",
         ),
         (
             "reality: residual",
-            "the `reality` stand-in's gaps are mostly systematic for a given plan (servo gains, \
-             friction, drag, a fixed camera offset) with small random parts (gripper latency, \
-             wind, camera noise), so a second throw corrected by the first one's error improves \
-             on it. On the paper's physical arm the throw-to-throw variation defeated that \
-             correction.",
+            "the `reality` stand-in's landings scatter from plan to plan by about as much as \
+             their bias (see its calibration figures above), so a corrected target removes the \
+             bias but adds the second plan's own deviation; where the bias dominates for these \
+             targets, the correction still wins.",
         ),
         (
             "RBF",
@@ -314,6 +315,23 @@ fn table1(
             "\n{b}: DA-MMP model `{}` (flow trained on trial set `{}`), drag on.",
             t["model"].as_str().unwrap_or("?"),
             t["trials"].as_str().unwrap_or("?")
+        );
+    }
+    let c = &r["table1"]["reality"]["calibration"];
+    if c.is_object() {
+        let _ = writeln!(
+            md,
+            "\nThe `reality` stand-in: config version {}, calibrated on motion-planning throws \
+             only (`dammp calibrate-reality`): {} plans to r = {} m give a bias of {} cm and a \
+             spread across plans of {} cm RMS, and one plan repeated {} times spreads {} cm \
+             (targets 5-15, 12-15 and 2-4 cm).",
+            c["version"],
+            c["plans"],
+            c["r_m"],
+            cm(&c["bias_m"]),
+            cm(&c["plan_spread_m"]),
+            c["repeats"],
+            cm(&c["repeat_spread_m"])
         );
     }
     let mut names = Vec::new();

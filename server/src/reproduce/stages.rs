@@ -25,9 +25,19 @@ pub struct Ctx<'a> {
     pub preset: &'a ReproducePreset,
     /// Steps that computed something (a rerun with nothing new reports 0).
     pub computed: usize,
+    /// Version of the `reality` stand-in's config.
+    pub reality_version: u32,
 }
 
 impl Ctx<'_> {
+    /// How a backend's models and trial sets are named: `sim`, `reality-vN`.
+    pub fn label(&self, backend: &str) -> String {
+        match backend {
+            "reality" => format!("reality-v{}", self.reality_version),
+            other => other.to_string(),
+        }
+    }
+
     /// Announces a step that computes something.
     pub fn step(&mut self, what: &str) {
         self.computed += 1;
@@ -175,8 +185,8 @@ pub fn backend_arg(name: &str) -> BackendArg {
 pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
     let p = ctx.preset;
     let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
-    let model = p.policy_model(backend);
-    let trials = p.trials(backend);
+    let model = p.policy_model(&ctx.label(backend));
+    let trials = p.trials(&ctx.label(backend));
     let store = ctx.store()?;
     if store.model(&model).map_err(store_err)?.is_none() {
         ctx.step(&format!("copy autoencoder {ae} to {model}"));

@@ -20,6 +20,7 @@ mod export;
 mod kinematic;
 mod reality;
 mod ring;
+mod servo;
 mod sim;
 mod sim_arm;
 mod sim_config;

@@ -1,9 +1,19 @@
 //! The `reality` backend: the stand-in for the physical arm. It is `sim` with gaps
-//! that neither the planner nor the learner may read: the motors' gains and the joint
-//! friction are off nominal, the gripper opens after a random latency, the finger pads'
-//! friction varies from throw to throw, the air has quadratic drag and a small random
-//! wind, and the landing is reported by a camera with noise and a fixed calibration
-//! offset.
+//! that neither the planner nor the learner may read, each a physical mechanism:
+//! - the joint drives ([`super::servo`]): a transport delay, PD servos of limited
+//!   bandwidth without acceleration feed-forward, torque saturation, Stribeck and
+//!   viscous friction, gear compliance and backlash; the arm follows the link
+//!   trajectory they produce, so the release state departs from the plan by an amount
+//!   that depends on the motion;
+//! - the gripper: the fingers start to open after a latency that grows with the
+//!   ring's inertial load on the pads at the release command (the pads must slide
+//!   against it), plus a random jitter; the pads' friction varies from throw to throw,
+//!   and the ring slides against them as they open (rapier's contact);
+//! - the air: quadratic drag and a small random wind;
+//! - the camera: a fixed calibration offset and measurement noise.
+//!
+//! Most of the deviation is therefore a deterministic function of the motion; only
+//! the latency jitter, the pad friction, the wind and the camera noise are dice.
 //!
 //! The values live in `assets/config/reality.toml` (versioned, with the calibration
 //! run in its comments); this module is the only reader, and none of them is exposed:
@@ -20,7 +30,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
+use dammp_shared::JointTrajectory;
+
+use super::kinematic::ring_state_in_grasp;
 use super::ring::DragLaw;
+use super::servo::ServoModel;
 use super::sim::Gaps;
 use super::{
     finish, Drag, Execution, ExecutionBackend, Landing, SimBackend, SimulationError, ThrowRequest,
@@ -42,7 +56,7 @@ pub enum RealityConfigError {
 #[serde(deny_unknown_fields)]
 struct RealityConfig {
     version: u32,
-    actuator: ActuatorGap,
+    servo: ServoModel,
     gripper: GripperGap,
     air: AirGap,
     camera: CameraGap,
@@ -50,17 +64,10 @@ struct RealityConfig {
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ActuatorGap {
-    stiffness_scale: [f64; 6],
-    damping_scale: [f64; 6],
-    joint_viscous_friction_n_m_s: f64,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
 struct GripperGap {
-    latency_min_s: f64,
-    latency_max_s: f64,
+    latency_base_s: f64,
+    latency_per_g_s: f64,
+    latency_jitter_s: f64,
     finger_friction_min: f64,
     finger_friction_max: f64,
 }
@@ -99,19 +106,13 @@ impl RealityConfig {
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
         let checks: [(&'static str, bool); 7] = [
             ("version", self.version >= 1),
-            (
-                "actuator",
-                self.actuator
-                    .stiffness_scale
-                    .iter()
-                    .chain(&self.actuator.damping_scale)
-                    .all(|&v| nonneg(v))
-                    && nonneg(self.actuator.joint_viscous_friction_n_m_s),
-            ),
+            ("servo", self.servo.is_valid()),
             (
                 "gripper.latency",
-                nonneg(self.gripper.latency_min_s)
-                    && self.gripper.latency_max_s >= self.gripper.latency_min_s,
+                nonneg(self.gripper.latency_base_s)
+                    && nonneg(self.gripper.latency_per_g_s)
+                    && nonneg(self.gripper.latency_jitter_s)
+                    && self.gripper.latency_jitter_s <= self.gripper.latency_base_s,
             ),
             (
                 "gripper.finger_friction",
@@ -155,15 +156,48 @@ pub struct RealityBackend {
 impl RealityBackend {
     /// Reads `config/reality.toml` of the assets directory.
     pub fn load(sim: SimBackend, assets_dir: &Path) -> Result<Self, RealityConfigError> {
-        let config = RealityConfig::load(&assets_dir.join("config/reality.toml"))?;
+        Self::load_file(sim, &assets_dir.join("config/reality.toml"))
+    }
+
+    /// Reads a reality config from `path` (the calibration command's `--config`).
+    pub fn load_file(sim: SimBackend, path: &Path) -> Result<Self, RealityConfigError> {
+        let config = RealityConfig::load(path)?;
         Ok(Self { sim, config })
     }
 
-    /// The gaps of one throw, drawn from `rng`.
-    fn draw_gaps(&self, rng: &mut ChaCha8Rng) -> Gaps {
+    /// The config's version (reports name it; it reveals no gap).
+    pub fn version(&self) -> u32 {
+        self.config.version
+    }
+
+    /// The version of the assets' `config/reality.toml`.
+    pub fn config_version(assets_dir: &Path) -> Result<u32, RealityConfigError> {
+        Ok(RealityConfig::load(&assets_dir.join("config/reality.toml"))?.version)
+    }
+
+    /// The gaps of one throw of `request`, the random parts drawn from `rng`.
+    fn gaps(&self, request: &ThrowRequest, rng: &mut ChaCha8Rng) -> Gaps {
         let c = &self.config;
-        let rate = self.sim.scene.control.rate_hz;
-        let latency_s = rng.random_range(c.gripper.latency_min_s..=c.gripper.latency_max_s);
+        let scene = &self.sim.scene;
+        let rate = scene.control.rate_hz;
+        let effort = self.sim.robot.effort_limits();
+        // The drives settle for half a second after the command ends.
+        let extra = ((c.servo.delay_s + 0.5) * rate).ceil() as usize;
+        let on_time = c.servo.track(&request.trajectory, &effort, extra, 0.0);
+        let load_g = self.grasp_load_g(&on_time, request.release_step);
+        let jitter = rng.random_range(-c.gripper.latency_jitter_s..=c.gripper.latency_jitter_s);
+        let latency_steps =
+            (c.gripper.latency_base_s + c.gripper.latency_per_g_s * load_g + jitter).max(0.0)
+                * rate;
+        // The fingers open on a control step: the arm's command is delayed by the
+        // fraction of a step that puts the opening at the latency's exact time.
+        let open_steps = latency_steps.ceil();
+        let fraction = open_steps - latency_steps;
+        let drive = if fraction > 0.0 {
+            c.servo.track(&request.trajectory, &effort, extra, fraction)
+        } else {
+            on_time
+        };
         let friction =
             rng.random_range(c.gripper.finger_friction_min..=c.gripper.finger_friction_max);
         let wind = [
@@ -172,10 +206,9 @@ impl RealityBackend {
             0.0,
         ];
         Gaps {
-            stiffness_scale: c.actuator.stiffness_scale,
-            damping_scale: c.actuator.damping_scale,
-            joint_viscous_friction_n_m_s: c.actuator.joint_viscous_friction_n_m_s,
-            release_delay_steps: (latency_s * rate).round() as usize,
+            drive: Some(drive),
+            joint_viscous_friction_n_m_s: self.sim.config.motor.joint_viscous_friction_n_m_s,
+            release_delay_steps: open_steps as usize,
             finger_friction: friction,
             air: DragLaw {
                 linear_a: 0.0,
@@ -185,6 +218,21 @@ impl RealityBackend {
                 wind_m_per_s: wind,
             },
         }
+    }
+
+    /// The ring's load on the finger pads at step `l` of the driven motion, in g: its
+    /// acceleration in the grasp less gravity (central difference), over g.
+    fn grasp_load_g(&self, drive: &JointTrajectory, l: usize) -> f64 {
+        let (robot, scene) = (&self.sim.robot, &self.sim.scene);
+        let g = scene.world.gravity_m_per_s2;
+        let at = |k: usize| ring_state_in_grasp(robot, scene, &drive.q[k], &drive.qd[k]).velocity;
+        let (a, b) = (l.saturating_sub(1), (l + 1).min(drive.len() - 1));
+        if b <= a {
+            return 1.0;
+        }
+        let acc = (at(b) - at(a)) * (drive.rate_hz / (b - a) as f64);
+        let load = acc + ::nalgebra::Vector3::new(0.0, 0.0, g);
+        load.norm() / g
     }
 }
 
@@ -200,7 +248,7 @@ impl ExecutionBackend for RealityBackend {
         _drag: Drag,
     ) -> Result<Execution, SimulationError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let gaps = self.draw_gaps(&mut rng);
+        let gaps = self.gaps(request, &mut rng);
         let (mut out, _) = self.sim.run(request, &gaps)?;
         // The camera sees the whole path through its calibration offset and this
         // throw's measurement noise.

@@ -42,8 +42,9 @@ use super::{
 /// nominal for `sim`).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Gaps {
-    pub stiffness_scale: JointVector,
-    pub damping_scale: JointVector,
+    /// The joint trajectory the arm's drives actually follow (the `reality` servo
+    /// model, [`super::servo`]); `None`: the planned one.
+    pub drive: Option<JointTrajectory>,
     pub joint_viscous_friction_n_m_s: f64,
     /// Control steps between step L and the fingers starting to open.
     pub release_delay_steps: usize,
@@ -54,8 +55,7 @@ pub(crate) struct Gaps {
 impl Gaps {
     pub fn nominal(config: &SimConfig, drag: Drag) -> Self {
         Self {
-            stiffness_scale: [1.0; DOF],
-            damping_scale: [1.0; DOF],
+            drive: None,
             joint_viscous_friction_n_m_s: config.motor.joint_viscous_friction_n_m_s,
             release_delay_steps: 0,
             finger_friction: config.contact.finger_friction,
@@ -219,8 +219,9 @@ impl<'a> Run<'a> {
         let mut path = Vec::new();
         let mut release = None;
         let mut steps = 0;
+        let driven = self.gaps.drive.as_ref().unwrap_or(traj);
         for k in 0..max_steps {
-            let (q_t, qd_t) = setpoint(traj, k);
+            let (q_t, qd_t) = setpoint(driven, k);
             self.command_arm(&q_t, &qd_t);
             if k == open_at {
                 self.open_gripper();
@@ -279,8 +280,8 @@ impl<'a> Run<'a> {
     fn command_arm(&mut self, q: &JointVector, qd: &JointVector) {
         let m = &self.backend.config.motor;
         for i in 0..DOF {
-            let kp = m.stiffness_n_m_per_rad[i] * self.gaps.stiffness_scale[i];
-            let kd = m.damping_n_m_s_per_rad[i] * self.gaps.damping_scale[i];
+            let kp = m.stiffness_n_m_per_rad[i];
+            let kd = m.damping_n_m_s_per_rad[i];
             if let Some((mb, id)) = self.world.multibody_joints.get_mut(self.arm.arm[i]) {
                 if let Some(link) = mb.link_mut(id) {
                     link.joint.data.set_motor(

@@ -281,34 +281,27 @@ fn golden_determinism_hash_of_a_simulated_throw() {
 const GOLDEN: u64 = 0x00bb_2af1_e0e2_c4a9;
 
 #[test]
-fn reality_spreads_with_the_seed_and_matches_the_calibration_targets() {
-    let r = reality();
-    let err = |e: &Execution| [e.landing.xy[0] - e.target[0], e.landing.xy[1] - e.target[1]];
-    let plans: Vec<[f64; 2]> = throws_18()
-        .iter()
-        .enumerate()
-        .map(|(i, t)| err(&r.execute(&t.request, i as u64, Drag::On).unwrap()))
-        .collect();
-    let repeats: Vec<[f64; 2]> = (0..10)
-        .map(|seed| {
-            err(&r
-                .execute(&throws_18()[0].request, 100 + seed, Drag::On)
-                .unwrap())
-        })
-        .collect();
-    let (bias, plan_spread) = test_throws::bias_and_spread(&plans);
+fn reality_departs_from_sim_by_the_motion_and_little_by_the_seed() {
+    // Most of the gap is a function of the motion: ten throws differ from `sim` by far
+    // more than one throw repeated with other seeds differs from itself. (The
+    // calibration against the paper's figures, with planned throws, is the
+    // `reality_calibration` integration test and `dammp calibrate-reality`.)
+    let (r, s) = (reality(), sim());
+    let gap = |t: &ThrowRequest, seed: u64| {
+        let a = r.execute(t, seed, Drag::On).unwrap().landing.xy;
+        let b = s.execute(t, seed, Drag::On).unwrap().landing.xy;
+        [a[0] - b[0], a[1] - b[1]]
+    };
+    let throws = throws_18();
+    let plans: Vec<[f64; 2]> = throws.iter().map(|t| gap(&t.request, 0)).collect();
+    let repeats: Vec<[f64; 2]> = (0..10).map(|k| gap(&throws[0].request, 100 + k)).collect();
+    let (_, plan_spread) = test_throws::bias_and_spread(&plans);
     let (_, repeat_spread) = test_throws::bias_and_spread(&repeats);
-    eprintln!(
-        "reality calibration: bias {bias:.3} m, spread across plans {plan_spread:.3} m, same plan repeated {repeat_spread:.3} m"
-    );
-    assert!((0.05..=0.15).contains(&bias), "bias {bias}");
+    eprintln!("reality - sim: spread across throws {plan_spread:.3} m, one throw repeated {repeat_spread:.3} m");
+    assert!(repeat_spread > 0.005, "the seed draws the random parts");
     assert!(
-        (0.05..=0.10).contains(&plan_spread),
-        "plan spread {plan_spread}"
-    );
-    assert!(
-        (0.02..=0.04).contains(&repeat_spread),
-        "repeat spread {repeat_spread}"
+        plan_spread > 2.0 * repeat_spread,
+        "across throws {plan_spread}, repeated {repeat_spread}"
     );
 }
 

@@ -1,0 +1,174 @@
+//! `dammp calibrate-reality`: the `reality` stand-in's calibration figures, measured
+//! with motion-planning throws only ([`crate::reality_calibration`]): the bias and the
+//! spreads of ten plans to one target, and Table I's baselines on `reality`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+
+use super::output::{CliError, Report};
+use super::throw::planner_parts;
+use crate::config::Setup;
+use crate::planning::{PipelineConfig, Planner};
+use crate::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
+use crate::simulation::{RealityBackend, SimBackend, SimStability};
+
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// A reality config to measure instead of the assets' `config/reality.toml`.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Target distance of the spreads, m.
+    #[arg(long, default_value_t = 1.8)]
+    pub r: f64,
+    /// Plans to the target, each executed once.
+    #[arg(long, default_value_t = 10)]
+    pub plans: usize,
+    /// Executions of the first plan.
+    #[arg(long, default_value_t = 10)]
+    pub repeats: usize,
+    /// Seed of the plans (their attempt streams) and executions.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Seeds of the baselines' Table I protocol (empty: skip the baselines).
+    #[arg(long, default_value = "1,2,3")]
+    pub seeds: String,
+    /// Targets per seed of the baselines.
+    #[arg(long, default_value_t = 10)]
+    pub targets: usize,
+}
+
+fn parse_seeds(text: &str) -> Result<Vec<u64>, CliError> {
+    if text.trim().is_empty() {
+        return Ok(Vec::new());
+    }
+    text.split(',')
+        .map(|s| s.trim().parse::<u64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{text}`")))
+}
+
+pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
+    if !(args.r.is_finite() && (1.0..=2.5).contains(&args.r)) {
+        return Err(CliError::invalid("--r must be in 1.0..=2.5 m"));
+    }
+    if !(2..=1000).contains(&args.plans) || !(2..=1000).contains(&args.repeats) {
+        return Err(CliError::invalid(
+            "--plans and --repeats must be in 2..=1000",
+        ));
+    }
+    if !(1..=1000).contains(&args.targets) {
+        return Err(CliError::invalid("--targets must be in 1..=1000"));
+    }
+    let seeds = parse_seeds(&args.seeds)?;
+    let setup = Setup::load_default()?;
+    let (collision, sim) = planner_parts(&setup)?;
+    let stability = SimStability { backend: &sim };
+    let planner = Planner::new(
+        &setup,
+        &collision,
+        PipelineConfig::default(),
+        Some(&stability),
+    )
+    .map_err(|e| CliError::new("config", e.to_string()))?;
+    let path = args
+        .config
+        .clone()
+        .unwrap_or_else(|| setup.assets_dir.join("config/reality.toml"));
+    let reality = RealityBackend::load_file(
+        SimBackend::from_setup(&setup).map_err(|e| CliError::new("config", e.to_string()))?,
+        &path,
+    )
+    .map_err(|e| CliError::new("config", e.to_string()))?;
+
+    let total = args.plans + args.repeats + seeds.len() * args.targets;
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if as_json {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("calibrate {bar:30} {pos}/{len} throws  eta {eta}")
+            .expect("valid template"),
+    );
+    let config = SpreadConfig {
+        r_m: args.r,
+        plans: args.plans,
+        repeats: args.repeats,
+        seed: args.seed,
+    };
+    let spreads = cal::spreads(&setup, &planner, &reality, config, &mut || bar.inc(1))
+        .map_err(|e| CliError::new("execution", e))?;
+    let baselines = if seeds.is_empty() {
+        None
+    } else {
+        Some(
+            cal::baselines(
+                &setup,
+                &planner,
+                &reality,
+                &seeds,
+                args.targets,
+                &mut || bar.inc(1),
+            )
+            .map_err(|e| CliError::new("execution", e))?,
+        )
+    };
+    bar.finish_and_clear();
+
+    let mut text = format!(
+        "reality config version {} ({} plans to r = {} m, the first repeated {} times)\n",
+        reality.version(),
+        args.plans,
+        args.r,
+        args.repeats
+    );
+    let row = |name: &str, v: f64, r: cal::Range| {
+        format!(
+            "  {name:<22} {:>6.1} cm   target {:.0}-{:.0} cm  {}\n",
+            v * 100.0,
+            r.min * 100.0,
+            r.max * 100.0,
+            if r.contains(v) { "ok" } else { "OUT OF RANGE" }
+        )
+    };
+    text += &row("bias", spreads.bias_m, RANGES.bias_m);
+    text += &row(
+        "spread across plans",
+        spreads.plan_spread_m,
+        RANGES.plan_spread_m,
+    );
+    text += &row(
+        "same plan repeated",
+        spreads.repeat_spread_m,
+        RANGES.repeat_spread_m,
+    );
+    if let Some(b) = &baselines {
+        text += &format!(
+            "Table I baselines on reality ({} targets; paper's real arm in brackets):\n  \
+             planning (1 attempt)   {:>5.1} %  [{:.1} %]\n  \
+             planning (2 attempts)  {:>5.1} %  [{:.1} %]\n  \
+             residual correction    {:>5.1} %  [{:.1} %]\n",
+            b.targets,
+            b.planning * 100.0,
+            PAPER_REAL.planning * 100.0,
+            b.planning2 * 100.0,
+            PAPER_REAL.planning2 * 100.0,
+            b.residual * 100.0,
+            PAPER_REAL.residual * 100.0,
+        );
+    }
+    Ok(Report {
+        json: json!({
+            "version": reality.version(),
+            "spreads": spreads,
+            "ranges": RANGES,
+            "in_range": spreads.in_range(),
+            "baselines": baselines,
+            "baseline_seeds": seeds,
+            "paper_real": PAPER_REAL,
+        }),
+        text,
+    })
+}

@@ -1,0 +1,271 @@
+//! Calibration of the `reality` stand-in against the paper's real-arm figures, with
+//! motion-planning throws only (never with the learned method: its `reality` success
+//! is what the backend exists to predict).
+//!
+//! The paper's Fig. 5 and its discussion: on the real arm, planned throws to one
+//! target land with a bias and with a large spread across plans, while the same plan
+//! repeated lands close to itself. So the targets are, for ten plans to r = 1.8 m
+//! ([`RANGES`]): a bias (length of the mean landing error) of 5-15 cm, a spread across
+//! plans (RMS distance of the errors from their mean) of 12-15 cm, and a spread of one
+//! plan repeated of 2-4 cm. With those, Table I's baselines on `reality` should land
+//! near the paper's 13.3 % (one attempt) and 23.3 % (two), with residual correction
+//! (6.7 % in the paper) no better than two attempts; [`baselines`] measures them with
+//! exactly the Table I protocol ([`crate::protocol`]).
+
+use serde::Serialize;
+
+use crate::config::Setup;
+use crate::planning::{with_tail, Planner};
+use crate::protocol::{attempt_rng, evaluation_targets, execution_seed, residual_aim};
+use crate::simulation::{Drag, ExecutionBackend, ThrowRequest};
+
+/// An accepted interval, metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Range {
+    pub fn contains(&self, v: f64) -> bool {
+        (self.min..=self.max).contains(&v)
+    }
+}
+
+/// The calibration targets.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ranges {
+    pub bias_m: Range,
+    pub plan_spread_m: Range,
+    pub repeat_spread_m: Range,
+}
+
+pub const RANGES: Ranges = Ranges {
+    bias_m: Range {
+        min: 0.05,
+        max: 0.15,
+    },
+    plan_spread_m: Range {
+        min: 0.12,
+        max: 0.15,
+    },
+    repeat_spread_m: Range {
+        min: 0.02,
+        max: 0.04,
+    },
+};
+
+/// The paper's real-arm Table I rates of the baselines.
+pub const PAPER_REAL: Baselines = Baselines {
+    planning: 0.133,
+    planning2: 0.233,
+    residual: 0.067,
+    targets: 30,
+    no_plan: 0,
+};
+
+/// How the spreads are measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpreadConfig {
+    /// Target distance (angle 0), m.
+    pub r_m: f64,
+    /// Plans, each executed once (plan i: attempt stream i of `seed`).
+    pub plans: usize,
+    /// Executions of the first plan with other backend seeds.
+    pub repeats: usize,
+    pub seed: u64,
+}
+
+impl Default for SpreadConfig {
+    fn default() -> Self {
+        Self {
+            r_m: 1.8,
+            plans: 10,
+            repeats: 10,
+            seed: 1,
+        }
+    }
+}
+
+/// Trial indices of the repeats (far from the plans' 0..plans).
+const REPEAT_INDEX: usize = 1 << 20;
+
+/// The measured spreads.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Spreads {
+    pub config: SpreadConfig,
+    pub bias_m: f64,
+    pub plan_spread_m: f64,
+    pub repeat_spread_m: f64,
+    /// Landing minus target of each plan and of each repeat, m.
+    pub plan_errors_m: Vec<[f64; 2]>,
+    pub repeat_errors_m: Vec<[f64; 2]>,
+    /// Plans the planner did not find (skipped).
+    pub no_plan: usize,
+}
+
+impl Spreads {
+    pub fn in_range(&self) -> bool {
+        RANGES.bias_m.contains(self.bias_m)
+            && RANGES.plan_spread_m.contains(self.plan_spread_m)
+            && RANGES.repeat_spread_m.contains(self.repeat_spread_m)
+    }
+}
+
+/// Success rates of the baselines over a Table I protocol.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Baselines {
+    pub planning: f64,
+    pub planning2: f64,
+    pub residual: f64,
+    pub targets: usize,
+    /// Attempts for which the planner found no plan (each a miss).
+    pub no_plan: usize,
+}
+
+/// Length of the mean of `errors` and the RMS distance of the errors from it.
+pub fn bias_and_spread(errors: &[[f64; 2]]) -> (f64, f64) {
+    let n = errors.len().max(1) as f64;
+    let mean = [
+        errors.iter().map(|e| e[0]).sum::<f64>() / n,
+        errors.iter().map(|e| e[1]).sum::<f64>() / n,
+    ];
+    let var = errors
+        .iter()
+        .map(|e| (e[0] - mean[0]).powi(2) + (e[1] - mean[1]).powi(2))
+        .sum::<f64>()
+        / n;
+    (mean[0].hypot(mean[1]), var.sqrt())
+}
+
+/// A planned throw (the planning baseline's) for `aim`, judged at `target`.
+fn planned(
+    setup: &Setup,
+    planner: &Planner,
+    target: [f64; 2],
+    aim: [f64; 2],
+    seed: u64,
+    index: usize,
+) -> Option<ThrowRequest> {
+    let mut rng = attempt_rng(seed, index);
+    let plan = planner
+        .plan_target(aim[0].hypot(aim[1]), aim[1].atan2(aim[0]), &mut rng)
+        .ok()?;
+    Some(ThrowRequest {
+        trajectory: with_tail(&plan.trajectory, &setup.scene),
+        release_step: plan.params.step_count(),
+        target,
+    })
+}
+
+/// The landing, its error from the target and whether it hit.
+fn execute(
+    backend: &dyn ExecutionBackend,
+    request: &ThrowRequest,
+    seed: u64,
+) -> Result<([f64; 2], [f64; 2], bool), String> {
+    let e = backend
+        .execute(request, seed, Drag::On)
+        .map_err(|e| e.to_string())?;
+    let error = [e.landing.xy[0] - e.target[0], e.landing.xy[1] - e.target[1]];
+    Ok((e.landing.xy, error, e.success))
+}
+
+/// Ten plans (by default) to one target executed once each, and the first one
+/// repeated. `progress` is called after each execution.
+pub fn spreads(
+    setup: &Setup,
+    planner: &Planner,
+    backend: &dyn ExecutionBackend,
+    config: SpreadConfig,
+    progress: &mut dyn FnMut(),
+) -> Result<Spreads, String> {
+    let target = dammp_shared::task::target_xy(config.r_m, 0.0);
+    let mut first = None;
+    let mut plan_errors = Vec::new();
+    let mut no_plan = 0;
+    for i in 0..config.plans {
+        let Some(request) = planned(setup, planner, target, target, config.seed, i) else {
+            no_plan += 1;
+            progress();
+            continue;
+        };
+        let (_, e, _) = execute(backend, &request, execution_seed(config.seed, i))?;
+        plan_errors.push(e);
+        first.get_or_insert(request);
+        progress();
+    }
+    let first = first.ok_or("no plan found for the calibration target")?;
+    let mut repeat_errors = Vec::new();
+    for j in 0..config.repeats {
+        let seed = execution_seed(config.seed, REPEAT_INDEX + j);
+        repeat_errors.push(execute(backend, &first, seed)?.1);
+        progress();
+    }
+    let (bias, plan_spread) = bias_and_spread(&plan_errors);
+    let (_, repeat_spread) = bias_and_spread(&repeat_errors);
+    Ok(Spreads {
+        config,
+        bias_m: bias,
+        plan_spread_m: plan_spread,
+        repeat_spread_m: repeat_spread,
+        plan_errors_m: plan_errors,
+        repeat_errors_m: repeat_errors,
+        no_plan,
+    })
+}
+
+/// Table I's baselines on `backend`: `n` targets in [1.5, 2.0] m per seed, the first
+/// attempt shared, a second one after a miss planned for the target (`planning2`) or
+/// for the target moved against the first error (`residual`). The same streams and
+/// execution seeds as `dammp evaluate`, so the rates equal Table I's.
+pub fn baselines(
+    setup: &Setup,
+    planner: &Planner,
+    backend: &dyn ExecutionBackend,
+    seeds: &[u64],
+    n: usize,
+    progress: &mut dyn FnMut(),
+) -> Result<Baselines, String> {
+    let (mut one, mut two, mut res, mut no_plan) = (0, 0, 0, 0);
+    for &seed in seeds {
+        for (i, &target) in evaluation_targets(seed, n, 1.5, 2.0, 0.0)
+            .iter()
+            .enumerate()
+        {
+            // No first plan: a miss for every method (evaluate stops there too).
+            let Some(request) = planned(setup, planner, target, target, seed, i) else {
+                no_plan += 1;
+                progress();
+                continue;
+            };
+            let (landing, _, hit) = execute(backend, &request, execution_seed(seed, i))?;
+            if hit {
+                (one, two, res) = (one + 1, two + 1, res + 1);
+                progress();
+                continue;
+            }
+            let index = n + i;
+            let mut second = |aim: [f64; 2]| -> Result<bool, String> {
+                match planned(setup, planner, target, aim, seed, index) {
+                    Some(r) => Ok(execute(backend, &r, execution_seed(seed, index))?.2),
+                    None => {
+                        no_plan += 1;
+                        Ok(false)
+                    }
+                }
+            };
+            two += usize::from(second(target)?);
+            res += usize::from(second(residual_aim(target, landing))?);
+            progress();
+        }
+    }
+    let total = (seeds.len() * n).max(1) as f64;
+    Ok(Baselines {
+        planning: one as f64 / total,
+        planning2: two as f64 / total,
+        residual: res as f64 / total,
+        targets: seeds.len() * n,
+        no_plan,
+    })
+}
