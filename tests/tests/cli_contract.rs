@@ -1,4 +1,5 @@
-//! The JSON keys and exit codes of the robot commands that scripts rely on.
+//! The JSON keys and exit codes of the robot and calibration commands that scripts
+//! rely on.
 
 use dammp_tests::run_dammp;
 use serde_json::Value;
@@ -66,4 +67,43 @@ fn errors_are_json_objects_with_non_zero_exit() {
     let (code, v) = json(&["robot", "fk", "--q", "0,5,0,0,0,0", "--json"]);
     assert_ne!(code, 0);
     assert!(v["error"]["message"].as_str().unwrap().contains("limits"));
+}
+
+#[test]
+fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
+    // A short run: 3 plans, 2 repeats, 2 baseline targets (the full run is the
+    // `reality_calibration` test and the command's defaults).
+    let args = [
+        "calibrate-reality",
+        "--json",
+        "--plans",
+        "3",
+        "--repeats",
+        "2",
+        "--seeds",
+        "1",
+        "--targets",
+        "2",
+    ];
+    let (code, v) = json(&args);
+    assert_eq!(code, 0, "{v}");
+    assert!(v["version"].as_u64().unwrap() >= 2);
+    for key in ["bias_m", "plan_spread_m", "repeat_spread_m"] {
+        let x = v["spreads"][key].as_f64().unwrap();
+        assert!(x.is_finite() && x >= 0.0, "{key} {x}");
+    }
+    assert_eq!(v["spreads"]["plan_errors_m"].as_array().unwrap().len(), 3);
+    assert_eq!(v["ranges"]["plan_spread_m"]["min"], 0.12);
+    assert!(v["in_range"].is_boolean());
+    let b = &v["baselines"];
+    assert_eq!(b["targets"], 2);
+    for m in ["planning", "planning2", "residual"] {
+        let r = b[m].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&r), "{m} {r}");
+    }
+    assert!(b["planning"].as_f64() <= b["planning2"].as_f64());
+    // Bad input: a clear error, exit code 2.
+    let (code, v) = json(&["calibrate-reality", "--json", "--plans", "1"]);
+    assert_eq!(code, 2);
+    assert_eq!(v["error"]["kind"], "invalid_input");
 }
