@@ -23,6 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
 use super::output::{print_line, CliError, Report};
+use crate::protocol::execution_seed;
 
 #[derive(Debug, Args)]
 pub struct BenchServeArgs {
@@ -131,8 +132,7 @@ fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
                     if i >= requests {
                         break;
                     }
-                    let mut rng =
-                        ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003) + i as u64);
+                    let mut rng = ChaCha8Rng::seed_from_u64(execution_seed(seed, i));
                     let body = json!({"r": rng.random_range(1.5..2.0),
                         "angle_deg": rng.random_range(-20.0..20.0),
                         "method": "planning", "backend": "sim", "seed": i});
@@ -226,7 +226,7 @@ struct DammpLevel {
 }
 
 fn dammp_throw(agent: &ureq::Agent, url: &str, i: usize, seed: u64) -> Option<Value> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003) + i as u64);
+    let mut rng = ChaCha8Rng::seed_from_u64(execution_seed(seed, i));
     let body = json!({"r": rng.random_range(1.5..2.0),
         "angle_deg": rng.random_range(-20.0..20.0),
         "method": "dammp", "backend": "sim", "seed": i});

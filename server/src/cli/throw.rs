@@ -253,7 +253,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
             &request.trajectory,
         )
         .map_err(|v| CliError::new("unsafe_trajectory", format!("trial {i}: {v}")))?;
-        let seed = args.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
+        let seed = crate::protocol::execution_seed(args.seed, i);
         let e = exec
             .execute(&request, seed, args.drag.into())
             .map_err(|e| CliError::new("execution", e.to_string()))?;

@@ -377,8 +377,12 @@ fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
 fn notes(p: &ReproducePreset) -> Vec<String> {
     let mut n = vec![
         "Success: the ring crosses the peg-top plane within the success radius of the target. \
-         The `reality` backend is `sim` with hidden gaps (servos, friction, gripper latency, \
-         quadratic drag, wind, a noisy offset camera); it stands in for the physical arm."
+         The `reality` backend is `sim` with hidden gaps, each a physical mechanism (joint \
+         drives with delay, limited bandwidth, saturation, Stribeck friction, a compliant gear \
+         with backlash and the elbow's command filter; a gripper latency that grows with the \
+         ring's load; quadratic drag and wind; a noisy offset camera), mostly functions of the \
+         motion; it stands in for the physical arm and is calibrated with motion-planning \
+         throws only (see its figures under Table I)."
             .to_string(),
         "Table II / III held-out throws are planned with another seed; the autoencoders never \
          saw them. The DA-MMP flows use a copy of one autoencoder per backend."
