@@ -52,6 +52,13 @@ pub enum ThrowMethod {
 }
 
 impl ThrowMethod {
+    pub const ALL: [ThrowMethod; 4] = [
+        ThrowMethod::Dammp,
+        ThrowMethod::Planning,
+        ThrowMethod::Planning2,
+        ThrowMethod::Residual,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             ThrowMethod::Dammp => "dammp",

@@ -154,6 +154,10 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     assert_eq!(all["total"], 2, "empty filters list every trial: {all}");
     let trials = s.get("/api/trials?method=planning").json();
     assert_eq!(trials["total"], 1, "{trials}");
+    // Every method a throw can be made with is a filter (none of these was thrown).
+    let two = s.get("/api/trials?method=planning2");
+    assert_eq!(two.status, 200, "{}", two.text());
+    assert_eq!(two.json()["total"], 0);
     let id = trials["trials"][0]["id"].as_i64().unwrap();
     let doc = s.get(&format!("/api/trials/{id}/export"));
     assert_eq!(doc.status, 200);

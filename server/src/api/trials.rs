@@ -11,6 +11,7 @@ use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
 use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use crate::store::{Store, ThrowTrialFilter, ThrowTrialRecord};
+use crate::throwing::ThrowMethod;
 
 pub(super) fn summary_json(t: &ThrowTrialRecord) -> Value {
     let mut v = serde_json::to_value(t).unwrap_or_else(|_| json!({}));
@@ -32,7 +33,7 @@ pub(super) fn trial_json(t: &ThrowTrialRecord, detail: Value) -> Value {
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 pub struct TrialQuery {
-    /// dammp, planning or residual (empty: all).
+    /// dammp, planning, planning2 or residual (empty: all).
     pub method: Option<String>,
     /// kinematic, sim or reality (empty: all).
     pub backend: Option<String>,
@@ -54,9 +55,12 @@ pub async fn list_trials(
     q.method = q.method.filter(|m| !m.is_empty());
     q.backend = q.backend.filter(|b| !b.is_empty());
     if let Some(m) = &q.method {
-        if !["dammp", "planning", "residual"].contains(&m.as_str()) {
+        // The methods a throw can be made with (`POST /api/throws`).
+        let names: Vec<&str> = ThrowMethod::ALL.iter().map(|m| m.name()).collect();
+        if !names.contains(&m.as_str()) {
             return Err(ApiError::invalid(format!(
-                "method must be dammp, planning or residual (got `{m}`)"
+                "method must be one of {} (got `{m}`)",
+                names.join(", ")
             )));
         }
     }
