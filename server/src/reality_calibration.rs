@@ -17,6 +17,7 @@ use serde::Serialize;
 use crate::config::Setup;
 use crate::planning::{with_tail, Planner};
 use crate::protocol::{attempt_rng, evaluation_targets, execution_seed, residual_aim};
+use crate::simulation::test_throws::bias_and_spread;
 use crate::simulation::{Drag, ExecutionBackend, ThrowRequest};
 
 /// An accepted interval, metres.
@@ -121,21 +122,6 @@ pub struct Baselines {
     pub targets: usize,
     /// Attempts for which the planner found no plan (each a miss).
     pub no_plan: usize,
-}
-
-/// Length of the mean of `errors` and the RMS distance of the errors from it.
-pub fn bias_and_spread(errors: &[[f64; 2]]) -> (f64, f64) {
-    let n = errors.len().max(1) as f64;
-    let mean = [
-        errors.iter().map(|e| e[0]).sum::<f64>() / n,
-        errors.iter().map(|e| e[1]).sum::<f64>() / n,
-    ];
-    let var = errors
-        .iter()
-        .map(|e| (e[0] - mean[0]).powi(2) + (e[1] - mean[1]).powi(2))
-        .sum::<f64>()
-        / n;
-    (mean[0].hypot(mean[1]), var.sqrt())
 }
 
 /// A planned throw (the planning baseline's) for `aim`, judged at `target`.

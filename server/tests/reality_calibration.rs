@@ -23,14 +23,17 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
         &setup.assets_dir,
     )
     .unwrap();
-    let s = spreads(
-        &setup,
-        &planner,
-        &reality,
-        SpreadConfig::default(),
-        &mut || {},
-    )
-    .unwrap();
+    let measure = || {
+        spreads(
+            &setup,
+            &planner,
+            &reality,
+            SpreadConfig::default(),
+            &mut || {},
+        )
+        .unwrap()
+    };
+    let s = measure();
     eprintln!(
         "reality v{} with planned throws: bias {:.3} m, spread across plans {:.3} m, same plan repeated {:.3} m",
         reality.version(),
@@ -52,13 +55,5 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
     );
     assert!(s.in_range());
     // Deterministic: the same measurement again gives the same figures.
-    let again = spreads(
-        &setup,
-        &planner,
-        &reality,
-        SpreadConfig::default(),
-        &mut || {},
-    )
-    .unwrap();
-    assert_eq!(again, s);
+    assert_eq!(measure(), s);
 }

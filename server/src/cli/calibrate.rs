@@ -8,12 +8,11 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
-use super::output::{CliError, Report};
-use super::throw::planner_parts;
+use super::output::{parse_seeds, CliError, Report};
+use super::throw::{default_planner, planner_parts};
 use crate::config::Setup;
-use crate::planning::{PipelineConfig, Planner};
 use crate::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
-use crate::simulation::{RealityBackend, SimBackend, SimStability};
+use crate::simulation::{RealityBackend, SimStability};
 
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {
@@ -40,16 +39,6 @@ pub struct CalibrateArgs {
     pub targets: usize,
 }
 
-fn parse_seeds(text: &str) -> Result<Vec<u64>, CliError> {
-    if text.trim().is_empty() {
-        return Ok(Vec::new());
-    }
-    text.split(',')
-        .map(|s| s.trim().parse::<u64>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{text}`")))
-}
-
 pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
     if !(args.r.is_finite() && (1.0..=2.5).contains(&args.r)) {
         return Err(CliError::invalid("--r must be in 1.0..=2.5 m"));
@@ -62,26 +51,22 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
     if !(1..=1000).contains(&args.targets) {
         return Err(CliError::invalid("--targets must be in 1..=1000"));
     }
-    let seeds = parse_seeds(&args.seeds)?;
+    // An empty list skips the baselines.
+    let seeds = if args.seeds.trim().is_empty() {
+        Vec::new()
+    } else {
+        parse_seeds(&args.seeds)?
+    };
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
-    let planner = Planner::new(
-        &setup,
-        &collision,
-        PipelineConfig::default(),
-        Some(&stability),
-    )
-    .map_err(|e| CliError::new("config", e.to_string()))?;
+    let planner = default_planner(&setup, &collision, &stability)?;
     let path = args
         .config
         .clone()
         .unwrap_or_else(|| setup.assets_dir.join("config/reality.toml"));
-    let reality = RealityBackend::load_file(
-        SimBackend::from_setup(&setup).map_err(|e| CliError::new("config", e.to_string()))?,
-        &path,
-    )
-    .map_err(|e| CliError::new("config", e.to_string()))?;
+    let reality = RealityBackend::load_file(sim.clone(), &path)
+        .map_err(|e| CliError::new("config", e.to_string()))?;
 
     let total = args.plans + args.repeats + seeds.len() * args.targets;
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());

@@ -29,9 +29,11 @@ use serde_json::{json, Value};
 use super::execute::{backend, BackendArg, DragArg};
 use super::learn::store_err;
 use super::output::{CliError, Report};
-use super::throw::{load_generator, planner_parts, sample_safe_throw, GeneratorArgs};
+use super::throw::{
+    default_planner, load_generator, planner_parts, sample_safe_throw, GeneratorArgs,
+};
 use crate::config::Setup;
-use crate::planning::{with_tail, PipelineConfig, Planner};
+use crate::planning::{with_tail, Planner};
 use crate::protocol::{attempt_rng, execution_seed, residual_aim};
 use crate::simulation::{SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
@@ -336,12 +338,7 @@ fn parse_args(args: &EvaluateArgs) -> Result<(Vec<EvalMethod>, Vec<u64>), CliErr
         .split(',')
         .map(|m| EvalMethod::parse(m.trim()))
         .collect::<Result<_, _>>()?;
-    let seeds: Vec<u64> = args
-        .seeds
-        .split(',')
-        .map(|s| s.trim().parse::<u64>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{}`", args.seeds)))?;
+    let seeds = super::output::parse_seeds(&args.seeds)?;
     if args.n == 0 || args.n > 10_000 || seeds.is_empty() || methods.is_empty() {
         return Err(CliError::invalid(
             "--n must be in 1..=10000, --seeds and --methods non-empty",
@@ -373,13 +370,7 @@ pub fn evaluate(
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
-    let planner = Planner::new(
-        &setup,
-        &collision,
-        PipelineConfig::default(),
-        Some(&stability),
-    )
-    .map_err(|e| CliError::new("config", e.to_string()))?;
+    let planner = default_planner(&setup, &collision, &stability)?;
     let mut store = Store::open(data).map_err(store_err)?;
     let generator = if methods.contains(&EvalMethod::Dammp) {
         let mut g = load_generator(

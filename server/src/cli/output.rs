@@ -67,6 +67,14 @@ pub fn emit(result: Result<Report, CliError>, as_json: bool) -> i32 {
     }
 }
 
+/// Parses `--seeds`: comma-separated integers.
+pub fn parse_seeds(text: &str) -> Result<Vec<u64>, CliError> {
+    text.split(',')
+        .map(|s| s.trim().parse::<u64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{text}`")))
+}
+
 /// Parses a comma-separated list of exactly `n` finite numbers.
 pub fn parse_list(text: &str, n: usize, what: &str) -> Result<Vec<f64>, CliError> {
     let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();

@@ -189,6 +189,17 @@ pub(crate) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend
     Ok((collision, sim))
 }
 
+/// The pipeline's default planner with the `sim` stability filter, on parts from
+/// [`planner_parts`].
+pub(crate) fn default_planner<'a>(
+    setup: &'a Setup,
+    collision: &'a CollisionModel,
+    stability: &'a SimStability<'a>,
+) -> Result<Planner<'a>, CliError> {
+    Planner::new(setup, collision, PipelineConfig::default(), Some(stability))
+        .map_err(|e| CliError::new("config", e.to_string()))
+}
+
 /// `dammp collect`.
 pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, CliError> {
     super::learn::check_name("trials", &args.trials)?;
@@ -505,13 +516,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
         }
         Method::Planning => {
             let stability = SimStability { backend: &sim };
-            let planner = Planner::new(
-                &setup,
-                &collision,
-                PipelineConfig::default(),
-                Some(&stability),
-            )
-            .map_err(|e| CliError::new("config", e.to_string()))?;
+            let planner = default_planner(&setup, &collision, &stability)?;
             let plan = planner
                 .plan_target(args.r, args.angle.to_radians(), &mut rng)
                 .map_err(|e| CliError::new("planning", e.to_string()))?;

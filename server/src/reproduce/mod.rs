@@ -219,18 +219,13 @@ fn reality_calibration(version: u32) -> Result<Value, CliError> {
     let setup = crate::config::Setup::load_default()?;
     let (collision, sim) = crate::cli::throw::planner_parts(&setup)?;
     let stability = crate::simulation::SimStability { backend: &sim };
-    let planner = crate::planning::Planner::new(
-        &setup,
-        &collision,
-        crate::planning::PipelineConfig::default(),
-        Some(&stability),
-    )
-    .map_err(|e| CliError::new("config", e.to_string()))?;
-    let reality = crate::cli::execute::backend(&setup, crate::cli::execute::BackendArg::Reality)?;
+    let planner = crate::cli::throw::default_planner(&setup, &collision, &stability)?;
+    let reality = crate::simulation::RealityBackend::load(sim.clone(), &setup.assets_dir)
+        .map_err(|e| CliError::new("config", e.to_string()))?;
     let s = crate::reality_calibration::spreads(
         &setup,
         &planner,
-        reality.as_ref(),
+        &reality,
         Default::default(),
         &mut || {},
     )
@@ -489,7 +484,6 @@ pub fn run(
         .map_err(|e| CliError::new("io", format!("{}: {e}", results_path.display())))?;
     }
     if let Some(paths) = &figure_paths {
-        let setup = crate::config::Setup::load_default()?;
         let (lo, hi) = setup.robot.position_limits();
         report::fig7(out, paths, [1, 2], (lo, hi, setup.robot.velocity_limits()))?;
     }

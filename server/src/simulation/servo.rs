@@ -261,6 +261,15 @@ mod tests {
         t
     }
 
+    /// Constant speed `v` from the start for `n` samples at 240 Hz.
+    fn cruise(v: f64, n: usize) -> JointTrajectory {
+        let mut t = JointTrajectory::with_capacity(240.0, n);
+        for k in 0..n {
+            t.push([v * k as f64 / 240.0; DOF], [v; DOF]);
+        }
+        t
+    }
+
     fn lag_at_end(d: JointDrive, a: f64, n: usize) -> f64 {
         let out = model(d, 0.0).track(&ramp(a, n), &[1e6; DOF], 0, 0.0);
         let s = (n - 1) as f64 / 240.0;
@@ -328,11 +337,7 @@ mod tests {
         let mut d = drive();
         d.command_filter_s = 0.03;
         let v = 1.0;
-        let mut c = JointTrajectory::with_capacity(240.0, 720);
-        for k in 0..720 {
-            let s = k as f64 / 240.0;
-            c.push([v * s; DOF], [v; DOF]);
-        }
+        let c = cruise(v, 720);
         let plain = model(drive(), 0.0).track(&c, &[1e6; DOF], 0, 0.0);
         let filtered = model(d, 0.0).track(&c, &[1e6; DOF], 0, 0.0);
         let extra = plain.q[719][0] - filtered.q[719][0];
@@ -346,11 +351,7 @@ mod tests {
         d.stribeck_peak_n_m = 0.8;
         d.viscous_n_m_s = 0.1;
         let v = 1.0;
-        let mut c = JointTrajectory::with_capacity(240.0, 720);
-        for k in 0..720 {
-            let s = k as f64 / 240.0;
-            c.push([v * s; DOF], [v; DOF]);
-        }
+        let c = cruise(v, 720);
         let out = model(d, 0.0).track(&c, &[1e6; DOF], 0, 0.0);
         let (kp, _) = d.gains();
         let lag = c.q[719][0] - out.q[719][0];
