@@ -14,7 +14,8 @@ use serde_json::json;
 use super::learn::learn_err;
 use super::output::{parse_list, CliError, Report};
 use crate::learning::flow::standard_normal;
-use crate::learning::training::Objective;
+use crate::learning::fused::pool;
+use crate::learning::training::{optimizer_step, Objective};
 use crate::learning::{
     Adam, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, FlowConfig, FlowObjective,
     GuidedSampler, LearningError, SamplerConfig, VelocityNet,
@@ -54,40 +55,35 @@ fn time_steps(
     let mut opt = Adam::new(objective.params(), adam)?;
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let n = objective.rows();
-    let step = |k: usize, opt: &mut Adam, rng: &mut ChaCha8Rng| -> Result<(), LearningError> {
+    let mut grads = Vec::new();
+    let mut step = |k: usize, opt: &mut Adam, rng: &mut ChaCha8Rng| -> Result<f64, LearningError> {
         let start = (k * batch) % n;
         let idx: Vec<usize> = (start..(start + batch).min(n)).collect();
-        let loss = objective.batch_loss(&idx, rng)?;
-        opt.step(objective.params(), &loss.backward()?)
+        optimizer_step(objective, opt, &idx, rng, &mut grads)
     };
-    for k in 0..3 {
-        step(k, &mut opt, &mut rng)?;
-    }
-    let t0 = Instant::now();
-    for k in 0..steps {
-        step(k, &mut opt, &mut rng)?;
-    }
-    Ok(t0.elapsed().as_secs_f64())
+    // On the learning pool, as the training loop runs its epochs.
+    pool::install(|| {
+        for k in 0..3 {
+            step(k, &mut opt, &mut rng)?;
+        }
+        let t0 = Instant::now();
+        for k in 0..steps {
+            step(k, &mut opt, &mut rng)?;
+        }
+        Ok(t0.elapsed().as_secs_f64())
+    })
 }
 
 fn bench_ae(rows: usize, rng: &mut ChaCha8Rng) -> Result<f64, LearningError> {
     let ae = Autoencoder::new(&AutoencoderConfig::default(), 0, DType::F32)?;
-    let obj = AeObjective {
-        ae: &ae,
-        train: random(rows, 193, rng)?,
-        val: None,
-    };
+    let obj = AeObjective::from_tensors(&ae, random(rows, 193, rng)?, None)?;
     time_steps(&obj, 256, rows.div_ceil(256), AdamConfig::new(1e-4, 1e-5))
 }
 
 fn bench_fm(steps: usize, rng: &mut ChaCha8Rng) -> Result<f64, LearningError> {
     let net = VelocityNet::new(&FlowConfig::default(), 0, DType::F32)?;
     let cond: Vec<f32> = (0..450 * 2).map(|_| standard_normal(rng)).collect();
-    let obj = FlowObjective {
-        net: &net,
-        latents: random(450, 64, rng)?,
-        cond,
-    };
+    let obj = FlowObjective::from_tensors(&net, random(450, 64, rng)?, cond)?;
     Ok(time_steps(&obj, 450, steps, AdamConfig::new(3e-4, 1e-6))? * 1000.0 / steps as f64)
 }
 
@@ -98,7 +94,7 @@ fn bench_sampling(
     rng: &mut ChaCha8Rng,
 ) -> Result<f64, LearningError> {
     let net = VelocityNet::new(&FlowConfig::default(), 0, DType::F32)?;
-    let mlp = net.inference();
+    let mlp = net.frozen()?;
     let sampler = GuidedSampler {
         net: &mlp,
         latent_dim: 64,

@@ -12,7 +12,14 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use candle_core::{backprop::GradStore, DType, Device, Tensor, WithDType};
+use std::cell::RefCell;
+
+use candle_core::{
+    backprop::GradStore, CpuStorage, DType, Device, InplaceOp1, Layout, Tensor, WithDType,
+};
+use rayon::prelude::*;
+
+use super::fused::{pool, vectorized};
 use serde::{Deserialize, Serialize};
 
 use super::mlp::{load_tensors, save_tensors, ParamSet};
@@ -97,6 +104,47 @@ impl Adam {
         Ok(())
     }
 
+    /// One update from gradients in flat f32 buffers, one per variable in the set's
+    /// order (the fused kernels' output), applied in place to candle's storage. The
+    /// same rule as [`Adam::step`]; an empty buffer means a zero gradient.
+    pub fn step_flat(
+        &mut self,
+        params: &ParamSet,
+        grads: &[Vec<f32>],
+    ) -> Result<(), LearningError> {
+        if grads.len() != params.vars().len() {
+            return Err(LearningError::Architecture(format!(
+                "{} gradient buffers for {} variables",
+                grads.len(),
+                params.vars().len()
+            )));
+        }
+        self.step += 1;
+        let c = self.config;
+        let t = self.step as i32;
+        let rule = Rule {
+            c,
+            bias1: 1.0 - c.beta1.powi(t),
+            bias2: 1.0 - c.beta2.powi(t),
+        };
+        for (i, (name, var)) in params.vars().iter().enumerate() {
+            let n = var.elem_count();
+            if !grads[i].is_empty() && grads[i].len() != n {
+                return Err(LearningError::Architecture(format!(
+                    "gradient of {name} has {} values for {n}",
+                    grads[i].len()
+                )));
+            }
+            let op = InPlace {
+                rule: &rule,
+                grad: &grads[i],
+                moments: RefCell::new((&mut self.m[i], &mut self.v[i])),
+            };
+            var.as_tensor().inplace_op1(&op)?;
+        }
+        Ok(())
+    }
+
     /// Saves the moments (`m.NAME`, `v.NAME`, f64); the step count goes in the caller's
     /// checkpoint record.
     pub fn save(&self, params: &ParamSet, path: &Path) -> Result<(), LearningError> {
@@ -152,6 +200,21 @@ struct Rule {
 }
 
 impl Rule {
+    /// The same update on slices of an f32 variable (an empty `g` is a zero gradient),
+    /// vectorized where the CPU allows.
+    fn apply_slices(&self, theta: &mut [f32], g: &[f32], m: &mut [f64], v: &mut [f64]) {
+        let c = self.c;
+        let k = [
+            c.lr / self.bias1,
+            1.0 / self.bias2,
+            c.weight_decay,
+            c.beta1,
+            c.beta2,
+            c.eps,
+        ];
+        update_slices(k, theta, g, m, v)
+    }
+
     /// θ' from θ, its gradient (None: zero) and the moments, updating the moments.
     fn apply<T: WithDType>(
         &self,
@@ -179,6 +242,79 @@ impl Rule {
             ));
         }
         Ok(Tensor::from_vec(out, theta.shape(), theta.device())?)
+    }
+}
+
+vectorized! {
+    /// The Adam rule over slices with constants (step size lr / bias1, 1 / bias2,
+    /// decay, beta1, beta2, eps); an empty `g` is a zero gradient.
+    fn update_slices<'a>(k: [f64; 6], theta: &'a mut [f32], g: &'a [f32], m: &'a mut [f64], v: &'a mut [f64]) {
+        let [step_size, inv_bias2, wd, b1, b2, eps] = k;
+        let n = theta.len();
+        let (m, v) = (&mut m[..n], &mut v[..n]);
+        let zero = g.is_empty();
+        for k in 0..n {
+            let x = theta[k] as f64;
+            let gk = if zero { 0.0 } else { g[k] as f64 } + wd * x;
+            m[k] = b1 * m[k] + (1.0 - b1) * gk;
+            v[k] = b2 * v[k] + (1.0 - b2) * gk * gk;
+            theta[k] = (x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps)) as f32;
+        }
+    }
+}
+
+/// Elements per parallel block of the in-place update.
+const BLOCK: usize = 1 << 14;
+
+/// The update of one f32 variable in place (a candle in-place operation).
+struct InPlace<'a> {
+    rule: &'a Rule,
+    grad: &'a [f32],
+    moments: RefCell<(&'a mut Vec<f64>, &'a mut Vec<f64>)>,
+}
+
+impl InplaceOp1 for InPlace<'_> {
+    fn name(&self) -> &'static str {
+        "adam-step"
+    }
+
+    fn cpu_fwd(&self, storage: &mut CpuStorage, layout: &Layout) -> candle_core::Result<()> {
+        let CpuStorage::F32(values) = storage else {
+            return Err(candle_core::Error::Msg(
+                "the fused Adam step updates f32 variables".into(),
+            ));
+        };
+        if !layout.is_contiguous() {
+            return Err(candle_core::Error::Msg(
+                "the fused Adam step needs a contiguous variable".into(),
+            ));
+        }
+        let start = layout.start_offset();
+        let theta = &mut values[start..start + layout.shape().elem_count()];
+        let mut moments = self.moments.borrow_mut();
+        let (m, v) = &mut *moments;
+        let (rule, grad) = (self.rule, self.grad);
+        let update = |k0: usize, th: &mut [f32], m: &mut [f64], v: &mut [f64]| {
+            let g = if grad.is_empty() {
+                &[][..]
+            } else {
+                &grad[k0..k0 + th.len()]
+            };
+            rule.apply_slices(th, g, m, v);
+        };
+        if theta.len() < 2 * BLOCK {
+            update(0, theta, m, v);
+            return Ok(());
+        }
+        pool::install(|| {
+            theta
+                .par_chunks_mut(BLOCK)
+                .zip(m.par_chunks_mut(BLOCK))
+                .zip(v.par_chunks_mut(BLOCK))
+                .enumerate()
+                .for_each(|(b, ((th, m), v))| update(b * BLOCK, th, m, v));
+        });
+        Ok(())
     }
 }
 

@@ -22,6 +22,8 @@ use serde::{Deserialize, Serialize};
 
 use candle_nn::{Linear, Module};
 
+use super::fused::gemm::{matmul, View};
+use super::fused::{backward, forward, with_f32, MlpSlots, Trace};
 use super::mlp::{Activation, Mlp, ParamSet};
 use super::LearningError;
 
@@ -226,4 +228,204 @@ pub fn principal_axes(x: &Tensor, k: usize) -> Result<Vec<f64>, LearningError> {
 pub fn rows_tensor(values: Vec<f32>, width: usize) -> Result<Tensor, LearningError> {
     let n = values.len() / width.max(1);
     Ok(Tensor::from_vec(values, (n, width), &Device::Cpu)?)
+}
+
+/// The autoencoder for the fused kernels: where its layers and linear paths sit among
+/// its variables.
+pub struct FusedAutoencoder {
+    enc: MlpSlots,
+    dec: MlpSlots,
+    /// (A, B) of the linear paths.
+    skip: Option<(usize, usize)>,
+    input_dim: usize,
+    latent_dim: usize,
+}
+
+/// Buffers of fused passes, reused from batch to batch.
+#[derive(Debug, Default)]
+pub struct AeBuffers {
+    enc: Trace,
+    dec: Trace,
+    d_out: Vec<f32>,
+    d_z: Vec<f32>,
+}
+
+impl Autoencoder {
+    /// The fused view of this autoencoder (f32 variables only).
+    pub fn fused(&self) -> Result<FusedAutoencoder, LearningError> {
+        if self.params.dtype != DType::F32 {
+            return Err(LearningError::Architecture(
+                "the fused kernels run in f32".into(),
+            ));
+        }
+        let slot = |name: &str| {
+            self.params
+                .vars()
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| LearningError::Architecture(format!("no variable named {name}")))
+        };
+        let skip = if self.config.linear_skip {
+            Some((slot("encoder.skip.weight")?, slot("decoder.skip.weight")?))
+        } else {
+            None
+        };
+        Ok(FusedAutoencoder {
+            enc: MlpSlots::in_params(&self.encoder.mlp, &self.params)?,
+            dec: MlpSlots::in_params(&self.decoder.mlp, &self.params)?,
+            skip,
+            input_dim: self.config.input_dim,
+            latent_dim: self.config.latent_dim,
+        })
+    }
+}
+
+impl FusedAutoencoder {
+    /// Encodes and decodes `rows` rows of `x` into `bufs`.
+    fn forward(&self, values: &[&[f32]], x: &[f32], rows: usize, bufs: &mut AeBuffers) {
+        let (d, k) = (self.input_dim, self.latent_dim);
+        forward(
+            &self.enc.layers(values),
+            self.enc.activation,
+            x,
+            rows,
+            &mut bufs.enc,
+        );
+        if let Some((a, _)) = self.skip {
+            let z = bufs.enc.output_mut();
+            matmul(
+                rows,
+                k,
+                d,
+                View::rows(x, d),
+                View::transposed(values[a], d),
+                z,
+                true,
+            );
+        }
+        let z = bufs.enc.output();
+        forward(
+            &self.dec.layers(values),
+            self.dec.activation,
+            z,
+            rows,
+            &mut bufs.dec,
+        );
+        if let Some((_, b)) = self.skip {
+            let out = bufs.dec.output_mut();
+            matmul(
+                rows,
+                d,
+                k,
+                View::rows(z, k),
+                View::transposed(values[b], k),
+                out,
+                true,
+            );
+        }
+    }
+
+    /// Mean squared reconstruction error of `x` (rows x input width).
+    pub fn loss(
+        &self,
+        params: &ParamSet,
+        x: &[f32],
+        bufs: &mut AeBuffers,
+    ) -> Result<f64, LearningError> {
+        let rows = x.len() / self.input_dim;
+        with_vars(params, |values| {
+            self.forward(values, x, rows, bufs);
+            squared_error(bufs.dec.output(), x, None)
+        })
+    }
+
+    /// The same loss and its gradient with respect to every variable (`grads`, one
+    /// buffer per variable in the set's order).
+    pub fn loss_and_grads(
+        &self,
+        params: &ParamSet,
+        x: &[f32],
+        bufs: &mut AeBuffers,
+        grads: &mut Vec<Vec<f32>>,
+    ) -> Result<f64, LearningError> {
+        let (d, k) = (self.input_dim, self.latent_dim);
+        let rows = x.len() / d;
+        grads.resize_with(params.vars().len(), Vec::new);
+        with_vars(params, |values| {
+            self.forward(values, x, rows, bufs);
+            let mut d_out = std::mem::take(&mut bufs.d_out);
+            let loss = squared_error(bufs.dec.output(), x, Some(&mut d_out));
+            let mut d_z = std::mem::take(&mut bufs.d_z);
+            let z = bufs.enc.output();
+            let dec_layers = self.dec.layers(values);
+            backward(
+                &self.dec,
+                &dec_layers,
+                z,
+                &mut bufs.dec,
+                &d_out,
+                grads,
+                Some(&mut d_z),
+            );
+            if let Some((_, b)) = self.skip {
+                grads[b].resize(d * k, 0.0);
+                matmul(
+                    d,
+                    k,
+                    rows,
+                    View::transposed(&d_out, d),
+                    View::rows(z, k),
+                    &mut grads[b],
+                    false,
+                );
+                matmul(
+                    rows,
+                    k,
+                    d,
+                    View::rows(&d_out, d),
+                    View::rows(values[b], k),
+                    &mut d_z,
+                    true,
+                );
+            }
+            let enc_layers = self.enc.layers(values);
+            backward(&self.enc, &enc_layers, x, &mut bufs.enc, &d_z, grads, None);
+            if let Some((a, _)) = self.skip {
+                grads[a].resize(k * d, 0.0);
+                matmul(
+                    k,
+                    d,
+                    rows,
+                    View::transposed(&d_z, k),
+                    View::rows(x, d),
+                    &mut grads[a],
+                    false,
+                );
+            }
+            bufs.d_out = d_out;
+            bufs.d_z = d_z;
+            loss
+        })
+    }
+}
+
+/// Runs `f` on the values of every variable of `params`, read in place.
+pub(crate) fn with_vars<R>(
+    params: &ParamSet,
+    f: impl FnOnce(&[&[f32]]) -> R,
+) -> Result<R, LearningError> {
+    let tensors: Vec<&Tensor> = params.vars().iter().map(|(_, v)| v.as_tensor()).collect();
+    with_f32(&tensors, f)
+}
+
+/// Mean of (y - t)² (accumulated in f64) and, with `grad`, its gradient 2 (y - t) / n.
+pub(crate) fn squared_error(y: &[f32], t: &[f32], grad: Option<&mut Vec<f32>>) -> f64 {
+    let n = y.len() as f64;
+    let sum: f64 = y.iter().zip(t).map(|(a, b)| ((a - b) as f64).powi(2)).sum();
+    if let Some(g) = grad {
+        let scale = (2.0 / n) as f32;
+        g.clear();
+        g.extend(y.iter().zip(t).map(|(a, b)| (a - b) * scale));
+    }
+    sum / n
 }

@@ -13,14 +13,15 @@
 //! method, z_{k+1} = z_k + h v(z_k + h/2 v(z_k, u_k), u_k + h/2), using the guided
 //! velocity v_null + w (v_cond - v_null) (Ho & Salimans' classifier-free guidance; w = 1
 //! is the plain conditional field). Conditional and unconditional rows are evaluated in
-//! one batched pass, except for a single sample, where two one-row passes are faster
-//! (matrix-vector kernels; measured in `dammp bench learn`).
+//! one batched pass through the fused kernels ([`super::fused`]).
 
 use candle_core::{DType, Device, Tensor};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use super::autoencoder::{squared_error, with_vars};
+use super::fused::{backward, forward, pool, FrozenMlp, MlpSlots, Trace};
 use super::mlp::{Activation, Mlp, ParamSet};
 use super::LearningError;
 
@@ -137,9 +138,14 @@ impl VelocityNet {
         })
     }
 
-    /// The network on detached weights, for sampling.
+    /// The network on detached weights.
     pub fn inference(&self) -> Mlp {
         self.net.detached()
+    }
+
+    /// A frozen copy of the network for sampling ([`GuidedSampler`]).
+    pub fn frozen(&self) -> Result<FrozenMlp, LearningError> {
+        FrozenMlp::new(&self.net)
     }
 
     /// Flow-matching loss on one batch of data latents `z_tau` (n x d) and conditions
@@ -175,30 +181,53 @@ impl VelocityNet {
     }
 }
 
-/// Integrates dz/du = velocity(z, u) from u = 0 to 1 with `steps` midpoint steps.
-pub fn midpoint_integrate<F>(
-    z0: Tensor,
+/// Reals the integrator works on (f32 for sampling, f64 for its tests).
+pub trait Real: Copy + std::ops::Add<Output = Self> + std::ops::Mul<Output = Self> {
+    fn of(x: f64) -> Self;
+}
+
+impl Real for f32 {
+    fn of(x: f64) -> Self {
+        x as f32
+    }
+}
+
+impl Real for f64 {
+    fn of(x: f64) -> Self {
+        x
+    }
+}
+
+/// Integrates dz/du = velocity(z, u) from u = 0 to 1 with `steps` midpoint steps; the
+/// velocity writes its value at (z, u) into its third argument.
+pub fn midpoint_integrate<T: Real, F>(
+    z0: Vec<T>,
     steps: usize,
     mut velocity: F,
-) -> Result<Tensor, LearningError>
+) -> Result<Vec<T>, LearningError>
 where
-    F: FnMut(&Tensor, f64) -> Result<Tensor, LearningError>,
+    F: FnMut(&[T], f64, &mut Vec<T>) -> Result<(), LearningError>,
 {
     let h = 1.0 / steps as f64;
+    let (half, full) = (T::of(0.5 * h), T::of(h));
     let mut z = z0;
+    let (mut v, mut mid) = (Vec::with_capacity(z.len()), Vec::with_capacity(z.len()));
     for k in 0..steps {
         let u = k as f64 * h;
-        let v1 = velocity(&z, u)?;
-        let mid = (&z + v1.affine(0.5 * h, 0.0)?)?;
-        let v2 = velocity(&mid, u + 0.5 * h)?;
-        z = (z + v2.affine(h, 0.0)?)?;
+        velocity(&z, u, &mut v)?;
+        mid.clear();
+        mid.extend(z.iter().zip(&v).map(|(&a, &b)| a + b * half));
+        velocity(&mid, u + 0.5 * h, &mut v)?;
+        for (a, &b) in z.iter_mut().zip(&v) {
+            *a = *a + b * full;
+        }
     }
     Ok(z)
 }
 
-/// Guided sampling with a detached velocity network.
+/// Guided sampling with a frozen copy of the velocity network.
 pub struct GuidedSampler<'a> {
-    pub net: &'a Mlp,
+    pub net: &'a FrozenMlp,
     pub latent_dim: usize,
     pub config: SamplerConfig,
 }
@@ -206,6 +235,10 @@ pub struct GuidedSampler<'a> {
 impl GuidedSampler<'_> {
     /// Draws one latent per row of `cond` (n x cond_dim, normalized), starting from
     /// noise drawn from `rng`. Returns the normalized latents, n x latent_dim.
+    ///
+    /// The network runs on the fused kernels with its weights read in place. With
+    /// guidance, the conditional rows and the null-condition rows go through the
+    /// network in one pass (one sweep of the weights, also for a single sample).
     pub fn sample(&self, cond: &[[f32; 2]], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError> {
         let steps = self.config.steps()?;
         let n = cond.len();
@@ -213,41 +246,50 @@ impl GuidedSampler<'_> {
             return Err(LearningError::EmptyData);
         }
         let d = self.latent_dim;
-        let dev = Device::Cpu;
+        let width = d + 1 + 3;
+        if self.net.input_dim() != width || self.net.output_dim() != d {
+            return Err(LearningError::Architecture(format!(
+                "a velocity network {} -> {} for latents of width {d}",
+                self.net.input_dim(),
+                self.net.output_dim()
+            )));
+        }
         let scale = self.config.noise_scale as f32;
         let noise: Vec<f32> = (0..n * d).map(|_| scale * standard_normal(rng)).collect();
-        let z0 = Tensor::from_vec(noise, (n, d), &dev)?;
-        let with_flag: Vec<f32> = cond.iter().flat_map(|c| [c[0], c[1], 1.0]).collect();
-        let c_cond = Tensor::from_vec(with_flag, (n, 3), &dev)?;
-        let c_null = Tensor::zeros((n, 3), DType::F32, &dev)?;
-        let w = self.config.guidance_weight;
-        let guided = w != 1.0;
-        let batched = guided && n > 1;
-        // Batched rows: [cond rows; null rows] share one pass through the network.
-        let c_both = Tensor::cat(&[&c_cond, &c_null], 0)?;
-        let net = self.net;
-        midpoint_integrate(z0, steps, |z, u| {
-            let rows = if batched { 2 * n } else { n };
-            let ut = Tensor::full(u as f32, (rows, 1), &dev)?;
-            if batched {
-                let zz = Tensor::cat(&[z, z], 0)?;
-                let v = net.forward(&Tensor::cat(&[&zz, &ut, &c_both], 1)?)?;
-                let (vc, vn) = (v.narrow(0, 0, n)?, v.narrow(0, n, n)?);
-                return Ok(guide(&vc, &vn, w)?);
-            }
-            let vc = net.forward(&Tensor::cat(&[z, &ut, &c_cond], 1)?)?;
-            if !guided {
-                return Ok(vc);
-            }
-            let vn = net.forward(&Tensor::cat(&[z, &ut, &c_null], 1)?)?;
-            Ok(guide(&vc, &vn, w)?)
-        })
+        let w = self.config.guidance_weight as f32;
+        let guided = self.config.guidance_weight != 1.0;
+        let rows = if guided { 2 * n } else { n };
+        // Rows [z | u | condition | flag]: the conditional rows, then the null rows.
+        let mut input = vec![0.0f32; rows * width];
+        for (i, c) in cond.iter().enumerate() {
+            input[i * width + d + 1..(i + 1) * width].copy_from_slice(&[c[0], c[1], 1.0]);
+        }
+        let layers = self.net.layers();
+        let z = {
+            let mut trace = Trace::default();
+            pool::install(|| {
+                midpoint_integrate(noise, steps, |z, u, out| {
+                    for r in 0..rows {
+                        let i = r % n;
+                        let row = &mut input[r * width..(r + 1) * width];
+                        row[..d].copy_from_slice(&z[i * d..(i + 1) * d]);
+                        row[d] = u as f32;
+                    }
+                    forward(&layers, self.net.activation, &input, rows, &mut trace);
+                    let v = trace.output();
+                    out.clear();
+                    if guided {
+                        let (vc, vn) = v.split_at(n * d);
+                        out.extend(vc.iter().zip(vn).map(|(&c, &u)| u + (c - u) * w));
+                    } else {
+                        out.extend_from_slice(&v[..n * d]);
+                    }
+                    Ok(())
+                })
+            })
+        }?;
+        Ok(Tensor::from_vec(z, (n, d), &Device::Cpu)?)
     }
-}
-
-/// v_null + w (v_cond - v_null).
-fn guide(v_cond: &Tensor, v_null: &Tensor, w: f64) -> candle_core::Result<Tensor> {
-    v_null + (v_cond - v_null)?.affine(w, 0.0)?
 }
 
 /// One draw of N(0, 1) (Box-Muller on two uniforms in (0, 1]).
@@ -255,4 +297,98 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f32 {
     let u1 = 1.0 - rng.random::<f64>();
     let u2 = rng.random::<f64>();
     ((-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()) as f32
+}
+
+/// The velocity network for the fused kernels.
+pub struct FusedVelocity {
+    slots: MlpSlots,
+    latent_dim: usize,
+    cond_dim: usize,
+    cond_dropout: f64,
+}
+
+/// Buffers of fused flow-matching steps, reused from batch to batch.
+#[derive(Debug, Default)]
+pub struct FlowBuffers {
+    trace: Trace,
+    input: Vec<f32>,
+    target: Vec<f32>,
+    d_out: Vec<f32>,
+}
+
+impl VelocityNet {
+    /// The fused view of this network (f32 variables only).
+    pub fn fused(&self) -> Result<FusedVelocity, LearningError> {
+        if self.params.dtype != DType::F32 {
+            return Err(LearningError::Architecture(
+                "the fused kernels run in f32".into(),
+            ));
+        }
+        Ok(FusedVelocity {
+            slots: MlpSlots::in_params(&self.net, &self.params)?,
+            latent_dim: self.config.latent_dim,
+            cond_dim: self.config.cond_dim,
+            cond_dropout: self.config.cond_dropout,
+        })
+    }
+}
+
+impl FusedVelocity {
+    /// [`VelocityNet::loss`] on the rows `z_tau` (n x d, flat) with conditions `cond`
+    /// (n x cond_dim), the same random draws in the same order, and its gradient with
+    /// respect to every variable (`grads`, in the set's order).
+    pub fn loss_and_grads(
+        &self,
+        params: &ParamSet,
+        z_tau: &[f32],
+        cond: &[f32],
+        rng: &mut ChaCha8Rng,
+        bufs: &mut FlowBuffers,
+        grads: &mut Vec<Vec<f32>>,
+    ) -> Result<f64, LearningError> {
+        let (d, k) = (self.latent_dim, self.cond_dim);
+        let n = z_tau.len() / d;
+        let width = d + 1 + k + 1;
+        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
+        let u: Vec<f32> = (0..n).map(|_| rng.random::<f32>()).collect();
+        bufs.input.clear();
+        bufs.target.clear();
+        for i in 0..n {
+            let keep = !rng.random_bool(self.cond_dropout);
+            let (zt, z0) = (&z_tau[i * d..(i + 1) * d], &noise[i * d..(i + 1) * d]);
+            let ui = u[i];
+            let one_minus = -ui + 1.0;
+            bufs.input
+                .extend(z0.iter().zip(zt).map(|(a, b)| a * one_minus + b * ui));
+            bufs.input.push(ui);
+            for j in 0..k {
+                bufs.input.push(if keep { cond[i * k + j] } else { 0.0 });
+            }
+            bufs.input.push(if keep { 1.0 } else { 0.0 });
+            bufs.target.extend(zt.iter().zip(z0).map(|(a, b)| a - b));
+        }
+        debug_assert_eq!(bufs.input.len(), n * width);
+        grads.resize_with(params.vars().len(), Vec::new);
+        with_vars(params, |values| {
+            let layers = self.slots.layers(values);
+            forward(
+                &layers,
+                self.slots.activation,
+                &bufs.input,
+                n,
+                &mut bufs.trace,
+            );
+            let loss = squared_error(bufs.trace.output(), &bufs.target, Some(&mut bufs.d_out));
+            backward(
+                &self.slots,
+                &layers,
+                &bufs.input,
+                &mut bufs.trace,
+                &bufs.d_out,
+                grads,
+                None,
+            );
+            loss
+        })
+    }
 }

@@ -6,13 +6,15 @@
 //! - LRE: mean over held-out rows of |L - L̂| / L x 100 %, with L the number of control
 //!   steps up to release (the last entry of p, denormalized, not rounded).
 
-use candle_core::{Device, Tensor};
+use std::sync::Mutex;
+
+use candle_core::{DType, Device, Tensor};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::autoencoder::{rows_tensor, Autoencoder};
+use super::autoencoder::{rows_tensor, AeBuffers, Autoencoder, FusedAutoencoder};
 use super::normalization::Normalizer;
 use super::training::Objective;
 use super::{LearningError, ParamSet};
@@ -44,6 +46,17 @@ pub struct AeObjective<'a> {
     pub ae: &'a Autoencoder,
     pub train: Tensor,
     pub val: Option<Tensor>,
+    /// The fused path (f32 models): the rows as flat values and reused buffers.
+    fused: Option<FusedData>,
+}
+
+struct FusedData {
+    net: FusedAutoencoder,
+    width: usize,
+    train: Vec<f32>,
+    val: Option<Vec<f32>>,
+    /// The gathered batch and the passes' buffers.
+    work: Mutex<(Vec<f32>, AeBuffers)>,
 }
 
 impl<'a> AeObjective<'a> {
@@ -62,7 +75,35 @@ impl<'a> AeObjective<'a> {
         } else {
             Some(rows_tensor(norm.normalize_rows(val)?, width)?.to_dtype(dtype)?)
         };
-        Ok(Self { ae, train, val })
+        Self::from_tensors(ae, train, val)
+    }
+
+    /// Training (and held-out) rows already normalized, n x input width.
+    pub fn from_tensors(
+        ae: &'a Autoencoder,
+        train: Tensor,
+        val: Option<Tensor>,
+    ) -> Result<Self, LearningError> {
+        let fused = if ae.params.dtype == DType::F32 {
+            let flat = |t: &Tensor| -> Result<Vec<f32>, LearningError> {
+                Ok(t.to_dtype(DType::F32)?.flatten_all()?.to_vec1()?)
+            };
+            Some(FusedData {
+                net: ae.fused()?,
+                width: train.dims2()?.1,
+                train: flat(&train)?,
+                val: val.as_ref().map(flat).transpose()?,
+                work: Mutex::new((Vec::new(), AeBuffers::default())),
+            })
+        } else {
+            None
+        };
+        Ok(Self {
+            ae,
+            train,
+            val,
+            fused,
+        })
     }
 }
 
@@ -81,10 +122,31 @@ impl Objective for AeObjective<'_> {
         Ok(self.ae.loss(&self.train.index_select(&idx, 0)?)?)
     }
 
+    fn fused_batch(
+        &self,
+        batch: &[usize],
+        _rng: &mut ChaCha8Rng,
+        grads: &mut Vec<Vec<f32>>,
+    ) -> Option<Result<f64, LearningError>> {
+        let f = self.fused.as_ref()?;
+        let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
+        let (x, bufs) = &mut *work;
+        x.clear();
+        for &i in batch {
+            x.extend_from_slice(&f.train[i * f.width..(i + 1) * f.width]);
+        }
+        Some(f.net.loss_and_grads(&self.ae.params, x, bufs, grads))
+    }
+
     fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
         let Some(val) = &self.val else {
             return Ok(None);
         };
+        if let Some(f) = &self.fused {
+            let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
+            let val = f.val.as_deref().unwrap_or_default();
+            return Ok(Some(f.net.loss(&self.ae.params, val, &mut work.1)?));
+        }
         let (enc, dec) = self.ae.inference();
         let rec = dec.forward(&enc.forward(val)?)?;
         let mse = (rec - val)?

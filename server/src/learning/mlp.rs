@@ -239,6 +239,15 @@ impl Mlp {
         }
     }
 
+    /// Each layer's weight (out x in) and bias tensors, first layer first.
+    pub fn layer_tensors(&self) -> Vec<(&Tensor, Option<&Tensor>)> {
+        self.layers.iter().map(|l| (l.weight(), l.bias())).collect()
+    }
+
+    pub fn activation(&self) -> Activation {
+        self.activation
+    }
+
     pub fn input_dim(&self) -> usize {
         self.layers[0].weight().dims()[1]
     }

@@ -19,6 +19,7 @@
 pub mod adam;
 pub mod autoencoder;
 pub mod flow;
+pub mod fused;
 pub mod manifold;
 pub mod mlp;
 pub mod normalization;
@@ -67,5 +68,7 @@ pub enum LearningError {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_fused;
 #[cfg(test)]
 mod tests_manifold;

@@ -8,14 +8,17 @@
 //! sampled by guided midpoint integration, de-standardised, decoded and de-normalized
 //! back to a 193-number p.
 
-use candle_core::{Device, Tensor};
+use std::sync::Mutex;
+
+use candle_core::{DType, Device, Tensor};
 use rand_chacha::ChaCha8Rng;
 
 use super::autoencoder::{rows_tensor, Autoencoder, Coder};
-use super::flow::{GuidedSampler, SamplerConfig, VelocityNet};
+use super::flow::{FlowBuffers, FusedVelocity, GuidedSampler, SamplerConfig, VelocityNet};
+use super::fused::FrozenMlp;
 use super::normalization::Normalizer;
 use super::training::Objective;
-use super::{LearningError, Mlp, ParamSet};
+use super::{LearningError, ParamSet};
 
 /// Encodes raw parameter vectors to raw (un-standardised) latents.
 pub fn encode_latents(
@@ -42,6 +45,15 @@ pub struct FlowObjective<'a> {
     pub net: &'a VelocityNet,
     pub latents: Tensor,
     pub cond: Vec<f32>,
+    /// The fused path (f32 networks): the latents as flat values and reused buffers.
+    fused: Option<FusedData>,
+}
+
+struct FusedData {
+    net: FusedVelocity,
+    latents: Vec<f32>,
+    /// The gathered latents and conditions, and the passes' buffers.
+    work: Mutex<(Vec<f32>, Vec<f32>, FlowBuffers)>,
 }
 
 impl<'a> FlowObjective<'a> {
@@ -61,10 +73,29 @@ impl<'a> FlowObjective<'a> {
         }
         let z = rows_tensor(z_norm.normalize_rows(latents)?, z_norm.width())?
             .to_dtype(net.params.dtype)?;
+        Self::from_tensors(net, z, c_norm.normalize_rows(landings)?)
+    }
+
+    /// Standardised latents (n x d) and conditions (n x cond_dim, flat).
+    pub fn from_tensors(
+        net: &'a VelocityNet,
+        latents: Tensor,
+        cond: Vec<f32>,
+    ) -> Result<Self, LearningError> {
+        let fused = if net.params.dtype == DType::F32 {
+            Some(FusedData {
+                net: net.fused()?,
+                latents: latents.to_dtype(DType::F32)?.flatten_all()?.to_vec1()?,
+                work: Mutex::new((Vec::new(), Vec::new(), FlowBuffers::default())),
+            })
+        } else {
+            None
+        };
         Ok(Self {
             net,
-            latents: z,
-            cond: c_norm.normalize_rows(landings)?,
+            latents,
+            cond,
+            fused,
         })
     }
 }
@@ -93,6 +124,28 @@ impl Objective for FlowObjective<'_> {
     fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
         Ok(None)
     }
+
+    fn fused_batch(
+        &self,
+        batch: &[usize],
+        rng: &mut ChaCha8Rng,
+        grads: &mut Vec<Vec<f32>>,
+    ) -> Option<Result<f64, LearningError>> {
+        let f = self.fused.as_ref()?;
+        let (d, k) = (self.net.config.latent_dim, self.net.config.cond_dim);
+        let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
+        let (z, c, bufs) = &mut *work;
+        z.clear();
+        c.clear();
+        for &i in batch {
+            z.extend_from_slice(&f.latents[i * d..(i + 1) * d]);
+            c.extend_from_slice(&self.cond[i * k..(i + 1) * k]);
+        }
+        Some(
+            f.net
+                .loss_and_grads(&self.net.params, z, c, rng, bufs, grads),
+        )
+    }
 }
 
 /// Everything a throw needs, on detached weights.
@@ -102,7 +155,7 @@ pub struct LatentPolicy {
     pub c_norm: Normalizer,
     pub sampler: SamplerConfig,
     decoder: Coder,
-    velocity: Mlp,
+    velocity: FrozenMlp,
     latent_dim: usize,
 }
 
@@ -129,7 +182,7 @@ impl LatentPolicy {
             c_norm,
             sampler,
             decoder: ae.inference().1,
-            velocity: flow.inference(),
+            velocity: flow.frozen()?,
             latent_dim: ae.config.latent_dim,
         })
     }

@@ -174,26 +174,25 @@ fn save_then_load_gives_bit_identical_outputs() {
 /// v(z, u) = E[x1 - x0 | z(u) = z] = m + (u s² - (1 - u)) / sigma(u)² (z - u m).
 /// Its flow map is z(u) = u m + sigma(u) z0, so z(1) = m + s z0.
 fn gaussian_velocity(
-    m: &Tensor,
+    m: &[f64],
     s: f64,
-) -> impl FnMut(&Tensor, f64) -> Result<Tensor, LearningError> + '_ {
-    move |z, u| {
+) -> impl FnMut(&[f64], f64, &mut Vec<f64>) -> Result<(), LearningError> + '_ {
+    move |z, u, out| {
         let sigma2 = (1.0 - u).powi(2) + u * u * s * s;
         let k = (u * s * s - (1.0 - u)) / sigma2;
-        let centred = (z - m.affine(u, 0.0)?)?;
-        Ok(m.broadcast_add(&centred.affine(k, 0.0)?)?)
+        out.clear();
+        out.extend(z.iter().zip(m).map(|(z, m)| m + k * (z - u * m)));
+        Ok(())
     }
 }
 
 #[test]
 fn midpoint_sampler_matches_the_gaussian_to_gaussian_flow() {
-    let dev = Device::Cpu;
-    let (s, m) = (0.3, Tensor::new(&[[1.5f64, -2.0, 0.5]], &dev).unwrap());
-    let z0 = Tensor::new(&[[0.8f64, -1.2, 2.0]], &dev).unwrap();
+    let (s, m) = (0.3, [1.5f64, -2.0, 0.5]);
+    let z0 = vec![0.8f64, -1.2, 2.0];
     let exact: Vec<f64> = [1.5 + s * 0.8, -2.0 - s * 1.2, 0.5 + s * 2.0].to_vec();
     let err = |steps: usize| {
         let z = midpoint_integrate(z0.clone(), steps, gaussian_velocity(&m, s)).unwrap();
-        let z: Vec<f64> = z.flatten_all().unwrap().to_vec1().unwrap();
         z.iter()
             .zip(&exact)
             .map(|(a, b)| (a - b).abs())
@@ -244,7 +243,7 @@ fn flow_learns_a_conditional_gaussian() {
         &mut |_, _| Ok(()),
     )
     .unwrap();
-    let mlp = net.inference();
+    let mlp = net.frozen().unwrap();
     let sampler = GuidedSampler {
         net: &mlp,
         latent_dim: 2,

@@ -24,6 +24,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::adam::{Adam, AdamConfig};
+use super::fused::pool;
 use super::mlp::ParamSet;
 use super::LearningError;
 
@@ -104,7 +105,7 @@ pub struct TrainOutcome {
 }
 
 /// A model and its data, as the loop sees them.
-pub trait Objective {
+pub trait Objective: Sync {
     fn params(&self) -> &ParamSet;
     /// Number of training rows.
     fn rows(&self) -> usize;
@@ -112,6 +113,37 @@ pub trait Objective {
     fn batch_loss(&self, batch: &[usize], rng: &mut ChaCha8Rng) -> Result<Tensor, LearningError>;
     /// Held-out loss with the current variables, if there is a held-out split.
     fn validation_loss(&self) -> Result<Option<f64>, LearningError>;
+    /// The loss of the rows `batch` and its gradient by the fused kernels
+    /// ([`super::fused`]): one buffer per variable, in `params().vars()` order, drawing
+    /// the same random numbers from `rng` as [`Objective::batch_loss`]. None where the
+    /// objective has no fused path (the loop then differentiates `batch_loss`).
+    fn fused_batch(
+        &self,
+        _batch: &[usize],
+        _rng: &mut ChaCha8Rng,
+        _grads: &mut Vec<Vec<f32>>,
+    ) -> Option<Result<f64, LearningError>> {
+        None
+    }
+}
+
+/// One optimizer step on the rows `batch`: the fused gradients where the objective has
+/// them, else candle's autograd of its loss graph. Returns the batch loss.
+pub fn optimizer_step(
+    objective: &dyn Objective,
+    adam: &mut Adam,
+    batch: &[usize],
+    rng: &mut ChaCha8Rng,
+    grads: &mut Vec<Vec<f32>>,
+) -> Result<f64, LearningError> {
+    if let Some(loss) = objective.fused_batch(batch, rng, grads) {
+        let loss = loss?;
+        adam.step_flat(objective.params(), grads)?;
+        return Ok(loss);
+    }
+    let loss = objective.batch_loss(batch, rng)?;
+    adam.step(objective.params(), &loss.backward()?)?;
+    Ok(loss.to_dtype(candle_core::DType::F64)?.to_scalar::<f64>()?)
 }
 
 /// Files of a checkpoint directory.
@@ -318,14 +350,17 @@ fn run_epoch(
     if let Some(f) = config.cosine_final_fraction {
         adam.config.lr = cosine_lr(config.adam.lr, f, epoch, config.max_epochs);
     }
-    let (mut sum, mut batches) = (0.0, 0usize);
-    for batch in order.chunks(config.batch_size) {
-        let loss = objective.batch_loss(batch, &mut rng)?;
-        let grads = loss.backward()?;
-        adam.step(objective.params(), &grads)?;
-        sum += loss.to_dtype(candle_core::DType::F64)?.to_scalar::<f64>()?;
-        batches += 1;
-    }
+    // The whole epoch runs on the learning pool, so the kernels inside split their work
+    // without a hand-off from this thread each time.
+    let (sum, batches) = pool::install(|| -> Result<(f64, usize), LearningError> {
+        let mut grads = Vec::new();
+        let (mut sum, mut batches) = (0.0, 0usize);
+        for batch in order.chunks(config.batch_size) {
+            sum += optimizer_step(objective, adam, batch, &mut rng, &mut grads)?;
+            batches += 1;
+        }
+        Ok((sum, batches))
+    })?;
     let train_loss = sum / batches as f64;
     let lr = adam.config.lr;
     if !train_loss.is_finite() {

@@ -163,7 +163,7 @@ pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSampl
         .sample_unconditional(n, &mut rng)
         .map_err(learn_err)?;
     let sampler = GuidedSampler {
-        net: &net.inference(),
+        net: &net.frozen().map_err(learn_err)?,
         latent_dim: record.params.width(),
         config: SamplerConfig {
             guidance_weight: 0.0,
