@@ -14,9 +14,9 @@ Networks (the DA-MMP paper's section IV-A, as `server::learning` builds them):
   SiLU, flow-matching loss with condition dropout 0.1, Adam lr 3e-4 with L2 1e-6,
   batch 450; seconds per 1000 steps;
 - sampling: midpoint steps of the velocity network without gradients at batch 1 and 64,
-  unguided (one pass per evaluation) and guided (conditional and null rows in one pass
-  for a batch > 1, two passes for batch 1).
-Three warm-up steps precede every training timing, as in `dammp bench learn`.
+  unguided (one pass per evaluation) and guided (conditional and null rows in one pass).
+Three warm-up steps precede every training timing, and each figure is the median of
+`--repeats` timed runs (default 3), as in `dammp bench learn`.
 """
 
 import argparse
@@ -37,13 +37,25 @@ def mlp(dims, act):
     return nn.Sequential(*layers)
 
 
+REPEATS = 3
+
+
+def median_of(f):
+    runs = sorted(f() for _ in range(REPEATS))
+    return runs[len(runs) // 2]
+
+
 def time_steps(step, steps):
     for k in range(3):
         step(k)
-    t0 = time.perf_counter()
-    for k in range(steps):
-        step(k)
-    return time.perf_counter() - t0
+
+    def run():
+        t0 = time.perf_counter()
+        for k in range(steps):
+            step(k)
+        return time.perf_counter() - t0
+
+    return median_of(run)
 
 
 def bench_ae(rows):
@@ -100,28 +112,28 @@ def bench_sampling(batch, steps, w):
     c_cond = torch.cat([torch.full((n, 2), 0.1), torch.ones(n, 1)], 1)
     c_null = torch.zeros(n, 3)
     c_both = torch.cat([c_cond, c_null], 0)
-    guided, batched = w != 1.0, w != 1.0 and n > 1
+    guided = w != 1.0
 
     def velocity(z, u):
-        if batched:
+        if guided:
             ut = torch.full((2 * n, 1), u)
             v = net(torch.cat([torch.cat([z, z], 0), ut, c_both], 1))
             vc, vn = v[:n], v[n:]
             return vn + w * (vc - vn)
         ut = torch.full((n, 1), u)
-        vc = net(torch.cat([z, ut, c_cond], 1))
-        if not guided:
-            return vc
-        vn = net(torch.cat([z, ut, c_null], 1))
-        return vn + w * (vc - vn)
+        return net(torch.cat([z, ut, c_cond], 1))
 
-    t0 = time.perf_counter()
-    for k in range(steps):
-        u = k * h
-        v1 = velocity(z, u)
-        v2 = velocity(z + 0.5 * h * v1, u + 0.5 * h)
-        z = z + h * v2
-    return time.perf_counter() - t0
+    def run():
+        zk = z
+        t0 = time.perf_counter()
+        for k in range(steps):
+            u = k * h
+            v1 = velocity(zk, u)
+            v2 = velocity(zk + 0.5 * h * v1, u + 0.5 * h)
+            zk = zk + h * v2
+        return time.perf_counter() - t0
+
+    return median_of(run)
 
 
 def main():
@@ -132,8 +144,11 @@ def main():
     ap.add_argument("--sample-steps", type=int, default=1000)
     ap.add_argument("--sample-batches", default="1,64")
     ap.add_argument("--guidance", type=float, default=1.5)
+    ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
+    global REPEATS
+    REPEATS = a.repeats
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
     ae = [{"rows": int(r), "seconds_per_epoch": bench_ae(int(r))} for r in a.ae_rows.split(",")]
@@ -144,7 +159,7 @@ def main():
             sampling.append({"batch": b, "guidance_weight": w, "guided": w != 1.0,
                              "steps": a.sample_steps, "seconds": bench_sampling(b, a.sample_steps, w)})
     out = {"torch": torch.__version__, "threads": torch.get_num_threads(), "autoencoder": ae,
-           "flow_seconds_per_1000_steps": fm, "fm_steps_timed": a.fm_steps, "sampling": sampling}
+           "flow_seconds_per_1000_steps": fm, "fm_steps_timed": a.fm_steps, "repeats": a.repeats, "sampling": sampling}
     if a.json:
         print(json.dumps(out))
         return

@@ -5,18 +5,18 @@
 //! With g = grad + wd theta, step t (from 1):
 //!   m = b1 m + (1 - b1) g,  v = b2 v + (1 - b2) g²,
 //!   theta -= lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps).
-//! The moments live in f64 buffers and each variable is updated in one fused loop
-//! (instead of a dozen whole-tensor operations with their allocations); they are saved
-//! with a checkpoint so a resumed run continues exactly where it stopped.
+//! The moments live in flat buffers in the variable's precision (f32 for the models,
+//! as PyTorch keeps them; f64 for gradient checks) and each variable is updated in one
+//! fused, vectorized loop (instead of a dozen whole-tensor operations with their
+//! allocations); they are saved with a checkpoint (as f64) so a resumed run continues
+//! exactly where it stopped.
 
 use std::collections::HashMap;
 use std::path::Path;
 
 use std::cell::RefCell;
 
-use candle_core::{
-    backprop::GradStore, CpuStorage, DType, Device, InplaceOp1, Layout, Tensor, WithDType,
-};
+use candle_core::{backprop::GradStore, CpuStorage, DType, Device, InplaceOp1, Layout, Tensor};
 use rayon::prelude::*;
 
 use super::fused::{pool, vectorized};
@@ -50,54 +50,89 @@ impl AdamConfig {
     }
 }
 
-/// Optimizer state over a [`ParamSet`]: the moments of every variable as flat f64
-/// buffers, updated in one fused pass per variable (read θ and g once, write θ once).
+/// Optimizer state over a [`ParamSet`]: the moments of every variable as flat buffers
+/// in the variable's precision, updated in one fused pass per variable (read θ, g and
+/// the moments once, write them once).
 pub struct Adam {
     pub config: AdamConfig,
     /// Steps taken so far.
     pub step: u64,
-    m: Vec<Vec<f64>>,
-    v: Vec<Vec<f64>>,
+    moments: Vec<Moments>,
+}
+
+/// First and second moments of one variable.
+enum Moments {
+    F32(Vec<f32>, Vec<f32>),
+    F64(Vec<f64>, Vec<f64>),
+}
+
+impl Moments {
+    fn zeros(dtype: DType, n: usize) -> Result<Self, LearningError> {
+        match dtype {
+            DType::F32 => Ok(Self::F32(vec![0.0; n], vec![0.0; n])),
+            DType::F64 => Ok(Self::F64(vec![0.0; n], vec![0.0; n])),
+            other => Err(LearningError::Setting(format!(
+                "Adam supports f32 and f64 variables, not {other:?}"
+            ))),
+        }
+    }
+
+    /// (m, v) widened to f64 (what a checkpoint stores).
+    fn widened(&self) -> (Vec<f64>, Vec<f64>) {
+        match self {
+            Self::F32(m, v) => (
+                m.iter().map(|&x| x as f64).collect(),
+                v.iter().map(|&x| x as f64).collect(),
+            ),
+            Self::F64(m, v) => (m.clone(), v.clone()),
+        }
+    }
 }
 
 impl Adam {
     pub fn new(params: &ParamSet, config: AdamConfig) -> Result<Self, LearningError> {
-        let zeros: Vec<Vec<f64>> = params
+        let moments = params
             .vars()
             .iter()
-            .map(|(_, v)| vec![0.0; v.elem_count()])
-            .collect();
+            .map(|(_, v)| Moments::zeros(v.dtype(), v.elem_count()))
+            .collect::<Result<_, _>>()?;
         Ok(Self {
             config,
             step: 0,
-            m: zeros.clone(),
-            v: zeros,
+            moments,
         })
+    }
+
+    /// Advances the step count and returns this step's rule.
+    fn next_rule(&mut self) -> Rule {
+        self.step += 1;
+        let c = self.config;
+        let t = self.step as i32;
+        Rule {
+            c,
+            bias1: 1.0 - c.beta1.powi(t),
+            bias2: 1.0 - c.beta2.powi(t),
+        }
     }
 
     /// One update from the gradients of a scalar loss. Variables the loss does not
     /// depend on receive only the decay.
     pub fn step(&mut self, params: &ParamSet, grads: &GradStore) -> Result<(), LearningError> {
-        self.step += 1;
-        let c = self.config;
-        let t = self.step as i32;
-        let rule = Rule {
-            c,
-            bias1: 1.0 - c.beta1.powi(t),
-            bias2: 1.0 - c.beta2.powi(t),
-        };
+        let rule = self.next_rule();
         for (i, (_, var)) in params.vars().iter().enumerate() {
             let theta = var.as_tensor();
             let grad = grads.get(theta);
-            let (m, v) = (&mut self.m[i], &mut self.v[i]);
-            let next = match theta.dtype() {
-                DType::F32 => rule.apply::<f32>(theta, grad, m, v)?,
-                DType::F64 => rule.apply::<f64>(theta, grad, m, v)?,
-                other => {
-                    return Err(LearningError::Setting(format!(
-                        "Adam supports f32 and f64 variables, not {other:?}"
-                    )))
+            let next = match &mut self.moments[i] {
+                Moments::F32(m, v) => {
+                    let mut th: Vec<f32> = theta.flatten_all()?.to_vec1()?;
+                    let g: Vec<f32> = match grad {
+                        Some(g) => g.flatten_all()?.to_dtype(DType::F32)?.to_vec1()?,
+                        None => Vec::new(),
+                    };
+                    update_f32(rule.f32_constants(), &mut th, &g, m, v);
+                    Tensor::from_vec(th, theta.shape(), theta.device())?
                 }
+                Moments::F64(m, v) => rule.apply_f64(theta, grad, m, v)?,
             };
             var.set(&next)?;
         }
@@ -106,7 +141,8 @@ impl Adam {
 
     /// One update from gradients in flat f32 buffers, one per variable in the set's
     /// order (the fused kernels' output), applied in place to candle's storage. The
-    /// same rule as [`Adam::step`]; an empty buffer means a zero gradient.
+    /// same rule as [`Adam::step`] (f32 variables); an empty buffer means a zero
+    /// gradient.
     pub fn step_flat(
         &mut self,
         params: &ParamSet,
@@ -119,14 +155,8 @@ impl Adam {
                 params.vars().len()
             )));
         }
-        self.step += 1;
-        let c = self.config;
-        let t = self.step as i32;
-        let rule = Rule {
-            c,
-            bias1: 1.0 - c.beta1.powi(t),
-            bias2: 1.0 - c.beta2.powi(t),
-        };
+        let rule = self.next_rule();
+        let k = rule.f32_constants();
         for (i, (name, var)) in params.vars().iter().enumerate() {
             let n = var.elem_count();
             if !grads[i].is_empty() && grads[i].len() != n {
@@ -135,10 +165,15 @@ impl Adam {
                     grads[i].len()
                 )));
             }
+            let Moments::F32(m, v) = &mut self.moments[i] else {
+                return Err(LearningError::Architecture(format!(
+                    "{name} is not an f32 variable"
+                )));
+            };
             let op = InPlace {
-                rule: &rule,
+                k,
                 grad: &grads[i],
-                moments: RefCell::new((&mut self.m[i], &mut self.v[i])),
+                moments: RefCell::new((m, v)),
             };
             var.as_tensor().inplace_op1(&op)?;
         }
@@ -151,13 +186,14 @@ impl Adam {
         let mut map = HashMap::new();
         for (i, (name, var)) in params.vars().iter().enumerate() {
             let shape = var.dims();
+            let (m, v) = self.moments[i].widened();
             map.insert(
                 format!("m.{name}"),
-                Tensor::from_slice(&self.m[i], shape, &Device::Cpu)?,
+                Tensor::from_vec(m, shape, &Device::Cpu)?,
             );
             map.insert(
                 format!("v.{name}"),
-                Tensor::from_slice(&self.v[i], shape, &Device::Cpu)?,
+                Tensor::from_vec(v, shape, &Device::Cpu)?,
             );
         }
         save_tensors(&map, path)
@@ -166,10 +202,10 @@ impl Adam {
     /// Restores moments saved by [`Adam::save`] and sets the step count.
     pub fn load(&mut self, params: &ParamSet, path: &Path, step: u64) -> Result<(), LearningError> {
         let map = load_tensors(path)?;
-        let mut m = Vec::new();
-        let mut v = Vec::new();
+        let mut moments = Vec::new();
         for (name, var) in params.vars() {
-            for (prefix, out) in [("m", &mut m), ("v", &mut v)] {
+            let mut pair = Vec::new();
+            for prefix in ["m", "v"] {
                 let t = map.get(&format!("{prefix}.{name}")).ok_or_else(|| {
                     LearningError::Checkpoint {
                         path: path.to_path_buf(),
@@ -182,11 +218,20 @@ impl Adam {
                         reason: format!("moment {prefix}.{name} has shape {:?}", t.dims()),
                     });
                 }
-                out.push(t.flatten_all()?.to_dtype(DType::F64)?.to_vec1::<f64>()?);
+                pair.push(t.flatten_all()?);
             }
+            moments.push(match var.dtype() {
+                DType::F32 => Moments::F32(
+                    pair[0].to_dtype(DType::F32)?.to_vec1()?,
+                    pair[1].to_dtype(DType::F32)?.to_vec1()?,
+                ),
+                _ => Moments::F64(
+                    pair[0].to_dtype(DType::F64)?.to_vec1()?,
+                    pair[1].to_dtype(DType::F64)?.to_vec1()?,
+                ),
+            });
         }
-        self.m = m;
-        self.v = v;
+        self.moments = moments;
         self.step = step;
         Ok(())
     }
@@ -200,23 +245,22 @@ struct Rule {
 }
 
 impl Rule {
-    /// The same update on slices of an f32 variable (an empty `g` is a zero gradient),
-    /// vectorized where the CPU allows.
-    fn apply_slices(&self, theta: &mut [f32], g: &[f32], m: &mut [f64], v: &mut [f64]) {
+    /// (lr / bias1, 1 / bias2, decay, beta1, beta2, eps) in f32, for f32 variables.
+    fn f32_constants(&self) -> [f32; 6] {
         let c = self.c;
-        let k = [
-            c.lr / self.bias1,
-            1.0 / self.bias2,
-            c.weight_decay,
-            c.beta1,
-            c.beta2,
-            c.eps,
-        ];
-        update_slices(k, theta, g, m, v)
+        [
+            (c.lr / self.bias1) as f32,
+            (1.0 / self.bias2) as f32,
+            c.weight_decay as f32,
+            c.beta1 as f32,
+            c.beta2 as f32,
+            c.eps as f32,
+        ]
     }
 
-    /// θ' from θ, its gradient (None: zero) and the moments, updating the moments.
-    fn apply<T: WithDType>(
+    /// θ' of an f64 variable from θ, its gradient (None: zero) and the moments,
+    /// updating the moments.
+    fn apply_f64(
         &self,
         theta: &Tensor,
         grad: Option<&Tensor>,
@@ -224,41 +268,38 @@ impl Rule {
         v: &mut [f64],
     ) -> Result<Tensor, LearningError> {
         let c = self.c;
-        let th: Vec<T> = theta.flatten_all()?.to_vec1()?;
-        let g: Option<Vec<T>> = match grad {
-            Some(g) => Some(g.flatten_all()?.to_dtype(T::DTYPE)?.to_vec1()?),
+        let th: Vec<f64> = theta.flatten_all()?.to_vec1()?;
+        let g: Option<Vec<f64>> = match grad {
+            Some(g) => Some(g.flatten_all()?.to_dtype(DType::F64)?.to_vec1()?),
             None => None,
         };
         let step_size = c.lr / self.bias1;
         let inv_bias2 = 1.0 / self.bias2;
         let mut out = Vec::with_capacity(th.len());
-        for (k, x) in th.iter().enumerate() {
-            let x = x.to_f64();
-            let gk = g.as_ref().map_or(0.0, |g| g[k].to_f64()) + c.weight_decay * x;
+        for (k, &x) in th.iter().enumerate() {
+            let gk = g.as_ref().map_or(0.0, |g| g[k]) + c.weight_decay * x;
             m[k] = c.beta1 * m[k] + (1.0 - c.beta1) * gk;
             v[k] = c.beta2 * v[k] + (1.0 - c.beta2) * gk * gk;
-            out.push(T::from_f64(
-                x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + c.eps),
-            ));
+            out.push(x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + c.eps));
         }
         Ok(Tensor::from_vec(out, theta.shape(), theta.device())?)
     }
 }
 
 vectorized! {
-    /// The Adam rule over slices with constants (step size lr / bias1, 1 / bias2,
-    /// decay, beta1, beta2, eps); an empty `g` is a zero gradient.
-    fn update_slices<'a>(k: [f64; 6], theta: &'a mut [f32], g: &'a [f32], m: &'a mut [f64], v: &'a mut [f64]) {
+    /// The Adam rule in f32 over slices, with constants (step size lr / bias1,
+    /// 1 / bias2, decay, beta1, beta2, eps); an empty `g` is a zero gradient.
+    fn update_f32<'a>(k: [f32; 6], theta: &'a mut [f32], g: &'a [f32], m: &'a mut [f32], v: &'a mut [f32]) {
         let [step_size, inv_bias2, wd, b1, b2, eps] = k;
         let n = theta.len();
         let (m, v) = (&mut m[..n], &mut v[..n]);
         let zero = g.is_empty();
         for k in 0..n {
-            let x = theta[k] as f64;
-            let gk = if zero { 0.0 } else { g[k] as f64 } + wd * x;
+            let x = theta[k];
+            let gk = if zero { 0.0 } else { g[k] } + wd * x;
             m[k] = b1 * m[k] + (1.0 - b1) * gk;
             v[k] = b2 * v[k] + (1.0 - b2) * gk * gk;
-            theta[k] = (x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps)) as f32;
+            theta[k] = x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps);
         }
     }
 }
@@ -268,9 +309,9 @@ const BLOCK: usize = 1 << 14;
 
 /// The update of one f32 variable in place (a candle in-place operation).
 struct InPlace<'a> {
-    rule: &'a Rule,
+    k: [f32; 6],
     grad: &'a [f32],
-    moments: RefCell<(&'a mut Vec<f64>, &'a mut Vec<f64>)>,
+    moments: RefCell<(&'a mut Vec<f32>, &'a mut Vec<f32>)>,
 }
 
 impl InplaceOp1 for InPlace<'_> {
@@ -293,14 +334,14 @@ impl InplaceOp1 for InPlace<'_> {
         let theta = &mut values[start..start + layout.shape().elem_count()];
         let mut moments = self.moments.borrow_mut();
         let (m, v) = &mut *moments;
-        let (rule, grad) = (self.rule, self.grad);
-        let update = |k0: usize, th: &mut [f32], m: &mut [f64], v: &mut [f64]| {
+        let (k, grad) = (self.k, self.grad);
+        let update = |k0: usize, th: &mut [f32], m: &mut [f32], v: &mut [f32]| {
             let g = if grad.is_empty() {
                 &[][..]
             } else {
                 &grad[k0..k0 + th.len()]
             };
-            rule.apply_slices(th, g, m, v);
+            update_f32(k, th, g, m, v);
         };
         if theta.len() < 2 * BLOCK {
             update(0, theta, m, v);

@@ -13,8 +13,11 @@
 //! - [`parameterization`]: VMP vectors or linear waypoints (the smoothness ablation).
 //! - [`policy`]: flow training on executed trials and target -> parameter sampling.
 //!
-//! Everything runs on candle's CPU backend in f32 (f64 for gradient checks). Nothing
-//! here reads the database or the command line; callers pass rows and directories.
+//! - [`fused`]: the CPU kernels training steps and sampling run on (candle's autograd
+//!   remains the reference they are tested against, and the path for f64 models).
+//!
+//! Models are candle variables in f32 (f64 for gradient checks). Nothing here reads
+//! the database or the command line; callers pass rows and directories.
 
 pub mod adam;
 pub mod autoencoder;
