@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use candle_nn::{Linear, Module};
 
 use super::fused::gemm::{matmul, View};
-use super::fused::{backward, forward, with_f32, MlpSlots, Trace};
+use super::fused::{backward, forward, squared_error, with_params, MlpSlots, Trace};
 use super::mlp::{Activation, Mlp, ParamSet};
 use super::LearningError;
 
@@ -333,7 +333,7 @@ impl FusedAutoencoder {
         bufs: &mut AeBuffers,
     ) -> Result<f64, LearningError> {
         let rows = x.len() / self.input_dim;
-        with_vars(params, |values| {
+        with_params(params, |values| {
             self.forward(values, x, rows, bufs);
             squared_error(bufs.dec.output(), x, None)
         })
@@ -351,7 +351,7 @@ impl FusedAutoencoder {
         let (d, k) = (self.input_dim, self.latent_dim);
         let rows = x.len() / d;
         grads.resize_with(params.vars().len(), Vec::new);
-        with_vars(params, |values| {
+        with_params(params, |values| {
             self.forward(values, x, rows, bufs);
             let mut d_out = std::mem::take(&mut bufs.d_out);
             let loss = squared_error(bufs.dec.output(), x, Some(&mut d_out));
@@ -407,25 +407,4 @@ impl FusedAutoencoder {
             loss
         })
     }
-}
-
-/// Runs `f` on the values of every variable of `params`, read in place.
-pub(crate) fn with_vars<R>(
-    params: &ParamSet,
-    f: impl FnOnce(&[&[f32]]) -> R,
-) -> Result<R, LearningError> {
-    let tensors: Vec<&Tensor> = params.vars().iter().map(|(_, v)| v.as_tensor()).collect();
-    with_f32(&tensors, f)
-}
-
-/// Mean of (y - t)² (accumulated in f64) and, with `grad`, its gradient 2 (y - t) / n.
-pub(crate) fn squared_error(y: &[f32], t: &[f32], grad: Option<&mut Vec<f32>>) -> f64 {
-    let n = y.len() as f64;
-    let sum: f64 = y.iter().zip(t).map(|(a, b)| ((a - b) as f64).powi(2)).sum();
-    if let Some(g) = grad {
-        let scale = (2.0 / n) as f32;
-        g.clear();
-        g.extend(y.iter().zip(t).map(|(a, b)| (a - b) * scale));
-    }
-    sum / n
 }

@@ -20,8 +20,9 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::autoencoder::{squared_error, with_vars};
-use super::fused::{backward, forward, pool, FrozenMlp, MlpSlots, Trace};
+use super::fused::{
+    backward, forward, pool, squared_error, with_params, FrozenMlp, MlpSlots, Trace,
+};
 use super::mlp::{Activation, Mlp, ParamSet};
 use super::LearningError;
 
@@ -369,7 +370,7 @@ impl FusedVelocity {
         }
         debug_assert_eq!(bufs.input.len(), n * width);
         grads.resize_with(params.vars().len(), Vec::new);
-        with_vars(params, |values| {
+        with_params(params, |values| {
             let layers = self.slots.layers(values);
             forward(
                 &layers,

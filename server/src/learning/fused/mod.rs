@@ -23,5 +23,8 @@ pub mod net;
 pub mod pool;
 mod simd;
 
-pub use net::{backward, forward, with_f32, FrozenMlp, Grads, Layer, MlpSlots, Trace};
+pub use net::{
+    backward, forward, squared_error, with_f32, with_params, FrozenMlp, Grads, Layer, MlpSlots,
+    Trace,
+};
 pub(crate) use simd::vectorized;

@@ -112,8 +112,7 @@ pub fn with_f32<R>(
     Ok(f(&slices))
 }
 
-/// Where an MLP's layers sit among a list of tensors (a [`ParamSet`]'s variables, or
-/// the MLP's own tensors), with the layer sizes.
+/// Where an MLP's layers sit among a [`ParamSet`]'s variables, with the layer sizes.
 #[derive(Debug, Clone)]
 pub struct MlpSlots {
     /// (weight index, bias index, n_out, n_in) per layer.
@@ -143,40 +142,6 @@ impl MlpSlots {
             layers,
             activation: mlp.activation(),
         })
-    }
-
-    /// The slots of `mlp`'s layers in the order of [`MlpSlots::tensors`].
-    pub fn own(mlp: &Mlp) -> Result<Self, LearningError> {
-        let mut layers = Vec::new();
-        for (i, (w, _)) in mlp.layer_tensors().into_iter().enumerate() {
-            let (n_out, n_in) = w.dims2()?;
-            layers.push((2 * i, 2 * i + 1, n_out, n_in));
-        }
-        Ok(Self {
-            layers,
-            activation: mlp.activation(),
-        })
-    }
-
-    /// `mlp`'s weight and bias tensors, alternating (the order of [`MlpSlots::own`]).
-    pub fn tensors(mlp: &Mlp) -> Result<Vec<Tensor>, LearningError> {
-        let mut out = Vec::new();
-        for (w, b) in mlp.layer_tensors() {
-            out.push(w.clone());
-            out.push(
-                b.ok_or_else(|| LearningError::Architecture("a layer without bias".into()))?
-                    .clone(),
-            );
-        }
-        Ok(out)
-    }
-
-    pub fn input_dim(&self) -> usize {
-        self.layers[0].3
-    }
-
-    pub fn output_dim(&self) -> usize {
-        self.layers[self.layers.len() - 1].2
     }
 
     /// The layers on the values of the listed tensors.
@@ -389,4 +354,25 @@ pub fn backward(
     }
     trace.delta = delta;
     trace.spare = spare;
+}
+
+/// Runs `f` on the values of every variable of `params`, read in place.
+pub fn with_params<R>(
+    params: &ParamSet,
+    f: impl FnOnce(&[&[f32]]) -> R,
+) -> Result<R, LearningError> {
+    let tensors: Vec<&Tensor> = params.vars().iter().map(|(_, v)| v.as_tensor()).collect();
+    with_f32(&tensors, f)
+}
+
+/// Mean of (y - t)² (accumulated in f64) and, with `grad`, its gradient 2 (y - t) / n.
+pub fn squared_error(y: &[f32], t: &[f32], grad: Option<&mut Vec<f32>>) -> f64 {
+    let n = y.len() as f64;
+    let sum: f64 = y.iter().zip(t).map(|(a, b)| ((a - b) as f64).powi(2)).sum();
+    if let Some(g) = grad {
+        let scale = (2.0 / n) as f32;
+        g.clear();
+        g.extend(y.iter().zip(t).map(|(a, b)| (a - b) * scale));
+    }
+    sum / n
 }
