@@ -19,6 +19,8 @@ pub const LIMIT_SLACK: f64 = 1e-6;
 pub enum SafetyViolation {
     #[error("trajectory is empty or its q and q̇ rows differ in number")]
     Shape,
+    #[error("trajectory sampled at {rate_hz} Hz, the controller runs at {expected_hz} Hz")]
+    Rate { rate_hz: f64, expected_hz: f64 },
     #[error("non-finite value at step {step}")]
     NotFinite { step: usize },
     #[error(
@@ -75,9 +77,10 @@ pub fn check_motion(
     )
 }
 
-/// Checks limits at every step and collisions at every `collision_stride`-th step (and
-/// the last). `collision` may be None to check limits only. Steps after
-/// `release_step` are checked without the ring, which has left the gripper.
+/// Checks the sample rate (the scene's control rate), limits at every step and
+/// collisions at every `collision_stride`-th step (and the last). `collision` may be
+/// None to check limits only. Steps after `release_step` are checked without the ring,
+/// which has left the gripper.
 pub fn check_trajectory(
     robot: &Robot,
     scene: &SceneConfig,
@@ -88,6 +91,13 @@ pub fn check_trajectory(
 ) -> Result<(), SafetyViolation> {
     if traj.is_empty() || traj.q.len() != traj.qd.len() {
         return Err(SafetyViolation::Shape);
+    }
+    let expected_hz = scene.control.rate_hz;
+    if !(traj.rate_hz.is_finite() && (traj.rate_hz - expected_hz).abs() <= 1e-9 * expected_hz) {
+        return Err(SafetyViolation::Rate {
+            rate_hz: traj.rate_hz,
+            expected_hz,
+        });
     }
     let (lower, upper) = robot.position_limits();
     let vmax = robot.velocity_limits();

@@ -263,6 +263,54 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
         &json!({"trajectory": fast, "backend": "sim"}),
     );
     assert_error_shape("too fast", &a, 422, "unsafe_trajectory");
+    // Every other corruption of the same document: refused, nothing executed or stored.
+    let corrupt = |f: &dyn Fn(&mut Value)| {
+        let mut d = doc.clone();
+        f(&mut d);
+        s.post("/api/execute", &json!({"trajectory": d, "backend": "sim"}))
+    };
+    let quarter = doc["positions"].as_array().expect("positions").len() / 4;
+    type Corruption<'a> = (&'a str, &'a dyn Fn(&mut Value), u16, &'a str);
+    let cases: [Corruption; 5] = [
+        (
+            "position past its limit",
+            &|d| d["positions"][quarter][2] = json!(10.0),
+            422,
+            "unsafe_trajectory",
+        ),
+        (
+            "velocity step past the acceleration limit",
+            &|d| {
+                let v = d["velocities"][quarter][0].as_f64().unwrap();
+                d["velocities"][quarter][0] = json!(v + 0.5);
+            },
+            422,
+            "unsafe_trajectory",
+        ),
+        (
+            "another sample rate",
+            &|d| d["rate_hz"] = json!(100.0),
+            400,
+            "invalid_input",
+        ),
+        (
+            "one velocity row missing",
+            &|d| {
+                d["velocities"].as_array_mut().unwrap().pop();
+            },
+            400,
+            "invalid_input",
+        ),
+        (
+            "not at rest at the start",
+            &|d| d["velocities"][0][1] = json!(0.3),
+            422,
+            "unsafe_trajectory",
+        ),
+    ];
+    for (what, f, status, kind) in cases {
+        assert_error_shape(what, &corrupt(f), status, kind);
+    }
     let a = s.post(
         "/api/execute",
         &json!({"trajectory": {"format": "something.else"}, "backend": "sim"}),
