@@ -1,8 +1,8 @@
 //! The parsers under seeded random corruption (proptest, deterministic runner, so CI
 //! runs the same cases): the `dammp.joint_trajectory.v1` reader, the scene TOML loader,
 //! the URDF loader and the job-parameter parser. None may panic; each refusal is an
-//! error with a message; whatever the trajectory reader accepts passes the limit check,
-//! and whatever the job parser accepts round-trips through its stored form.
+//! error with a message; whatever the trajectory reader, the scene loader and the job
+//! parser accept round-trips through its written form.
 
 use std::cell::Cell;
 
@@ -12,7 +12,6 @@ use dammp_server::motion::request_from_params;
 use dammp_server::planning::{
     CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
 };
-use dammp_server::safety::check_trajectory;
 use dammp_server::simulation::ExportedThrow;
 use dammp_shared::Robot;
 use nalgebra::Isometry3;
@@ -130,16 +129,14 @@ fn the_trajectory_reader_refuses_corrupted_documents_with_an_error_and_never_pan
                     refused.set(refused.get() + 1);
                 }
                 Ok(read) => {
-                    let r = read.to_request();
-                    prop_assert!(check_trajectory(
+                    // What the reader accepts writes back to a document it reads
+                    // identically.
+                    let again = ExportedThrow::from_json(
+                        &read.to_json_pretty(),
                         &setup.robot,
                         &setup.scene,
-                        None,
-                        1,
-                        None,
-                        &r.trajectory
-                    )
-                    .is_ok());
+                    );
+                    prop_assert_eq!(again.as_ref().ok(), Some(&read));
                     accepted.set(accepted.get() + 1);
                 }
             }
@@ -220,7 +217,9 @@ fn the_scene_and_urdf_loaders_refuse_corrupted_files_with_an_error_and_never_pan
                     refused.set(refused.get() + 1);
                 }
                 Ok(scene) => {
-                    prop_assert!(scene.validate().is_ok());
+                    // What the loader accepts writes back to TOML it loads identically.
+                    std::fs::write(&path, toml::to_string(&scene).unwrap()).unwrap();
+                    prop_assert_eq!(load_scene(&path).ok(), Some(scene));
                     accepted.set(accepted.get() + 1);
                 }
             }

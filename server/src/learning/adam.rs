@@ -122,19 +122,16 @@ impl Adam {
         for (i, (_, var)) in params.vars().iter().enumerate() {
             let theta = var.as_tensor();
             let grad = grads.get(theta);
-            let next = match &mut self.moments[i] {
+            match &mut self.moments[i] {
                 Moments::F32(m, v) => {
-                    let mut th: Vec<f32> = theta.flatten_all()?.to_vec1()?;
                     let g: Vec<f32> = match grad {
                         Some(g) => g.flatten_all()?.to_dtype(DType::F32)?.to_vec1()?,
                         None => Vec::new(),
                     };
-                    update_f32(rule.f32_constants(), &mut th, &g, m, v);
-                    Tensor::from_vec(th, theta.shape(), theta.device())?
+                    in_place_f32(&rule, var, &g, m, v)?;
                 }
-                Moments::F64(m, v) => rule.apply_f64(theta, grad, m, v)?,
-            };
-            var.set(&next)?;
+                Moments::F64(m, v) => var.set(&rule.apply_f64(theta, grad, m, v)?)?,
+            }
         }
         Ok(())
     }
@@ -156,7 +153,6 @@ impl Adam {
             )));
         }
         let rule = self.next_rule();
-        let k = rule.f32_constants();
         for (i, (name, var)) in params.vars().iter().enumerate() {
             let n = var.elem_count();
             if !grads[i].is_empty() && grads[i].len() != n {
@@ -170,12 +166,7 @@ impl Adam {
                     "{name} is not an f32 variable"
                 )));
             };
-            let op = InPlace {
-                k,
-                grad: &grads[i],
-                moments: RefCell::new((m, v)),
-            };
-            var.as_tensor().inplace_op1(&op)?;
+            in_place_f32(&rule, var, &grads[i], m, v)?;
         }
         Ok(())
     }
@@ -302,6 +293,23 @@ vectorized! {
             theta[k] = x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps);
         }
     }
+}
+
+/// The update of one f32 variable, in place in candle's storage (both [`Adam::step`]
+/// and [`Adam::step_flat`] come here).
+fn in_place_f32(
+    rule: &Rule,
+    var: &candle_core::Var,
+    grad: &[f32],
+    m: &mut Vec<f32>,
+    v: &mut Vec<f32>,
+) -> Result<(), LearningError> {
+    let op = InPlace {
+        k: rule.f32_constants(),
+        grad,
+        moments: RefCell::new((m, v)),
+    };
+    Ok(var.as_tensor().inplace_op1(&op)?)
 }
 
 /// Elements per parallel block of the in-place update.

@@ -253,11 +253,6 @@ pub struct AeBuffers {
 impl Autoencoder {
     /// The fused view of this autoencoder (f32 variables only).
     pub fn fused(&self) -> Result<FusedAutoencoder, LearningError> {
-        if self.params.dtype != DType::F32 {
-            return Err(LearningError::Architecture(
-                "the fused kernels run in f32".into(),
-            ));
-        }
         let slot = |name: &str| {
             self.params
                 .vars()

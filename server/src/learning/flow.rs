@@ -159,16 +159,9 @@ impl VelocityNet {
     ) -> Result<Tensor, LearningError> {
         let (n, d) = z_tau.dims2()?;
         let k = self.config.cond_dim;
-        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
-        let u: Vec<f32> = (0..n).map(|_| rng.random::<f32>()).collect();
-        let mut cm = Vec::with_capacity(n * (k + 1));
-        for i in 0..n {
-            let keep = !rng.random_bool(self.config.cond_dropout);
-            for j in 0..k {
-                cm.push(if keep { cond[i * k + j] } else { 0.0 });
-            }
-            cm.push(if keep { 1.0 } else { 0.0 });
-        }
+        let mut draws = PairDraws::default();
+        draws.draw(n, d, cond, k, self.config.cond_dropout, rng);
+        let PairDraws { noise, u, cm } = draws;
         let dev = Device::Cpu;
         let dt = self.params.dtype;
         let z0 = Tensor::from_vec(noise, (n, d), &dev)?.to_dtype(dt)?;
@@ -179,6 +172,42 @@ impl VelocityNet {
         let input = Tensor::cat(&[&zu, &ut, &cm], 1)?;
         let v = self.net.forward(&input)?;
         Ok((v - target)?.sqr()?.mean_all()?)
+    }
+}
+
+/// The random part of a flow-matching batch of n rows, drawn in this order: noise
+/// (n x d), times u (n), and per row whether its condition is kept; `cm` holds each
+/// row's kept (or zeroed) condition and its presence flag, n x (k + 1). Both the
+/// candle loss and the fused one draw through here, so they see the same numbers.
+#[derive(Debug, Default)]
+pub struct PairDraws {
+    noise: Vec<f32>,
+    u: Vec<f32>,
+    cm: Vec<f32>,
+}
+
+impl PairDraws {
+    fn draw(
+        &mut self,
+        n: usize,
+        d: usize,
+        cond: &[f32],
+        k: usize,
+        dropout: f64,
+        rng: &mut ChaCha8Rng,
+    ) {
+        self.noise.clear();
+        self.noise.extend((0..n * d).map(|_| standard_normal(rng)));
+        self.u.clear();
+        self.u.extend((0..n).map(|_| rng.random::<f32>()));
+        self.cm.clear();
+        for i in 0..n {
+            let keep = !rng.random_bool(dropout);
+            for j in 0..k {
+                self.cm.push(if keep { cond[i * k + j] } else { 0.0 });
+            }
+            self.cm.push(if keep { 1.0 } else { 0.0 });
+        }
     }
 }
 
@@ -311,6 +340,7 @@ pub struct FusedVelocity {
 /// Buffers of fused flow-matching steps, reused from batch to batch.
 #[derive(Debug, Default)]
 pub struct FlowBuffers {
+    draws: PairDraws,
     trace: Trace,
     input: Vec<f32>,
     target: Vec<f32>,
@@ -320,11 +350,6 @@ pub struct FlowBuffers {
 impl VelocityNet {
     /// The fused view of this network (f32 variables only).
     pub fn fused(&self) -> Result<FusedVelocity, LearningError> {
-        if self.params.dtype != DType::F32 {
-            return Err(LearningError::Architecture(
-                "the fused kernels run in f32".into(),
-            ));
-        }
         Ok(FusedVelocity {
             slots: MlpSlots::in_params(&self.net, &self.params)?,
             latent_dim: self.config.latent_dim,
@@ -350,22 +375,19 @@ impl FusedVelocity {
         let (d, k) = (self.latent_dim, self.cond_dim);
         let n = z_tau.len() / d;
         let width = d + 1 + k + 1;
-        let noise: Vec<f32> = (0..n * d).map(|_| standard_normal(rng)).collect();
-        let u: Vec<f32> = (0..n).map(|_| rng.random::<f32>()).collect();
+        bufs.draws.draw(n, d, cond, k, self.cond_dropout, rng);
+        let PairDraws { noise, u, cm } = &bufs.draws;
         bufs.input.clear();
         bufs.target.clear();
         for i in 0..n {
-            let keep = !rng.random_bool(self.cond_dropout);
             let (zt, z0) = (&z_tau[i * d..(i + 1) * d], &noise[i * d..(i + 1) * d]);
             let ui = u[i];
             let one_minus = -ui + 1.0;
             bufs.input
                 .extend(z0.iter().zip(zt).map(|(a, b)| a * one_minus + b * ui));
             bufs.input.push(ui);
-            for j in 0..k {
-                bufs.input.push(if keep { cond[i * k + j] } else { 0.0 });
-            }
-            bufs.input.push(if keep { 1.0 } else { 0.0 });
+            bufs.input
+                .extend_from_slice(&cm[i * (k + 1)..(i + 1) * (k + 1)]);
             bufs.target.extend(zt.iter().zip(z0).map(|(a, b)| a - b));
         }
         debug_assert_eq!(bufs.input.len(), n * width);

@@ -15,6 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::autoencoder::{rows_tensor, AeBuffers, Autoencoder, FusedAutoencoder};
+use super::fused::{gather_rows, with_f32};
 use super::normalization::Normalizer;
 use super::training::Objective;
 use super::{LearningError, ParamSet};
@@ -52,9 +53,6 @@ pub struct AeObjective<'a> {
 
 struct FusedData {
     net: FusedAutoencoder,
-    width: usize,
-    train: Vec<f32>,
-    val: Option<Vec<f32>>,
     /// The gathered batch and the passes' buffers.
     work: Mutex<(Vec<f32>, AeBuffers)>,
 }
@@ -84,15 +82,12 @@ impl<'a> AeObjective<'a> {
         train: Tensor,
         val: Option<Tensor>,
     ) -> Result<Self, LearningError> {
+        // The fused path reads the rows in place: contiguous f32.
+        let rows = |t: Tensor| t.to_dtype(ae.params.dtype)?.contiguous();
+        let (train, val) = (rows(train)?, val.map(rows).transpose()?);
         let fused = if ae.params.dtype == DType::F32 {
-            let flat = |t: &Tensor| -> Result<Vec<f32>, LearningError> {
-                Ok(t.to_dtype(DType::F32)?.flatten_all()?.to_vec1()?)
-            };
             Some(FusedData {
                 net: ae.fused()?,
-                width: train.dims2()?.1,
-                train: flat(&train)?,
-                val: val.as_ref().map(flat).transpose()?,
                 work: Mutex::new((Vec::new(), AeBuffers::default())),
             })
         } else {
@@ -131,11 +126,9 @@ impl Objective for AeObjective<'_> {
         let f = self.fused.as_ref()?;
         let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
         let (x, bufs) = &mut *work;
-        x.clear();
-        for &i in batch {
-            x.extend_from_slice(&f.train[i * f.width..(i + 1) * f.width]);
-        }
-        Some(f.net.loss_and_grads(&self.ae.params, x, bufs, grads))
+        let width = self.train.dims()[1];
+        let gathered = with_f32(&[&self.train], |v| gather_rows(v[0], width, batch, x));
+        Some(gathered.and_then(|()| f.net.loss_and_grads(&self.ae.params, x, bufs, grads)))
     }
 
     fn validation_loss(&self) -> Result<Option<f64>, LearningError> {
@@ -144,8 +137,8 @@ impl Objective for AeObjective<'_> {
         };
         if let Some(f) = &self.fused {
             let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
-            let val = f.val.as_deref().unwrap_or_default();
-            return Ok(Some(f.net.loss(&self.ae.params, val, &mut work.1)?));
+            let loss = with_f32(&[val], |v| f.net.loss(&self.ae.params, v[0], &mut work.1))??;
+            return Ok(Some(loss));
         }
         let (enc, dec) = self.ae.inference();
         let rec = dec.forward(&enc.forward(val)?)?;

@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::autoencoder::{rows_tensor, Autoencoder, Coder};
 use super::flow::{FlowBuffers, FusedVelocity, GuidedSampler, SamplerConfig, VelocityNet};
-use super::fused::FrozenMlp;
+use super::fused::{gather_rows, with_f32, FrozenMlp};
 use super::normalization::Normalizer;
 use super::training::Objective;
 use super::{LearningError, ParamSet};
@@ -51,7 +51,6 @@ pub struct FlowObjective<'a> {
 
 struct FusedData {
     net: FusedVelocity,
-    latents: Vec<f32>,
     /// The gathered latents and conditions, and the passes' buffers.
     work: Mutex<(Vec<f32>, Vec<f32>, FlowBuffers)>,
 }
@@ -82,10 +81,11 @@ impl<'a> FlowObjective<'a> {
         latents: Tensor,
         cond: Vec<f32>,
     ) -> Result<Self, LearningError> {
+        // The fused path reads the latents in place: contiguous f32.
+        let latents = latents.to_dtype(net.params.dtype)?.contiguous()?;
         let fused = if net.params.dtype == DType::F32 {
             Some(FusedData {
                 net: net.fused()?,
-                latents: latents.to_dtype(DType::F32)?.flatten_all()?.to_vec1()?,
                 work: Mutex::new((Vec::new(), Vec::new(), FlowBuffers::default())),
             })
         } else {
@@ -135,11 +135,9 @@ impl Objective for FlowObjective<'_> {
         let (d, k) = (self.net.config.latent_dim, self.net.config.cond_dim);
         let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
         let (z, c, bufs) = &mut *work;
-        z.clear();
-        c.clear();
-        for &i in batch {
-            z.extend_from_slice(&f.latents[i * d..(i + 1) * d]);
-            c.extend_from_slice(&self.cond[i * k..(i + 1) * k]);
+        gather_rows(&self.cond, k, batch, c);
+        if let Err(e) = with_f32(&[&self.latents], |v| gather_rows(v[0], d, batch, z)) {
+            return Some(Err(e));
         }
         Some(
             f.net

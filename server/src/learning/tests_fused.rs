@@ -18,6 +18,23 @@ fn random(rows: usize, cols: usize, seed: u64) -> Tensor {
     Tensor::from_vec(v, (rows, cols), &Device::Cpu).unwrap()
 }
 
+/// Autograd's gradient of every variable of `params`, flat, in the set's order.
+fn graph_grads(params: &ParamSet, store: &candle_core::backprop::GradStore) -> Vec<Vec<f32>> {
+    params
+        .vars()
+        .iter()
+        .map(|(_, v)| {
+            store
+                .get(v.as_tensor())
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1()
+                .unwrap()
+        })
+        .collect()
+}
+
 /// A loss and one gradient buffer per variable.
 type LossAndGrads = (f64, Vec<Vec<f32>>);
 
@@ -31,21 +48,7 @@ fn both_ways(objective: &dyn Objective, batch: &[usize]) -> (LossAndGrads, LossA
     let loss = objective
         .batch_loss(batch, &mut ChaCha8Rng::seed_from_u64(9))
         .unwrap();
-    let store = loss.backward().unwrap();
-    let graph: Vec<Vec<f32>> = objective
-        .params()
-        .vars()
-        .iter()
-        .map(|(_, v)| {
-            store
-                .get(v.as_tensor())
-                .unwrap()
-                .flatten_all()
-                .unwrap()
-                .to_vec1()
-                .unwrap()
-        })
-        .collect();
+    let graph = graph_grads(objective.params(), &loss.backward().unwrap());
     (
         (fused, grads),
         (loss.to_scalar::<f32>().unwrap() as f64, graph),
@@ -108,9 +111,10 @@ fn fused_flow_matching_gradients_equal_autograd_with_the_same_draws() {
 
 #[test]
 fn the_flat_adam_step_equals_the_graph_step() {
+    // A 200 x 200 weight is larger than two blocks of the parallel in-place update.
     let config = AutoencoderConfig {
-        input_dim: 9,
-        hidden: vec![7],
+        input_dim: 200,
+        hidden: vec![200],
         latent_dim: 3,
         leaky_slope: 0.01,
         linear_skip: true,
@@ -122,24 +126,11 @@ fn the_flat_adam_step_equals_the_graph_step() {
         Adam::new(&a.params, adam).unwrap(),
         Adam::new(&b.params, adam).unwrap(),
     );
-    let x = random(20, 9, 7);
+    let x = random(20, 200, 7);
     for _ in 0..3 {
         // Both models hold the same values, so the first one's gradients serve both.
         let store = a.loss(&x).unwrap().backward().unwrap();
-        let flat: Vec<Vec<f32>> = a
-            .params
-            .vars()
-            .iter()
-            .map(|(_, v)| {
-                store
-                    .get(v.as_tensor())
-                    .unwrap()
-                    .flatten_all()
-                    .unwrap()
-                    .to_vec1()
-                    .unwrap()
-            })
-            .collect();
+        let flat = graph_grads(&a.params, &store);
         opt_a.step(&a.params, &store).unwrap();
         opt_b.step_flat(&b.params, &flat).unwrap();
     }

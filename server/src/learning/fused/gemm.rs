@@ -1,6 +1,6 @@
 //! Matrix products of the fused MLP on the `gemm` crate's kernels (the ones candle's
 //! CPU backend calls), with the work split into one column (or row) block per thread of
-//! the learning pool, and a matrix-vector kernel for one or two rows.
+//! the learning pool, and a row-sweep kernel for products of up to four rows.
 //!
 //! Each output element is computed by exactly one thread, in the same order whatever
 //! the split, so a product is deterministic for a given machine and thread count.
@@ -76,7 +76,7 @@ pub fn matmul(m: usize, n: usize, k: usize, a: View, b: View, c: &mut [f32], acc
     };
     let c_addr = c.as_mut_ptr() as usize;
     // Row blocks share the right operand's packing and win unless the output is much
-    // wider than tall (measured on the paper's layer shapes, `dammp bench learn`).
+    // wider than tall (timed on the paper's layer shapes on a 2-core machine).
     let split_n = n >= 2 * m;
     let len = if split_n { n } else { m };
     pool::for_each_part(parts, |p| {

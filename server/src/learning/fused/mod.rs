@@ -8,7 +8,7 @@
 //! writes each gradient once, and one Adam pass per variable, all on one thread pool
 //! entered once per step:
 //! - [`gemm`]: matrix products (the `gemm` crate's kernels, split per thread) and a
-//!   matrix-vector kernel for one or two rows (sampling a single throw);
+//!   kernel for products of up to four rows (sampling a few throws);
 //! - [`elementwise`]: bias + activation, activation derivatives, column sums, a
 //!   branch-free exponential, compiled for AVX2 where the CPU has it;
 //! - [`net`]: an MLP's forward and backward passes over those;
@@ -24,7 +24,7 @@ pub mod pool;
 mod simd;
 
 pub use net::{
-    backward, forward, squared_error, with_f32, with_params, FrozenMlp, Grads, Layer, MlpSlots,
-    Trace,
+    backward, forward, gather_rows, squared_error, with_f32, with_params, FrozenMlp, Grads, Layer,
+    MlpSlots, Trace,
 };
 pub(crate) use simd::vectorized;

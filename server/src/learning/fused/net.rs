@@ -37,19 +37,29 @@ impl Layer<'_> {
 
 /// An MLP's weights copied once for inference, each transposed (n_in x n_out,
 /// row-major): products with few input rows (sampling) then read every weight row
-/// contiguously, which the matrix kernels run markedly faster (`dammp bench learn`).
+/// contiguously (the layout the `gemm` kernels run fastest with few rows).
 #[derive(Debug, Clone)]
 pub struct FrozenMlp {
     layers: Vec<(Vec<f32>, Vec<f32>, usize, usize)>,
     pub activation: Activation,
 }
 
+/// Each layer's weight and bias with the weight's (n_out, n_in).
+fn affine_layers(mlp: &Mlp) -> Result<Vec<(&Tensor, &Tensor, usize, usize)>, LearningError> {
+    mlp.layer_tensors()
+        .into_iter()
+        .map(|(w, b)| {
+            let b = b.ok_or_else(|| LearningError::Architecture("a layer without bias".into()))?;
+            let (n_out, n_in) = w.dims2()?;
+            Ok((w, b, n_out, n_in))
+        })
+        .collect()
+}
+
 impl FrozenMlp {
     pub fn new(mlp: &Mlp) -> Result<Self, LearningError> {
         let mut layers = Vec::new();
-        for (w, b) in mlp.layer_tensors() {
-            let b = b.ok_or_else(|| LearningError::Architecture("a layer without bias".into()))?;
-            let (n_out, n_in) = w.dims2()?;
+        for (w, b, n_out, n_in) in affine_layers(mlp)? {
             let wt: Vec<f32> = w
                 .to_dtype(candle_core::DType::F32)?
                 .t()?
@@ -121,8 +131,14 @@ pub struct MlpSlots {
 }
 
 impl MlpSlots {
-    /// The slots of `mlp`'s layers among `params`' variables.
+    /// The slots of `mlp`'s layers among `params`' variables (f32 only: the fused
+    /// kernels run in f32).
     pub fn in_params(mlp: &Mlp, params: &ParamSet) -> Result<Self, LearningError> {
+        if params.dtype != candle_core::DType::F32 {
+            return Err(LearningError::Architecture(
+                "the fused kernels run in f32".into(),
+            ));
+        }
         let find = |t: &Tensor| {
             params
                 .vars()
@@ -133,9 +149,7 @@ impl MlpSlots {
                 })
         };
         let mut layers = Vec::new();
-        for (w, b) in mlp.layer_tensors() {
-            let b = b.ok_or_else(|| LearningError::Architecture("a layer without bias".into()))?;
-            let (n_out, n_in) = w.dims2()?;
+        for (w, b, n_out, n_in) in affine_layers(mlp)? {
             layers.push((find(w)?, find(b)?, n_out, n_in));
         }
         Ok(Self {
@@ -354,6 +368,14 @@ pub fn backward(
     }
     trace.delta = delta;
     trace.spare = spare;
+}
+
+/// Appends the rows `batch` of `src` (rows of `width` values) to `out`, after clearing it.
+pub fn gather_rows(src: &[f32], width: usize, batch: &[usize], out: &mut Vec<f32>) {
+    out.clear();
+    for &i in batch {
+        out.extend_from_slice(&src[i * width..(i + 1) * width]);
+    }
 }
 
 /// Runs `f` on the values of every variable of `params`, read in place.
