@@ -288,7 +288,9 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
     config.checkpoint_every = 2;
     // Each call builds a fresh model with other initial weights: resuming must take
     // everything (weights, moments, step count, best loss) from the checkpoint.
-    let run = |stops: &[Option<usize>]| {
+    // `tear`: between calls, the slot the committed state does not name is overwritten
+    // with garbage, as a process killed while writing the next checkpoint leaves it.
+    let run = |stops: &[Option<usize>], tear: bool| {
         let dir = tmp_dir("resume");
         let mut epochs = Vec::new();
         let mut last = None;
@@ -308,6 +310,24 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
             )
             .unwrap();
             last = Some(ae);
+            if tear {
+                let state = CheckpointDir(dir.path().into())
+                    .load_state()
+                    .unwrap()
+                    .unwrap();
+                let other = if state.slot.as_deref() == Some("a") {
+                    "b"
+                } else {
+                    "a"
+                };
+                for what in ["weights", "adam"] {
+                    std::fs::write(
+                        dir.path().join(format!("{what}-{other}.safetensors")),
+                        b"torn",
+                    )
+                    .unwrap();
+                }
+            }
         }
         let mut flat: Vec<(String, Vec<f32>)> = last
             .unwrap()
@@ -319,11 +339,14 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
         flat.sort_by(|a, b| a.0.cmp(&b.0));
         (flat, epochs)
     };
-    let (straight, e1) = run(&[None]);
-    let (resumed, e2) = run(&[Some(3), None]);
+    let (straight, e1) = run(&[None], false);
+    let (resumed, e2) = run(&[Some(3), None], false);
     assert_eq!(e1, vec![1, 2, 3, 4, 5, 6]);
     assert_eq!(e2, vec![1, 2, 3, 4, 5, 6]);
     assert_eq!(straight, resumed);
+    let (torn, e3) = run(&[Some(3), Some(2), None], true);
+    assert_eq!(e3, vec![1, 2, 3, 4, 5, 6]);
+    assert_eq!(straight, torn);
 }
 
 #[test]

@@ -4,11 +4,19 @@
 //! Epoch e shuffles the training rows (and draws any noise) from the ChaCha stream
 //! (seed, e), so an interrupted run resumed from its last checkpoint computes exactly
 //! what the uninterrupted run would have. A checkpoint directory holds:
-//! - `weights.safetensors`: the variables after the last finished checkpointed epoch,
-//! - `adam.safetensors`: the optimizer moments at that point,
+//! - `weights-a.safetensors` / `weights-b.safetensors`: the variables after a
+//!   checkpointed epoch, in two slots used in turn,
+//! - `adam-a.safetensors` / `adam-b.safetensors`: the optimizer moments at that point,
 //! - `best.safetensors`: the variables at the best held-out loss so far (when there is a
 //!   held-out split),
-//! - `state.json`: [`TrainState`] (epochs done, optimizer steps, best loss, patience).
+//! - `state.json`: [`TrainState`] (epochs done, optimizer steps, best loss, patience)
+//!   and the slot it belongs to.
+//!
+//! A checkpoint writes the slot that `state.json` does not name, then replaces
+//! `state.json` (write and rename). That rename is the commit: a process killed at any
+//! moment leaves a `state.json` whose slot is complete, so a resume never pairs the
+//! weights of one epoch with the state of another. (Checkpoints without a slot name,
+//! written before slots existed, read `weights.safetensors` and `adam.safetensors`.)
 //!
 //! Each finished epoch is reported to a callback (the CLI writes it to the database and
 //! the progress bar), so loss curves are complete even for epochs after the last
@@ -92,6 +100,10 @@ pub struct TrainState {
     /// Epochs without a better held-out loss since the last rate reduction.
     #[serde(default)]
     pub epochs_since_decay: usize,
+    /// The slot (`a` or `b`) holding this state's weights and moments (None: the
+    /// unslotted files of older checkpoints).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slot: Option<String>,
 }
 
 /// How a run ended.
@@ -151,14 +163,14 @@ pub fn optimizer_step(
 pub struct CheckpointDir(pub PathBuf);
 
 impl CheckpointDir {
-    pub fn weights(&self) -> PathBuf {
-        self.0.join("weights.safetensors")
-    }
     pub fn best(&self) -> PathBuf {
         self.0.join("best.safetensors")
     }
-    fn adam(&self) -> PathBuf {
-        self.0.join("adam.safetensors")
+    fn slot_file(&self, what: &str, slot: Option<&str>) -> PathBuf {
+        match slot {
+            Some(slot) => self.0.join(format!("{what}-{slot}.safetensors")),
+            None => self.0.join(format!("{what}.safetensors")),
+        }
     }
     fn state(&self) -> PathBuf {
         self.0.join("state.json")
@@ -171,27 +183,56 @@ impl CheckpointDir {
             return Ok(None);
         }
         let text = std::fs::read_to_string(&path).map_err(|e| io(&path, e))?;
-        serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| LearningError::Checkpoint {
-                path,
+        let state: TrainState =
+            serde_json::from_str(&text).map_err(|e| LearningError::Checkpoint {
+                path: path.clone(),
                 reason: e.to_string(),
-            })
+            })?;
+        match state.slot.as_deref() {
+            None | Some("a") | Some("b") => Ok(Some(state)),
+            Some(other) => Err(LearningError::Checkpoint {
+                path,
+                reason: format!("unknown slot `{other}`"),
+            }),
+        }
     }
 
+    /// Loads the variables and moments `state` names.
+    fn restore(
+        &self,
+        params: &ParamSet,
+        adam: &mut Adam,
+        state: &TrainState,
+    ) -> Result<(), LearningError> {
+        let slot = state.slot.as_deref();
+        params.load(&self.slot_file("weights", slot))?;
+        adam.load(params, &self.slot_file("adam", slot), state.steps)
+    }
+
+    /// Writes a checkpoint into the slot `state` does not name yet and commits it by
+    /// replacing `state.json`; `state.slot` names the new slot afterwards.
     fn save(
         &self,
         params: &ParamSet,
         adam: &Adam,
-        state: &TrainState,
+        state: &mut TrainState,
     ) -> Result<(), LearningError> {
-        params.save(&self.weights())?;
-        adam.save(params, &self.adam())?;
+        let slot = if state.slot.as_deref() == Some("a") {
+            "b"
+        } else {
+            "a"
+        };
+        params.save(&self.slot_file("weights", Some(slot)))?;
+        adam.save(params, &self.slot_file("adam", Some(slot)))?;
+        let mut committed = state.clone();
+        committed.slot = Some(slot.to_string());
         let path = self.state();
         let tmp = path.with_extension("json.tmp");
-        let text = serde_json::to_string_pretty(state).expect("plain data");
+        let text = serde_json::to_string_pretty(&committed).expect("plain data");
         std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
-        std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))
+        std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))?;
+        state.slot = committed.slot;
+        Ok(())
     }
 }
 
@@ -225,8 +266,7 @@ pub fn train(
     let mut adam = Adam::new(params, config.adam)?;
     let mut state = dir.load_state()?.unwrap_or_default();
     if state.epochs_done > 0 {
-        params.load(&dir.weights())?;
-        adam.load(params, &dir.adam(), state.steps)?;
+        dir.restore(params, &mut adam, &state)?;
     }
     if let Some(lr) = state.lr {
         adam.config.lr = lr;
@@ -268,7 +308,7 @@ pub fn train(
         on_epoch(&record, &state)?;
         let last = finished(&state) || stop_after.is_some_and(|n| epochs_run >= n);
         if last || record.epoch % config.checkpoint_every == 0 {
-            dir.save(params, &adam, &state)?;
+            dir.save(params, &adam, &mut state)?;
         }
     }
     if state.best_val.is_some() && finished(&state) {
