@@ -21,6 +21,57 @@ pub enum JobSpec {
     Pipeline(PipelineParams),
     /// `dammp reproduce`: the paper's tables and figures as a report under `reports/`.
     Reproduce(ReproduceParams),
+    /// `dammp evaluate`: success rates of throw methods on seeded random targets.
+    Evaluate(EvaluateParams),
+}
+
+/// A method of an evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum EvalMethodName {
+    Dammp,
+    Planning,
+    Planning2,
+    Residual,
+}
+
+impl EvalMethodName {
+    fn arg(self) -> &'static str {
+        match self {
+            EvalMethodName::Dammp => "dammp",
+            EvalMethodName::Planning => "planning",
+            EvalMethodName::Planning2 => "planning2",
+            EvalMethodName::Residual => "residual",
+        }
+    }
+}
+
+/// What `dammp evaluate` runs; trials go to `MODEL.eval[.TAG].METHOD.sS`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluateParams {
+    /// Model with a trained flow (needed by `dammp`; names the trial sets).
+    pub model: String,
+    pub backend: BackendName,
+    #[serde(default = "default_eval_methods")]
+    pub methods: Vec<EvalMethodName>,
+    #[serde(default = "default_drag")]
+    pub drag: DragName,
+    /// Targets per seed (1..=1000).
+    #[serde(default = "default_eval_n")]
+    pub n: usize,
+    /// 1 to 20 seeds.
+    #[serde(default = "default_eval_seeds")]
+    pub seeds: Vec<u64>,
+    #[serde(default = "default_r_min")]
+    pub r_min: f64,
+    #[serde(default = "default_r_max")]
+    pub r_max: f64,
+    /// DA-MMP candidates per target (1..=256).
+    #[serde(default = "default_max_samples")]
+    pub max_samples: usize,
+    #[serde(default)]
+    pub tag: Option<String>,
 }
 
 /// What `dammp reproduce` runs.
@@ -181,6 +232,18 @@ fn default_collect_n() -> usize {
 fn default_pipeline_seed() -> u64 {
     1
 }
+fn default_eval_methods() -> Vec<EvalMethodName> {
+    vec![EvalMethodName::Dammp, EvalMethodName::Planning]
+}
+fn default_eval_n() -> usize {
+    10
+}
+fn default_eval_seeds() -> Vec<u64> {
+    vec![1, 2, 3]
+}
+fn default_max_samples() -> usize {
+    16
+}
 
 impl Default for PipelineParams {
     fn default() -> Self {
@@ -251,6 +314,7 @@ impl JobSpec {
             JobSpec::TrainFm(_) => "train-fm",
             JobSpec::Pipeline(_) => "pipeline",
             JobSpec::Reproduce(_) => "reproduce",
+            JobSpec::Evaluate(_) => "evaluate",
         }
     }
 
@@ -310,6 +374,31 @@ impl JobSpec {
                     _ => Ok(()),
                 }
             }
+            JobSpec::Evaluate(p) => {
+                check_name("model", &p.model)?;
+                if let Some(tag) = &p.tag {
+                    check_name("tag", tag)?;
+                }
+                if p.methods.is_empty() {
+                    return Err("methods must name at least one method".into());
+                }
+                if !(1..=1000).contains(&p.n) {
+                    return Err(format!("n must be in 1..=1000 (got {})", p.n));
+                }
+                if !(1..=20).contains(&p.seeds.len()) {
+                    return Err(format!(
+                        "seeds must list 1 to 20 seeds (got {})",
+                        p.seeds.len()
+                    ));
+                }
+                if !(1..=256).contains(&p.max_samples) {
+                    return Err(format!(
+                        "max_samples must be in 1..=256 (got {})",
+                        p.max_samples
+                    ));
+                }
+                check_range(p.r_min, p.r_max)
+            }
         }
     }
 
@@ -337,6 +426,7 @@ impl JobSpec {
                     total: None,
                 }]
             }
+            JobSpec::Evaluate(p) => vec![evaluate_stage(p)],
             JobSpec::Pipeline(p) => vec![
                 plan_stage(&PlanParams {
                     dataset: p.dataset.clone(),
@@ -415,16 +505,64 @@ fn train_ae_stage(p: &TrainAeParams) -> Stage {
     }
 }
 
-fn collect_stage(p: &CollectParams) -> Stage {
-    let backend = match p.backend {
+fn backend_arg(b: &BackendName) -> &'static str {
+    match b {
         BackendName::Kinematic => "kinematic",
         BackendName::Sim => "sim",
         BackendName::Reality => "reality",
-    };
-    let drag = match p.drag {
+    }
+}
+
+fn drag_arg(d: &DragName) -> &'static str {
+    match d {
         DragName::On => "on",
         DragName::Off => "off",
-    };
+    }
+}
+
+fn join<T: ToString>(items: impl IntoIterator<Item = T>) -> String {
+    items
+        .into_iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn evaluate_stage(p: &EvaluateParams) -> Stage {
+    let mut args = vec![
+        s("evaluate"),
+        s("--model"),
+        s(&p.model),
+        s("--backend"),
+        s(backend_arg(&p.backend)),
+        s("--methods"),
+        join(p.methods.iter().map(|m| m.arg())),
+        s("--drag"),
+        s(drag_arg(&p.drag)),
+        s("--n"),
+        s(p.n),
+        s("--seeds"),
+        join(&p.seeds),
+        s("--r-min"),
+        s(p.r_min),
+        s("--r-max"),
+        s(p.r_max),
+        s("--max-samples"),
+        s(p.max_samples),
+    ];
+    if let Some(tag) = &p.tag {
+        args.extend([s("--tag"), tag.clone()]);
+    }
+    Stage {
+        name: "evaluate",
+        args,
+        total: None,
+    }
+}
+
+fn collect_stage(p: &CollectParams) -> Stage {
+    let backend = backend_arg(&p.backend);
+    let drag = drag_arg(&p.drag);
     Stage {
         name: "collect",
         args: vec![
@@ -540,6 +678,68 @@ mod tests {
             let spec: JobSpec =
                 serde_json::from_value(json!({"kind": "reproduce", "params": bad})).unwrap();
             assert!(spec.validate().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn evaluate_jobs_run_the_evaluate_command_with_their_options() {
+        let spec: JobSpec = serde_json::from_value(json!({"kind": "evaluate",
+            "params": {"model": "quick", "backend": "sim", "methods": ["planning", "residual"],
+                       "n": 4, "seeds": [7, 8], "tag": "t1"}}))
+        .unwrap();
+        spec.validate().unwrap();
+        assert_eq!(spec.kind(), "evaluate");
+        assert_eq!(
+            JobSpec::from_stored("evaluate", &spec.params()).unwrap(),
+            spec
+        );
+        assert_eq!(
+            spec.stages()[0].args,
+            [
+                "evaluate",
+                "--model",
+                "quick",
+                "--backend",
+                "sim",
+                "--methods",
+                "planning,residual",
+                "--drag",
+                "on",
+                "--n",
+                "4",
+                "--seeds",
+                "7,8",
+                "--r-min",
+                "1.5",
+                "--r-max",
+                "2",
+                "--max-samples",
+                "16",
+                "--tag",
+                "t1"
+            ]
+        );
+        for bad in [
+            json!({"model": "m", "backend": "sim", "methods": []}),
+            json!({"model": "m", "backend": "sim", "n": 0}),
+            json!({"model": "m", "backend": "sim", "seeds": []}),
+            json!({"model": "m", "backend": "sim", "max_samples": 0}),
+            json!({"model": "m", "backend": "sim", "tag": "../x"}),
+            json!({"model": "m", "backend": "sim", "r_min": 2.5, "r_max": 1.0}),
+        ] {
+            let spec: JobSpec =
+                serde_json::from_value(json!({"kind": "evaluate", "params": bad})).unwrap();
+            assert!(spec.validate().is_err(), "{bad}");
+        }
+        for bad in [
+            json!({"model": "m", "backend": "sim", "methods": ["guess"]}),
+            json!({"model": "m"}),
+        ] {
+            assert!(
+                serde_json::from_value::<JobSpec>(json!({"kind": "evaluate", "params": bad}))
+                    .is_err(),
+                "{bad}"
+            );
         }
     }
 }
