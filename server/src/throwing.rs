@@ -103,6 +103,9 @@ pub enum ThrowError {
     Unsafe(String),
     #[error("no throw found: {0}")]
     Planning(String),
+    /// A storage fault or a damaged model (`kind` as in the API's error kinds).
+    #[error("{message}")]
+    Fault { kind: &'static str, message: String },
     #[error("{0}")]
     Internal(String),
 }
@@ -113,7 +116,23 @@ impl From<crate::cli::CliError> for ThrowError {
             "invalid_input" => ThrowError::Invalid(e.message),
             "unsafe" | "unsafe_trajectory" => ThrowError::Unsafe(e.message),
             "planning" => ThrowError::Planning(e.message),
+            kind if crate::api::is_fault_kind(kind) => ThrowError::Fault {
+                kind,
+                message: e.message,
+            },
             _ => ThrowError::Internal(e.message),
+        }
+    }
+}
+
+impl From<crate::store::StoreError> for ThrowError {
+    fn from(e: crate::store::StoreError) -> Self {
+        match e.fault() {
+            Some(fault) => ThrowError::Fault {
+                kind: crate::store::fault_kind(fault),
+                message: e.to_string(),
+            },
+            None => ThrowError::Internal(e.to_string()),
         }
     }
 }
@@ -257,7 +276,7 @@ impl Thrower {
     /// Runs `spec`: chooses the motion, checks it, executes it and stores the trial.
     pub fn throw(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, ThrowError> {
         check_target(spec.target)?;
-        let store = Store::open(&self.data_dir).map_err(|e| ThrowError::Internal(e.to_string()))?;
+        let store = Store::open(&self.data_dir)?;
         let exec = self.backend(spec.backend);
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut attempts = Vec::new();
@@ -325,22 +344,20 @@ impl Thrower {
             "refusals": refusals,
             "generator": generated,
         });
-        let id = store
-            .insert_throw_trial(&NewThrowTrial {
-                method: spec.method.name().into(),
-                backend: e.backend.clone(),
-                drag: if spec.drag.is_on() { "on" } else { "off" }.into(),
-                seed: spec.seed,
-                model,
-                target: spec.target,
-                landing: e.landing.xy,
-                error_m: e.error_m,
-                success: e.success,
-                resamples,
-                attempts: Value::Array(attempts),
-                detail,
-            })
-            .map_err(|e| ThrowError::Internal(e.to_string()))?;
+        let id = store.insert_throw_trial(&NewThrowTrial {
+            method: spec.method.name().into(),
+            backend: e.backend.clone(),
+            drag: if spec.drag.is_on() { "on" } else { "off" }.into(),
+            seed: spec.seed,
+            model,
+            target: spec.target,
+            landing: e.landing.xy,
+            error_m: e.error_m,
+            success: e.success,
+            resamples,
+            attempts: Value::Array(attempts),
+            detail,
+        })?;
         Ok(ThrowOutcome { id, execution })
     }
 

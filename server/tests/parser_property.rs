@@ -1,8 +1,13 @@
 //! The parsers under seeded random corruption (proptest, deterministic runner, so CI
 //! runs the same cases): the `dammp.joint_trajectory.v1` reader, the scene TOML loader,
-//! the URDF loader and the job-parameter parser. None may panic; each refusal is an
-//! error with a message; whatever the trajectory reader, the scene loader and the job
-//! parser accept round-trips through its written form.
+//! the URDF loader, the job-parameter parser and the throw request parser. None may
+//! panic; each refusal is an error with a message; whatever the trajectory reader, the
+//! scene loader and the job parser accept round-trips through its written form, and
+//! every accepted throw request has a finite target inside the throwable range.
+//!
+//! `DAMMP_FUZZ_SCALE=K` runs K times as many cases and `DAMMP_FUZZ_SEED=S` draws
+//! another sequence of them (`scripts/fuzz-parsers.sh` runs a long campaign); each test
+//! prints how many inputs it tried.
 
 use std::cell::Cell;
 
@@ -19,13 +24,32 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use serde_json::{json, Value};
 
+fn env_number(name: &str) -> Option<u64> {
+    let text = std::env::var(name).ok()?;
+    Some(
+        text.parse()
+            .unwrap_or_else(|_| panic!("{name} must be a whole number (got `{text}`)")),
+    )
+}
+
+/// A deterministic runner of `cases` x `DAMMP_FUZZ_SCALE` cases, drawn from the seed
+/// `DAMMP_FUZZ_SEED` (default: proptest's fixed deterministic seed).
 fn runner(cases: u32) -> TestRunner {
+    let scale = env_number("DAMMP_FUZZ_SCALE").unwrap_or(1).max(1);
     let config = Config {
-        cases,
+        cases: cases.saturating_mul(scale.min(u32::MAX as u64) as u32),
         failure_persistence: None,
         ..Config::default()
     };
-    TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
+    let rng = match env_number("DAMMP_FUZZ_SEED") {
+        None => TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+        Some(seed) => {
+            let mut bytes = [0u8; 32];
+            bytes[..8].copy_from_slice(&seed.to_le_bytes());
+            TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
+        }
+    };
+    TestRunner::new_with_rng(config, rng)
 }
 
 /// Values that replace a field: wrong types, edge numbers, empty and nested shapes.
@@ -299,4 +323,94 @@ fn the_job_parameter_parser_refuses_garbage_with_an_error_and_round_trips_what_i
         accepted.get()
     );
     assert!(refused.get() > 100);
+}
+
+#[test]
+fn the_throw_request_parser_refuses_garbage_with_an_error_and_accepts_only_throwable_targets() {
+    let valid = [
+        json!({"r": 1.7, "method": "planning", "backend": "sim"}),
+        json!({"r": 2.2, "angle_deg": -30.0, "method": "dammp", "backend": "reality",
+               "model": "quick", "seed": 4}),
+        json!({"x": 1.2, "y": -0.4, "method": "residual", "backend": "kinematic",
+               "drag": "off"}),
+        json!({"r": 1.9, "method": "planning2", "backend": "sim", "drag": "on", "seed": 9}),
+    ];
+    for v in &valid {
+        dammp_server::api::parse_throw_request(v.to_string().as_bytes())
+            .unwrap_or_else(|e| panic!("{v} refused: {e}"));
+    }
+    let keys = [
+        "r",
+        "angle_deg",
+        "x",
+        "y",
+        "method",
+        "backend",
+        "drag",
+        "seed",
+        "model",
+        "extra",
+    ];
+    let (refused, accepted) = (Cell::new(0), Cell::new(0));
+    // Replacements include plausible targets, so edits also land inside the range.
+    let value = prop_oneof![odd_value(), (-1.0..5.0f64).prop_map(|v| json!(v))];
+    let json_edit = (
+        prop::collection::vec(0usize..8, 0..3),
+        any::<bool>(),
+        value,
+        proptest::option::of((0..keys.len(), odd_value())),
+    );
+    // A byte edit of the written body: cut it, or overwrite one byte.
+    let byte_edit =
+        proptest::option::of((any::<prop::sample::Index>(), any::<u8>(), any::<bool>()));
+    runner(600)
+        .run(
+            &(
+                0..valid.len(),
+                prop::collection::vec(json_edit, 0..3),
+                byte_edit,
+            ),
+            |(which, edits, bytes)| {
+                let mut body = valid[which].clone();
+                for (path, remove, with, insert) in edits {
+                    edit(&mut body, &path, remove, with);
+                    if let (Some((k, v)), Some(map)) = (insert, body.as_object_mut()) {
+                        map.insert(keys[k].to_string(), v);
+                    }
+                }
+                let mut raw = body.to_string().into_bytes();
+                if let Some((at, byte, cut)) = bytes {
+                    let i = at.index(raw.len().max(1));
+                    if cut {
+                        raw.truncate(i);
+                    } else if i < raw.len() {
+                        raw[i] = byte;
+                    }
+                }
+                match dammp_server::api::parse_throw_request(&raw) {
+                    Err(e) => {
+                        prop_assert!(!e.is_empty());
+                        refused.set(refused.get() + 1);
+                    }
+                    Ok(spec) => {
+                        let r = spec.target[0].hypot(spec.target[1]);
+                        prop_assert!(spec.target.iter().all(|v| v.is_finite()));
+                        prop_assert!((0.5..=3.0).contains(&r), "accepted r = {}", r);
+                        if let Some(m) = &spec.model {
+                            prop_assert!(dammp_server::store::is_valid_name(m));
+                        }
+                        accepted.set(accepted.get() + 1);
+                    }
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+    eprintln!(
+        "throw requests: {} tried, {} refused, {} accepted (finite, throwable targets)",
+        refused.get() + accepted.get(),
+        refused.get(),
+        accepted.get()
+    );
+    assert!(refused.get() > 100 && accepted.get() > 30);
 }

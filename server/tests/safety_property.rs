@@ -10,6 +10,8 @@
 //! - a colliding configuration held for one collision-check stride (a motion within
 //!   the velocity limits cannot enter and leave a collision faster; the check samples
 //!   collisions at that stride by design).
+//!
+//! `DAMMP_FUZZ_SCALE=K` runs K times as many corruptions (`scripts/fuzz-parsers.sh`).
 
 use dammp_server::config::Setup;
 use dammp_server::motion::request_from_params;
@@ -232,8 +234,12 @@ fn valid_throws_pass_and_every_corruption_is_refused_with_its_reason() {
     }
     let collide = colliding_pose(&setup, &collision);
     let stride = collision_stride(&setup.scene);
+    let scale: u32 = std::env::var("DAMMP_FUZZ_SCALE")
+        .ok()
+        .map(|s| s.parse().expect("DAMMP_FUZZ_SCALE must be a whole number"))
+        .unwrap_or(1);
     let config = Config {
-        cases: 400,
+        cases: 400 * scale.max(1),
         failure_persistence: None,
         ..Config::default()
     };

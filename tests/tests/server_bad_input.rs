@@ -19,6 +19,18 @@ fn assert_error_shape(what: &str, a: &Answer, status: u16, kind: &str) {
     assert_eq!(v["error"]["kind"], kind, "{what}: {v}");
     let msg = v["error"]["message"].as_str().unwrap_or("");
     assert!(!msg.is_empty(), "{what}: empty message: {v}");
+    // No answer shows the token or where the data lives (the data directory is a
+    // temporary directory).
+    let text = a.text();
+    assert!(
+        !text.contains(TOKEN),
+        "{what}: the answer shows the token: {text}"
+    );
+    let tmp = std::env::temp_dir().display().to_string();
+    assert!(
+        !text.contains(&tmp),
+        "{what}: the answer shows a file-system path: {text}"
+    );
 }
 
 #[test]

@@ -12,7 +12,7 @@ use serde::Serialize;
 use serde_json::json;
 use utoipa::ToSchema;
 
-use crate::store::StoreError;
+use crate::store::{StorageFault, StoreError};
 use crate::throwing::ThrowError;
 
 /// Body of every error answer.
@@ -25,9 +25,45 @@ pub struct ErrorBody {
 pub struct ErrorDetail {
     /// Machine-readable kind: invalid_input, unauthorized, not_found, method_not_allowed,
     /// conflict, payload_too_large, unsafe_trajectory, planning, unavailable, timeout,
+    /// storage_full, storage_busy, storage_read_only, storage_damaged, model_damaged,
     /// internal.
     pub kind: String,
     pub message: String,
+}
+
+/// Absolute prefixes no answer shows: the data directory as given and as resolved.
+static HIDDEN: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+
+/// Registers the data directory whose location answers must not show (once, at start).
+pub fn hide_data_dir(data: &std::path::Path) {
+    let mut prefixes = Vec::new();
+    for p in [Some(data.to_path_buf()), std::fs::canonicalize(data).ok()]
+        .into_iter()
+        .flatten()
+    {
+        let text = p.display().to_string();
+        let text = text.trim_end_matches('/').to_string();
+        if !text.is_empty() && !prefixes.contains(&text) {
+            prefixes.push(text);
+        }
+    }
+    // Longest first, so a prefix of another one cannot leave a piece behind.
+    prefixes.sort_by_key(|p| std::cmp::Reverse(p.len()));
+    let _ = HIDDEN.set(prefixes);
+}
+
+/// `text` with every registered data-directory prefix removed (`<data>/models/m` reads
+/// `models/m`; the directory itself reads `the data directory`).
+pub fn hide_paths(text: &str) -> String {
+    let Some(prefixes) = HIDDEN.get() else {
+        return text.to_string();
+    };
+    let mut out = text.to_string();
+    for p in prefixes {
+        out = out.replace(&format!("{p}/"), "");
+        out = out.replace(p.as_str(), "the data directory");
+    }
+    out
 }
 
 /// An error answer.
@@ -39,11 +75,13 @@ pub struct ApiError {
 }
 
 impl ApiError {
+    /// An answer; the data directory's location is cut from the message (paths
+    /// inside it read relative to it).
     pub fn new(status: StatusCode, kind: &'static str, message: impl Into<String>) -> Self {
         Self {
             status,
             kind,
-            message: message.into(),
+            message: hide_paths(&message.into()),
         }
     }
 
@@ -76,6 +114,9 @@ impl IntoResponse for ApiError {
 
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> Self {
+        if let Some(fault) = e.fault() {
+            return ApiError::storage(fault, &e.to_string());
+        }
         match e {
             StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. } => {
                 ApiError::not_found(e.to_string())
@@ -83,6 +124,61 @@ impl From<StoreError> for ApiError {
             StoreError::SettingsMismatch { .. } => ApiError::conflict(e.to_string()),
             _ => ApiError::internal(e.to_string()),
         }
+    }
+}
+
+/// Error kinds of storage faults and damaged models.
+const FAULT_KINDS: [&str; 5] = [
+    "storage_full",
+    "storage_busy",
+    "storage_read_only",
+    "storage_damaged",
+    "model_damaged",
+];
+
+/// Whether `kind` names a storage fault or a damaged model.
+pub fn is_fault_kind(kind: &str) -> bool {
+    FAULT_KINDS.contains(&kind)
+}
+
+impl ApiError {
+    /// An answer for an error of one of the [`FAULT_KINDS`], with its status.
+    pub fn fault(kind: &str, message: String) -> Self {
+        let fault = match kind {
+            "storage_full" => StorageFault::Full,
+            "storage_busy" => StorageFault::Busy,
+            "storage_read_only" => StorageFault::ReadOnly,
+            "storage_damaged" => StorageFault::Damaged,
+            _ => return ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", message),
+        };
+        ApiError::storage(fault, &message)
+    }
+
+    /// A storage fault: the server stays up and answers what it still can.
+    pub fn storage(fault: StorageFault, detail: &str) -> Self {
+        let (status, kind, what) = match fault {
+            StorageFault::Full => (
+                StatusCode::INSUFFICIENT_STORAGE,
+                "storage_full",
+                "the data directory's file system is full; nothing was stored",
+            ),
+            StorageFault::Busy => (
+                StatusCode::SERVICE_UNAVAILABLE,
+                "storage_busy",
+                "another process holds the database lock; nothing was stored, try again",
+            ),
+            StorageFault::ReadOnly => (
+                StatusCode::SERVICE_UNAVAILABLE,
+                "storage_read_only",
+                "the data directory is read-only: reads work, nothing can be stored",
+            ),
+            StorageFault::Damaged => (
+                StatusCode::INTERNAL_SERVER_ERROR,
+                "storage_damaged",
+                "the database file is damaged",
+            ),
+        };
+        ApiError::new(status, kind, format!("{what} ({detail})"))
     }
 }
 
@@ -101,6 +197,7 @@ impl From<ThrowError> for ApiError {
             ThrowError::Planning(_) => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "planning", m)
             }
+            ThrowError::Fault { kind, .. } => ApiError::fault(kind, m),
             ThrowError::Internal(_) => ApiError::internal(m),
         }
     }
@@ -110,6 +207,7 @@ impl From<crate::cli::CliError> for ApiError {
     fn from(e: crate::cli::CliError) -> Self {
         match e.kind {
             "invalid_input" => ApiError::invalid(e.message),
+            kind if is_fault_kind(kind) => ApiError::fault(kind, e.message),
             _ => ApiError::internal(e.message),
         }
     }

@@ -27,11 +27,17 @@ impl From<JobError> for ApiError {
     }
 }
 
+/// A job as the API shows it: its error message without the data directory's location.
 fn job_json(j: &JobRecord) -> Value {
-    serde_json::to_value(j).unwrap_or_else(|_| json!({}))
+    let mut v = serde_json::to_value(j).unwrap_or_else(|_| json!({}));
+    if let Some(e) = j.error.as_deref() {
+        v["error"] = json!(super::hide_paths(e));
+    }
+    v
 }
 
-/// Start a job: `{"kind": "plan" | "train-ae" | "collect" | "train-fm" | "pipeline", "params": {...}}`.
+/// Start a job: `{"kind": "plan" | "train-ae" | "collect" | "train-fm" | "pipeline" |
+/// "reproduce" | "evaluate", "params": {...}}`.
 #[utoipa::path(post, path = "/api/jobs", tag = "jobs", request_body = JobSpec,
     security((), ("bearer" = [])),
     responses((status = 202, description = "The queued job", body = Value),

@@ -121,7 +121,7 @@ fn projection_of(
     let (_, ae, p_norm) = load_autoencoder(data, &store, model).map_err(|e| match e.kind {
         "not_found" => ApiError::not_found(e.message),
         "invalid_input" => ApiError::conflict(e.message),
-        _ => ApiError::internal(e.message),
+        _ => ApiError::from(e),
     })?;
     let rows = store.all_params(&dataset)?;
     if rows.is_empty() {

@@ -38,7 +38,8 @@ use utoipa_axum::routes;
 
 use crate::jobs::JobManager;
 use crate::throwing::Thrower;
-pub use error::ApiError;
+pub use error::{hide_paths, is_fault_kind, ApiError};
+pub use throws::parse_throw_request;
 
 /// Largest request body accepted (bytes): a `dammp.joint_trajectory.v1` document of a
 /// long throw is about 200 kB.

@@ -70,6 +70,34 @@ fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
     }
 }
 
+/// Checks a throw request and turns it into the throw to make.
+pub fn throw_spec(body: ThrowBody) -> Result<ThrowSpec, ApiError> {
+    let target = target_of(&body)?;
+    crate::throwing::check_target(target)?;
+    if let Some(m) = &body.model {
+        if !crate::store::is_valid_name(m) {
+            return Err(ApiError::invalid(format!(
+                "model must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{m}`)"
+            )));
+        }
+    }
+    Ok(ThrowSpec {
+        target,
+        method: body.method,
+        backend: body.backend,
+        drag: drag_of(body.drag.as_deref())?,
+        seed: body.seed,
+        model: body.model,
+    })
+}
+
+/// The body of `POST /api/throws` as the server reads it: the JSON shape, then every
+/// check [`throw_spec`] makes. An error is the message the API would answer.
+pub fn parse_throw_request(bytes: &[u8]) -> Result<ThrowSpec, String> {
+    let body: ThrowBody = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
+    throw_spec(body).map_err(|e| e.message)
+}
+
 /// Throw at a target and answer the stored trial (as `GET /api/trials/{id}`).
 #[utoipa::path(post, path = "/api/throws", tag = "throws", request_body = ThrowBody,
     security((), ("bearer" = [])),
@@ -82,23 +110,7 @@ pub async fn post_throw(
     State(state): State<SharedState>,
     ApiJson(body): ApiJson<ThrowBody>,
 ) -> Result<(StatusCode, Json<Value>), ApiError> {
-    let target = target_of(&body)?;
-    crate::throwing::check_target(target)?;
-    if let Some(m) = &body.model {
-        if !crate::store::is_valid_name(m) {
-            return Err(ApiError::invalid(format!(
-                "model must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{m}`)"
-            )));
-        }
-    }
-    let spec = ThrowSpec {
-        target,
-        method: body.method,
-        backend: body.backend,
-        drag: drag_of(body.drag.as_deref())?,
-        seed: body.seed,
-        model: body.model,
-    };
+    let spec = throw_spec(body)?;
     let thrower = state.thrower.clone();
     let data = state.data_dir.clone();
     let trial = state

@@ -229,9 +229,27 @@ pub struct TrainFmArgs {
 }
 
 pub(crate) fn store_err(e: StoreError) -> CliError {
+    if let Some(fault) = e.fault() {
+        return CliError::new(crate::store::fault_kind(fault), e.to_string());
+    }
     match e {
         StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
         _ => CliError::new("store", e.to_string()),
+    }
+}
+
+/// A stored model whose weight file is missing or unreadable.
+pub(crate) fn model_files_err(model: &str, e: LearningError) -> CliError {
+    match e {
+        LearningError::Io { .. } | LearningError::Checkpoint { .. } | LearningError::Tensor(_) => {
+            CliError::new(
+                "model_damaged",
+                format!(
+                    "model `{model}` cannot be loaded ({e}); train it again or restore its files"
+                ),
+            )
+        }
+        _ => learn_err(e),
     }
 }
 
@@ -466,7 +484,7 @@ pub(crate) fn load_autoencoder(
         &settings.autoencoder,
         &model_dir(data, model).join("autoencoder.safetensors"),
     )
-    .map_err(learn_err)?;
+    .map_err(|e| model_files_err(model, e))?;
     Ok((rec, ae, norm))
 }
 

@@ -16,7 +16,7 @@ use super::output::{print_line, CliError, Report};
 use crate::api::{app, AppState};
 use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec};
-use crate::store::Store;
+use crate::store::{StorageFault, Store, DB_FILE};
 use crate::throwing::Thrower;
 
 /// An on/off flag value.
@@ -81,7 +81,21 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliErr
         .with_writer(std::io::stderr)
         .try_init();
     let data = std::path::absolute(data).map_err(|e| CliError::new("io", e.to_string()))?;
-    Store::open(&data)?;
+    crate::api::error::hide_data_dir(&data);
+    // A damaged database is refused before anything is served from it.
+    Store::open(&data)
+        .and_then(|s| s.quick_check())
+        .map_err(|e| match e.fault() {
+            Some(StorageFault::Damaged) => CliError::new(
+                "storage_damaged",
+                format!(
+                    "{DB_FILE} in {} is damaged ({e}); restore it from a backup, or move it \
+                     away to start with an empty database",
+                    data.display()
+                ),
+            ),
+            _ => e.into(),
+        })?;
     let thrower =
         Arc::new(Thrower::new(&data).map_err(|e| CliError::new("config", e.to_string()))?);
     let web_dir = args

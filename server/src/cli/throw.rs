@@ -344,7 +344,7 @@ pub fn load_policy(
     let net = VelocityNet::new(&settings.flow, 0, candle_core::DType::F32).map_err(learn_err)?;
     net.params
         .load(&model_dir(data, model).join("flow.safetensors"))
-        .map_err(learn_err)?;
+        .map_err(|e| super::learn::model_files_err(model, e))?;
     let policy = LatentPolicy::new(
         &ae,
         p_norm,

@@ -59,9 +59,13 @@ impl JobManager {
     /// `exe` is the `dammp` binary the stages run.
     pub fn new(data_dir: PathBuf, exe: PathBuf, workers: usize) -> Result<Arc<Self>, JobError> {
         let store = Store::open(&data_dir)?;
-        let n = store.interrupt_unfinished_jobs()?;
-        if n > 0 {
-            tracing::warn!(jobs = n, "marked jobs of a previous run as interrupted");
+        if store.read_only() {
+            tracing::warn!("the data directory is read-only: jobs cannot start");
+        } else {
+            let n = store.interrupt_unfinished_jobs()?;
+            if n > 0 {
+                tracing::warn!(jobs = n, "marked jobs of a previous run as interrupted");
+            }
         }
         Ok(Arc::new(Self {
             data_dir,

@@ -34,7 +34,7 @@ pub use trials::{StoredTrial, TrialSetInfo};
 
 use std::path::{Path, PathBuf};
 
-use rusqlite::Connection;
+use rusqlite::{Connection, OpenFlags};
 
 /// Name of the database file inside the data directory.
 pub const DB_FILE: &str = "dammp.sqlite";
@@ -59,27 +59,153 @@ pub enum StoreError {
     Corrupt(String),
 }
 
+/// What kind of storage fault an error is, for callers that answer differently.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StorageFault {
+    /// The file system is full.
+    Full,
+    /// Another process holds the database lock.
+    Busy,
+    /// The database or its directory cannot be written.
+    ReadOnly,
+    /// The file is not a database or is damaged.
+    Damaged,
+}
+
+/// The error kind of a storage fault in the CLI's and the API's error answers.
+pub fn fault_kind(fault: StorageFault) -> &'static str {
+    match fault {
+        StorageFault::Full => "storage_full",
+        StorageFault::Busy => "storage_busy",
+        StorageFault::ReadOnly => "storage_read_only",
+        StorageFault::Damaged => "storage_damaged",
+    }
+}
+
+impl StoreError {
+    /// The storage fault behind this error, if it is one.
+    pub fn fault(&self) -> Option<StorageFault> {
+        use rusqlite::ErrorCode as C;
+        let StoreError::Sql(rusqlite::Error::SqliteFailure(e, _)) = self else {
+            return match self {
+                StoreError::CreateDir { source, .. }
+                    if source.kind() == std::io::ErrorKind::ReadOnlyFilesystem
+                        || source.kind() == std::io::ErrorKind::PermissionDenied =>
+                {
+                    Some(StorageFault::ReadOnly)
+                }
+                StoreError::CreateDir { source, .. }
+                    if source.kind() == std::io::ErrorKind::StorageFull =>
+                {
+                    Some(StorageFault::Full)
+                }
+                StoreError::Corrupt(_) => Some(StorageFault::Damaged),
+                _ => None,
+            };
+        };
+        match e.code {
+            C::DiskFull => Some(StorageFault::Full),
+            C::DatabaseBusy | C::DatabaseLocked => Some(StorageFault::Busy),
+            C::ReadOnly => Some(StorageFault::ReadOnly),
+            C::NotADatabase | C::DatabaseCorrupt => Some(StorageFault::Damaged),
+            _ => None,
+        }
+    }
+
+    /// Whether the write failed because the database is open read-only.
+    pub fn is_read_only(&self) -> bool {
+        self.fault() == Some(StorageFault::ReadOnly)
+    }
+}
+
 /// An open database.
 pub struct Store {
     conn: Connection,
     path: PathBuf,
+    read_only: bool,
+}
+
+/// How long a write waits for another process's lock before failing as busy.
+const BUSY_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// Whether files can be created in `dir` (a probe file is created and removed).
+fn writable(dir: &Path) -> bool {
+    let probe = dir.join(format!(".write-probe-{}", std::process::id()));
+    match std::fs::File::create(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            true
+        }
+        Err(_) => false,
+    }
 }
 
 impl Store {
-    /// Opens (creating if needed) the database in `data_dir`.
+    /// Opens (creating if needed) the database in `data_dir`. When the directory is on
+    /// a read-only file system (or not writable by this process) and the database
+    /// exists, it opens read-only instead: reads work and every write fails with
+    /// SQLite's "readonly" error ([`StoreError::is_read_only`]).
     pub fn open(data_dir: &Path) -> Result<Self, StoreError> {
+        let path = data_dir.join(DB_FILE);
+        if path.is_file() && !writable(data_dir) {
+            return Self::open_read_only(data_dir);
+        }
         std::fs::create_dir_all(data_dir).map_err(|source| StoreError::CreateDir {
             path: data_dir.to_path_buf(),
             source,
         })?;
-        let path = data_dir.join(DB_FILE);
         let conn = Connection::open(&path)?;
-        conn.busy_timeout(std::time::Duration::from_secs(10))?;
+        conn.busy_timeout(BUSY_TIMEOUT)?;
         conn.execute_batch(
             "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;",
         )?;
         schema::migrate(&conn)?;
-        Ok(Self { conn, path })
+        Ok(Self {
+            conn,
+            path,
+            read_only: false,
+        })
+    }
+
+    /// Opens an existing database for reading only (its schema must be current).
+    pub fn open_read_only(data_dir: &Path) -> Result<Self, StoreError> {
+        let path = data_dir.join(DB_FILE);
+        let conn = Connection::open_with_flags(
+            &path,
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )?;
+        conn.busy_timeout(BUSY_TIMEOUT)?;
+        schema::check_current(&conn)?;
+        Ok(Self {
+            conn,
+            path,
+            read_only: true,
+        })
+    }
+
+    /// SQLite's `quick_check` over the whole file (a few seconds for a 400 MB
+    /// database): a damaged page or index is an error naming what is wrong.
+    pub fn quick_check(&self) -> Result<(), StoreError> {
+        let mut stmt = self.conn.prepare("PRAGMA quick_check")?;
+        let rows: Vec<String> = stmt
+            .query_map([], |r| r.get::<_, String>(0))?
+            .collect::<rusqlite::Result<_>>()?;
+        if rows.len() == 1 && rows[0] == "ok" {
+            return Ok(());
+        }
+        let mut shown: Vec<&str> = rows.iter().take(3).map(String::as_str).collect();
+        if rows.len() > 3 {
+            shown.push("...");
+        }
+        Err(StoreError::Corrupt(format!(
+            "integrity check: {}",
+            shown.join("; ")
+        )))
+    }
+
+    /// Whether this handle can only read.
+    pub fn read_only(&self) -> bool {
+        self.read_only
     }
 
     /// Path of the database file.

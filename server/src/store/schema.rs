@@ -171,6 +171,20 @@ pub fn migrate(conn: &Connection) -> rusqlite::Result<()> {
     Ok(())
 }
 
+/// Checks, without writing, that a database opened read-only has the current schema.
+pub fn check_current(conn: &Connection) -> Result<(), super::StoreError> {
+    let version: usize = conn.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+    if version == MIGRATIONS.len() {
+        Ok(())
+    } else {
+        Err(super::StoreError::Corrupt(format!(
+            "the read-only database has schema version {version}, this build needs {} \
+             (open it once writable to upgrade it)",
+            MIGRATIONS.len()
+        )))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
