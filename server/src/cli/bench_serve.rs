@@ -46,9 +46,15 @@ pub struct BenchServeArgs {
 }
 
 /// The server child, killed when dropped; its data directory removed.
-struct ServerProc {
+pub(super) struct ServerProc {
     child: Child,
     dir: std::path::PathBuf,
+}
+
+impl ServerProc {
+    pub(super) fn pid(&self) -> u32 {
+        self.child.id()
+    }
 }
 
 impl Drop for ServerProc {
@@ -59,7 +65,8 @@ impl Drop for ServerProc {
     }
 }
 
-fn start_server(bootstrap: bool) -> Result<(ServerProc, String), CliError> {
+/// Starts `dammp serve` on a fresh temporary data directory; answers its URL.
+pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), CliError> {
     let io = |e: std::io::Error| CliError::new("io", e.to_string());
     let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(io)?;
@@ -165,7 +172,7 @@ fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
     }
 }
 
-fn agent() -> ureq::Agent {
+pub(super) fn agent() -> ureq::Agent {
     ureq::Agent::config_builder()
         .http_status_as_error(false)
         .timeout_global(Some(Duration::from_secs(300)))

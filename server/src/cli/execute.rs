@@ -48,6 +48,10 @@ pub enum BenchCommand {
     /// Throughput and latency of `sim` throw requests to the HTTP server at several
     /// client counts.
     Serve(super::bench_serve::BenchServeArgs),
+    /// A bounded soak of the HTTP server on loopback: concurrent clients mixing throws,
+    /// reads, job starts and event streams; 5xx answers, lost trials, memory and open
+    /// files over time, and request latency while hundreds of event streams are open.
+    Soak(super::bench_soak::BenchSoakArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -191,6 +195,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
         BenchCommand::Plan(args) => return super::bench_plan::run(args),
         BenchCommand::Learn(args) => return super::bench_learn::run(args),
         BenchCommand::Serve(args) => return super::bench_serve::run(args, as_json),
+        BenchCommand::Soak(args) => return super::bench_soak::run(args, as_json),
     };
     if throws == 0 || throws > 1000 {
         return Err(CliError::invalid("--throws must be in 1..=1000"));

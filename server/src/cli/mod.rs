@@ -4,6 +4,7 @@
 mod bench_learn;
 mod bench_plan;
 mod bench_serve;
+mod bench_soak;
 mod calibrate;
 mod datasets;
 pub(crate) mod eval_ae;
