@@ -205,6 +205,16 @@ impl Server {
         }
     }
 
+    /// POSTs raw bytes with `authorization` set to exactly `header`.
+    pub fn post_with_authorization(&self, path: &str, header: &str, body: &[u8]) -> Answer {
+        let req = self
+            .agent
+            .post(format!("{}{path}", self.url))
+            .header("content-type", "application/json")
+            .header("authorization", header);
+        Self::answer(req.send(body))
+    }
+
     /// POSTs raw bytes without any token.
     pub fn post_anonymous(&self, path: &str, body: &[u8]) -> Answer {
         let req = self

@@ -1,5 +1,5 @@
 //! The JSON keys and exit codes of the robot and calibration commands that scripts
-//! rely on.
+//! rely on, and the server's default address (loopback).
 
 use dammp_tests::run_dammp;
 use serde_json::Value;
@@ -106,4 +106,32 @@ fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
     let (code, v) = json(&["calibrate-reality", "--json", "--plans", "1"]);
     assert_eq!(code, 2);
     assert_eq!(v["error"]["kind"], "invalid_input");
+}
+
+#[test]
+fn serve_listens_on_loopback_unless_told_otherwise() {
+    use std::io::{BufRead, BufReader};
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = std::process::Command::new(dammp_tests::dammp_bin())
+        .args(["--json", "serve", "--bootstrap", "off", "--data"])
+        .arg(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    // Either it listens on the default address, or that port is taken and the error
+    // names the address it tried: loopback in both cases.
+    let v: Value = serde_json::from_str(&line).unwrap_or_else(|e| panic!("{e}: {line}"));
+    let shown = if v["event"] == "listening" {
+        v["url"].as_str().unwrap().to_string()
+    } else {
+        v["error"]["message"].as_str().unwrap().to_string()
+    };
+    assert!(shown.contains("127.0.0.1:8080"), "{line}");
 }

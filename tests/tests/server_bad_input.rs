@@ -346,6 +346,49 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
         "unauthorized",
     );
 
+    // Every state-changing route the OpenAPI document lists refuses a missing token,
+    // a wrong one (same length or not), another scheme and a token with extra bytes.
+    let doc = s.get("/api/openapi.json").json();
+    let mut posts = 0;
+    for (path, item) in doc["paths"].as_object().unwrap() {
+        for method in item.as_object().unwrap().keys() {
+            assert!(
+                ["get", "post"].contains(&method.as_str()),
+                "{method} {path}: a route with another method needs its token check here"
+            );
+            if method != "post" {
+                continue;
+            }
+            posts += 1;
+            let path = path.replace("{id}", "1");
+            let body = br#"{"kind": "plan", "params": {"dataset": "x", "n": 3}}"#;
+            let wrong_same_len: String = TOKEN.chars().rev().collect();
+            for header in [
+                None,
+                Some(format!("Bearer {wrong_same_len}")),
+                Some("Bearer short".to_string()),
+                Some(format!("Basic {TOKEN}")),
+                Some(format!("Bearer {TOKEN}x")),
+                Some(format!("Bearer  {TOKEN}")),
+            ] {
+                let a = match &header {
+                    None => s.post_anonymous(&path, body),
+                    Some(h) => s.post_with_authorization(&path, h, body),
+                };
+                assert_error_shape(
+                    &format!("POST {path} with {header:?}"),
+                    &a,
+                    401,
+                    "unauthorized",
+                );
+            }
+        }
+    }
+    assert!(
+        posts >= 5,
+        "only {posts} POST routes in the OpenAPI document"
+    );
+
     assert!(
         s.database_digest() == before,
         "the bad requests changed the database"
