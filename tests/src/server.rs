@@ -127,8 +127,17 @@ impl Server {
         }
     }
 
+    /// GETs `path`. A GET that gets no answer at all (a pooled keep-alive connection
+    /// the server had already closed) is sent once more on a fresh connection.
     pub fn get(&self, path: &str) -> Answer {
-        Self::answer(self.agent.get(format!("{}{path}", self.url)).call())
+        let url = format!("{}{path}", self.url);
+        match self.agent.get(&url).call() {
+            Err(ureq::Error::Io(_)) => {
+                std::thread::sleep(Duration::from_millis(100));
+                Self::answer(self.agent.get(&url).call())
+            }
+            r => Self::answer(r),
+        }
     }
 
     /// POSTs raw bytes as JSON, with the server's token when it has one.

@@ -11,9 +11,10 @@
 //!    The server's resident memory and open file descriptors are sampled throughout.
 //!
 //! Afterwards every trial whose throw was answered 201 must still be readable. The
-//! verdict fails on any 5xx answer or transport error, a lost trial, file descriptors
-//! or memory that keep growing (the last sample against the one after the first tenth
-//! of the run), or event streams that stall other requests (p95 over 2 s).
+//! verdict fails on any 5xx answer or transport error, a lost trial, open file
+//! descriptors that grow (the last sample against the one after the first tenth of the
+//! run), memory that keeps growing through the second half of the run, or event streams
+//! that stall other requests (p95 over 2 s).
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
@@ -418,19 +419,25 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
             .as_f64()
             .unwrap_or(f64::INFINITY),
     );
-    let settle = samples
-        .iter()
-        .find(|(t, _, _)| *t >= wall * 0.1)
-        .or(samples.first())
-        .copied();
-    let last = samples.last().copied();
-    let (rss_growth_kb, fd_growth) = match (settle, last) {
+    // The sample nearest a fraction of the run.
+    let at = |f: f64| {
+        samples
+            .iter()
+            .find(|(t, _, _)| *t >= wall * f)
+            .or(samples.last())
+            .copied()
+    };
+    let (settle, half, last) = (at(0.1), at(0.5), samples.last().copied());
+    let growth = |a: Option<(f64, u64, usize)>, b: Option<(f64, u64, usize)>| match (a, b) {
         (Some((_, r0, f0)), Some((_, r1, f1))) => (r1 as i64 - r0 as i64, f1 as i64 - f0 as i64),
         _ => (0, 0),
     };
+    let (rss_growth_kb, fd_growth) = growth(settle, last);
+    let (rss_late_growth_kb, _) = growth(half, last);
     let rss_max = samples.iter().map(|s| s.1).max().unwrap_or(0);
     let fd_max = samples.iter().map(|s| s.2).max().unwrap_or(0);
     let rss_start = settle.map_or(0, |s| s.1);
+    let rss_half = half.map_or(0, |s| s.1);
     let checks = [
         ("no 5xx answers", all.server_errors() + phase1_5xx == 0),
         (
@@ -449,9 +456,11 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
             phase1_p95 <= 2000.0,
         ),
         ("open files flat (<= 8 more)", fd_growth <= 8),
+        // Allocator arenas and caches fill during the first half; a leak keeps
+        // growing through the second.
         (
-            "memory flat (<= 20 % or 32 MB more)",
-            (rss_growth_kb as f64) <= (0.2 * rss_start as f64).max(32.0 * 1024.0),
+            "memory flat over the second half (<= 10 % or 16 MB more)",
+            (rss_late_growth_kb as f64) <= (0.1 * rss_half as f64).max(16.0 * 1024.0),
         ),
     ];
     let passed = checks.iter().all(|(_, ok)| *ok);
@@ -461,8 +470,9 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
         "requests": all.requests, "server_errors": all.server_errors(),
         "transport_errors": all.transport_errors, "by_kind": kinds,
         "trials_stored": trials.len(), "trials_lost": lost,
-        "memory_kb": {"after_warmup": rss_start, "end": last.map(|s| s.1), "max": rss_max,
-                      "growth": rss_growth_kb},
+        "memory_kb": {"after_warmup": rss_start, "half_way": rss_half,
+                      "end": last.map(|s| s.1), "max": rss_max, "growth": rss_growth_kb,
+                      "second_half_growth": rss_late_growth_kb},
         "open_fds": {"after_warmup": settle.map(|s| s.2), "end": last.map(|s| s.2),
                      "max": fd_max, "growth": fd_growth},
         "samples": samples.len(),
@@ -495,8 +505,10 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
         );
     }
     text += &format!(
-        "memory {} -> {} kB (max {rss_max}), open files {} -> {} (max {fd_max})\n",
+        "memory {} -> {} -> {} kB at 10 / 50 / 100 % (max {rss_max}), open files {} -> {} \
+         (max {fd_max})\n",
         rss_start,
+        rss_half,
         last.map_or(0, |s| s.1),
         settle.map_or(0, |s| s.2),
         last.map_or(0, |s| s.2)
