@@ -22,12 +22,9 @@ use std::sync::{Arc, Mutex};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
-use crate::cli::throw_support::{
-    backend, load_generator, planner_parts, sample_safe_throw, BackendArg,
-};
+use crate::cli::throw_support::{backend, load_generator, planner_parts, sample_safe_throw};
 use crate::config::Setup;
 use crate::generator::{Generator, GeneratorConfig};
 use crate::planning::{with_tail, CollisionModel, PipelineConfig, Planner};
@@ -36,54 +33,18 @@ use crate::simulation::{
 };
 use crate::store::{NewThrowTrial, Store};
 
-/// Target distances a throw may ask for (m from the base axis).
-pub const THROW_RANGE_M: (f64, f64) = (0.5, 3.0);
+pub use dammp_shared::vocab::{Backend, Method, THROW_RANGE_M};
+
 /// Flow candidates drawn at most for one DA-MMP throw.
 pub const MAX_SAMPLES: usize = 16;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum ThrowMethod {
-    Dammp,
-    Planning,
-    /// Motion planning with a second planned throw for the same target after a miss.
-    Planning2,
-    Residual,
-}
-
-impl ThrowMethod {
-    pub const ALL: [ThrowMethod; 4] = [
-        ThrowMethod::Dammp,
-        ThrowMethod::Planning,
-        ThrowMethod::Planning2,
-        ThrowMethod::Residual,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ThrowMethod::Dammp => "dammp",
-            ThrowMethod::Planning => "planning",
-            ThrowMethod::Planning2 => "planning2",
-            ThrowMethod::Residual => "residual",
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum BackendKind {
-    Kinematic,
-    Sim,
-    Reality,
-}
 
 /// What to throw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThrowSpec {
     /// Peg position on the floor (world x, y, m).
     pub target: [f64; 2],
-    pub method: ThrowMethod,
-    pub backend: BackendKind,
+    pub method: Method,
+    pub backend: Backend,
     pub drag: Drag,
     pub seed: u64,
     /// Model with a trained flow (DA-MMP only).
@@ -177,8 +138,8 @@ impl Thrower {
     pub fn new(data_dir: &Path) -> Result<Self, ThrowError> {
         let setup = Setup::load_default().map_err(|e| ThrowError::Internal(e.to_string()))?;
         let (collision, sim) = planner_parts(&setup)?;
-        let kinematic = backend(&setup, BackendArg::Kinematic)?;
-        let reality = backend(&setup, BackendArg::Reality)?;
+        let kinematic = backend(&setup, Backend::Kinematic)?;
+        let reality = backend(&setup, Backend::Reality)?;
         Ok(Self {
             setup,
             collision,
@@ -190,11 +151,11 @@ impl Thrower {
         })
     }
 
-    fn backend(&self, kind: BackendKind) -> &dyn ExecutionBackend {
+    fn backend(&self, kind: Backend) -> &dyn ExecutionBackend {
         match kind {
-            BackendKind::Kinematic => self.kinematic.as_ref(),
-            BackendKind::Sim => &self.sim,
-            BackendKind::Reality => self.reality.as_ref(),
+            Backend::Kinematic => self.kinematic.as_ref(),
+            Backend::Sim => &self.sim,
+            Backend::Reality => self.reality.as_ref(),
         }
     }
 
@@ -285,7 +246,7 @@ impl Thrower {
         let mut generated = Value::Null;
         let mut model = None;
         let (request, execution) = match spec.method {
-            ThrowMethod::Dammp => {
+            Method::Dammp => {
                 let name = match &spec.model {
                     Some(m) => m.clone(),
                     None => self.default_model(&store)?.ok_or_else(|| {
@@ -310,18 +271,18 @@ impl Thrower {
                     "aim": generator.config.aim, "selection": generator.config.selection});
                 self.run(exec, s.request, spec, spec.target, 0, &mut attempts)?
             }
-            ThrowMethod::Planning => {
+            Method::Planning => {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
                 self.run(exec, req, spec, spec.target, 0, &mut attempts)?
             }
-            ThrowMethod::Planning2 | ThrowMethod::Residual => {
+            Method::Planning2 | Method::Residual => {
                 let req = self.plan(spec.target, spec.target, &mut rng)?;
                 let first = self.run(exec, req, spec, spec.target, 0, &mut attempts)?;
                 if first.1.success {
                     first
                 } else {
                     let l = first.1.landing.xy;
-                    let aim = if spec.method == ThrowMethod::Residual {
+                    let aim = if spec.method == Method::Residual {
                         [2.0 * spec.target[0] - l[0], 2.0 * spec.target[1] - l[1]]
                     } else {
                         spec.target
@@ -347,7 +308,7 @@ impl Thrower {
         let id = store.insert_throw_trial(&NewThrowTrial {
             method: spec.method.name().into(),
             backend: e.backend.clone(),
-            drag: if spec.drag.is_on() { "on" } else { "off" }.into(),
+            drag: spec.drag.name().into(),
             seed: spec.seed,
             model,
             target: spec.target,
@@ -365,7 +326,7 @@ impl Thrower {
     pub fn execute_checked(
         &self,
         request: &ThrowRequest,
-        backend: BackendKind,
+        backend: Backend,
         drag: Drag,
         seed: u64,
     ) -> Result<Execution, ThrowError> {

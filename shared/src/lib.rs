@@ -1,5 +1,6 @@
 //! Code both the server and the browser need: the robot model and its kinematics, the
-//! task geometry, the scene configuration and the trajectory parameterizations.
+//! task geometry, the scene configuration, the trajectory parameterizations and the
+//! task's vocabulary (backends, drag, methods, presets, ranges, names).
 //!
 //! This crate builds for native targets and for `wasm32-unknown-unknown`: it uses no
 //! threads, no filesystem and no clock.
@@ -10,6 +11,7 @@ pub mod scene;
 pub mod task;
 pub mod trajectory;
 pub mod vmp;
+pub mod vocab;
 pub mod waypoints;
 
 pub use robot::{JointVector, Robot, RobotError, DOF};

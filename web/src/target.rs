@@ -17,8 +17,8 @@ pub struct TargetRangeConfig {
 impl Default for TargetRangeConfig {
     fn default() -> Self {
         Self {
-            r_min_m: 1.0,
-            r_max_m: 2.5,
+            r_min_m: dammp_shared::vocab::PLAN_RANGE_M.0,
+            r_max_m: dammp_shared::vocab::PLAN_RANGE_M.1,
             angle_max_rad: std::f64::consts::FRAC_PI_2,
         }
     }

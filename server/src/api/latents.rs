@@ -191,9 +191,7 @@ pub async fn samples(
 ) -> Result<Json<Value>, ApiError> {
     let r = q.r.unwrap_or(1.8);
     let n = q.n.unwrap_or(8);
-    if !r.is_finite() || !(0.5..=3.0).contains(&r) {
-        return Err(ApiError::invalid("r must be a distance in 0.5..=3.0 m"));
-    }
+    dammp_shared::vocab::check_distance(r).map_err(|e| ApiError::invalid(format!("r: {e}")))?;
     if !(1..=64).contains(&n) {
         return Err(ApiError::invalid("n must be in 1..=64"));
     }

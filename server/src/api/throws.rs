@@ -12,7 +12,7 @@ use utoipa::ToSchema;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use crate::simulation::{Drag, ExportedThrow};
-use crate::throwing::{BackendKind, ThrowMethod, ThrowSpec};
+use crate::throwing::{Backend, Method, ThrowSpec};
 
 /// A throw request: the target as `r` (+ `angle_deg`) or as `x`, `y`.
 #[derive(Debug, Deserialize, ToSchema)]
@@ -26,8 +26,8 @@ pub struct ThrowBody {
     pub x: Option<f64>,
     /// Target world y (m), with `x`.
     pub y: Option<f64>,
-    pub method: ThrowMethod,
-    pub backend: BackendKind,
+    pub method: Method,
+    pub backend: Backend,
     /// Air drag, default on (an evaluation throw). `reality` always has its air.
     pub drag: Option<String>,
     #[serde(default)]
@@ -132,7 +132,7 @@ pub struct ExecuteBody {
     /// A `dammp.joint_trajectory.v1` document.
     #[schema(value_type = Object)]
     pub trajectory: Value,
-    pub backend: BackendKind,
+    pub backend: Backend,
     pub drag: Option<String>,
     #[serde(default)]
     pub seed: u64,

@@ -11,7 +11,7 @@ use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
 use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use crate::store::{Store, ThrowTrialFilter, ThrowTrialRecord};
-use crate::throwing::ThrowMethod;
+use dammp_shared::vocab::{Backend, Method, Vocabulary};
 
 pub(super) fn summary_json(t: &ThrowTrialRecord) -> Value {
     let mut v = serde_json::to_value(t).unwrap_or_else(|_| json!({}));
@@ -56,7 +56,7 @@ pub async fn list_trials(
     q.backend = q.backend.filter(|b| !b.is_empty());
     if let Some(m) = &q.method {
         // The methods a throw can be made with (`POST /api/throws`).
-        let names: Vec<&str> = ThrowMethod::ALL.iter().map(|m| m.name()).collect();
+        let names: Vec<&str> = Method::names();
         if !names.contains(&m.as_str()) {
             return Err(ApiError::invalid(format!(
                 "method must be one of {} (got `{m}`)",
@@ -65,9 +65,10 @@ pub async fn list_trials(
         }
     }
     if let Some(b) = &q.backend {
-        if !["kinematic", "sim", "reality"].contains(&b.as_str()) {
+        if Backend::from_name(b).is_err() {
             return Err(ApiError::invalid(format!(
-                "backend must be kinematic, sim or reality (got `{b}`)"
+                "backend must be one of {} (got `{b}`)",
+                Backend::names().join(", ")
             )));
         }
     }

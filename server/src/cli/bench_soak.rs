@@ -245,7 +245,8 @@ struct ClientResult {
 
 fn client(url: &str, k: usize, seed: u64, stop: &AtomicBool) -> ClientResult {
     let a = agent();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(k as u64));
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(k as u64);
     let mut out = ClientResult::default();
     let mut my_job: Option<i64> = None;
     let mut jobs_started = 0;

@@ -12,7 +12,7 @@
 //! randomness from the stream (S, 1 + i) (DA-MMP: noise of the flow; planning: the
 //! planner's sampling), a second attempt from (S, 1 + n + i), so `planning`,
 //! `planning2` and `residual` share their first throw. Attempt a at target i is executed
-//! with backend seed `S * 1_000_003 + a * n + i` and stored as trial index `a * n + i`
+//! with backend seed [`crate::protocol::execution_seed`]`(S, a * n + i)` and stored as trial index `a * n + i`
 //! in the set `MODEL.eval[.TAG].METHOD.sS`; rerunning the command resumes what is
 //! missing and recomputes the rates from the store ([`target_outcomes`]). A target for
 //! which a method produces no throw (planning finds no plan, or every DA-MMP candidate
@@ -26,7 +26,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use super::execute::{backend, BackendArg, DragArg};
+use super::execute::backend;
 use super::learn::store_err;
 use super::output::{CliError, Report};
 use super::throw::{
@@ -37,53 +37,7 @@ use crate::planning::{with_tail, Planner};
 use crate::protocol::{attempt_rng, execution_seed, residual_aim};
 use crate::simulation::{SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
-
-/// A method of the evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum EvalMethod {
-    Dammp,
-    Planning,
-    Planning2,
-    Residual,
-}
-
-impl EvalMethod {
-    pub const ALL: [EvalMethod; 4] = [
-        EvalMethod::Planning,
-        EvalMethod::Planning2,
-        EvalMethod::Residual,
-        EvalMethod::Dammp,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            EvalMethod::Dammp => "dammp",
-            EvalMethod::Planning => "planning",
-            EvalMethod::Planning2 => "planning2",
-            EvalMethod::Residual => "residual",
-        }
-    }
-
-    pub fn parse(text: &str) -> Result<Self, CliError> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == text)
-            .ok_or_else(|| {
-                CliError::invalid(format!(
-                    "unknown method `{text}` (dammp, planning, planning2, residual)"
-                ))
-            })
-    }
-
-    /// Attempts per target.
-    pub fn attempts(self) -> usize {
-        match self {
-            EvalMethod::Dammp | EvalMethod::Planning => 1,
-            EvalMethod::Planning2 | EvalMethod::Residual => 2,
-        }
-    }
-}
+use dammp_shared::vocab::{check_range, Backend, Drag, Method, EVALUATION_RANGE_M};
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
@@ -91,22 +45,22 @@ pub struct EvaluateArgs {
     #[arg(long)]
     pub model: String,
     /// Methods to compare, comma-separated (dammp, planning, planning2, residual).
-    #[arg(long, default_value = "dammp,planning")]
-    pub methods: String,
-    #[arg(long, value_enum)]
-    pub backend: BackendArg,
+    #[arg(long, value_parser = super::vocab::<Method>(), value_delimiter = ',', default_value = "dammp,planning")]
+    pub methods: Vec<Method>,
+    #[arg(long, value_parser = super::vocab::<Backend>())]
+    pub backend: Backend,
     /// Air drag; default on (an evaluation).
-    #[arg(long, value_enum, default_value = "on")]
-    pub drag: DragArg,
+    #[arg(long, value_parser = super::vocab::<Drag>(), default_value = "on")]
+    pub drag: Drag,
     /// Targets per seed.
     #[arg(long, default_value_t = 10)]
     pub n: usize,
     /// Seeds, comma-separated.
-    #[arg(long, default_value = "1,2,3")]
-    pub seeds: String,
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    pub seeds: Vec<u64>,
+    #[arg(long, default_value_t = EVALUATION_RANGE_M.0)]
     pub r_min: f64,
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = EVALUATION_RANGE_M.1)]
     pub r_max: f64,
     /// Targets' angles are uniform in +-this many degrees (0: all on the x axis).
     #[arg(long, default_value_t = 0.0)]
@@ -126,7 +80,7 @@ pub struct EvaluateArgs {
 /// What one method scored with one seed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SeedResult {
-    pub method: EvalMethod,
+    pub method: Method,
     pub seed: u64,
     pub trial_set: String,
     pub targets: usize,
@@ -242,12 +196,7 @@ pub fn next_attempt(
 }
 
 /// Whether every target of a stored evaluation set is finished.
-pub fn is_complete(
-    store: &Store,
-    set: &str,
-    n: usize,
-    method: EvalMethod,
-) -> Result<bool, CliError> {
+pub fn is_complete(store: &Store, set: &str, n: usize, method: Method) -> Result<bool, CliError> {
     let stored = store.trials(set).map_err(store_err)?.unwrap_or_default();
     let gaps: Vec<usize> = store
         .trial_gaps(set)
@@ -261,7 +210,7 @@ pub fn is_complete(
 pub use crate::protocol::evaluation_targets;
 
 /// The trial set of a method and seed.
-pub fn trial_set_name(model: &str, tag: Option<&str>, method: EvalMethod, seed: u64) -> String {
+pub fn trial_set_name(model: &str, tag: Option<&str>, method: Method, seed: u64) -> String {
     match tag {
         Some(t) => format!("{model}.eval.{t}.{}.s{seed}", method.name()),
         None => format!("{model}.eval.{}.s{seed}", method.name()),
@@ -328,28 +277,25 @@ impl Thrower<'_> {
     }
 }
 
-fn parse_args(args: &EvaluateArgs) -> Result<(Vec<EvalMethod>, Vec<u64>), CliError> {
+fn parse_args(args: &EvaluateArgs) -> Result<(Vec<Method>, Vec<u64>), CliError> {
     super::learn::check_name("model", &args.model)?;
     if let Some(t) = &args.tag {
         super::learn::check_name("tag", t)?;
     }
-    let methods: Vec<EvalMethod> = args
-        .methods
-        .split(',')
-        .map(|m| EvalMethod::parse(m.trim()))
-        .collect::<Result<_, _>>()?;
-    let seeds = super::output::parse_seeds(&args.seeds)?;
+    let mut methods = Vec::new();
+    for &m in &args.methods {
+        if !methods.contains(&m) {
+            methods.push(m);
+        }
+    }
+    let seeds = args.seeds.clone();
     if args.n == 0 || args.n > 10_000 || seeds.is_empty() || methods.is_empty() {
         return Err(CliError::invalid(
             "--n must be in 1..=10000, --seeds and --methods non-empty",
         ));
     }
-    if !(args.r_min.is_finite() && args.r_max.is_finite() && 0.5 <= args.r_min)
-        || args.r_min > args.r_max
-        || args.r_max > 3.0
-    {
-        return Err(CliError::invalid("need 0.5 <= --r-min <= --r-max <= 3.0"));
-    }
+    check_range(args.r_min, args.r_max)
+        .map_err(|e| CliError::invalid(format!("--r-min/--r-max: {e}")))?;
     if args.max_samples == 0 || args.max_samples > 1000 {
         return Err(CliError::invalid("--max-samples must be in 1..=1000"));
     }
@@ -372,7 +318,7 @@ pub fn evaluate(
     let stability = SimStability { backend: &sim };
     let planner = default_planner(&setup, &collision, &stability)?;
     let mut store = Store::open(data).map_err(store_err)?;
-    let generator = if methods.contains(&EvalMethod::Dammp) {
+    let generator = if methods.contains(&Method::Dammp) {
         let mut g = load_generator(
             data,
             &store,
@@ -393,7 +339,7 @@ pub fn evaluate(
         generator,
     };
     let exec = backend(&setup, args.backend)?;
-    let drag = super::throw::drag_name(args.drag);
+    let drag = args.drag.name();
     let n = args.n;
     let total = methods.len() * seeds.len() * n;
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
@@ -415,7 +361,7 @@ pub fn evaluate(
             if args.angle_max > 0.0 {
                 settings["angle_max_deg"] = json!(args.angle_max);
             }
-            if method == EvalMethod::Dammp {
+            if method == Method::Dammp {
                 // The flow's identity: a retrained flow does not resume old results.
                 let flow = store.flow(&args.model).map_err(store_err)?;
                 settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
@@ -448,14 +394,12 @@ pub fn evaluate(
                 let mut prev = first;
                 for a in attempt..method.attempts() {
                     let aim = match (&prev, method) {
-                        (Some(t), EvalMethod::Residual) if a == 1 => {
-                            residual_aim(target, t.landing)
-                        }
+                        (Some(t), Method::Residual) if a == 1 => residual_aim(target, t.landing),
                         _ => target,
                     };
                     let mut rng = attempt_rng(seed, a * n + i);
                     let thrown =
-                        match thrower.throw(method == EvalMethod::Dammp, target, aim, &mut rng)? {
+                        match thrower.throw(method == Method::Dammp, target, aim, &mut rng)? {
                             Ok(t) => t,
                             Err(why) => {
                                 store
@@ -467,7 +411,7 @@ pub fn evaluate(
                     let index = a * n + i;
                     let exec_seed = execution_seed(seed, index);
                     let e = exec
-                        .execute(&thrown.request, exec_seed, args.drag.into())
+                        .execute(&thrown.request, exec_seed, args.drag)
                         .map_err(|e| CliError::new("execution", e.to_string()))?;
                     let trial = StoredTrial {
                         index,
@@ -527,7 +471,7 @@ pub fn evaluate(
 
 /// The figures of one (method, seed) from its stored trials.
 fn seed_result(
-    method: EvalMethod,
+    method: Method,
     seed: u64,
     trial_set: String,
     n: usize,
@@ -606,21 +550,12 @@ pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f
     }))
 }
 
-/// The name a backend reports.
-pub fn backend_name(b: BackendArg) -> &'static str {
-    match b {
-        BackendArg::Kinematic => "kinematic",
-        BackendArg::Sim => "sim",
-        BackendArg::Reality => "reality",
-    }
-}
-
 /// `dammp evaluate`.
 pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, CliError> {
     let results = evaluate(data, as_json, &args)?;
     let mut rows = Vec::new();
     let mut text = String::new();
-    let mut methods: Vec<EvalMethod> = results.iter().map(|r| r.method).collect();
+    let mut methods: Vec<Method> = results.iter().map(|r| r.method).collect();
     methods.dedup();
     for method in methods {
         let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
@@ -674,8 +609,8 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, Cli
                          "seeds": of.iter().map(|r| r.seed).collect::<Vec<_>>()}));
     }
     Ok(Report {
-        json: json!({"model": args.model, "backend": backend_name(args.backend),
-                     "drag": super::throw::drag_name(args.drag), "results": rows}),
+        json: json!({"model": args.model, "backend": args.backend.name(),
+                     "drag": args.drag.name(), "results": rows}),
         text: text.trim_end().to_string(),
     })
 }
@@ -751,16 +686,13 @@ mod tests {
         };
         let aim = residual_aim(t, first.landing);
         assert!((aim[0] - 1.9).abs() < 1e-12 && (aim[1] - 0.05).abs() < 1e-12);
-        assert!(EvalMethod::parse("planning3").is_err());
-        for m in EvalMethod::ALL {
-            assert_eq!(EvalMethod::parse(m.name()).unwrap(), m);
-        }
+        assert!("planning3".parse::<Method>().is_err());
         assert_eq!(
-            trial_set_name("m", Some("r1.2"), EvalMethod::Dammp, 2),
+            trial_set_name("m", Some("r1.2"), Method::Dammp, 2),
             "m.eval.r1.2.dammp.s2"
         );
         assert_eq!(
-            trial_set_name("m", None, EvalMethod::Planning2, 1),
+            trial_set_name("m", None, Method::Planning2, 1),
             "m.eval.planning2.s1"
         );
     }
@@ -797,7 +729,7 @@ mod tests {
         other.refused = 2;
         let trials = [first, second, other];
         let r = seed_result(
-            EvalMethod::Residual,
+            Method::Residual,
             1,
             "s".into(),
             n,

@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use clap::{Subcommand, ValueEnum};
+use clap::Subcommand;
+use dammp_shared::vocab::Backend;
 use serde_json::json;
 
 use super::output::{CliError, Report};
@@ -14,30 +15,6 @@ use crate::simulation::{
     fly_ring_only, Drag, ExecutionBackend, ExportedThrow, KinematicBackend, RealityBackend,
     RingState, SimBackend, SimConfig, ThrowRequest,
 };
-
-/// The execution backends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BackendArg {
-    Kinematic,
-    Sim,
-    Reality,
-}
-
-/// Air drag switch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DragArg {
-    On,
-    Off,
-}
-
-impl From<DragArg> for Drag {
-    fn from(d: DragArg) -> Self {
-        match d {
-            DragArg::On => Drag::On,
-            DragArg::Off => Drag::Off,
-        }
-    }
-}
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
@@ -63,25 +40,18 @@ pub enum BenchCommand {
     },
 }
 
-fn drag_name(d: Drag) -> &'static str {
-    match d {
-        Drag::On => "on",
-        Drag::Off => "off",
-    }
-}
-
 /// Builds the backend of a name.
-pub fn backend(setup: &Setup, which: BackendArg) -> Result<Box<dyn ExecutionBackend>, CliError> {
+pub fn backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend>, CliError> {
     let config =
         || SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()));
     let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
     Ok(match which {
-        BackendArg::Kinematic => {
+        Backend::Kinematic => {
             let d = config()?.air.drag_d;
             Box::new(KinematicBackend::new(scene, robot, d))
         }
-        BackendArg::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
-        BackendArg::Reality => Box::new(
+        Backend::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
+        Backend::Reality => Box::new(
             RealityBackend::load(SimBackend::new(scene, robot, config()?), &setup.assets_dir)
                 .map_err(|e| CliError::new("config", e.to_string()))?,
         ),
@@ -99,15 +69,15 @@ pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, CliError>
 /// `dammp execute`.
 pub fn execute(
     trajectory: &Path,
-    which: BackendArg,
-    drag: DragArg,
+    which: Backend,
+    drag: Drag,
     seed: u64,
 ) -> Result<Report, CliError> {
     let setup = Setup::load_default()?;
     let throw = read_throw(&setup, trajectory)?;
     let backend = backend(&setup, which)?;
     let e = backend
-        .execute(&throw.to_request(), seed, drag.into())
+        .execute(&throw.to_request(), seed, drag)
         .map_err(|e| CliError::new("execution", e.to_string()))?;
     let json = json!({
         "landing": e.landing.xy,
@@ -116,7 +86,7 @@ pub fn execute(
         "success": e.success,
         "backend": e.backend,
         "seed": e.seed,
-        "drag": drag_name(e.drag),
+        "drag": e.drag.name(),
         "landing_kind": e.landing.kind,
         "flight_time_s": e.landing.time_after_release_s,
         "release": e.release,
@@ -125,7 +95,7 @@ pub fn execute(
     let text = format!(
         "{} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {}\nmax tracking error {:.5} rad",
         e.backend,
-        drag_name(e.drag),
+        e.drag.name(),
         e.seed,
         e.landing.xy[0],
         e.landing.xy[1],

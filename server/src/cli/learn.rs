@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use candle_core::DType;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -25,24 +25,7 @@ use crate::learning::{
 };
 use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
 
-/// Scale of a training run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Preset {
-    /// Small budgets so the whole pipeline runs in minutes.
-    Quick,
-    /// The paper's sizes and budgets (section IV-A).
-    Paper,
-}
-
-impl Preset {
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Quick => "quick",
-            Preset::Paper => "paper",
-        }
-    }
-}
+pub use dammp_shared::vocab::Preset;
 
 /// Autoencoder settings of a preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -160,7 +143,7 @@ pub struct TrainAeArgs {
     /// Name of the model (created, or resumed with the same settings).
     #[arg(long)]
     pub model: String,
-    #[arg(long, value_enum, default_value = "quick")]
+    #[arg(long, value_parser = super::vocab::<Preset>(), default_value = "quick")]
     pub preset: Preset,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -200,7 +183,7 @@ pub struct TrainFmArgs {
     /// Trial set of executed throws.
     #[arg(long)]
     pub trials: String,
-    #[arg(long, value_enum, default_value = "quick")]
+    #[arg(long, value_parser = super::vocab::<Preset>(), default_value = "quick")]
     pub preset: Preset,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -264,13 +247,8 @@ pub(crate) fn learn_err(e: LearningError) -> CliError {
 
 /// Model names become directory names: 1-64 of [A-Za-z0-9_.-], not starting with a dot.
 pub(crate) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
-    if crate::store::is_valid_name(name) {
-        Ok(())
-    } else {
-        Err(CliError::invalid(format!(
-            "--{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)"
-        )))
-    }
+    dammp_shared::vocab::check_name(what, name)
+        .map_err(|e| CliError::invalid(format!("--{what}: {e}")))
 }
 
 pub(crate) fn model_dir(data: &Path, model: &str) -> PathBuf {

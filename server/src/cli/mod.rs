@@ -23,7 +23,7 @@ pub(crate) mod throw;
 
 /// What the HTTP layer reuses of the commands' building blocks.
 pub(crate) mod throw_support {
-    pub(crate) use super::execute::{backend, BackendArg};
+    pub(crate) use super::execute::backend;
     pub(crate) use super::learn::load_autoencoder;
     pub(crate) use super::throw::{load_generator, planner_parts, sample_safe_throw};
 }
@@ -31,9 +31,21 @@ pub(crate) mod throw_support {
 use std::io::Write;
 use std::path::PathBuf;
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
+use dammp_shared::vocab::{Backend, Drag, Vocabulary};
 
 pub use output::{CliError, Report};
+
+/// The command-line parser of a vocabulary type ([`dammp_shared::vocab`]): its names
+/// as the possible values (listed by `--help`), parsed into the type.
+pub(crate) fn vocab<T>() -> impl TypedValueParser<Value = T>
+where
+    T: Vocabulary + Send + Sync,
+{
+    PossibleValuesParser::new(T::names())
+        .map(|name| T::from_name(&name).expect("a possible value is a name"))
+}
 
 /// DA-MMP ring-tossing workbench.
 #[derive(Debug, Parser)]
@@ -84,12 +96,12 @@ pub enum Command {
         /// The throw file (`dammp.joint_trajectory.v1` JSON).
         #[arg(long)]
         trajectory: PathBuf,
-        #[arg(long, value_enum)]
-        backend: execute::BackendArg,
+        #[arg(long, value_parser = vocab::<Backend>())]
+        backend: Backend,
         /// Air drag (the brief's rule). Default on: a single execution is an
         /// evaluation; data collection passes off. `reality` always has its air.
-        #[arg(long, value_enum, default_value = "on")]
-        drag: execute::DragArg,
+        #[arg(long, value_parser = vocab::<Drag>(), default_value = "on")]
+        drag: Drag,
         /// Seed of the backend's randomness.
         #[arg(long, default_value_t = 0)]
         seed: u64,

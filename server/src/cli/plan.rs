@@ -31,10 +31,10 @@ pub struct PlanArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Smallest target distance, metres.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = dammp_shared::vocab::PLAN_RANGE_M.0)]
     pub r_min: f64,
     /// Largest target distance, metres.
-    #[arg(long, default_value_t = 2.5)]
+    #[arg(long, default_value_t = dammp_shared::vocab::PLAN_RANGE_M.1)]
     pub r_max: f64,
     /// Target angle about the base axis, degrees (the paper uses 0).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -49,9 +49,7 @@ pub struct PlanArgs {
 
 impl PlanArgs {
     fn validate(&self) -> Result<TargetRange, CliError> {
-        if self.dataset.trim().is_empty() || self.dataset.len() > 128 {
-            return Err(CliError::invalid("--dataset must be 1 to 128 characters"));
-        }
+        super::learn::check_name("dataset", &self.dataset)?;
         if self.n == 0 || self.n > 10_000_000 {
             return Err(CliError::invalid("--n must be between 1 and 10000000"));
         }

@@ -13,7 +13,7 @@ use crate::reproduce::{self, Part, ReproducePreset};
 
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    #[arg(long, value_enum, default_value = "quick")]
+    #[arg(long, value_parser = super::vocab::<Preset>(), default_value = "quick")]
     pub preset: Preset,
     /// Parts to run, comma-separated: table1, table2, table3, ablation, scatter,
     /// generalization (default: all).

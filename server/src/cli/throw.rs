@@ -2,7 +2,8 @@
 //! DA-MMP or by the motion-planning baseline, executed on a backend).
 //!
 //! Trial i of a set is planned from the stream (seed, i) exactly as `dammp plan` plans
-//! throw i of a dataset, and executed with backend seed `seed * 1_000_003 + i`, so a
+//! throw i of a dataset, and executed with the backend seed
+//! [`crate::protocol::execution_seed`]`(seed, i)`, so a
 //! set is reproducible and an interrupted collection resumes with the missing indices.
 //!
 //! `--r-min/--r-max` of `collect` is the range the trials' *landings* must cover (the
@@ -27,7 +28,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
-use super::execute::{backend, BackendArg, DragArg};
+use super::execute::backend;
 use super::learn::{learn_err, load_autoencoder, model_dir, store_err, FlowSettings};
 use super::output::{CliError, Report};
 use crate::config::Setup;
@@ -39,8 +40,11 @@ use crate::learning::{LatentPolicy, Normalizer, VelocityNet};
 use crate::planning::{
     with_tail, CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
 };
-use crate::simulation::{Drag, Execution, SimBackend, SimStability, ThrowRequest};
+use crate::simulation::{Execution, SimBackend, SimStability, ThrowRequest};
 use crate::store::{Store, StoredTrial};
+use dammp_shared::vocab::{
+    check_distance, Backend, Drag, Method, EVALUATION_RANGE_M, THROW_RANGE_M,
+};
 
 /// Trials of a collection that aim inside the landing range and measure the ratio.
 pub const PILOT_TRIALS: usize = 10;
@@ -52,28 +56,22 @@ pub struct CollectArgs {
     /// Name of the trial set (created, or resumed with the same settings).
     #[arg(long)]
     pub trials: String,
-    #[arg(long, value_enum)]
-    pub backend: BackendArg,
-    /// Air drag; default off (the brief: off for data collection).
-    #[arg(long, value_enum, default_value = "off")]
-    pub drag: DragArg,
+    #[arg(long, value_parser = super::vocab::<Backend>())]
+    pub backend: Backend,
+    /// Air drag; default on, as for every executed throw (the flow learns the dynamics
+    /// it is evaluated with).
+    #[arg(long, value_parser = super::vocab::<Drag>(), default_value = "on")]
+    pub drag: Drag,
     #[arg(long, default_value_t = 60)]
     pub n: usize,
     /// Nearest landing distance the trials must cover, m.
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = EVALUATION_RANGE_M.0)]
     pub r_min: f64,
     /// Farthest landing distance the trials must cover, m.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = EVALUATION_RANGE_M.1)]
     pub r_max: f64,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-}
-
-/// Which method throws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Method {
-    Dammp,
-    Planning,
 }
 
 #[derive(Debug, Args)]
@@ -81,7 +79,9 @@ pub struct ThrowArgs {
     /// Model with a trained flow (needed for `--method dammp`).
     #[arg(long)]
     pub model: Option<String>,
-    #[arg(long, value_enum, default_value = "dammp")]
+    /// `dammp` or `planning` (the two-attempt methods run in `dammp evaluate` and
+    /// `POST /api/throws`, which store both attempts).
+    #[arg(long, value_parser = super::vocab::<Method>(), default_value = "dammp")]
     pub method: Method,
     /// Target distance from the base axis, m.
     #[arg(long)]
@@ -89,11 +89,11 @@ pub struct ThrowArgs {
     /// Target angle about the base axis, degrees.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub angle: f64,
-    #[arg(long, value_enum)]
-    pub backend: BackendArg,
+    #[arg(long, value_parser = super::vocab::<Backend>())]
+    pub backend: Backend,
     /// Air drag; default on (an evaluation throw).
-    #[arg(long, value_enum, default_value = "on")]
-    pub drag: DragArg,
+    #[arg(long, value_parser = super::vocab::<Drag>(), default_value = "on")]
+    pub drag: Drag,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Candidates drawn (ranked with `--selection predicted`, drawn until one is safe
@@ -173,13 +173,6 @@ impl GeneratorArgs {
     }
 }
 
-pub(crate) fn drag_name(d: DragArg) -> &'static str {
-    match d {
-        DragArg::On => "on",
-        DragArg::Off => "off",
-    }
-}
-
 /// The collision model and the `sim` backend (for the stability filter) a
 /// [`Planner`] borrows.
 pub(crate) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
@@ -216,7 +209,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         .map_err(|e| CliError::new("config", e.to_string()))?;
     let exec = backend(&setup, args.backend)?;
     let mut store = Store::open(data).map_err(store_err)?;
-    let settings = json!({"backend": exec.name(), "drag": drag_name(args.drag), "seed": args.seed,
+    let settings = json!({"backend": exec.name(), "drag": args.drag.name(), "seed": args.seed,
                           "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
                           "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,
                                   "margin_m": COVER_MARGIN_M},
@@ -266,7 +259,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         .map_err(|v| CliError::new("unsafe_trajectory", format!("trial {i}: {v}")))?;
         let seed = crate::protocol::execution_seed(args.seed, i);
         let e = exec
-            .execute(&request, seed, args.drag.into())
+            .execute(&request, seed, args.drag)
             .map_err(|e| CliError::new("execution", e.to_string()))?;
         successes += usize::from(e.success);
         store
@@ -276,7 +269,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
                     index: i,
                     backend: e.backend.clone(),
                     seed,
-                    drag: drag_name(args.drag).into(),
+                    drag: args.drag.name().into(),
                     target: e.target,
                     landing: e.landing.xy,
                     error_m: e.error_m,
@@ -308,7 +301,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         text: format!(
             "trial set {}: {} trials on {} (drag {}), {} added; {} successes, mean landing error {:.3} m; \
              landings {:.3}-{:.3} m cover {:.0} % of {}-{} m (largest gap {:.3} m)",
-            args.trials, all.len(), exec.name(), drag_name(args.drag), todo.len(), hits, mean_err,
+            args.trials, all.len(), exec.name(), args.drag.name(), todo.len(), hits, mean_err,
             cov.landing_min_m, cov.landing_max_m, 100.0 * cov.covered_fraction, args.r_min, args.r_max,
             cov.largest_gap_m
         ),
@@ -417,8 +410,9 @@ pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<Targe
     } else {
         ratios.iter().sum::<f64>() / ratios.len() as f64
     };
-    let lo = ((r_min - COVER_MARGIN_M) / k).max(0.3);
-    let hi = ((r_max + COVER_MARGIN_M) / k).clamp(lo, 5.0);
+    let (min, max) = THROW_RANGE_M;
+    let lo = ((r_min - COVER_MARGIN_M) / k).clamp(min, max);
+    let hi = ((r_max + COVER_MARGIN_M) / k).clamp(lo, max);
     TargetRange::new(lo, hi, 0.0).map_err(|e| CliError::invalid(e.to_string()))
 }
 
@@ -461,28 +455,18 @@ pub fn coverage(trials: &[StoredTrial], r_min: f64, r_max: f64) -> Coverage {
     }
 }
 
-fn execution_json(
-    e: &Execution,
-    method: &str,
-    resamples: usize,
-    drag: DragArg,
-) -> serde_json::Value {
+fn execution_json(e: &Execution, method: &str, resamples: usize, drag: Drag) -> serde_json::Value {
     json!({
         "landing": e.landing.xy, "target": e.target, "error_m": e.error_m, "success": e.success,
         "backend": e.backend, "seed": e.seed, "method": method, "resamples": resamples,
-        "drag": drag_name(drag), "landing_kind": e.landing.kind, "release": e.release,
+        "drag": drag.name(), "landing_kind": e.landing.kind, "release": e.release,
         "max_tracking_error_rad": e.max_tracking_error_rad,
     })
 }
 
 /// `dammp throw`.
 pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
-    if !(args.r.is_finite() && (0.5..=3.0).contains(&args.r)) {
-        return Err(CliError::invalid(format!(
-            "--r {} m is outside 0.5..3.0 m",
-            args.r
-        )));
-    }
+    check_distance(args.r).map_err(|e| CliError::invalid(format!("--r: {e}")))?;
     if !(args.angle.is_finite() && args.angle.abs() <= 180.0) {
         return Err(CliError::invalid("--angle must be within ±180 degrees"));
     }
@@ -514,6 +498,12 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
             refusals = s.refusals;
             (s.request, s.refused, "dammp")
         }
+        Method::Planning2 | Method::Residual => {
+            return Err(CliError::invalid(format!(
+                "dammp throw runs dammp or planning; {} takes two attempts: use dammp evaluate or POST /api/throws",
+                args.method
+            )))
+        }
         Method::Planning => {
             let stability = SimStability { backend: &sim };
             let planner = default_planner(&setup, &collision, &stability)?;
@@ -528,7 +518,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
             (req, 0, "planning")
         }
     };
-    let drag: Drag = args.drag.into();
+    let drag = args.drag;
     let e = exec
         .execute(&request, args.seed, drag)
         .map_err(|e| CliError::new("execution", e.to_string()))?;
@@ -537,7 +527,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
     Ok(Report {
         text: format!(
             "{method} on {} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {} ({} resamples)",
-            e.backend, drag_name(args.drag), e.seed, e.landing.xy[0], e.landing.xy[1], e.target[0], e.target[1], e.error_m,
+            e.backend, args.drag.name(), e.seed, e.landing.xy[0], e.landing.xy[1], e.target[0], e.target[1], e.error_m,
             if e.success { "success" } else { "miss" }, resamples
         ),
         json,

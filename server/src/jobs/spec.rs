@@ -5,6 +5,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use dammp_shared::vocab::{self, Backend, Drag, Method, Preset, EVALUATION_RANGE_M, PLAN_RANGE_M};
+
 /// A job request: `{"kind": "...", "params": {...}}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(tag = "kind", content = "params", rename_all = "kebab-case")]
@@ -25,38 +27,17 @@ pub enum JobSpec {
     Evaluate(EvaluateParams),
 }
 
-/// A method of an evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum EvalMethodName {
-    Dammp,
-    Planning,
-    Planning2,
-    Residual,
-}
-
-impl EvalMethodName {
-    fn arg(self) -> &'static str {
-        match self {
-            EvalMethodName::Dammp => "dammp",
-            EvalMethodName::Planning => "planning",
-            EvalMethodName::Planning2 => "planning2",
-            EvalMethodName::Residual => "residual",
-        }
-    }
-}
-
 /// What `dammp evaluate` runs; trials go to `MODEL.eval[.TAG].METHOD.sS`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EvaluateParams {
     /// Model with a trained flow (needed by `dammp`; names the trial sets).
     pub model: String,
-    pub backend: BackendName,
+    pub backend: Backend,
     #[serde(default = "default_eval_methods")]
-    pub methods: Vec<EvalMethodName>,
+    pub methods: Vec<Method>,
     #[serde(default = "default_drag")]
-    pub drag: DragName,
+    pub drag: Drag,
     /// Targets per seed (1..=1000).
     #[serde(default = "default_eval_n")]
     pub n: usize,
@@ -79,7 +60,7 @@ pub struct EvaluateParams {
 #[serde(deny_unknown_fields)]
 pub struct ReproduceParams {
     #[serde(default = "default_preset")]
-    pub preset: PresetName,
+    pub preset: Preset,
     /// Parts, comma-separated (table1, table2, table3, ablation, scatter,
     /// generalization); all when absent.
     #[serde(default)]
@@ -98,26 +79,10 @@ pub struct PlanParams {
     pub n: usize,
     #[serde(default)]
     pub seed: u64,
-    #[serde(default = "default_r_min")]
+    #[serde(default = "default_plan_r_min")]
     pub r_min: f64,
-    #[serde(default = "default_r_max")]
+    #[serde(default = "default_plan_r_max")]
     pub r_max: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum PresetName {
-    Quick,
-    Paper,
-}
-
-impl PresetName {
-    fn arg(&self) -> &'static str {
-        match self {
-            PresetName::Quick => "quick",
-            PresetName::Paper => "paper",
-        }
-    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -126,7 +91,7 @@ pub struct TrainAeParams {
     pub dataset: String,
     pub model: String,
     #[serde(default = "default_preset")]
-    pub preset: PresetName,
+    pub preset: Preset,
     #[serde(default)]
     pub seed: u64,
     /// Override of the preset's epoch budget (1..=100000).
@@ -135,27 +100,12 @@ pub struct TrainAeParams {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum BackendName {
-    Kinematic,
-    Sim,
-    Reality,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum DragName {
-    On,
-    Off,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CollectParams {
     pub trials: String,
-    pub backend: BackendName,
+    pub backend: Backend,
     #[serde(default = "default_drag")]
-    pub drag: DragName,
+    pub drag: Drag,
     /// Trials to collect (1..=100000).
     pub n: usize,
     #[serde(default = "default_r_min")]
@@ -172,7 +122,7 @@ pub struct TrainFmParams {
     pub model: String,
     pub trials: String,
     #[serde(default = "default_preset")]
-    pub preset: PresetName,
+    pub preset: Preset,
     #[serde(default)]
     pub seed: u64,
     #[serde(default)]
@@ -184,7 +134,7 @@ pub struct TrainFmParams {
 #[serde(deny_unknown_fields)]
 pub struct PipelineParams {
     #[serde(default = "default_preset")]
-    pub preset: PresetName,
+    pub preset: Preset,
     #[serde(default = "default_pipeline_name")]
     pub dataset: String,
     #[serde(default = "default_pipeline_name")]
@@ -205,17 +155,23 @@ pub struct PipelineParams {
     pub fm_max_epochs: Option<usize>,
 }
 
+fn default_plan_r_min() -> f64 {
+    PLAN_RANGE_M.0
+}
+fn default_plan_r_max() -> f64 {
+    PLAN_RANGE_M.1
+}
 fn default_r_min() -> f64 {
-    1.5
+    EVALUATION_RANGE_M.0
 }
 fn default_r_max() -> f64 {
-    2.0
+    EVALUATION_RANGE_M.1
 }
-fn default_preset() -> PresetName {
-    PresetName::Quick
+fn default_preset() -> Preset {
+    Preset::Quick
 }
-fn default_drag() -> DragName {
-    DragName::On
+fn default_drag() -> Drag {
+    Drag::EXECUTED
 }
 fn default_pipeline_name() -> String {
     "quick".into()
@@ -232,8 +188,8 @@ fn default_collect_n() -> usize {
 fn default_pipeline_seed() -> u64 {
     1
 }
-fn default_eval_methods() -> Vec<EvalMethodName> {
-    vec![EvalMethodName::Dammp, EvalMethodName::Planning]
+fn default_eval_methods() -> Vec<Method> {
+    vec![Method::Dammp, Method::Planning]
 }
 fn default_eval_n() -> usize {
     10
@@ -261,13 +217,7 @@ pub struct Stage {
 }
 
 fn check_name(what: &str, name: &str) -> Result<(), String> {
-    if crate::store::is_valid_name(name) {
-        Ok(())
-    } else {
-        Err(format!(
-            "{what} must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{name}`)"
-        ))
-    }
+    vocab::check_name(what, name)
 }
 
 fn check_count(what: &str, n: usize) -> Result<(), String> {
@@ -275,20 +225,6 @@ fn check_count(what: &str, n: usize) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("{what} must be in 1..=100000 (got {n})"))
-    }
-}
-
-fn check_range(r_min: f64, r_max: f64) -> Result<(), String> {
-    if r_min.is_finite()
-        && r_max.is_finite()
-        && (0.5..=3.0).contains(&r_min)
-        && (r_min..=3.0).contains(&r_max)
-    {
-        Ok(())
-    } else {
-        Err(format!(
-            "r_min and r_max must satisfy 0.5 <= r_min <= r_max <= 3.0 m (got {r_min}, {r_max})"
-        ))
     }
 }
 
@@ -336,7 +272,7 @@ impl JobSpec {
             JobSpec::Plan(p) => {
                 check_name("dataset", &p.dataset)?;
                 check_count("n", p.n)?;
-                check_range(p.r_min, p.r_max)
+                vocab::check_range(p.r_min, p.r_max)
             }
             JobSpec::TrainAe(p) => {
                 check_name("dataset", &p.dataset)?;
@@ -346,7 +282,7 @@ impl JobSpec {
             JobSpec::Collect(p) => {
                 check_name("trials", &p.trials)?;
                 check_count("n", p.n)?;
-                check_range(p.r_min, p.r_max)
+                vocab::check_range(p.r_min, p.r_max)
             }
             JobSpec::TrainFm(p) => {
                 check_name("model", &p.model)?;
@@ -397,7 +333,7 @@ impl JobSpec {
                         p.max_samples
                     ));
                 }
-                check_range(p.r_min, p.r_max)
+                vocab::check_range(p.r_min, p.r_max)
             }
         }
     }
@@ -410,7 +346,7 @@ impl JobSpec {
             JobSpec::Collect(p) => vec![collect_stage(p)],
             JobSpec::TrainFm(p) => vec![train_fm_stage(p)],
             JobSpec::Reproduce(p) => {
-                let mut args = vec![s("reproduce"), s("--preset"), s(p.preset.arg())];
+                let mut args = vec![s("reproduce"), s("--preset"), s(p.preset.name())];
                 if let Some(o) = &p.only {
                     args.extend([s("--only"), o.clone()]);
                 }
@@ -432,29 +368,29 @@ impl JobSpec {
                     dataset: p.dataset.clone(),
                     n: p.n,
                     seed: p.seed,
-                    r_min: 1.0,
-                    r_max: 2.5,
+                    r_min: PLAN_RANGE_M.0,
+                    r_max: PLAN_RANGE_M.1,
                 }),
                 train_ae_stage(&TrainAeParams {
                     dataset: p.dataset.clone(),
                     model: p.model.clone(),
-                    preset: p.preset.clone(),
+                    preset: p.preset,
                     seed: p.seed,
                     max_epochs: p.ae_max_epochs,
                 }),
                 collect_stage(&CollectParams {
                     trials: p.trials.clone(),
-                    backend: BackendName::Sim,
-                    drag: DragName::On,
+                    backend: Backend::Sim,
+                    drag: Drag::EXECUTED,
                     n: p.collect_n,
-                    r_min: 1.5,
-                    r_max: 2.0,
+                    r_min: EVALUATION_RANGE_M.0,
+                    r_max: EVALUATION_RANGE_M.1,
                     seed: p.seed + 1,
                 }),
                 train_fm_stage(&TrainFmParams {
                     model: p.model.clone(),
                     trials: p.trials.clone(),
-                    preset: p.preset.clone(),
+                    preset: p.preset,
                     seed: p.seed,
                     max_epochs: p.fm_max_epochs,
                 }),
@@ -491,7 +427,7 @@ fn train_ae_stage(p: &TrainAeParams) -> Stage {
         s("--model"),
         s(&p.model),
         s("--preset"),
-        s(p.preset.arg()),
+        s(p.preset.name()),
         s("--seed"),
         s(p.seed),
     ];
@@ -502,21 +438,6 @@ fn train_ae_stage(p: &TrainAeParams) -> Stage {
         name: "train-ae",
         args,
         total: p.max_epochs,
-    }
-}
-
-fn backend_arg(b: &BackendName) -> &'static str {
-    match b {
-        BackendName::Kinematic => "kinematic",
-        BackendName::Sim => "sim",
-        BackendName::Reality => "reality",
-    }
-}
-
-fn drag_arg(d: &DragName) -> &'static str {
-    match d {
-        DragName::On => "on",
-        DragName::Off => "off",
     }
 }
 
@@ -534,11 +455,11 @@ fn evaluate_stage(p: &EvaluateParams) -> Stage {
         s("--model"),
         s(&p.model),
         s("--backend"),
-        s(backend_arg(&p.backend)),
+        s(p.backend),
         s("--methods"),
-        join(p.methods.iter().map(|m| m.arg())),
+        join(p.methods.iter().map(|m| m.name())),
         s("--drag"),
-        s(drag_arg(&p.drag)),
+        s(p.drag),
         s("--n"),
         s(p.n),
         s("--seeds"),
@@ -561,8 +482,7 @@ fn evaluate_stage(p: &EvaluateParams) -> Stage {
 }
 
 fn collect_stage(p: &CollectParams) -> Stage {
-    let backend = backend_arg(&p.backend);
-    let drag = drag_arg(&p.drag);
+    let (backend, drag) = (p.backend, p.drag);
     Stage {
         name: "collect",
         args: vec![
@@ -594,7 +514,7 @@ fn train_fm_stage(p: &TrainFmParams) -> Stage {
         s("--trials"),
         s(&p.trials),
         s("--preset"),
-        s(p.preset.arg()),
+        s(p.preset.name()),
         s("--seed"),
         s(p.seed),
     ];
@@ -619,7 +539,9 @@ mod tests {
             serde_json::from_value(json!({"kind": "plan", "params": {"dataset": "d", "n": 20}}))
                 .unwrap();
         spec.validate().unwrap();
-        assert_eq!(spec.params()["r_min"], 1.5);
+        // A plan job plans the range `dammp plan` plans by default.
+        assert_eq!(spec.params()["r_min"], PLAN_RANGE_M.0);
+        assert_eq!(spec.params()["r_max"], PLAN_RANGE_M.1);
         let again = JobSpec::from_stored(spec.kind(), &spec.params()).unwrap();
         assert_eq!(again, spec);
         assert_eq!(

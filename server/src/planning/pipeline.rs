@@ -101,7 +101,7 @@ pub struct TargetRange {
 #[derive(Debug, thiserror::Error)]
 pub enum PipelineError {
     #[error(
-        "target range [{r_min_m}, {r_max_m}] m is not valid (finite, 0.3 <= r_min <= r_max <= 5)"
+        "target range [{r_min_m}, {r_max_m}] m is not valid (finite, 0.5 <= r_min <= r_max <= 3)"
     )]
     BadRange { r_min_m: f64, r_max_m: f64 },
     #[error("angle {0} rad is not finite")]
@@ -119,8 +119,7 @@ pub enum PipelineError {
 
 impl TargetRange {
     pub fn new(r_min_m: f64, r_max_m: f64, angle_rad: f64) -> Result<Self, PipelineError> {
-        let ok = r_min_m.is_finite() && r_max_m.is_finite() && (0.3..=5.0).contains(&r_min_m);
-        if !ok || r_max_m < r_min_m || r_max_m > 5.0 {
+        if dammp_shared::vocab::check_range(r_min_m, r_max_m).is_err() {
             return Err(PipelineError::BadRange { r_min_m, r_max_m });
         }
         if !angle_rad.is_finite() {

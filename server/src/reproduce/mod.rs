@@ -24,10 +24,11 @@ use serde_json::{json, Value};
 pub use preset::ReproducePreset;
 use stages::{Ctx, Evaluation};
 
-use crate::cli::evaluate::{self, EvalMethod, SeedResult};
+use crate::cli::evaluate::{self, SeedResult};
 use crate::cli::learn::store_err;
 use crate::cli::output::CliError;
 use crate::learning::Parameterization;
+use dammp_shared::vocab::{Backend, Method};
 
 /// A part of the reproduction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -129,7 +130,7 @@ pub const DAMMP_PAPER_KEY: &str = "dammp_paper";
 
 /// Summary of (method, seed) results: per seed, the mean success, and the landing
 /// errors of every target's last attempt pooled over the seeds.
-fn method_summary(results: &[SeedResult], method: EvalMethod) -> Value {
+fn method_summary(results: &[SeedResult], method: Method) -> Value {
     let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
     let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len().max(1) as f64;
     let errs: Vec<f64> = of.iter().filter_map(|r| r.mean_error_m).collect();
@@ -173,14 +174,14 @@ fn method_summary(results: &[SeedResult], method: EvalMethod) -> Value {
 fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
     let p = ctx.preset;
     let mut out = json!({});
-    for backend in ["sim", "reality"] {
+    for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
         let results = stages::evaluate(
             ctx,
             &Evaluation {
                 model: &model,
                 backend,
-                methods: &EvalMethod::ALL,
+                methods: Method::ALL,
                 targets: p.targets,
                 seeds: &p.seeds,
                 r: (1.5, 2.0),
@@ -193,7 +194,7 @@ fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
             &Evaluation {
                 model: &model,
                 backend,
-                methods: &[EvalMethod::Dammp],
+                methods: &[Method::Dammp],
                 targets: p.targets,
                 seeds: &p.seeds,
                 r: (1.5, 2.0),
@@ -202,11 +203,11 @@ fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
             },
         )?;
         let mut methods = json!({});
-        for m in EvalMethod::ALL {
+        for &m in Method::ALL {
             methods[m.name()] = method_summary(&results, m);
         }
-        methods[DAMMP_PAPER_KEY] = method_summary(&paper, EvalMethod::Dammp);
-        out[backend] = json!({"model": model, "trials": p.trials(&ctx.label(backend)), "drag": "on",
+        methods[DAMMP_PAPER_KEY] = method_summary(&paper, Method::Dammp);
+        out[backend.name()] = json!({"model": model, "trials": p.trials(&ctx.label(backend.name())), "drag": "on",
                               "targets_per_seed": p.targets, "seeds": p.seeds, "methods": methods});
     }
     out["reality"]["calibration"] = reality_calibration(ctx.reality_version)?;
@@ -301,14 +302,14 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
     let p = ctx.preset;
     let setup = crate::config::Setup::load_default()?;
     let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
-    for backend in ["sim", "reality"] {
-        let model = p.policy_model(&ctx.label(backend));
+    for backend in [Backend::Sim, Backend::Reality] {
+        let model = p.policy_model(&ctx.label(backend.name()));
         let results = stages::evaluate(
             ctx,
             &Evaluation {
                 model: &model,
                 backend,
-                methods: &[EvalMethod::Planning],
+                methods: &[Method::Planning],
                 targets: p.scatter_throws,
                 seeds: &[1],
                 r: (1.8, 1.8),
@@ -334,7 +335,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
             .sum::<f64>()
             / k)
             .sqrt();
-        out[backend] = json!({
+        out[backend.name()] = json!({
             "trial_set": set, "landings": pts, "mean": mean,
             "bias_m": mean[0].hypot(mean[1]) - 1.8, "spread_m": spread,
             "successes": trials.iter().filter(|t| t.success).count(),
@@ -346,14 +347,14 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
 fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
     let p = ctx.preset;
     let mut out = json!({"r": 1.2});
-    for backend in ["sim", "reality"] {
+    for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
         let results = stages::evaluate(
             ctx,
             &Evaluation {
                 model: &model,
                 backend,
-                methods: &[EvalMethod::Dammp],
+                methods: &[Method::Dammp],
                 targets: p.generalization_targets,
                 seeds: &p.seeds,
                 r: (1.2, 1.2),
@@ -361,9 +362,9 @@ fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
                 paper_generator: false,
             },
         )?;
-        let mut s = method_summary(&results, EvalMethod::Dammp);
+        let mut s = method_summary(&results, Method::Dammp);
         s["model"] = json!(model);
-        out[backend] = s;
+        out[backend.name()] = s;
     }
     Ok(out)
 }
@@ -461,7 +462,7 @@ pub fn run(
             Part::Scatter => scatter(&mut ctx)?,
             Part::Generalization => generalization(&mut ctx)?,
             Part::Ablation => {
-                let model = stages::policy(&mut ctx, "sim")?;
+                let model = stages::policy(&mut ctx, Backend::Sim)?;
                 let (v, paths) = ablation::run(&mut ctx, &model, &preset.trials("sim"), 10)?;
                 figure_paths = Some(paths);
                 v

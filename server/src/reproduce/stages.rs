@@ -9,14 +9,14 @@ use std::path::Path;
 use serde_json::{json, Value};
 
 use super::preset::ReproducePreset;
-use crate::cli::evaluate::{self, EvalMethod, EvaluateArgs, SeedResult};
-use crate::cli::execute::{BackendArg, DragArg};
+use crate::cli::evaluate::{self, EvaluateArgs, SeedResult};
 use crate::cli::learn::{self, store_err, TrainAeArgs, TrainFmArgs};
 use crate::cli::output::CliError;
 use crate::cli::plan::{self, PlanArgs};
 use crate::cli::throw::{self, CollectArgs};
 use crate::learning::{Parameterization, SamplerConfig};
 use crate::store::{Store, StoreError};
+use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
@@ -172,21 +172,13 @@ pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, CliError> {
     .json)
 }
 
-pub fn backend_arg(name: &str) -> BackendArg {
-    match name {
-        "reality" => BackendArg::Reality,
-        "kinematic" => BackendArg::Kinematic,
-        _ => BackendArg::Sim,
-    }
-}
-
 /// The DA-MMP model of one backend: a copy of the policy autoencoder with a flow
 /// trained on trials collected on that backend (drag on). Returns the model name.
-pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
+pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, CliError> {
     let p = ctx.preset;
     let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
-    let model = p.policy_model(&ctx.label(backend));
-    let trials = p.trials(&ctx.label(backend));
+    let model = p.policy_model(&ctx.label(backend.name()));
+    let trials = p.trials(&ctx.label(backend.name()));
     let store = ctx.store()?;
     if store.model(&model).map_err(store_err)?.is_none() {
         ctx.step(&format!("copy autoencoder {ae} to {model}"));
@@ -213,11 +205,11 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
             ctx.json,
             CollectArgs {
                 trials: trials.clone(),
-                backend: backend_arg(backend),
-                drag: DragArg::On,
+                backend,
+                drag: Drag::EXECUTED,
                 n: p.collect_n,
-                r_min: 1.5,
-                r_max: 2.0,
+                r_min: EVALUATION_RANGE_M.0,
+                r_max: EVALUATION_RANGE_M.1,
                 seed: p.collect_seed,
             },
         )?;
@@ -262,8 +254,8 @@ pub fn policy(ctx: &mut Ctx, backend: &str) -> Result<String, CliError> {
 /// One evaluation protocol run (resuming what is stored).
 pub struct Evaluation<'a> {
     pub model: &'a str,
-    pub backend: &'a str,
-    pub methods: &'a [EvalMethod],
+    pub backend: Backend,
+    pub methods: &'a [Method],
     pub targets: usize,
     pub seeds: &'a [u64],
     pub r: (f64, f64),
@@ -305,21 +297,11 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliErr
         ctx.json,
         &EvaluateArgs {
             model: e.model.into(),
-            methods: e
-                .methods
-                .iter()
-                .map(|m| m.name())
-                .collect::<Vec<_>>()
-                .join(","),
-            backend: backend_arg(e.backend),
-            drag: DragArg::On,
+            methods: e.methods.to_vec(),
+            backend: e.backend,
+            drag: Drag::EXECUTED,
             n: e.targets,
-            seeds: e
-                .seeds
-                .iter()
-                .map(|s| s.to_string())
-                .collect::<Vec<_>>()
-                .join(","),
+            seeds: e.seeds.to_vec(),
             r_min: e.r.0,
             r_max: e.r.1,
             angle_max: 0.0,

@@ -44,26 +44,7 @@ use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Air drag switch of a call. Data collection runs with `Off`, evaluation with `On`
-/// (the brief's "Execution backends"); callers name it explicitly, there is no
-/// implicit default at this level.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Drag {
-    Off,
-    On,
-}
-
-impl Drag {
-    /// The setting for evaluation throws (the brief: on for evaluation).
-    pub const EVALUATION: Drag = Drag::On;
-    /// The setting for collecting executed data (the brief: off for data collection).
-    pub const DATA_COLLECTION: Drag = Drag::Off;
-
-    pub fn is_on(self) -> bool {
-        self == Drag::On
-    }
-}
+pub use dammp_shared::vocab::Drag;
 
 /// A throw to execute.
 #[derive(Debug, Clone, PartialEq)]

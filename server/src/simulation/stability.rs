@@ -37,11 +37,11 @@ impl StabilityCheck for SimStability<'_> {
         };
         let a = self
             .backend
-            .execute(&nominal, 0, Drag::DATA_COLLECTION)
+            .execute(&nominal, 0, Drag::PLANNING)
             .map_err(|e| e.to_string())?;
         let b = self
             .backend
-            .execute(&perturbed, 1, Drag::DATA_COLLECTION)
+            .execute(&perturbed, 1, Drag::PLANNING)
             .map_err(|e| e.to_string())?;
         Ok([a.landing.xy, b.landing.xy])
     }

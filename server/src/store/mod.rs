@@ -16,16 +16,7 @@ mod trials;
 
 pub use dataset_pages::ThrowSummary;
 
-/// Whether `name` may name a dataset, model or trial set (model names become directory
-/// names): 1-64 of [A-Za-z0-9_.-], not starting with a dot.
-pub fn is_valid_name(name: &str) -> bool {
-    !name.is_empty()
-        && name.len() <= 64
-        && !name.starts_with('.')
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c))
-}
+pub use dammp_shared::vocab::is_valid_name;
 pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
 pub use jobs::{JobRecord, JobStatus};
 pub use models::{EpochRow, FlowRecord, ModelRecord};

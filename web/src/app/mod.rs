@@ -94,6 +94,29 @@ pub fn start() {
     });
 }
 
+/// The method and backend choices of the throw panel and the filters, from the shared
+/// vocabulary (the names the server accepts): the throw panel offers every method with
+/// `dammp` on `sim` first, the filters add "all".
+fn fill_vocabulary_selects() {
+    use dammp_shared::vocab::{Backend, Method};
+    let options = |all: Option<&str>, names: Vec<&str>| -> Vec<(String, String)> {
+        all.map(|label| (String::new(), label.to_string()))
+            .into_iter()
+            .chain(names.into_iter().map(|n| (n.to_string(), n.to_string())))
+            .collect()
+    };
+    dom::set_options("throw-method", &options(None, Method::names()));
+    dom::select("throw-method").set_value(Method::Dammp.name());
+    dom::set_options("throw-backend", &options(None, Backend::names()));
+    dom::select("throw-backend").set_value(Backend::Sim.name());
+    for (id, all) in [("land-method", "all"), ("trials-method", "all methods")] {
+        dom::set_options(id, &options(Some(all), Method::names()));
+    }
+    for (id, all) in [("land-backend", "all"), ("trials-backend", "all backends")] {
+        dom::set_options(id, &options(Some(all), Backend::names()));
+    }
+}
+
 async fn boot() -> Result<(), String> {
     dom::status("loading the robot and the scene...", false);
     let desc: RobotDescription = http::get("/api/robot").await?;
@@ -101,6 +124,7 @@ async fn boot() -> Result<(), String> {
         .robot()
         .map_err(|e| format!("robot description: {e}"))?;
     let scene_config: SceneConfig = http::get("/api/scene").await?;
+    fill_vocabulary_selects();
     let canvas: web_sys::HtmlCanvasElement =
         dom::by_id("gl").dyn_into().map_err(|_| "no canvas")?;
     let search = dom::window().location().search().unwrap_or_default();
