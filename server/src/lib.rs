@@ -5,6 +5,7 @@
 //! `store` holds plain records.
 
 pub mod api;
+pub mod app;
 pub mod cli;
 pub mod config;
 pub mod generator;

@@ -24,6 +24,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
+use crate::app::{AppError, ErrorKind};
 use crate::cli::throw_support::{backend, load_generator, planner_parts, sample_safe_throw};
 use crate::config::Setup;
 use crate::generator::{Generator, GeneratorConfig};
@@ -71,17 +72,26 @@ pub enum ThrowError {
     Internal(String),
 }
 
-impl From<crate::cli::CliError> for ThrowError {
-    fn from(e: crate::cli::CliError) -> Self {
+impl From<AppError> for ThrowError {
+    fn from(e: AppError) -> Self {
+        let m = e.message;
         match e.kind {
-            "invalid_input" => ThrowError::Invalid(e.message),
-            "unsafe" | "unsafe_trajectory" => ThrowError::Unsafe(e.message),
-            "planning" => ThrowError::Planning(e.message),
-            kind if crate::api::is_fault_kind(kind) => ThrowError::Fault {
-                kind,
-                message: e.message,
+            ErrorKind::InvalidInput => ThrowError::Invalid(m),
+            ErrorKind::NotFound => ThrowError::NotFound(m),
+            ErrorKind::Unsafe | ErrorKind::UnsafeTrajectory => ThrowError::Unsafe(m),
+            ErrorKind::Planning | ErrorKind::NoSolution => ThrowError::Planning(m),
+            kind @ (ErrorKind::Fault(_) | ErrorKind::ModelDamaged) => ThrowError::Fault {
+                kind: kind.name(),
+                message: m,
             },
-            _ => ThrowError::Internal(e.message),
+            ErrorKind::Execution
+            | ErrorKind::Learning
+            | ErrorKind::Config
+            | ErrorKind::Io
+            | ErrorKind::Store
+            | ErrorKind::Storage
+            | ErrorKind::Jobs
+            | ErrorKind::Bench => ThrowError::Internal(m),
         }
     }
 }

@@ -21,7 +21,10 @@ const DOMAIN: &[&str] = &[
 ];
 
 /// Modules above the domain.
-const UPPER: &[&str] = &["cli", "api", "jobs", "throwing", "reproduce"];
+const UPPER: &[&str] = &["app", "cli", "api", "jobs", "throwing", "reproduce"];
+
+/// The adapters above the application layer (`app`).
+const ADAPTERS: &[&str] = &["cli", "api", "jobs", "reproduce"];
 
 fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
     if path.is_dir() {
@@ -36,6 +39,11 @@ fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
 /// The upper modules a source text names through `crate::`, including inside a
 /// grouped `use crate::{...}`.
 fn upper_imports(text: &str) -> Vec<String> {
+    imports_of(text, UPPER)
+}
+
+/// The modules of `of` a source text names through `crate::`.
+fn imports_of(text: &str, of: &[&str]) -> Vec<String> {
     let mut found = Vec::new();
     let code: String = text
         .lines()
@@ -61,7 +69,7 @@ fn upper_imports(text: &str) -> Vec<String> {
                 .unwrap_or("")]
         };
         for n in names {
-            if UPPER.contains(&n) {
+            if of.contains(&n) {
                 found.push(n.to_string());
             }
         }
@@ -84,31 +92,48 @@ fn the_detector_sees_plain_and_grouped_imports_and_skips_comments() {
     assert!(upper_imports("use crate::client::X; use crate::apis;").is_empty());
 }
 
-#[test]
-fn domain_modules_never_import_an_upper_layer() {
+/// Every file under `modules` that names one of `forbidden`.
+fn violations(modules: &[&str], forbidden: &[&str]) -> (usize, Vec<String>) {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut violations = Vec::new();
+    let mut found = Vec::new();
     let mut checked = 0;
-    for module in DOMAIN {
+    for module in modules {
         let path = src.join(module);
-        assert!(path.exists(), "domain module {module} is missing");
+        assert!(path.exists(), "module {module} is missing");
         let mut files = Vec::new();
         rust_files(&path, &mut files);
         for f in files {
             checked += 1;
             let text = std::fs::read_to_string(&f).unwrap();
-            for m in upper_imports(&text) {
-                violations.push(format!(
+            for m in imports_of(&text, forbidden) {
+                found.push(format!(
                     "{} imports crate::{m}",
                     f.strip_prefix(&src).unwrap().display()
                 ));
             }
         }
     }
+    (checked, found)
+}
+
+#[test]
+fn domain_modules_never_import_an_upper_layer() {
+    let (checked, found) = violations(DOMAIN, UPPER);
     assert!(checked > 40, "only {checked} files checked");
     assert!(
-        violations.is_empty(),
+        found.is_empty(),
         "domain modules import upper layers:\n{}",
-        violations.join("\n")
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_application_layer_never_imports_its_adapters() {
+    let (checked, found) = violations(&["app"], ADAPTERS);
+    assert!(checked >= 2, "only {checked} files checked");
+    assert!(
+        found.is_empty(),
+        "the application layer imports an adapter:\n{}",
+        found.join("\n")
     );
 }

@@ -12,6 +12,7 @@ use serde::Serialize;
 use serde_json::json;
 use utoipa::ToSchema;
 
+use crate::app::{AppError, ErrorKind};
 use crate::store::{StorageFault, StoreError};
 use crate::throwing::ThrowError;
 
@@ -203,12 +204,30 @@ impl From<ThrowError> for ApiError {
     }
 }
 
-impl From<crate::cli::CliError> for ApiError {
-    fn from(e: crate::cli::CliError) -> Self {
+impl From<AppError> for ApiError {
+    fn from(e: AppError) -> Self {
+        let m = e.message;
         match e.kind {
-            "invalid_input" => ApiError::invalid(e.message),
-            kind if is_fault_kind(kind) => ApiError::fault(kind, e.message),
-            _ => ApiError::internal(e.message),
+            ErrorKind::InvalidInput => ApiError::invalid(m),
+            ErrorKind::NotFound => ApiError::not_found(m),
+            ErrorKind::Unsafe | ErrorKind::UnsafeTrajectory => {
+                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unsafe_trajectory", m)
+            }
+            ErrorKind::Planning | ErrorKind::NoSolution => {
+                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "planning", m)
+            }
+            ErrorKind::Fault(f) => ApiError::storage(f, &m),
+            ErrorKind::ModelDamaged => {
+                ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", m)
+            }
+            ErrorKind::Execution
+            | ErrorKind::Learning
+            | ErrorKind::Config
+            | ErrorKind::Io
+            | ErrorKind::Store
+            | ErrorKind::Storage
+            | ErrorKind::Jobs
+            | ErrorKind::Bench => ApiError::internal(m),
         }
     }
 }

@@ -13,6 +13,7 @@ use utoipa::IntoParams;
 
 use super::error::ApiQuery;
 use super::{ApiError, SharedState};
+use crate::app::ErrorKind;
 use crate::cli::throw_support::load_autoencoder;
 use crate::learning::encode_latents;
 use crate::store::Store;
@@ -119,8 +120,8 @@ fn projection_of(
         return Ok(cached);
     }
     let (_, ae, p_norm) = load_autoencoder(data, &store, model).map_err(|e| match e.kind {
-        "not_found" => ApiError::not_found(e.message),
-        "invalid_input" => ApiError::conflict(e.message),
+        // A model without an autoencoder yet: the request is fine, the model is not ready.
+        ErrorKind::InvalidInput => ApiError::conflict(e.message),
         _ => ApiError::from(e),
     })?;
     let rows = store.all_params(&dataset)?;

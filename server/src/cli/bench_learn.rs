@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::learn::learn_err;
-use super::output::{parse_list, CliError, Report};
+use super::output::{parse_list, AppError, Report};
 use crate::learning::flow::standard_normal;
 use crate::learning::fused::pool;
 use crate::learning::training::{optimizer_step, Objective};
@@ -140,7 +140,7 @@ fn bench_sampling(
 }
 
 /// `dammp bench learn`.
-pub fn run(args: BenchLearnArgs) -> Result<Report, CliError> {
+pub fn run(args: BenchLearnArgs) -> Result<Report, AppError> {
     let rows_list = parse_list(&args.ae_rows, args.ae_rows.split(',').count(), "--ae-rows")?;
     let batches = parse_list(
         &args.sample_batches,
@@ -155,7 +155,7 @@ pub fn run(args: BenchLearnArgs) -> Result<Report, CliError> {
         || args.sample_steps == 0
         || !(1..=99).contains(&args.repeats)
     {
-        return Err(CliError::invalid(
+        return Err(AppError::invalid(
             "sizes and step counts must be positive integers up to 1e6, repeats 1-99",
         ));
     }

@@ -8,7 +8,8 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::planning::{PipelineConfig, PlannedThrow, Planner, StageSeconds, TargetRange};
 use crate::simulation::SimStability;
@@ -29,16 +30,16 @@ pub struct BenchPlanArgs {
     pub no_stability_filter: bool,
 }
 
-fn config_error(e: impl std::fmt::Display) -> CliError {
-    CliError::new("config", e.to_string())
+fn config_error(e: impl std::fmt::Display) -> AppError {
+    AppError::new(ErrorKind::Config, e.to_string())
 }
 
-pub fn run(args: BenchPlanArgs) -> Result<Report, CliError> {
+pub fn run(args: BenchPlanArgs) -> Result<Report, AppError> {
     if args.n == 0 || args.n > 100_000 {
-        return Err(CliError::invalid("--n must be in 1..=100000"));
+        return Err(AppError::invalid("--n must be in 1..=100000"));
     }
     let range = TargetRange::new(args.r_min, args.r_max, 0.0)
-        .map_err(|e| CliError::invalid(e.to_string()))?;
+        .map_err(|e| AppError::invalid(e.to_string()))?;
     let setup = Setup::load_default()?;
     let (collision, sim) = super::throw::planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
@@ -52,7 +53,7 @@ pub fn run(args: BenchPlanArgs) -> Result<Report, CliError> {
         .into_par_iter()
         .map(|i| planner.plan(args.seed, i, &range))
         .collect::<Result<_, _>>()
-        .map_err(|e| CliError::new("planning", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
     let wall = start.elapsed().as_secs_f64();
 
     let mut split = StageSeconds::default();

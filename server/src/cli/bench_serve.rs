@@ -22,7 +22,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
-use super::output::{print_line, CliError, Report};
+use super::output::{print_line, AppError, Report};
+use crate::app::ErrorKind;
 use crate::protocol::execution_seed;
 
 #[derive(Debug, Args)]
@@ -66,8 +67,8 @@ impl Drop for ServerProc {
 }
 
 /// Starts `dammp serve` on a fresh temporary data directory; answers its URL.
-pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), CliError> {
-    let io = |e: std::io::Error| CliError::new("io", e.to_string());
+pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), AppError> {
+    let io = |e: std::io::Error| AppError::new(ErrorKind::Io, e.to_string());
     let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(io)?;
     let exe = std::env::current_exe().map_err(io)?;
@@ -95,7 +96,10 @@ pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), CliE
     loop {
         line.clear();
         if reader.read_line(&mut line).map_err(io)? == 0 {
-            return Err(CliError::new("io", "the server exited before listening"));
+            return Err(AppError::new(
+                ErrorKind::Io,
+                "the server exited before listening",
+            ));
         }
         if let Ok(v) = serde_json::from_str::<Value>(&line) {
             if let Some(url) = v["url"].as_str() {
@@ -181,7 +185,7 @@ pub(super) fn agent() -> ureq::Agent {
 }
 
 /// Waits for the bootstrap pipeline job to finish.
-fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, CliError> {
+fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, AppError> {
     let t0 = Instant::now();
     let agent = agent();
     let mut last = String::new();
@@ -200,8 +204,8 @@ fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, Cl
             match status {
                 "done" => return Ok(t0.elapsed().as_secs_f64()),
                 "failed" | "cancelled" | "interrupted" => {
-                    return Err(CliError::new(
-                        "bench",
+                    return Err(AppError::new(
+                        ErrorKind::Bench,
                         format!("the bootstrap pipeline ended `{status}`: {}", job["error"]),
                     ))
                 }
@@ -215,8 +219,8 @@ fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, Cl
             }
         }
         if t0.elapsed().as_secs() > timeout_s {
-            return Err(CliError::new(
-                "bench",
+            return Err(AppError::new(
+                ErrorKind::Bench,
                 "the bootstrap pipeline did not finish in time",
             ));
         }
@@ -276,15 +280,15 @@ fn run_dammp(url: &str, targets: usize, seed: u64) -> DammpLevel {
     out
 }
 
-pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, CliError> {
+pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, AppError> {
     if args.clients.is_empty() || args.clients.iter().any(|&c| c == 0 || c > 64) {
-        return Err(CliError::invalid("--clients must list counts in 1..=64"));
+        return Err(AppError::invalid("--clients must list counts in 1..=64"));
     }
     if !(1..=10_000).contains(&args.requests) {
-        return Err(CliError::invalid("--requests must be in 1..=10000"));
+        return Err(AppError::invalid("--requests must be in 1..=10000"));
     }
     if args.dammp_targets > 1000 {
-        return Err(CliError::invalid("--dammp-targets must be in 0..=1000"));
+        return Err(AppError::invalid("--dammp-targets must be in 0..=1000"));
     }
     let (_server, url) = start_server(args.dammp_targets > 0)?;
     let mut dammp = Value::Null;

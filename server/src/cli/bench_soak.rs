@@ -29,7 +29,8 @@ use serde::Serialize;
 use serde_json::{json, Value};
 
 use super::bench_serve::{agent, percentile, start_server};
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 
 #[derive(Debug, Args)]
 pub struct BenchSoakArgs {
@@ -168,7 +169,7 @@ fn throw_body(rng: &mut ChaCha8Rng, seed: u64) -> Value {
 }
 
 /// Phase 1: `n` open event streams on a running job, and what other requests took.
-fn streams_phase(url: &str, n: usize, seed: u64) -> Result<Value, CliError> {
+fn streams_phase(url: &str, n: usize, seed: u64) -> Result<Value, AppError> {
     let a = agent();
     let (status, job, _) = exchange(
         &a,
@@ -180,15 +181,18 @@ fn streams_phase(url: &str, n: usize, seed: u64) -> Result<Value, CliError> {
         .as_i64()
         .filter(|_| status == Some(202))
         .ok_or_else(|| {
-            CliError::new(
-                "bench",
+            AppError::new(
+                ErrorKind::Bench,
                 format!("the long job was refused: {status:?} {job}"),
             )
         })?;
     let t0 = Instant::now();
     while job_status(&a, url, id) != "running" {
         if t0.elapsed() > Duration::from_secs(60) {
-            return Err(CliError::new("bench", "the long job did not start"));
+            return Err(AppError::new(
+                ErrorKind::Bench,
+                "the long job did not start",
+            ));
         }
         std::thread::sleep(Duration::from_millis(50));
     }
@@ -307,15 +311,15 @@ fn client(url: &str, k: usize, seed: u64, stop: &AtomicBool) -> ClientResult {
     out
 }
 
-pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
+pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
     if !(1..=64).contains(&args.clients) {
-        return Err(CliError::invalid("--clients must be in 1..=64"));
+        return Err(AppError::invalid("--clients must be in 1..=64"));
     }
     if !(1..=3600).contains(&args.seconds) {
-        return Err(CliError::invalid("--seconds must be in 1..=3600"));
+        return Err(AppError::invalid("--seconds must be in 1..=3600"));
     }
     if !(1..=1000).contains(&args.sse) {
-        return Err(CliError::invalid("--sse must be in 1..=1000"));
+        return Err(AppError::invalid("--sse must be in 1..=1000"));
     }
     let (server, url) = start_server(false)?;
     let pid = server.pid();
@@ -384,7 +388,7 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
     for h in handles {
         let r = h
             .join()
-            .map_err(|_| CliError::new("bench", "a client thread panicked"))?;
+            .map_err(|_| AppError::new(ErrorKind::Bench, "a client thread panicked"))?;
         for (k, t) in r.by_kind {
             by_kind.entry(k).or_default().merge(&t);
         }
@@ -528,8 +532,8 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, CliError> {
         text += &format!("  [{}] {name}\n", if *ok { "ok" } else { "FAILED" });
     }
     if !passed {
-        return Err(CliError::new(
-            "bench",
+        return Err(AppError::new(
+            ErrorKind::Bench,
             format!("the soak failed a check:\n{}", text.trim_end()),
         ));
     }

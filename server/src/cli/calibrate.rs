@@ -8,8 +8,9 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
-use super::output::{parse_seeds, CliError, Report};
+use super::output::{parse_seeds, AppError, Report};
 use super::throw::{default_planner, planner_parts};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
 use crate::simulation::{RealityBackend, SimStability};
@@ -39,17 +40,17 @@ pub struct CalibrateArgs {
     pub targets: usize,
 }
 
-pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
+pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     if !(args.r.is_finite() && (1.0..=2.5).contains(&args.r)) {
-        return Err(CliError::invalid("--r must be in 1.0..=2.5 m"));
+        return Err(AppError::invalid("--r must be in 1.0..=2.5 m"));
     }
     if !(2..=1000).contains(&args.plans) || !(2..=1000).contains(&args.repeats) {
-        return Err(CliError::invalid(
+        return Err(AppError::invalid(
             "--plans and --repeats must be in 2..=1000",
         ));
     }
     if !(1..=1000).contains(&args.targets) {
-        return Err(CliError::invalid("--targets must be in 1..=1000"));
+        return Err(AppError::invalid("--targets must be in 1..=1000"));
     }
     // An empty list skips the baselines.
     let seeds = if args.seeds.trim().is_empty() {
@@ -66,7 +67,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
         .clone()
         .unwrap_or_else(|| setup.assets_dir.join("config/reality.toml"));
     let reality = RealityBackend::load_file(sim.clone(), &path)
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
 
     let total = args.plans + args.repeats + seeds.len() * args.targets;
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
@@ -84,7 +85,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
         seed: args.seed,
     };
     let spreads = cal::spreads(&setup, &planner, &reality, config, &mut || bar.inc(1))
-        .map_err(|e| CliError::new("execution", e))?;
+        .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
     let baselines = if seeds.is_empty() {
         None
     } else {
@@ -97,7 +98,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, CliError> {
                 args.targets,
                 &mut || bar.inc(1),
             )
-            .map_err(|e| CliError::new("execution", e))?,
+            .map_err(|e| AppError::new(ErrorKind::Execution, e))?,
         )
     };
     bar.finish_and_clear();

@@ -5,8 +5,8 @@ use std::path::Path;
 use clap::Subcommand;
 use serde_json::json;
 
-use super::output::{CliError, Report};
-use crate::store::{DatasetSummary, Store, StoreError};
+use super::output::{AppError, Report};
+use crate::store::{DatasetSummary, Store};
 
 #[derive(Debug, Subcommand)]
 pub enum DatasetCommand {
@@ -22,20 +22,8 @@ pub enum DatasetCommand {
     },
 }
 
-impl From<StoreError> for CliError {
-    fn from(e: StoreError) -> Self {
-        match e {
-            StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. } => {
-                CliError::new("not_found", e.to_string())
-            }
-            StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
-            other => CliError::new("storage", other.to_string()),
-        }
-    }
-}
-
 /// `dammp datasets`.
-pub fn list(data: &Path) -> Result<Report, CliError> {
+pub fn list(data: &Path) -> Result<Report, AppError> {
     let store = Store::open(data)?;
     let sets = store.datasets()?;
     let mut text = format!(
@@ -58,7 +46,7 @@ pub fn list(data: &Path) -> Result<Report, CliError> {
 }
 
 /// `dammp dataset ...`.
-pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, CliError> {
+pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, AppError> {
     match command {
         DatasetCommand::Show { name } => {
             let store = Store::open(data)?;
@@ -74,7 +62,7 @@ pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, CliError> {
             limit,
         } => {
             if limit == 0 || limit > 100_000 {
-                return Err(CliError::invalid("--limit must be in 1..=100000"));
+                return Err(AppError::invalid("--limit must be in 1..=100000"));
             }
             let store = Store::open(data)?;
             let throws = store.throws(&name, offset, limit)?;

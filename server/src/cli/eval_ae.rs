@@ -9,8 +9,9 @@ use std::path::Path;
 use clap::Args;
 use serde_json::json;
 
-use super::learn::{learn_err, load_autoencoder, model_parameterization, store_err};
-use super::output::{CliError, Report};
+use super::learn::{learn_err, load_autoencoder, model_parameterization};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::learning::manifold::reconstruct_rows;
 use crate::learning::ReconstructionMetrics;
 use crate::store::{Store, StoreError};
@@ -29,17 +30,17 @@ pub struct EvalAeArgs {
 }
 
 /// `dammp eval-ae`.
-pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, CliError> {
-    let store = Store::open(data).map_err(store_err)?;
+pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, AppError> {
+    let store = Store::open(data).map_err(AppError::from)?;
     let (record, ae, norm) = load_autoencoder(data, &store, &args.model)?;
     let info = store.dataset(&args.dataset).map_err(|e| match e {
-        StoreError::UnknownDataset(_) => CliError::new("not_found", e.to_string()),
-        e => store_err(e),
+        StoreError::UnknownDataset(_) => AppError::new(ErrorKind::NotFound, e.to_string()),
+        e => e.into(),
     })?;
     let limit = args.rows.unwrap_or(info.stored).min(info.stored);
     let rows: Vec<Vec<f64>> = store
         .throws(&args.dataset, 0, limit)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .into_iter()
         .map(|t| t.params)
         .collect();
@@ -47,7 +48,7 @@ pub fn run(data: &Path, args: EvalAeArgs) -> Result<Report, CliError> {
     let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
     let rows = layout.from_vmp_rows(&rows, rate_hz).map_err(learn_err)?;
     if rows.is_empty() {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "dataset `{}` holds no throws",
             args.dataset
         )));

@@ -27,11 +27,11 @@ use serde::Serialize;
 use serde_json::{json, Value};
 
 use super::execute::backend;
-use super::learn::store_err;
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
 use super::throw::{
     default_planner, load_generator, planner_parts, sample_safe_throw, GeneratorArgs,
 };
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::planning::{with_tail, Planner};
 use crate::protocol::{attempt_rng, execution_seed, residual_aim};
@@ -196,11 +196,14 @@ pub fn next_attempt(
 }
 
 /// Whether every target of a stored evaluation set is finished.
-pub fn is_complete(store: &Store, set: &str, n: usize, method: Method) -> Result<bool, CliError> {
-    let stored = store.trials(set).map_err(store_err)?.unwrap_or_default();
+pub fn is_complete(store: &Store, set: &str, n: usize, method: Method) -> Result<bool, AppError> {
+    let stored = store
+        .trials(set)
+        .map_err(AppError::from)?
+        .unwrap_or_default();
     let gaps: Vec<usize> = store
         .trial_gaps(set)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .into_iter()
         .map(|g| g.0)
         .collect();
@@ -242,7 +245,7 @@ impl Thrower<'_> {
         target: [f64; 2],
         aim: [f64; 2],
         rng: &mut ChaCha8Rng,
-    ) -> Result<Result<Thrown, String>, CliError> {
+    ) -> Result<Result<Thrown, String>, AppError> {
         if dammp {
             let generator = self.generator.as_ref().expect("loaded for dammp");
             return match sample_safe_throw(self.setup, self.collision, generator, target, rng) {
@@ -253,7 +256,7 @@ impl Thrower<'_> {
                     refused: s.refused,
                     predicted: s.predicted,
                 })),
-                Err(e) if e.kind == "unsafe" => Ok(Err(e.message)),
+                Err(e) if e.kind == ErrorKind::Unsafe => Ok(Err(e.message)),
                 Err(e) => Err(e),
             };
         }
@@ -277,7 +280,7 @@ impl Thrower<'_> {
     }
 }
 
-fn parse_args(args: &EvaluateArgs) -> Result<(Vec<Method>, Vec<u64>), CliError> {
+fn parse_args(args: &EvaluateArgs) -> Result<(Vec<Method>, Vec<u64>), AppError> {
     super::learn::check_name("model", &args.model)?;
     if let Some(t) = &args.tag {
         super::learn::check_name("tag", t)?;
@@ -290,17 +293,17 @@ fn parse_args(args: &EvaluateArgs) -> Result<(Vec<Method>, Vec<u64>), CliError> 
     }
     let seeds = args.seeds.clone();
     if args.n == 0 || args.n > 10_000 || seeds.is_empty() || methods.is_empty() {
-        return Err(CliError::invalid(
+        return Err(AppError::invalid(
             "--n must be in 1..=10000, --seeds and --methods non-empty",
         ));
     }
     check_range(args.r_min, args.r_max)
-        .map_err(|e| CliError::invalid(format!("--r-min/--r-max: {e}")))?;
+        .map_err(|e| AppError::invalid(format!("--r-min/--r-max: {e}")))?;
     if args.max_samples == 0 || args.max_samples > 1000 {
-        return Err(CliError::invalid("--max-samples must be in 1..=1000"));
+        return Err(AppError::invalid("--max-samples must be in 1..=1000"));
     }
     if !(args.angle_max.is_finite() && (0.0..=90.0).contains(&args.angle_max)) {
-        return Err(CliError::invalid("--angle-max must be in 0..=90 degrees"));
+        return Err(AppError::invalid("--angle-max must be in 0..=90 degrees"));
     }
     Ok((methods, seeds))
 }
@@ -311,13 +314,13 @@ pub fn evaluate(
     data: &Path,
     as_json: bool,
     args: &EvaluateArgs,
-) -> Result<Vec<SeedResult>, CliError> {
+) -> Result<Vec<SeedResult>, AppError> {
     let (methods, seeds) = parse_args(args)?;
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let planner = default_planner(&setup, &collision, &stability)?;
-    let mut store = Store::open(data).map_err(store_err)?;
+    let mut store = Store::open(data).map_err(AppError::from)?;
     let generator = if methods.contains(&Method::Dammp) {
         let mut g = load_generator(
             data,
@@ -363,7 +366,7 @@ pub fn evaluate(
             }
             if method == Method::Dammp {
                 // The flow's identity: a retrained flow does not resume old results.
-                let flow = store.flow(&args.model).map_err(store_err)?;
+                let flow = store.flow(&args.model).map_err(AppError::from)?;
                 settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
                     "config": f.config})));
                 settings["max_samples"] = json!(args.max_samples);
@@ -375,14 +378,17 @@ pub fn evaluate(
             }
             store
                 .create_or_resume_trials(&set, &settings, n)
-                .map_err(store_err)?;
+                .map_err(AppError::from)?;
             let targets = evaluation_targets(seed, n, args.r_min, args.r_max, args.angle_max);
             let radii: Vec<f64> = targets.iter().map(|t| t[0].hypot(t[1])).collect();
             for (i, &target) in targets.iter().enumerate() {
-                let stored = store.trials(&set).map_err(store_err)?.unwrap_or_default();
+                let stored = store
+                    .trials(&set)
+                    .map_err(AppError::from)?
+                    .unwrap_or_default();
                 let gaps: Vec<usize> = store
                     .trial_gaps(&set)
-                    .map_err(store_err)?
+                    .map_err(AppError::from)?
                     .into_iter()
                     .map(|g| g.0)
                     .collect();
@@ -404,7 +410,7 @@ pub fn evaluate(
                             Err(why) => {
                                 store
                                     .record_trial_gap(&set, a * n + i, &why)
-                                    .map_err(store_err)?;
+                                    .map_err(AppError::from)?;
                                 break;
                             }
                         };
@@ -412,7 +418,7 @@ pub fn evaluate(
                     let exec_seed = execution_seed(seed, index);
                     let e = exec
                         .execute(&thrown.request, exec_seed, args.drag)
-                        .map_err(|e| CliError::new("execution", e.to_string()))?;
+                        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
                     let trial = StoredTrial {
                         index,
                         backend: e.backend.clone(),
@@ -430,7 +436,7 @@ pub fn evaluate(
                     };
                     store
                         .insert_trials(&set, std::slice::from_ref(&trial))
-                        .map_err(store_err)?;
+                        .map_err(AppError::from)?;
                     let hit = trial.success;
                     prev = Some(trial);
                     if hit {
@@ -443,10 +449,13 @@ pub fn evaluate(
                         "total": total, "trial_set": set}));
                 }
             }
-            let trials = store.trials(&set).map_err(store_err)?.unwrap_or_default();
+            let trials = store
+                .trials(&set)
+                .map_err(AppError::from)?
+                .unwrap_or_default();
             let no_throw: Vec<Value> = store
                 .trial_gaps(&set)
-                .map_err(store_err)?
+                .map_err(AppError::from)?
                 .into_iter()
                 .map(|(index, reason)| {
                     json!({"index": index % n, "attempt": index / n,
@@ -530,13 +539,13 @@ fn seed_result(
 }
 
 /// Distances (min, max) the model's flow trials landed at, if it has a flow.
-pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f64)>, CliError> {
-    let Some(flow) = store.flow(model).map_err(store_err)? else {
+pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f64)>, AppError> {
+    let Some(flow) = store.flow(model).map_err(AppError::from)? else {
         return Ok(None);
     };
     let trials = store
         .trials(&flow.trials)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .unwrap_or_default();
     let r: Vec<f64> = trials
         .iter()
@@ -551,7 +560,7 @@ pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f
 }
 
 /// `dammp evaluate`.
-pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, as_json: bool, args: EvaluateArgs) -> Result<Report, AppError> {
     let results = evaluate(data, as_json, &args)?;
     let mut rows = Vec::new();
     let mut text = String::new();

@@ -8,7 +8,8 @@ use clap::Subcommand;
 use dammp_shared::vocab::Backend;
 use serde_json::json;
 
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::simulation::test_throws::{build_throws, BuiltThrow};
 use crate::simulation::{
@@ -41,9 +42,11 @@ pub enum BenchCommand {
 }
 
 /// Builds the backend of a name.
-pub fn backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend>, CliError> {
-    let config =
-        || SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()));
+pub fn backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend>, AppError> {
+    let config = || {
+        SimConfig::load(&setup.assets_dir)
+            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))
+    };
     let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
     Ok(match which {
         Backend::Kinematic => {
@@ -53,17 +56,17 @@ pub fn backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend
         Backend::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
         Backend::Reality => Box::new(
             RealityBackend::load(SimBackend::new(scene, robot, config()?), &setup.assets_dir)
-                .map_err(|e| CliError::new("config", e.to_string()))?,
+                .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?,
         ),
     })
 }
 
 /// Reads and validates a `dammp.joint_trajectory.v1` file.
-pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, CliError> {
+pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, AppError> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::invalid(format!("cannot read {}: {e}", path.display())))?;
+        .map_err(|e| AppError::invalid(format!("cannot read {}: {e}", path.display())))?;
     ExportedThrow::from_json(&text, &setup.robot, &setup.scene)
-        .map_err(|e| CliError::invalid(format!("{}: {e}", path.display())))
+        .map_err(|e| AppError::invalid(format!("{}: {e}", path.display())))
 }
 
 /// `dammp execute`.
@@ -72,13 +75,13 @@ pub fn execute(
     which: Backend,
     drag: Drag,
     seed: u64,
-) -> Result<Report, CliError> {
+) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     let throw = read_throw(&setup, trajectory)?;
     let backend = backend(&setup, which)?;
     let e = backend
         .execute(&throw.to_request(), seed, drag)
-        .map_err(|e| CliError::new("execution", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
     let json = json!({
         "landing": e.landing.xy,
         "target": e.target,
@@ -115,26 +118,29 @@ pub fn test_throw(
     index: usize,
     seed: u64,
     out: Option<&PathBuf>,
-) -> Result<Report, CliError> {
+) -> Result<Report, AppError> {
     if !(r_m.is_finite() && (0.5..=3.0).contains(&r_m)) {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "--r {r_m} m is outside 0.5..3.0 m"
         )));
     }
     if index >= 100 {
-        return Err(CliError::invalid("--index must be below 100"));
+        return Err(AppError::invalid("--index must be below 100"));
     }
     let setup = Setup::load_default()?;
     let throws = build_throws(&setup.robot, &setup.scene, r_m, index + 1, seed);
-    let t = throws
-        .get(index)
-        .ok_or_else(|| CliError::new("no_solution", "not enough feasible release states"))?;
+    let t = throws.get(index).ok_or_else(|| {
+        AppError::new(ErrorKind::NoSolution, "not enough feasible release states")
+    })?;
     let exported = ExportedThrow::new(&setup.robot, &setup.scene, &t.request, &t.planned_release);
     let text = exported.to_json_pretty();
     match out {
         Some(path) => {
             std::fs::write(path, &text).map_err(|e| {
-                CliError::new("io", format!("cannot write {}: {e}", path.display()))
+                AppError::new(
+                    ErrorKind::Io,
+                    format!("cannot write {}: {e}", path.display()),
+                )
             })?;
             Ok(Report {
                 json: json!({"written": path, "release_step": t.request.release_step, "steps": t.request.trajectory.len()}),
@@ -159,7 +165,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// `dammp bench sim`.
-pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
+pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     let (throws, seed) = match command {
         BenchCommand::Sim { throws, seed } => (throws, seed),
         BenchCommand::Plan(args) => return super::bench_plan::run(args),
@@ -168,11 +174,11 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
         BenchCommand::Soak(args) => return super::bench_soak::run(args, as_json),
     };
     if throws == 0 || throws > 1000 {
-        return Err(CliError::invalid("--throws must be in 1..=1000"));
+        return Err(AppError::invalid("--throws must be in 1..=1000"));
     }
     let setup = Setup::load_default()?;
-    let config =
-        SimConfig::load(&setup.assets_dir).map_err(|e| CliError::new("config", e.to_string()))?;
+    let config = SimConfig::load(&setup.assets_dir)
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let built: Vec<BuiltThrow> = (0..throws)
         .map(|i| 1.5 + 0.5 * (i as f64 + 0.5) / throws as f64)
         .enumerate()
@@ -183,7 +189,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
     // Warm-up (allocations, caches), then the timed runs.
     if let Some(r) = requests.first() {
         sim.execute(r, 0, Drag::Off)
-            .map_err(|e| CliError::new("execution", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
     }
     let mut ms = Vec::new();
     let mut steps = 0usize;
@@ -194,7 +200,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, CliError> {
         let t0 = Instant::now();
         let (e, stats) = sim
             .execute_with_stats(r, 0, Drag::Off)
-            .map_err(|e| CliError::new("execution", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
         ms.push(t0.elapsed().as_secs_f64() * 1e3);
         steps += stats.steps;
         tracking.push(e.max_tracking_error_rad);

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde_json::json;
 
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::motion::request_from_vector;
 use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
@@ -27,20 +28,20 @@ pub struct ExportArgs {
 fn stored_request(
     setup: &Setup,
     throw: &StoredThrow,
-) -> Result<(ThrowRequest, ReleaseState), CliError> {
+) -> Result<(ThrowRequest, ReleaseState), AppError> {
     request_from_vector(setup, &throw.params, throw.target)
-        .map_err(|e| CliError::new("storage", format!("stored parameters: {e}")))
+        .map_err(|e| AppError::new(ErrorKind::Storage, format!("stored parameters: {e}")))
 }
 
-pub fn run(data: &Path, args: ExportArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, args: ExportArgs) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     let store = Store::open(data)?;
     let throw = store.throw(&args.dataset, args.index)?;
     let (request, release) = stored_request(&setup, &throw)?;
     let exported = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
     exported.validate(&setup.robot, &setup.scene).map_err(|e| {
-        CliError::new(
-            "unsafe_trajectory",
+        AppError::new(
+            ErrorKind::UnsafeTrajectory,
             format!("stored throw fails the checks: {e}"),
         )
     })?;
@@ -48,7 +49,10 @@ pub fn run(data: &Path, args: ExportArgs) -> Result<Report, CliError> {
     match args.out {
         Some(path) => {
             std::fs::write(&path, &text).map_err(|e| {
-                CliError::new("io", format!("cannot write {}: {e}", path.display()))
+                AppError::new(
+                    ErrorKind::Io,
+                    format!("cannot write {}: {e}", path.display()),
+                )
             })?;
             Ok(Report {
                 json: json!({"written": path, "steps": request.trajectory.len(), "release_step": request.release_step}),

@@ -8,7 +8,8 @@ use clap::Args;
 use dammp_shared::task::{is_success, landing_error};
 use serde_json::json;
 
-use super::output::{parse_list, CliError, Report};
+use super::output::{parse_list, AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::store::{Store, StoredTrial};
 
@@ -35,15 +36,15 @@ pub struct ImportArgs {
     pub seed: u64,
 }
 
-pub fn run(data: &Path, args: ImportArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, args: ImportArgs) -> Result<Report, AppError> {
     let xy = parse_list(&args.landing, 2, "--landing")?;
     if xy.iter().any(|v| v.abs() > 20.0) {
-        return Err(CliError::invalid(
+        return Err(AppError::invalid(
             "--landing: coordinates beyond 20 m are not a landing",
         ));
     }
     if args.trials.trim().is_empty() || args.trials.len() > 128 {
-        return Err(CliError::invalid("--trials must be 1 to 128 characters"));
+        return Err(AppError::invalid("--trials must be 1 to 128 characters"));
     }
     let setup = Setup::load_default()?;
     let mut store = Store::open(data)?;
@@ -52,7 +53,7 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, CliError> {
     let existing = store.trial_set(&args.trials)?;
     if let Some(info) = &existing {
         if info.settings["backend"] != HARDWARE_BACKEND {
-            return Err(CliError::invalid(format!(
+            return Err(AppError::invalid(format!(
                 "trial set `{}` holds {} trials, not imported hardware landings",
                 args.trials, info.settings["backend"]
             )));
@@ -111,11 +112,11 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, CliError> {
 }
 
 /// `dammp trials NAME`: the stored trials of a set.
-pub fn list_trials(data: &Path, name: &str) -> Result<Report, CliError> {
+pub fn list_trials(data: &Path, name: &str) -> Result<Report, AppError> {
     let store = Store::open(data)?;
-    let trials = store
-        .trials(name)?
-        .ok_or_else(|| CliError::new("not_found", format!("no trial set named `{name}`")))?;
+    let trials = store.trials(name)?.ok_or_else(|| {
+        AppError::new(ErrorKind::NotFound, format!("no trial set named `{name}`"))
+    })?;
     let successes = trials.iter().filter(|t| t.success).count();
     let mut text = format!(
         "{:>6} {:>9} {:>6} {:>9} {:>9} {:>9} {:>9} {:>8}\n",

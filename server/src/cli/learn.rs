@@ -15,7 +15,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::learning::policy::encode_latents;
 use crate::learning::training::PlateauDecay;
 use crate::learning::{
@@ -211,22 +212,12 @@ pub struct TrainFmArgs {
     pub cosine_final: Option<f64>,
 }
 
-pub(crate) fn store_err(e: StoreError) -> CliError {
-    if let Some(fault) = e.fault() {
-        return CliError::new(crate::store::fault_kind(fault), e.to_string());
-    }
-    match e {
-        StoreError::SettingsMismatch { .. } => CliError::invalid(e.to_string()),
-        _ => CliError::new("store", e.to_string()),
-    }
-}
-
 /// A stored model whose weight file is missing or unreadable.
-pub(crate) fn model_files_err(model: &str, e: LearningError) -> CliError {
+pub(crate) fn model_files_err(model: &str, e: LearningError) -> AppError {
     match e {
         LearningError::Io { .. } | LearningError::Checkpoint { .. } | LearningError::Tensor(_) => {
-            CliError::new(
-                "model_damaged",
+            AppError::new(
+                ErrorKind::ModelDamaged,
                 format!(
                     "model `{model}` cannot be loaded ({e}); train it again or restore its files"
                 ),
@@ -236,19 +227,19 @@ pub(crate) fn model_files_err(model: &str, e: LearningError) -> CliError {
     }
 }
 
-pub(crate) fn learn_err(e: LearningError) -> CliError {
+pub(crate) fn learn_err(e: LearningError) -> AppError {
     match e {
         LearningError::Setting(_) | LearningError::Architecture(_) => {
-            CliError::invalid(e.to_string())
+            AppError::invalid(e.to_string())
         }
-        _ => CliError::new("learning", e.to_string()),
+        _ => AppError::new(ErrorKind::Learning, e.to_string()),
     }
 }
 
 /// Model names become directory names: 1-64 of [A-Za-z0-9_.-], not starting with a dot.
-pub(crate) fn check_name(what: &str, name: &str) -> Result<(), CliError> {
+pub(crate) fn check_name(what: &str, name: &str) -> Result<(), AppError> {
     dammp_shared::vocab::check_name(what, name)
-        .map_err(|e| CliError::invalid(format!("--{what}: {e}")))
+        .map_err(|e| AppError::invalid(format!("--{what}: {e}")))
 }
 
 pub(crate) fn model_dir(data: &Path, model: &str) -> PathBuf {
@@ -275,7 +266,7 @@ pub(crate) fn run_loop(
     dir: &CheckpointDir,
     stop_after: Option<usize>,
     as_json: bool,
-) -> Result<crate::learning::TrainOutcome, CliError> {
+) -> Result<crate::learning::TrainOutcome, AppError> {
     let done = dir
         .load_state()
         .map_err(learn_err)?
@@ -319,7 +310,7 @@ pub(crate) fn run_loop(
 }
 
 /// `dammp train-ae`.
-pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report, CliError> {
+pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report, AppError> {
     check_name("model", &args.model)?;
     let mut settings = AeSettings::preset(args.preset, args.seed);
     if let Some(n) = args.max_epochs {
@@ -336,28 +327,28 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
             .split(',')
             .map(|w| w.trim().parse::<usize>())
             .collect::<Result<_, _>>()
-            .map_err(|e| CliError::invalid(format!("--hidden: {e} in `{h}`")))?;
+            .map_err(|e| AppError::invalid(format!("--hidden: {e} in `{h}`")))?;
         if widths.is_empty() || widths.iter().any(|&w| w == 0 || w > 8192) {
-            return Err(CliError::invalid("--hidden widths must be in 1..=8192"));
+            return Err(AppError::invalid("--hidden widths must be in 1..=8192"));
         }
         settings.autoencoder.hidden = widths;
     }
     if let Some(d) = args.latent_dim {
         if d == 0 || d > 1024 {
-            return Err(CliError::invalid("--latent-dim must be in 1..=1024"));
+            return Err(AppError::invalid("--latent-dim must be in 1..=1024"));
         }
         settings.autoencoder.latent_dim = d;
     }
     settings.parameterization = args.parameterization;
-    let mut store = Store::open(data).map_err(store_err)?;
+    let mut store = Store::open(data).map_err(AppError::from)?;
     let info = store.dataset(&args.dataset).map_err(|e| match e {
-        StoreError::UnknownDataset(_) => CliError::new("not_found", e.to_string()),
-        e => store_err(e),
+        StoreError::UnknownDataset(_) => AppError::new(ErrorKind::NotFound, e.to_string()),
+        e => e.into(),
     })?;
     let limit = args.rows.unwrap_or(info.stored);
     let rows: Vec<Vec<f64>> = store
         .throws(&args.dataset, 0, limit)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .into_iter()
         .map(|t| t.params)
         .collect();
@@ -367,7 +358,7 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
         .from_vmp_rows(&rows, rate_hz)
         .map_err(learn_err)?;
     if rows.len() < 4 {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "dataset `{}` holds {} throws; at least 4 are needed",
             args.dataset,
             rows.len()
@@ -391,7 +382,7 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
             status: String::new(),
             dir: dir_rel,
         })
-        .map_err(store_err)?;
+        .map_err(AppError::from)?;
     let ae = Autoencoder::new(&settings.autoencoder, args.seed, DType::F32).map_err(learn_err)?;
     let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows).map_err(learn_err)?;
     if settings.autoencoder.linear_skip {
@@ -424,7 +415,7 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeArgs) -> Result<Report,
             .map_err(learn_err)?;
         store
             .finish_model(&args.model, &metrics)
-            .map_err(store_err)?;
+            .map_err(AppError::from)?;
     }
     let status = if finished { "ready" } else { "interrupted" };
     let text = format!(
@@ -444,20 +435,24 @@ pub(crate) fn load_autoencoder(
     data: &Path,
     store: &Store,
     model: &str,
-) -> Result<(ModelRecord, Autoencoder, Normalizer), CliError> {
+) -> Result<(ModelRecord, Autoencoder, Normalizer), AppError> {
     let rec = store
         .model(model)
-        .map_err(store_err)?
-        .ok_or_else(|| CliError::new("not_found", format!("no model named `{model}`")))?;
+        .map_err(AppError::from)?
+        .ok_or_else(|| AppError::new(ErrorKind::NotFound, format!("no model named `{model}`")))?;
     if rec.status != "ready" {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "model `{model}` has not finished training (rerun train-ae to resume)"
         )));
     }
     let settings: AeSettings = serde_json::from_value(rec.config["settings"].clone())
-        .map_err(|e| CliError::new("store", format!("model `{model}` settings: {e}")))?;
-    let norm: Normalizer = serde_json::from_value(rec.normalization.clone())
-        .map_err(|e| CliError::new("store", format!("model `{model}` normalization: {e}")))?;
+        .map_err(|e| AppError::new(ErrorKind::Store, format!("model `{model}` settings: {e}")))?;
+    let norm: Normalizer = serde_json::from_value(rec.normalization.clone()).map_err(|e| {
+        AppError::new(
+            ErrorKind::Store,
+            format!("model `{model}` normalization: {e}"),
+        )
+    })?;
     let ae = Autoencoder::load(
         &settings.autoencoder,
         &model_dir(data, model).join("autoencoder.safetensors"),
@@ -475,10 +470,10 @@ pub(crate) fn model_parameterization(rec: &ModelRecord) -> Parameterization {
 
 /// Refuses a model whose autoencoder does not decode VMP vectors (a waypoint model of
 /// the smoothness ablation cannot drive throws).
-pub(crate) fn require_vmp(rec: &ModelRecord) -> Result<(), CliError> {
+pub(crate) fn require_vmp(rec: &ModelRecord) -> Result<(), AppError> {
     match model_parameterization(rec) {
         Parameterization::Vmp => Ok(()),
-        p => Err(CliError::invalid(format!(
+        p => Err(AppError::invalid(format!(
             "model `{}` learned {} vectors; flows and throws need a VMP model",
             rec.name,
             p.name()
@@ -487,19 +482,22 @@ pub(crate) fn require_vmp(rec: &ModelRecord) -> Result<(), CliError> {
 }
 
 /// `dammp train-fm`.
-pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report, CliError> {
+pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report, AppError> {
     check_name("model", &args.model)?;
-    let mut store = Store::open(data).map_err(store_err)?;
+    let mut store = Store::open(data).map_err(AppError::from)?;
     let (rec, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
     require_vmp(&rec)?;
     let trials = store
         .trials(&args.trials)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .ok_or_else(|| {
-            CliError::new("not_found", format!("no trial set named `{}`", args.trials))
+            AppError::new(
+                ErrorKind::NotFound,
+                format!("no trial set named `{}`", args.trials),
+            )
         })?;
     if trials.len() < 2 {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "trial set `{}` holds {} trials; at least 2 are needed",
             args.trials,
             trials.len()
@@ -543,11 +541,11 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
             metrics: None,
             status: String::new(),
         })
-        .map_err(store_err)?;
+        .map_err(AppError::from)?;
     let dir = CheckpointDir(model_dir(data, &args.model).join("flow"));
     if !resumed && dir.0.exists() {
         std::fs::remove_dir_all(&dir.0)
-            .map_err(|e| CliError::new("io", format!("{}: {e}", dir.0.display())))?;
+            .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", dir.0.display())))?;
     }
     let net = VelocityNet::new(&settings.flow, args.seed, DType::F32).map_err(learn_err)?;
     let objective =
@@ -563,7 +561,9 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
         as_json,
     )?;
     let finished = out.state.epochs_done >= settings.training.max_epochs;
-    let curve = store.loss_curve(&args.model, "flow").map_err(store_err)?;
+    let curve = store
+        .loss_curve(&args.model, "flow")
+        .map_err(AppError::from)?;
     let tail: Vec<f64> = curve.iter().rev().take(50).map(|r| r.train_loss).collect();
     let final_loss = tail.iter().sum::<f64>() / tail.len().max(1) as f64;
     // The generator's landing model on the same trials, with its own error figures.
@@ -584,7 +584,7 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmArgs) -> Result<Report,
             .map_err(learn_err)?;
         store
             .finish_flow(&args.model, &metrics)
-            .map_err(store_err)?;
+            .map_err(AppError::from)?;
     }
     let status = if finished { "ready" } else { "interrupted" };
     Ok(Report {

@@ -35,7 +35,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 use dammp_shared::vocab::{Backend, Drag, Vocabulary};
 
-pub use output::{CliError, Report};
+pub use output::{AppError, Report};
 
 /// The command-line parser of a vocabulary type ([`dammp_shared::vocab`]): its names
 /// as the possible values (listed by `--help`), parsed into the type.

@@ -3,31 +3,7 @@
 
 use serde_json::{json, Value};
 
-/// A command's failure, with a machine-readable kind.
-#[derive(Debug)]
-pub struct CliError {
-    pub kind: &'static str,
-    pub message: String,
-}
-
-impl CliError {
-    pub fn new(kind: &'static str, message: impl Into<String>) -> Self {
-        Self {
-            kind,
-            message: message.into(),
-        }
-    }
-
-    pub fn invalid(message: impl Into<String>) -> Self {
-        Self::new("invalid_input", message)
-    }
-}
-
-impl From<crate::config::ConfigError> for CliError {
-    fn from(e: crate::config::ConfigError) -> Self {
-        Self::new("config", e.to_string())
-    }
-}
+pub use crate::app::{AppError, ErrorKind};
 
 /// What a command produced: the JSON object and its human rendering.
 pub struct Report {
@@ -43,7 +19,7 @@ pub fn print_line(line: impl std::fmt::Display) {
 }
 
 /// Prints a result or an error and returns the exit code.
-pub fn emit(result: Result<Report, CliError>, as_json: bool) -> i32 {
+pub fn emit(result: Result<Report, AppError>, as_json: bool) -> i32 {
     match result {
         Ok(report) => {
             if as_json {
@@ -54,39 +30,59 @@ pub fn emit(result: Result<Report, CliError>, as_json: bool) -> i32 {
             0
         }
         Err(e) => {
+            let kind = e.kind.name();
             if as_json {
-                print_line(json!({"error": {"kind": e.kind, "message": e.message}}));
+                print_line(json!({"error": {"kind": kind, "message": e.message}}));
             } else {
-                eprintln!("error ({}): {}", e.kind, e.message);
+                eprintln!("error ({kind}): {}", e.message);
             }
-            match e.kind {
-                "invalid_input" => 2,
-                _ => 1,
-            }
+            exit_code(e.kind)
         }
     }
 }
 
+/// The exit code of a failed command: 2 for a wrong request, 1 for anything else.
+pub fn exit_code(kind: ErrorKind) -> i32 {
+    match kind {
+        ErrorKind::InvalidInput => 2,
+        ErrorKind::NotFound
+        | ErrorKind::Unsafe
+        | ErrorKind::UnsafeTrajectory
+        | ErrorKind::Planning
+        | ErrorKind::NoSolution
+        | ErrorKind::Execution
+        | ErrorKind::Learning
+        | ErrorKind::Config
+        | ErrorKind::Io
+        | ErrorKind::Store
+        | ErrorKind::Storage
+        | ErrorKind::Fault(_)
+        | ErrorKind::ModelDamaged
+        | ErrorKind::Jobs
+        | ErrorKind::Bench => 1,
+    }
+}
+
 /// Parses `--seeds`: comma-separated integers.
-pub fn parse_seeds(text: &str) -> Result<Vec<u64>, CliError> {
+pub fn parse_seeds(text: &str) -> Result<Vec<u64>, AppError> {
     text.split(',')
         .map(|s| s.trim().parse::<u64>())
         .collect::<Result<_, _>>()
-        .map_err(|e| CliError::invalid(format!("--seeds: {e} in `{text}`")))
+        .map_err(|e| AppError::invalid(format!("--seeds: {e} in `{text}`")))
 }
 
 /// Parses a comma-separated list of exactly `n` finite numbers.
-pub fn parse_list(text: &str, n: usize, what: &str) -> Result<Vec<f64>, CliError> {
+pub fn parse_list(text: &str, n: usize, what: &str) -> Result<Vec<f64>, AppError> {
     let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
-    let values = values.map_err(|e| CliError::invalid(format!("{what}: {e} in `{text}`")))?;
+    let values = values.map_err(|e| AppError::invalid(format!("{what}: {e} in `{text}`")))?;
     if values.len() != n {
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "{what}: expected {n} comma-separated numbers, got {}",
             values.len()
         )));
     }
     if values.iter().any(|v| !v.is_finite()) {
-        return Err(CliError::invalid(format!("{what}: numbers must be finite")));
+        return Err(AppError::invalid(format!("{what}: numbers must be finite")));
     }
     Ok(values)
 }

@@ -14,7 +14,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::planning::{PipelineConfig, PlannedThrow, Planner, TargetRange};
 use crate::simulation::SimStability;
@@ -48,16 +49,16 @@ pub struct PlanArgs {
 }
 
 impl PlanArgs {
-    fn validate(&self) -> Result<TargetRange, CliError> {
+    fn validate(&self) -> Result<TargetRange, AppError> {
         super::learn::check_name("dataset", &self.dataset)?;
         if self.n == 0 || self.n > 10_000_000 {
-            return Err(CliError::invalid("--n must be between 1 and 10000000"));
+            return Err(AppError::invalid("--n must be between 1 and 10000000"));
         }
         if self.batch == 0 {
-            return Err(CliError::invalid("--batch must be positive"));
+            return Err(AppError::invalid("--batch must be positive"));
         }
         TargetRange::new(self.r_min, self.r_max, self.angle.to_radians())
-            .map_err(|e| CliError::invalid(e.to_string()))
+            .map_err(|e| AppError::invalid(e.to_string()))
     }
 }
 
@@ -73,7 +74,7 @@ fn stored(index: usize, t: PlannedThrow) -> StoredThrow {
     }
 }
 
-pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, AppError> {
     let range = args.validate()?;
     let setup = Setup::load_default()?;
     let mut config = PipelineConfig::default();
@@ -81,7 +82,7 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
     let (collision, sim) = super::throw::planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let settings = json!({
         "seed": args.seed,
         "r_min": args.r_min,
@@ -111,7 +112,7 @@ pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, CliErro
             .par_iter()
             .map(|&i| planner.plan(args.seed, i as u64, &range).map(|t| (i, t)))
             .collect::<Result<_, _>>()
-            .map_err(|e| CliError::new("planning", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
         let rows: Vec<StoredThrow> = planned
             .into_iter()
             .map(|(i, t)| {

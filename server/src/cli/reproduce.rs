@@ -8,7 +8,7 @@ use clap::Args;
 use serde_json::json;
 
 use super::learn::Preset;
-use super::output::{CliError, Report};
+use super::output::{AppError, Report};
 use crate::reproduce::{self, Part, ReproducePreset};
 
 #[derive(Debug, Args)]
@@ -32,18 +32,18 @@ pub struct ReproduceArgs {
 }
 
 /// `dammp reproduce`.
-pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, AppError> {
     let parts = Part::parse_list(args.only.as_deref())?;
     let mut preset = ReproducePreset::by_name(args.preset);
     if let Some(e) = args.flow_epochs {
         if e == 0 || e > 1_000_000 {
-            return Err(CliError::invalid("--flow-epochs must be in 1..=1000000"));
+            return Err(AppError::invalid("--flow-epochs must be in 1..=1000000"));
         }
         preset.flow_epochs = Some(e);
     }
     if let Some(m) = args.max_train_rows {
         if m < preset.policy_rows {
-            return Err(CliError::invalid(format!(
+            return Err(AppError::invalid(format!(
                 "--max-train-rows {m} is below the {} throws the DA-MMP autoencoder needs",
                 preset.policy_rows
             )));

@@ -7,7 +7,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
-use super::output::{parse_list, CliError, Report};
+use super::output::{parse_list, AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::kinematics::{IkConfig, IkError, IkSolver};
 
@@ -56,7 +57,7 @@ fn fmt_pose(pose: &Isometry3<f64>) -> String {
     )
 }
 
-pub fn run(command: RobotCommand) -> Result<Report, CliError> {
+pub fn run(command: RobotCommand) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     match command {
         RobotCommand::Info => Ok(info(&setup)),
@@ -141,11 +142,11 @@ fn info(setup: &Setup) -> Report {
     Report { json, text }
 }
 
-fn fk(setup: &Setup, q: &JointVector) -> Result<Report, CliError> {
+fn fk(setup: &Setup, q: &JointVector) -> Result<Report, AppError> {
     let robot = &setup.robot;
     if !robot.within_limits(q, 1e-9) {
         let (lo, hi) = robot.position_limits();
-        return Err(CliError::invalid(format!(
+        return Err(AppError::invalid(format!(
             "q outside the joint limits (lower {lo:?}, upper {hi:?})"
         )));
     }
@@ -168,7 +169,7 @@ fn ik(
     target: &Isometry3<f64>,
     initial: Option<&JointVector>,
     seed: u64,
-) -> Result<Report, CliError> {
+) -> Result<Report, AppError> {
     let solver = IkSolver::new(&setup.robot, IkConfig::default());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     match solver.solve(target, initial, &mut rng) {
@@ -184,7 +185,7 @@ fn ik(
                 sol.q, sol.position_error_m, sol.rotation_error_rad, sol.starts
             ),
         }),
-        Err(e @ IkError::NotFinite) => Err(CliError::invalid(e.to_string())),
-        Err(e) => Err(CliError::new("no_solution", e.to_string())),
+        Err(e @ IkError::NotFinite) => Err(AppError::invalid(e.to_string())),
+        Err(e) => Err(AppError::new(ErrorKind::NoSolution, e.to_string())),
     }
 }

@@ -12,8 +12,9 @@ use std::sync::Arc;
 use clap::Args;
 use serde_json::json;
 
-use super::output::{print_line, CliError, Report};
+use super::output::{print_line, AppError, Report};
 use crate::api::{app, AppState};
+use crate::app::ErrorKind;
 use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec};
 use crate::store::{StorageFault, Store, DB_FILE};
@@ -45,19 +46,19 @@ pub struct ServeArgs {
     pub web_dir: Option<PathBuf>,
 }
 
-fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), CliError> {
+fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
     let store = Store::open(data)?;
     let trained = store
         .newest_model_with_flow()
-        .map_err(|e| CliError::new("store", e.to_string()))?
+        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?
         .is_some();
     let ran_before = jobs
         .has_any()
-        .map_err(|e| CliError::new("store", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
     if !trained && !ran_before {
         let job = jobs
             .submit(JobSpec::Pipeline(PipelineParams::default()))
-            .map_err(|e| CliError::new("jobs", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
         tracing::info!(
             job = job.id,
             "fresh data directory: queued the quick pipeline"
@@ -66,12 +67,12 @@ fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
-pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliError> {
+pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppError> {
     if args.workers == 0 || args.workers > 16 {
-        return Err(CliError::invalid("--workers must be in 1..=16"));
+        return Err(AppError::invalid("--workers must be in 1..=16"));
     }
     if args.token.as_deref().is_some_and(|t| t.len() < 8) {
-        return Err(CliError::invalid("--token must be at least 8 characters"));
+        return Err(AppError::invalid("--token must be at least 8 characters"));
     }
     let _ = tracing_subscriber::fmt()
         .with_env_filter(
@@ -80,14 +81,15 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliErr
         )
         .with_writer(std::io::stderr)
         .try_init();
-    let data = std::path::absolute(data).map_err(|e| CliError::new("io", e.to_string()))?;
+    let data =
+        std::path::absolute(data).map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
     crate::api::error::hide_data_dir(&data);
     // A damaged database is refused before anything is served from it.
     Store::open(&data)
         .and_then(|s| s.quick_check())
         .map_err(|e| match e.fault() {
-            Some(StorageFault::Damaged) => CliError::new(
-                "storage_damaged",
+            Some(StorageFault::Damaged) => AppError::new(
+                ErrorKind::Fault(StorageFault::Damaged),
                 format!(
                     "{DB_FILE} in {} is damaged ({e}); restore it from a backup, or move it \
                      away to start with an empty database",
@@ -97,18 +99,18 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliErr
             _ => e.into(),
         })?;
     let thrower =
-        Arc::new(Thrower::new(&data).map_err(|e| CliError::new("config", e.to_string()))?);
+        Arc::new(Thrower::new(&data).map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?);
     let web_dir = args
         .web_dir
         .unwrap_or_else(|| thrower.setup.assets_dir.join("web"));
-    let exe = std::env::current_exe().map_err(|e| CliError::new("io", e.to_string()))?;
+    let exe = std::env::current_exe().map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
-        .map_err(|e| CliError::new("io", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
     runtime.block_on(async move {
         let jobs = JobManager::new(data.clone(), exe, args.workers)
-            .map_err(|e| CliError::new("jobs", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
         if args.bootstrap == Switch::On {
             bootstrap(&jobs, &data)?;
         }
@@ -123,10 +125,15 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliErr
         });
         let listener = tokio::net::TcpListener::bind(args.addr)
             .await
-            .map_err(|e| CliError::new("io", format!("cannot listen on {}: {e}", args.addr)))?;
+            .map_err(|e| {
+                AppError::new(
+                    ErrorKind::Io,
+                    format!("cannot listen on {}: {e}", args.addr),
+                )
+            })?;
         let addr = listener
             .local_addr()
-            .map_err(|e| CliError::new("io", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
         let url = format!("http://{addr}");
         if as_json {
             print_line(json!({"event": "listening", "url": url, "data": data}));
@@ -140,7 +147,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, CliErr
         axum::serve(listener, app(state))
             .with_graceful_shutdown(shutdown_signal())
             .await
-            .map_err(|e| CliError::new("io", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
         let interrupted = Store::open(&data)
             .and_then(|s| s.interrupt_unfinished_jobs())
             .unwrap_or(0);

@@ -29,8 +29,9 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::execute::backend;
-use super::learn::{learn_err, load_autoencoder, model_dir, store_err, FlowSettings};
-use super::output::{CliError, Report};
+use super::learn::{learn_err, load_autoencoder, model_dir, FlowSettings};
+use super::output::{AppError, Report};
+use crate::app::ErrorKind;
 use crate::config::Setup;
 use crate::generator::{
     Aim, GeneratedThrow, Generator, GeneratorConfig, GeneratorError, Selection,
@@ -146,18 +147,18 @@ impl GeneratorArgs {
     }
 
     /// Checks the numbers.
-    pub fn check(&self) -> Result<(), CliError> {
+    pub fn check(&self) -> Result<(), AppError> {
         if !(1..=64).contains(&self.batches) {
-            return Err(CliError::invalid("--batches must be in 1..=64"));
+            return Err(AppError::invalid("--batches must be in 1..=64"));
         }
         if !(self.tolerance.is_finite() && (0.0..=1.0).contains(&self.tolerance)) {
-            return Err(CliError::invalid("--tolerance must be in 0..=1 m"));
+            return Err(AppError::invalid("--tolerance must be in 0..=1 m"));
         }
         Ok(())
     }
 
     /// Applies the sampler overrides to a loaded policy, checking them.
-    pub fn apply(&self, policy: &mut LatentPolicy) -> Result<(), CliError> {
+    pub fn apply(&self, policy: &mut LatentPolicy) -> Result<(), AppError> {
         self.check()?;
         if let Some(w) = self.guidance {
             policy.sampler.guidance_weight = w;
@@ -175,10 +176,11 @@ impl GeneratorArgs {
 
 /// The collision model and the `sim` backend (for the stability filter) a
 /// [`Planner`] borrows.
-pub(crate) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), CliError> {
+pub(crate) fn planner_parts(setup: &Setup) -> Result<(CollisionModel, SimBackend), AppError> {
     let collision = CollisionModel::new(setup, &CollisionConfig::default())
-        .map_err(|e| CliError::new("config", e.to_string()))?;
-    let sim = SimBackend::from_setup(setup).map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+    let sim = SimBackend::from_setup(setup)
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     Ok((collision, sim))
 }
 
@@ -188,27 +190,27 @@ pub(crate) fn default_planner<'a>(
     setup: &'a Setup,
     collision: &'a CollisionModel,
     stability: &'a SimStability<'a>,
-) -> Result<Planner<'a>, CliError> {
+) -> Result<Planner<'a>, AppError> {
     Planner::new(setup, collision, PipelineConfig::default(), Some(stability))
-        .map_err(|e| CliError::new("config", e.to_string()))
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))
 }
 
 /// `dammp collect`.
-pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, CliError> {
+pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, AppError> {
     super::learn::check_name("trials", &args.trials)?;
     if args.n == 0 || args.n > 100_000 {
-        return Err(CliError::invalid("--n must be in 1..=100000"));
+        return Err(AppError::invalid("--n must be in 1..=100000"));
     }
     let range = TargetRange::new(args.r_min, args.r_max, 0.0)
-        .map_err(|e| CliError::invalid(e.to_string()))?;
+        .map_err(|e| AppError::invalid(e.to_string()))?;
     let setup = Setup::load_default()?;
     let (collision, sim) = planner_parts(&setup)?;
     let stability = SimStability { backend: &sim };
     let config = PipelineConfig::default();
     let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let exec = backend(&setup, args.backend)?;
-    let mut store = Store::open(data).map_err(store_err)?;
+    let mut store = Store::open(data).map_err(AppError::from)?;
     let settings = json!({"backend": exec.name(), "drag": args.drag.name(), "seed": args.seed,
                           "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
                           "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,
@@ -216,8 +218,8 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
                           "executes": "vmp"});
     store
         .create_or_resume_trials(&args.trials, &settings, args.n)
-        .map_err(store_err)?;
-    let done = store.trial_indices(&args.trials).map_err(store_err)?;
+        .map_err(AppError::from)?;
+    let done = store.trial_indices(&args.trials).map_err(AppError::from)?;
     let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
     let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
     if as_json {
@@ -239,13 +241,13 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
         } else {
             let pilots = store
                 .trials(&args.trials)
-                .map_err(store_err)?
+                .map_err(AppError::from)?
                 .unwrap_or_default();
             *after_pilots.insert(aim_range(&pilots, args.r_min, args.r_max)?)
         };
         let plan = planner
             .plan(args.seed, i as u64, &aim)
-            .map_err(|e| CliError::new("planning", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
         // Execute the stored parameters' own motion (the VMP fit), not the plan it
         // was fitted to: the trial's label then belongs to its parameters exactly.
         let (request, _) =
@@ -256,11 +258,11 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
             request.release_step,
             &request.trajectory,
         )
-        .map_err(|v| CliError::new("unsafe_trajectory", format!("trial {i}: {v}")))?;
+        .map_err(|v| AppError::new(ErrorKind::UnsafeTrajectory, format!("trial {i}: {v}")))?;
         let seed = crate::protocol::execution_seed(args.seed, i);
         let e = exec
             .execute(&request, seed, args.drag)
-            .map_err(|e| CliError::new("execution", e.to_string()))?;
+            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
         successes += usize::from(e.success);
         store
             .insert_trials(
@@ -279,7 +281,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
                     ..Default::default()
                 }],
             )
-            .map_err(store_err)?;
+            .map_err(AppError::from)?;
         bar.inc(1);
         bar.set_message(format!("{successes} hits"));
         if as_json {
@@ -292,7 +294,7 @@ pub fn collect(data: &Path, as_json: bool, args: CollectArgs) -> Result<Report, 
     bar.finish_and_clear();
     let all = store
         .trials(&args.trials)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .unwrap_or_default();
     let hits = all.iter().filter(|t| t.success).count();
     let mean_err = all.iter().map(|t| t.error_m).sum::<f64>() / all.len().max(1) as f64;
@@ -316,23 +318,23 @@ pub fn load_policy(
     data: &Path,
     store: &Store,
     model: &str,
-) -> Result<(LatentPolicy, FlowSettings), CliError> {
+) -> Result<(LatentPolicy, FlowSettings), AppError> {
     let (rec, ae, p_norm) = load_autoencoder(data, store, model)?;
     super::learn::require_vmp(&rec)?;
     let flow = store
         .flow(model)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .filter(|f| f.status == "ready")
         .ok_or_else(|| {
-            CliError::invalid(format!(
+            AppError::invalid(format!(
                 "model `{model}` has no trained flow (run train-fm)"
             ))
         })?;
     let settings: FlowSettings = serde_json::from_value(flow.config["settings"].clone())
-        .map_err(|e| CliError::new("store", e.to_string()))?;
-    let norm = |key: &str| -> Result<Normalizer, CliError> {
+        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+    let norm = |key: &str| -> Result<Normalizer, AppError> {
         serde_json::from_value(flow.normalization[key].clone())
-            .map_err(|e| CliError::new("store", e.to_string()))
+            .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))
     };
     let net = VelocityNet::new(&settings.flow, 0, candle_core::DType::F32).map_err(learn_err)?;
     net.params
@@ -358,13 +360,13 @@ pub fn load_generator(
     setup: &Setup,
     model: &str,
     config: GeneratorConfig,
-) -> Result<Generator, CliError> {
+) -> Result<Generator, AppError> {
     let (policy, _) = load_policy(data, store, model)?;
-    let landing = match store.flow(model).map_err(store_err)? {
+    let landing = match store.flow(model).map_err(AppError::from)? {
         Some(flow) => {
             let trials = store
                 .trials(&flow.trials)
-                .map_err(store_err)?
+                .map_err(AppError::from)?
                 .unwrap_or_default();
             let pairs: Vec<(Vec<f64>, [f64; 2])> =
                 trials.into_iter().map(|t| (t.params, t.landing)).collect();
@@ -386,19 +388,19 @@ pub fn sample_safe_throw(
     generator: &Generator,
     target: [f64; 2],
     rng: &mut ChaCha8Rng,
-) -> Result<GeneratedThrow, CliError> {
+) -> Result<GeneratedThrow, AppError> {
     generator
         .generate(setup, collision, target, rng)
         .map_err(|e| match e {
-            GeneratorError::Unsafe { .. } => CliError::new("unsafe", e.to_string()),
-            GeneratorError::NoLandingModel(_) => CliError::invalid(e.to_string()),
+            GeneratorError::Unsafe { .. } => AppError::new(ErrorKind::Unsafe, e.to_string()),
+            GeneratorError::NoLandingModel(_) => AppError::invalid(e.to_string()),
             GeneratorError::Learning(l) => learn_err(l),
         })
 }
 
 /// Where the trials after the pilot aim: the landing range stretched by the pilots'
 /// mean landing/aim distance ratio, with [`COVER_MARGIN_M`] past each end.
-pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<TargetRange, CliError> {
+pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<TargetRange, AppError> {
     let ratios: Vec<f64> = pilots
         .iter()
         .filter(|t| t.index < PILOT_TRIALS)
@@ -413,7 +415,7 @@ pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<Targe
     let (min, max) = THROW_RANGE_M;
     let lo = ((r_min - COVER_MARGIN_M) / k).clamp(min, max);
     let hi = ((r_max + COVER_MARGIN_M) / k).clamp(lo, max);
-    TargetRange::new(lo, hi, 0.0).map_err(|e| CliError::invalid(e.to_string()))
+    TargetRange::new(lo, hi, 0.0).map_err(|e| AppError::invalid(e.to_string()))
 }
 
 /// How well a trial set's landing distances cover [r_min, r_max].
@@ -465,13 +467,13 @@ fn execution_json(e: &Execution, method: &str, resamples: usize, drag: Drag) -> 
 }
 
 /// `dammp throw`.
-pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
-    check_distance(args.r).map_err(|e| CliError::invalid(format!("--r: {e}")))?;
+pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
+    check_distance(args.r).map_err(|e| AppError::invalid(format!("--r: {e}")))?;
     if !(args.angle.is_finite() && args.angle.abs() <= 180.0) {
-        return Err(CliError::invalid("--angle must be within ±180 degrees"));
+        return Err(AppError::invalid("--angle must be within ±180 degrees"));
     }
     if args.max_samples == 0 || args.max_samples > 1000 {
-        return Err(CliError::invalid("--max-samples must be in 1..=1000"));
+        return Err(AppError::invalid("--max-samples must be in 1..=1000"));
     }
     let setup = Setup::load_default()?;
     let target = dammp_shared::task::target_xy(args.r, args.angle.to_radians());
@@ -484,8 +486,8 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
             let model = args
                 .model
                 .as_deref()
-                .ok_or_else(|| CliError::invalid("--method dammp needs --model"))?;
-            let store = Store::open(data).map_err(store_err)?;
+                .ok_or_else(|| AppError::invalid("--method dammp needs --model"))?;
+            let store = Store::open(data).map_err(AppError::from)?;
             let mut generator = load_generator(
                 data,
                 &store,
@@ -499,7 +501,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
             (s.request, s.refused, "dammp")
         }
         Method::Planning2 | Method::Residual => {
-            return Err(CliError::invalid(format!(
+            return Err(AppError::invalid(format!(
                 "dammp throw runs dammp or planning; {} takes two attempts: use dammp evaluate or POST /api/throws",
                 args.method
             )))
@@ -509,7 +511,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
             let planner = default_planner(&setup, &collision, &stability)?;
             let plan = planner
                 .plan_target(args.r, args.angle.to_radians(), &mut rng)
-                .map_err(|e| CliError::new("planning", e.to_string()))?;
+                .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
             let req = ThrowRequest {
                 trajectory: with_tail(&plan.trajectory, &setup.scene),
                 release_step: plan.params.step_count(),
@@ -521,7 +523,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, CliError> {
     let drag = args.drag;
     let e = exec
         .execute(&request, args.seed, drag)
-        .map_err(|e| CliError::new("execution", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
     let mut json = execution_json(&e, method, resamples, args.drag);
     json["refusals"] = json!(refusals);
     Ok(Report {

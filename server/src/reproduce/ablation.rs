@@ -17,8 +17,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::stages::Ctx;
-use crate::cli::learn::{self, learn_err, model_dir, store_err, FlowSettings};
-use crate::cli::output::CliError;
+use crate::app::ErrorKind;
+use crate::cli::learn::{self, learn_err, model_dir, FlowSettings};
+use crate::cli::output::AppError;
 use crate::cli::throw::load_policy;
 use crate::config::Setup;
 use crate::learning::{
@@ -67,8 +68,8 @@ pub struct Paths {
     pub latent: Vec<Path6>,
 }
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> CliError {
-    CliError::new("io", format!("{}: {e}", path.display()))
+fn io_err(path: &Path, e: impl std::fmt::Display) -> AppError {
+    AppError::new(ErrorKind::Io, format!("{}: {e}", path.display()))
 }
 
 /// Trains (or resumes, or reuses) the raw-parameter flow of `model` on `trials`.
@@ -76,13 +77,13 @@ fn raw_flow(
     ctx: &mut Ctx,
     model: &str,
     trials: &str,
-) -> Result<(VelocityNet, RawFlowRecord), CliError> {
+) -> Result<(VelocityNet, RawFlowRecord), AppError> {
     let p = ctx.preset;
     let mut store = ctx.store()?;
     let set = store
         .trials(trials)
-        .map_err(store_err)?
-        .ok_or_else(|| CliError::new("not_found", format!("no trial set `{trials}`")))?;
+        .map_err(AppError::from)?
+        .ok_or_else(|| AppError::new(ErrorKind::NotFound, format!("no trial set `{trials}`")))?;
     let params: Vec<Vec<f64>> = set.iter().map(|t| t.params.clone()).collect();
     let landings: Vec<Vec<f64>> = set.iter().map(|t| t.landing.to_vec()).collect();
     let width = params.first().map_or(0, Vec::len);
@@ -136,14 +137,17 @@ fn raw_flow(
         ctx.json,
     )?;
     if out.state.epochs_done < settings.training.max_epochs {
-        return Err(CliError::new("learning", "raw flow training stopped early"));
+        return Err(AppError::new(
+            ErrorKind::Learning,
+            "raw flow training stopped early",
+        ));
     }
     net.params.save(&weights).map_err(learn_err)?;
     Ok((net, record))
 }
 
 /// Draws (or reloads) the unconditional samples of both flows.
-pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSamples, CliError> {
+pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSamples, AppError> {
     let n = ctx.preset.ablation_samples;
     let seed = ctx.preset.model_seed;
     let path = model_dir(ctx.data, model).join(format!("ablation-{n}-s{seed}.json"));
@@ -175,7 +179,7 @@ pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSampl
         .sample(&vec![[0.0, 0.0]; n], &mut rng)
         .map_err(learn_err)?
         .to_vec2()
-        .map_err(|e| CliError::new("learning", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Learning, e.to_string()))?;
     let raw = rows
         .iter()
         .map(|r| record.params.denormalize(r))
@@ -193,7 +197,7 @@ pub fn score(
     collision: &CollisionModel,
     samples: &[Vec<f64>],
     keep: usize,
-) -> Result<(SampleScore, Vec<Path6>), CliError> {
+) -> Result<(SampleScore, Vec<Path6>), AppError> {
     let scene = &setup.scene;
     let stride = crate::safety::collision_stride(scene);
     let basis = Basis::default();
@@ -252,11 +256,11 @@ pub fn run(
     model: &str,
     trials: &str,
     keep: usize,
-) -> Result<(Value, Paths), CliError> {
+) -> Result<(Value, Paths), AppError> {
     let s = samples(ctx, model, trials)?;
     let setup = Setup::load_default()?;
     let collision = CollisionModel::new(&setup, &CollisionConfig::default())
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let (raw, raw_paths) = score(&setup, &collision, &s.raw, keep)?;
     let (latent, latent_paths) = score(&setup, &collision, &s.latent, keep)?;
     Ok((

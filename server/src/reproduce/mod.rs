@@ -24,9 +24,9 @@ use serde_json::{json, Value};
 pub use preset::ReproducePreset;
 use stages::{Ctx, Evaluation};
 
+use crate::app::ErrorKind;
 use crate::cli::evaluate::{self, SeedResult};
-use crate::cli::learn::store_err;
-use crate::cli::output::CliError;
+use crate::cli::output::AppError;
 use crate::learning::Parameterization;
 use dammp_shared::vocab::{Backend, Method};
 
@@ -63,14 +63,14 @@ impl Part {
     }
 
     /// Parses `--only` (comma-separated keys); `None` means every part.
-    pub fn parse_list(text: Option<&str>) -> Result<Vec<Part>, CliError> {
+    pub fn parse_list(text: Option<&str>) -> Result<Vec<Part>, AppError> {
         let Some(text) = text else {
             return Ok(Self::ALL.to_vec());
         };
         let mut parts = Vec::new();
         for key in text.split(',').map(str::trim) {
             let p = Self::ALL.into_iter().find(|p| p.key() == key).ok_or_else(|| {
-                CliError::invalid(format!(
+                AppError::invalid(format!(
                     "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization)"
                 ))
             })?;
@@ -79,7 +79,7 @@ impl Part {
             }
         }
         if parts.is_empty() {
-            return Err(CliError::invalid("--only names no part"));
+            return Err(AppError::invalid("--only names no part"));
         }
         Ok(parts)
     }
@@ -171,7 +171,7 @@ fn method_summary(results: &[SeedResult], method: Method) -> Value {
     })
 }
 
-fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
+fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
     let p = ctx.preset;
     let mut out = json!({});
     for backend in [Backend::Sim, Backend::Reality] {
@@ -216,13 +216,13 @@ fn table1(ctx: &mut Ctx) -> Result<Value, CliError> {
 
 /// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
 /// about a second, deterministic, so not a step).
-fn reality_calibration(version: u32) -> Result<Value, CliError> {
+fn reality_calibration(version: u32) -> Result<Value, AppError> {
     let setup = crate::config::Setup::load_default()?;
     let (collision, sim) = crate::cli::throw::planner_parts(&setup)?;
     let stability = crate::simulation::SimStability { backend: &sim };
     let planner = crate::cli::throw::default_planner(&setup, &collision, &stability)?;
     let reality = crate::simulation::RealityBackend::load(sim.clone(), &setup.assets_dir)
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let s = crate::reality_calibration::spreads(
         &setup,
         &planner,
@@ -230,7 +230,7 @@ fn reality_calibration(version: u32) -> Result<Value, CliError> {
         Default::default(),
         &mut || {},
     )
-    .map_err(|e| CliError::new("execution", e))?;
+    .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
     Ok(
         json!({"version": version, "bias_m": s.bias_m, "plan_spread_m": s.plan_spread_m,
               "repeat_spread_m": s.repeat_spread_m, "r_m": s.config.r_m, "plans": s.config.plans,
@@ -238,11 +238,11 @@ fn reality_calibration(version: u32) -> Result<Value, CliError> {
     )
 }
 
-fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value, CliError> {
+fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value, AppError> {
     let model = stages::autoencoder(ctx, rows, layout)?;
     let m = stages::eval_ae(ctx, &model)?;
     let store = ctx.store()?;
-    let rec = store.model(&model).map_err(store_err)?;
+    let rec = store.model(&model).map_err(AppError::from)?;
     let metrics = rec
         .as_ref()
         .and_then(|r| r.metrics.clone())
@@ -265,7 +265,7 @@ fn not_run(rows: usize) -> Value {
     json!({"rows": rows, "status": "not run (over --max-train-rows)"})
 }
 
-fn table2(ctx: &mut Ctx) -> Result<Value, CliError> {
+fn table2(ctx: &mut Ctx) -> Result<Value, AppError> {
     let sizes: Vec<usize> = ctx.preset.table2.iter().map(|a| a.rows).collect();
     let mut rows = Vec::new();
     for n in sizes {
@@ -278,7 +278,7 @@ fn table2(ctx: &mut Ctx) -> Result<Value, CliError> {
     Ok(Value::Array(rows))
 }
 
-fn table3(ctx: &mut Ctx) -> Result<Value, CliError> {
+fn table3(ctx: &mut Ctx) -> Result<Value, AppError> {
     let sizes = ctx.preset.table3_rows.clone();
     let mut rows = Vec::new();
     for n in sizes {
@@ -298,7 +298,7 @@ fn table3(ctx: &mut Ctx) -> Result<Value, CliError> {
     Ok(Value::Array(rows))
 }
 
-fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
+fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
     let p = ctx.preset;
     let setup = crate::config::Setup::load_default()?;
     let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
@@ -321,7 +321,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
         let trials = ctx
             .store()?
             .trials(set)
-            .map_err(store_err)?
+            .map_err(AppError::from)?
             .unwrap_or_default();
         let pts: Vec<[f64; 2]> = trials.iter().map(|t| t.landing).collect();
         let k = pts.len().max(1) as f64;
@@ -344,7 +344,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, CliError> {
     Ok(out)
 }
 
-fn generalization(ctx: &mut Ctx) -> Result<Value, CliError> {
+fn generalization(ctx: &mut Ctx) -> Result<Value, AppError> {
     let p = ctx.preset;
     let mut out = json!({"r": 1.2});
     for backend in [Backend::Sim, Backend::Reality] {
@@ -422,9 +422,9 @@ pub fn run(
     parts: &[Part],
     out: &Path,
     command: &str,
-) -> Result<Value, CliError> {
+) -> Result<Value, AppError> {
     std::fs::create_dir_all(out)
-        .map_err(|e| CliError::new("io", format!("{}: {e}", out.display())))?;
+        .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", out.display())))?;
     let results_path = out.join("results.json");
     let mut results: Value = std::fs::read_to_string(&results_path)
         .ok()
@@ -442,7 +442,7 @@ pub fn run(
     results["notes"] = json!(notes(preset));
     let setup = crate::config::Setup::load_default()?;
     let reality_version = crate::simulation::RealityBackend::config_version(&setup.assets_dir)
-        .map_err(|e| CliError::new("config", e.to_string()))?;
+        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     results["reality_version"] = json!(reality_version);
     let mut ctx = Ctx {
         data,
@@ -482,7 +482,7 @@ pub fn run(
             &results_path,
             serde_json::to_string_pretty(&results).expect("plain data"),
         )
-        .map_err(|e| CliError::new("io", format!("{}: {e}", results_path.display())))?;
+        .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", results_path.display())))?;
     }
     if let Some(paths) = &figure_paths {
         let (lo, hi) = setup.robot.position_limits();

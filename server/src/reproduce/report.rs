@@ -8,7 +8,8 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::plots::{self, Panel, Series};
-use crate::cli::output::CliError;
+use crate::app::ErrorKind;
+use crate::cli::output::AppError;
 
 /// The paper's Table I (success rates, %), by backend and method.
 pub const PAPER_TABLE1: [(&str, [(&str, f64); 4]); 2] = [
@@ -53,8 +54,8 @@ const METHOD_LABELS: [(&str, &str); 5] = [
     ("dammp_paper", "DA-MMP, the paper's generator"),
 ];
 
-fn plot_err(e: plots::PlotError) -> CliError {
-    CliError::new("io", e.to_string())
+fn plot_err(e: plots::PlotError) -> AppError {
+    AppError::new(ErrorKind::Io, e.to_string())
 }
 
 fn pct(v: Option<f64>) -> String {
@@ -98,7 +99,7 @@ fn t1_mean(results: &Value, backend: &str, method: &str) -> Option<f64> {
 }
 
 /// Writes `report.md` and the figures into `out` from the results object.
-pub fn write(out: &Path, results: &Value) -> Result<(), CliError> {
+pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
     let fig = out.join("figures");
     let mut md = String::new();
     let preset = results["preset"].as_str().unwrap_or("?");
@@ -175,7 +176,8 @@ pub fn write(out: &Path, results: &Value) -> Result<(), CliError> {
         }
     }
     let path = out.join("report.md");
-    std::fs::write(&path, md).map_err(|e| CliError::new("io", format!("{}: {e}", path.display())))
+    std::fs::write(&path, md)
+        .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", path.display())))
 }
 
 /// What is known about why a claim of the paper fails in this workbench.
@@ -271,7 +273,7 @@ fn table1(
     r: &Value,
     fig: &Path,
     claims: &mut Vec<(String, bool)>,
-) -> Result<(), CliError> {
+) -> Result<(), AppError> {
     let backends: Vec<&str> = ["sim", "reality"]
         .into_iter()
         .filter(|b| r["table1"][*b].is_object())
@@ -469,7 +471,7 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
     );
 }
 
-fn table2(md: &mut String, r: &Value, fig: &Path) -> Result<(), CliError> {
+fn table2(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
     let rows = r["table2"].as_array().expect("checked");
     let _ = writeln!(
         md,
@@ -551,7 +553,7 @@ fn table3(
     r: &Value,
     fig: &Path,
     claims: &mut Vec<(String, bool)>,
-) -> Result<(), CliError> {
+) -> Result<(), AppError> {
     let rows = r["table3"].as_array().expect("checked");
     let _ = writeln!(
         md,
@@ -663,7 +665,7 @@ pub fn fig7(
     paths: &super::ablation::Paths,
     joints: [usize; 2],
     limits: ([f64; 6], [f64; 6], [f64; 6]),
-) -> Result<(), CliError> {
+) -> Result<(), AppError> {
     let mut panels = Vec::new();
     for (name, set) in [("raw", &paths.raw), ("latent", &paths.latent)] {
         for j in joints {
@@ -704,7 +706,7 @@ pub fn fig7(
     Ok(())
 }
 
-fn scatter(md: &mut String, r: &Value, fig: &Path) -> Result<(), CliError> {
+fn scatter(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
     let s = &r["scatter"];
     let _ = writeln!(
         md,

@@ -9,9 +9,10 @@ use std::path::Path;
 use serde_json::{json, Value};
 
 use super::preset::ReproducePreset;
+use crate::app::ErrorKind;
 use crate::cli::evaluate::{self, EvaluateArgs, SeedResult};
-use crate::cli::learn::{self, store_err, TrainAeArgs, TrainFmArgs};
-use crate::cli::output::CliError;
+use crate::cli::learn::{self, TrainAeArgs, TrainFmArgs};
+use crate::cli::output::AppError;
 use crate::cli::plan::{self, PlanArgs};
 use crate::cli::throw::{self, CollectArgs};
 use crate::learning::{Parameterization, SamplerConfig};
@@ -49,19 +50,19 @@ impl Ctx<'_> {
         }
     }
 
-    pub fn store(&self) -> Result<Store, CliError> {
-        Store::open(self.data).map_err(store_err)
+    pub fn store(&self) -> Result<Store, AppError> {
+        Store::open(self.data).map_err(AppError::from)
     }
 }
 
 /// Makes the preset's dataset hold throws 0..n (planning what is missing).
-pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), CliError> {
+pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), AppError> {
     let missing = {
         let store = ctx.store()?;
         match store.stored_indices(name) {
             Ok(done) => (0..n).filter(|i| !done.contains(i)).count(),
             Err(StoreError::UnknownDataset(_)) => n,
-            Err(e) => return Err(store_err(e)),
+            Err(e) => return Err(e.into()),
         }
     };
     if missing == 0 {
@@ -87,10 +88,10 @@ pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), Cli
     Ok(())
 }
 
-fn model_ready(store: &Store, name: &str) -> Result<bool, CliError> {
+fn model_ready(store: &Store, name: &str) -> Result<bool, AppError> {
     Ok(store
         .model(name)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .is_some_and(|m| m.status == "ready"))
 }
 
@@ -99,14 +100,14 @@ pub fn autoencoder(
     ctx: &mut Ctx,
     rows: usize,
     layout: Parameterization,
-) -> Result<String, CliError> {
+) -> Result<String, AppError> {
     let p = ctx.preset;
     let name = p.ae_model(rows, layout == Parameterization::Waypoints);
     if model_ready(&ctx.store()?, &name)? {
         return Ok(name);
     }
     let spec = p.ae_spec(rows).ok_or_else(|| {
-        CliError::invalid(format!(
+        AppError::invalid(format!(
             "preset {} has no autoencoder of {rows} rows",
             p.name
         ))
@@ -143,8 +144,8 @@ pub fn autoencoder(
         },
     )?;
     if !model_ready(&ctx.store()?, &name)? {
-        return Err(CliError::new(
-            "learning",
+        return Err(AppError::new(
+            ErrorKind::Learning,
             format!("autoencoder {name} did not finish training"),
         ));
     }
@@ -152,14 +153,14 @@ pub fn autoencoder(
 }
 
 /// The held-out dataset.
-pub fn heldout(ctx: &mut Ctx) -> Result<String, CliError> {
+pub fn heldout(ctx: &mut Ctx) -> Result<String, AppError> {
     let p = ctx.preset;
     dataset(ctx, &p.heldout(), p.heldout_n, p.heldout_seed)?;
     Ok(p.heldout())
 }
 
 /// Metrics of `model` on the held-out throws (`dammp eval-ae`'s JSON).
-pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, CliError> {
+pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, AppError> {
     let heldout = heldout(ctx)?;
     Ok(crate::cli::eval_ae::run(
         ctx.data,
@@ -174,26 +175,26 @@ pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, CliError> {
 
 /// The DA-MMP model of one backend: a copy of the policy autoencoder with a flow
 /// trained on trials collected on that backend (drag on). Returns the model name.
-pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, CliError> {
+pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let p = ctx.preset;
     let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
     let model = p.policy_model(&ctx.label(backend.name()));
     let trials = p.trials(&ctx.label(backend.name()));
     let store = ctx.store()?;
-    if store.model(&model).map_err(store_err)?.is_none() {
+    if store.model(&model).map_err(AppError::from)?.is_none() {
         ctx.step(&format!("copy autoencoder {ae} to {model}"));
         let src = learn::model_dir(ctx.data, &ae).join("autoencoder.safetensors");
         let dst_dir = learn::model_dir(ctx.data, &model);
         std::fs::create_dir_all(&dst_dir)
             .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
-            .map_err(|e| CliError::new("io", format!("{}: {e}", src.display())))?;
+            .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", src.display())))?;
         store
             .copy_model(&ae, &model, &format!("models/{model}"))
-            .map_err(store_err)?;
+            .map_err(AppError::from)?;
     }
     let stored = store
         .trial_set(&trials)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .map_or(0, |t| t.stored);
     if stored < p.collect_n {
         ctx.step(&format!(
@@ -216,16 +217,16 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, CliError> {
     }
     let flow_ready = store
         .flow(&model)
-        .map_err(store_err)?
+        .map_err(AppError::from)?
         .is_some_and(|f| f.status == "ready" && f.trials == trials);
     if !flow_ready {
         // Evaluations of a replaced flow are stale: start them over.
         for set in store
             .trial_sets_with_prefix(&format!("{model}.eval."))
-            .map_err(store_err)?
+            .map_err(AppError::from)?
         {
             if set.contains(".dammp.") {
-                store.delete_trial_set(&set).map_err(store_err)?;
+                store.delete_trial_set(&set).map_err(AppError::from)?;
             }
         }
         ctx.step(&format!("train the flow of {model} on {trials}"));
@@ -266,7 +267,7 @@ pub struct Evaluation<'a> {
 }
 
 /// Runs an evaluation; announces a step only when some trial set is incomplete.
-pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, CliError> {
+pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppError> {
     let store = ctx.store()?;
     let mut incomplete = false;
     for &m in e.methods {
