@@ -1,0 +1,19 @@
+//! The throw request parser (`POST /api/throws` body): no panic, every refusal has a
+//! message, and every accepted request has a finite target in the throwable range.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    match dammp_server::api::parse_throw_request(data) {
+        Err(e) => assert!(!e.is_empty()),
+        Ok(spec) => {
+            assert!(spec.target.iter().all(|v| v.is_finite()));
+            let r = spec.target[0].hypot(spec.target[1]);
+            assert!((0.5..=3.0).contains(&r), "accepted r = {r}");
+            if let Some(m) = &spec.model {
+                assert!(dammp_server::store::is_valid_name(m));
+            }
+        }
+    }
+});
