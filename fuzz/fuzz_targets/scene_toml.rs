@@ -2,7 +2,7 @@
 //! to TOML it loads identically.
 #![no_main]
 
-use dammp_shared::SceneConfig;
+use dammp_server::shared::SceneConfig;
 use libfuzzer_sys::fuzz_target;
 
 fn load(text: &str) -> Option<SceneConfig> {

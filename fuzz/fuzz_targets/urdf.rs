@@ -1,7 +1,7 @@
 //! The URDF loader: no panic, and every refusal has a message.
 #![no_main]
 
-use dammp_shared::Robot;
+use dammp_server::shared::Robot;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Isometry3;
 

@@ -216,10 +216,6 @@ pub struct Stage {
     pub total: Option<usize>,
 }
 
-fn check_name(what: &str, name: &str) -> Result<(), String> {
-    vocab::check_name(what, name)
-}
-
 fn check_count(what: &str, n: usize) -> Result<(), String> {
     if (1..=100_000).contains(&n) {
         Ok(())
@@ -270,29 +266,29 @@ impl JobSpec {
     pub fn validate(&self) -> Result<(), String> {
         match self {
             JobSpec::Plan(p) => {
-                check_name("dataset", &p.dataset)?;
+                vocab::check_name("dataset", &p.dataset)?;
                 check_count("n", p.n)?;
                 vocab::check_range(p.r_min, p.r_max)
             }
             JobSpec::TrainAe(p) => {
-                check_name("dataset", &p.dataset)?;
-                check_name("model", &p.model)?;
+                vocab::check_name("dataset", &p.dataset)?;
+                vocab::check_name("model", &p.model)?;
                 check_epochs(p.max_epochs)
             }
             JobSpec::Collect(p) => {
-                check_name("trials", &p.trials)?;
+                vocab::check_name("trials", &p.trials)?;
                 check_count("n", p.n)?;
                 vocab::check_range(p.r_min, p.r_max)
             }
             JobSpec::TrainFm(p) => {
-                check_name("model", &p.model)?;
-                check_name("trials", &p.trials)?;
+                vocab::check_name("model", &p.model)?;
+                vocab::check_name("trials", &p.trials)?;
                 check_epochs(p.max_epochs)
             }
             JobSpec::Pipeline(p) => {
-                check_name("dataset", &p.dataset)?;
-                check_name("model", &p.model)?;
-                check_name("trials", &p.trials)?;
+                vocab::check_name("dataset", &p.dataset)?;
+                vocab::check_name("model", &p.model)?;
+                vocab::check_name("trials", &p.trials)?;
                 check_count("n", p.n)?;
                 check_count("collect_n", p.collect_n)?;
                 check_epochs(p.ae_max_epochs)?;
@@ -311,9 +307,9 @@ impl JobSpec {
                 }
             }
             JobSpec::Evaluate(p) => {
-                check_name("model", &p.model)?;
+                vocab::check_name("model", &p.model)?;
                 if let Some(tag) = &p.tag {
-                    check_name("tag", tag)?;
+                    vocab::check_name("tag", tag)?;
                 }
                 if p.methods.is_empty() {
                     return Err("methods must name at least one method".into());
