@@ -21,7 +21,6 @@ pub mod reproduce;
 pub mod safety;
 pub mod simulation;
 pub mod store;
-pub mod throwing;
 
 /// The crate shared with the page (robot model, scene, parameterizations, vocabulary),
 /// for dependents that build on the server alone (the fuzz targets).

@@ -1,6 +1,8 @@
 //! The layering rule of ARCHITECTURE.md as a check: the domain modules (and the
 //! storage below them) never name the layers above them (the command line, the HTTP
-//! API, the jobs, the throw service, the reproduction).
+//! API, the jobs, the application layer with the throw service, the reproduction), the
+//! application layer never names its adapters, and the HTTP API and the jobs reach the
+//! commands' work through the application layer, never through the command line.
 
 use std::path::{Path, PathBuf};
 
@@ -21,7 +23,7 @@ const DOMAIN: &[&str] = &[
 ];
 
 /// Modules above the domain.
-const UPPER: &[&str] = &["app", "cli", "api", "jobs", "throwing", "reproduce"];
+const UPPER: &[&str] = &["app", "cli", "api", "jobs", "reproduce"];
 
 /// The adapters above the application layer (`app`).
 const ADAPTERS: &[&str] = &["cli", "api", "jobs", "reproduce"];
@@ -85,8 +87,8 @@ fn the_detector_sees_plain_and_grouped_imports_and_skips_comments() {
         ["api", "jobs"]
     );
     assert_eq!(
-        upper_imports("let e = crate::throwing::check(x);"),
-        ["throwing"]
+        upper_imports("let e = crate::app::check_target(x);"),
+        ["app"]
     );
     assert!(upper_imports("// see crate::cli::throw\nuse crate::planning::P;").is_empty());
     assert!(upper_imports("use crate::client::X; use crate::apis;").is_empty());
@@ -134,6 +136,17 @@ fn the_application_layer_never_imports_its_adapters() {
     assert!(
         found.is_empty(),
         "the application layer imports an adapter:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_http_api_and_the_jobs_never_import_the_command_line() {
+    let (checked, found) = violations(&["api", "jobs"], &["cli"]);
+    assert!(checked >= 10, "only {checked} files checked");
+    assert!(
+        found.is_empty(),
+        "an adapter imports the command line:\n{}",
         found.join("\n")
     );
 }

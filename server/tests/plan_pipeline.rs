@@ -8,9 +8,7 @@ use dammp_server::planning::{
     CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, TargetRange,
 };
 use dammp_server::safety::check_trajectory;
-use dammp_server::simulation::{
-    Drag, ExecutionBackend, KinematicBackend, SimBackend, SimStability,
-};
+use dammp_server::simulation::{Drag, ExecutionBackend, KinematicBackend, SimBackend};
 use dammp_shared::task::{ballistic_crossing, landing_error};
 
 fn plan(
@@ -22,10 +20,9 @@ fn plan(
 ) -> Vec<PlannedThrow> {
     let collision = CollisionModel::new(setup, &CollisionConfig::default()).unwrap();
     let sim = SimBackend::from_setup(setup).unwrap();
-    let check = SimStability { backend: &sim };
     let mut config = PipelineConfig::default();
     config.stability.enabled = stability;
-    let planner = Planner::new(setup, &collision, config, Some(&check)).unwrap();
+    let planner = Planner::new(setup, &collision, config, Some(&sim)).unwrap();
     (0..n)
         .map(|i| planner.plan(seed, i, &range).unwrap())
         .collect()

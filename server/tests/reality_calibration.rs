@@ -7,7 +7,7 @@
 use dammp_server::config::Setup;
 use dammp_server::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner};
 use dammp_server::reality_calibration::{spreads, SpreadConfig, RANGES};
-use dammp_server::simulation::{RealityBackend, SimBackend, SimConfig, SimStability};
+use dammp_server::simulation::{RealityBackend, SimBackend, SimConfig};
 
 #[test]
 fn reality_matches_the_calibration_targets_with_planned_throws() {
@@ -15,9 +15,7 @@ fn reality_matches_the_calibration_targets_with_planned_throws() {
     let collision = CollisionModel::new(&setup, &CollisionConfig::default()).unwrap();
     let sim_config = SimConfig::load(&setup.assets_dir).unwrap();
     let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), sim_config.clone());
-    let check = SimStability { backend: &sim };
-    let planner =
-        Planner::new(&setup, &collision, PipelineConfig::default(), Some(&check)).unwrap();
+    let planner = Planner::new(&setup, &collision, PipelineConfig::default(), Some(&sim)).unwrap();
     let reality = RealityBackend::load(
         SimBackend::new(setup.scene.clone(), setup.robot.clone(), sim_config),
         &setup.assets_dir,

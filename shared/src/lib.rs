@@ -1,10 +1,12 @@
 //! Code both the server and the browser need: the robot model and its kinematics, the
 //! task geometry, the scene configuration, the trajectory parameterizations and the
-//! task's vocabulary (backends, drag, methods, presets, ranges, names).
+//! task's vocabulary (backends, drag, methods, presets, ranges, names) and the HTTP
+//! API's bodies.
 //!
 //! This crate builds for native targets and for `wasm32-unknown-unknown`: it uses no
 //! threads, no filesystem and no clock.
 
+pub mod api;
 pub mod metrics;
 pub mod robot;
 pub mod scene;

@@ -18,6 +18,7 @@ pub struct SceneConfigError {
 
 /// The whole scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SceneConfig {
     pub robot: RobotConfig,
@@ -30,6 +31,7 @@ pub struct SceneConfig {
 
 /// Where the arm is and what the URDF does not say.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// URDF path relative to the assets directory.
@@ -40,11 +42,13 @@ pub struct RobotConfig {
     /// origin is on the floor under the base, so z is the table height.
     pub base_xyz_m: [f64; 3],
     /// Joint acceleration limits, rad/s^2 (the paper's section IV).
+    #[cfg_attr(feature = "openapi", schema(value_type = Vec<f64>))]
     pub acceleration_limits: JointVector,
 }
 
 /// The table the arm stands on: a box from the floor to `height_m`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct TableConfig {
     pub height_m: f64,
@@ -56,6 +60,7 @@ pub struct TableConfig {
 
 /// The thrown ring: a torus.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct RingConfig {
     /// Distance from the ring centre to the centre of its tube, metres.
@@ -70,6 +75,7 @@ pub struct RingConfig {
 
 /// The target peg standing on the floor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct PegConfig {
     pub radius_m: f64,
@@ -78,6 +84,7 @@ pub struct PegConfig {
 
 /// Physical constants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct WorldConfig {
     /// Magnitude of gravity, m/s^2 (acts along -z).
@@ -86,6 +93,7 @@ pub struct WorldConfig {
 
 /// Control-loop constants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ControlConfig {
     /// Control frequency f_ctrl, Hz (the paper: 240).

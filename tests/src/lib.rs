@@ -1,8 +1,17 @@
-//! Support for the end-to-end tests in `tests/`: locating the real `dammp` binary that
-//! `cargo test --workspace` builds alongside the test executables.
+//! Support for the end-to-end tests in `tests/`: the one way a test runs the real
+//! `dammp` binary that `cargo test --workspace` builds alongside the test executables
+//! ([`dammp`] -> [`Dammp`] -> [`Run`]), and the real server ([`server`]).
+//!
+//! Convention: unit tests live next to the code in `#[cfg(test)] mod tests`; tests of
+//! one crate's public API in that crate's `tests/`; anything that runs the binary or
+//! the server lives here and goes through these helpers.
 
-use std::path::PathBuf;
-use std::process::Command;
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
 
 /// Path of the `dammp` binary in the same target directory as the running test
 /// (`target/<profile>/deps/<test>` -> `target/<profile>/dammp`).
@@ -21,16 +30,127 @@ pub fn dammp_bin() -> PathBuf {
     bin
 }
 
-/// Runs `dammp` with `args`; returns the exit code and standard output.
+/// A `dammp` command line to run: `dammp().data(dir).json().args(&[...]).run()`.
+pub fn dammp() -> Dammp {
+    Dammp {
+        args: Vec::new(),
+        stdin: None,
+    }
+}
+
+/// A `dammp` command line being built.
+pub struct Dammp {
+    args: Vec<OsString>,
+    stdin: Option<String>,
+}
+
+impl Dammp {
+    /// `--data DIR`.
+    pub fn data(mut self, dir: &Path) -> Self {
+        self.args.push("--data".into());
+        self.args.push(dir.into());
+        self
+    }
+
+    /// `--json`: one JSON object (or JSON lines) on standard output.
+    pub fn json(mut self) -> Self {
+        self.args.push("--json".into());
+        self
+    }
+
+    /// More arguments, in order.
+    pub fn args(mut self, args: &[&str]) -> Self {
+        self.args.extend(args.iter().map(OsString::from));
+        self
+    }
+
+    /// Text written to standard input (which is then closed).
+    pub fn stdin(mut self, text: &str) -> Self {
+        self.stdin = Some(text.to_string());
+        self
+    }
+
+    /// Runs it to the end.
+    pub fn run(self) -> Run {
+        let mut child = Command::new(dammp_bin())
+            .args(&self.args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("dammp starts");
+        let mut stdin = child.stdin.take().expect("piped stdin");
+        if let Some(text) = &self.stdin {
+            stdin.write_all(text.as_bytes()).expect("stdin accepts");
+        }
+        drop(stdin);
+        let out = child.wait_with_output().expect("dammp ends");
+        Run {
+            args: self.args,
+            code: out.status.code().unwrap_or(-1),
+            stdout: String::from_utf8(out.stdout).expect("utf-8 output"),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        }
+    }
+}
+
+/// A finished `dammp` run.
+pub struct Run {
+    args: Vec<OsString>,
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+impl Run {
+    pub fn ok(&self) -> bool {
+        self.code == 0
+    }
+
+    /// The run, after asserting it exited with 0.
+    pub fn success(self) -> Self {
+        assert_eq!(self.code, 0, "{self}");
+        self
+    }
+
+    /// The last line of standard output as JSON: the result (or the error object) of a
+    /// command run with `--json`.
+    pub fn json(&self) -> Value {
+        let last = self
+            .stdout
+            .lines()
+            .last()
+            .unwrap_or_else(|| panic!("no output from {self}"));
+        serde_json::from_str(last).unwrap_or_else(|e| panic!("{e} in the last line of {self}"))
+    }
+
+    /// Every line of standard output as JSON (streaming commands).
+    pub fn lines(&self) -> Vec<Value> {
+        self.stdout
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: `{l}` of {self}")))
+            .collect()
+    }
+}
+
+impl std::fmt::Display for Run {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "dammp {:?} (exit {}): stdout `{}` stderr `{}`",
+            self.args,
+            self.code,
+            self.stdout.trim_end(),
+            self.stderr.trim_end()
+        )
+    }
+}
+
+/// Runs `dammp` with `args`; returns the exit code and standard output (shorthand for
+/// [`dammp`]`().args(args).run()`).
 pub fn run_dammp(args: &[&str]) -> (i32, String) {
-    let out = Command::new(dammp_bin())
-        .args(args)
-        .output()
-        .expect("dammp starts");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).expect("utf-8 output"),
-    )
+    let run = dammp().args(args).run();
+    (run.code, run.stdout)
 }
 
 pub mod server;

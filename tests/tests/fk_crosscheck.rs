@@ -10,9 +10,8 @@ const URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/robots/a1/a1.
 const TABLE_HEIGHT_M: f64 = 0.75;
 
 fn dammp(args: &[&str]) -> (i32, Value) {
-    let (code, text) = dammp_tests::run_dammp(args);
-    let json = serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("{e}: {text}"));
-    (code, json)
+    let run = dammp_tests::dammp().args(args).run();
+    (run.code, run.json())
 }
 
 #[test]

@@ -14,7 +14,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use dammp_tests::run_dammp;
 use dammp_tests::server::Server;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,10 +23,7 @@ static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 const JOB_TIMEOUT: Duration = Duration::from_secs(600);
 
 fn dammp(data: &Path, args: &[&str]) {
-    let mut full = vec!["--data", data.to_str().unwrap()];
-    full.extend(args);
-    let (code, out) = run_dammp(&full);
-    assert_eq!(code, 0, "dammp {args:?}: {out}");
+    dammp_tests::dammp().data(data).args(args).run().success();
 }
 
 fn copy_dir(from: &Path, to: &Path) {

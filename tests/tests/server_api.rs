@@ -243,6 +243,24 @@ fn openapi_document_is_consistent_and_matches_the_routes() {
                 op["responses"].as_object().is_some_and(|r| !r.is_empty()),
                 "{method} {path}: no responses"
             );
+            // Every JSON answer names a typed schema (an untyped value documents as {}).
+            for (status, answer) in op["responses"].as_object().unwrap() {
+                if let Some(schema) = answer["content"]["application/json"].get("schema") {
+                    let typed = schema.get("$ref").is_some()
+                        || schema.get("type").is_some()
+                        || schema.get("allOf").is_some();
+                    assert!(typed, "{method} {path} {status}: untyped answer {schema}");
+                    if let Some(Value::String(r)) = schema.get("$ref") {
+                        let target = &schemas[r.trim_start_matches("#/components/schemas/")];
+                        assert!(
+                            target.get("properties").is_some()
+                                || target.get("allOf").is_some()
+                                || target.get("type").is_some(),
+                            "{method} {path} {status}: {r} has no shape"
+                        );
+                    }
+                }
+            }
             // The route exists: a request never meets the unknown-route answer.
             let concrete = path
                 .split('/')

@@ -11,15 +11,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use dammp_tests::run_dammp;
 use dammp_tests::server::{database_digest, Answer, Server};
 use serde_json::{json, Value};
 
 fn dammp(data: &Path, args: &[&str]) {
-    let mut full = vec!["--data", data.to_str().unwrap()];
-    full.extend(args);
-    let (code, out) = run_dammp(&full);
-    assert_eq!(code, 0, "dammp {args:?}: {out}");
+    dammp_tests::dammp().data(data).args(args).run().success();
 }
 
 /// A mount that is undone when dropped.

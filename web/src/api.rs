@@ -1,147 +1,17 @@
-//! JSON shapes of the workbench REST API (see the server's OpenAPI document), as the
-//! page reads them. Fields the page does not use are ignored; optional ones default so
-//! that an older or newer server still loads.
+//! The workbench REST API as the page reads it: the response bodies are the shared
+//! crate's [`dammp_shared::api`] types (the same the server serializes and documents),
+//! plus the page's reading of a job's progress and losses, which the server keeps as
+//! open JSON objects.
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
-/// A joint trajectory sampled at the control rate.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
-pub struct Trajectory {
-    pub rate_hz: f64,
-    pub release_step: usize,
-    pub q: Vec<[f64; 6]>,
-    pub qd: Vec<[f64; 6]>,
-}
+pub use dammp_shared::api::{
+    DatasetInfo, DatasetList, DatasetThrow, Job, JobList, JobStatus, Latents, ModelList,
+    ModelSummary, ReportList, RobotDescription, Samples, ThrowPage, ThrowRequest, Trajectory,
+    Trial, TrialPage, TrialSummary,
+};
 
-impl Trajectory {
-    pub fn duration_s(&self) -> f64 {
-        self.q.len().saturating_sub(1) as f64 / self.rate_hz.max(1.0)
-    }
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Release {
-    pub position_m: [f64; 3],
-    pub velocity_m_per_s: [f64; 3],
-    #[serde(default)]
-    pub time_s: f64,
-}
-
-/// A stored trial: summary fields and, from `GET /api/trials/{id}`, the motion.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Trial {
-    pub id: i64,
-    #[serde(default)]
-    pub created_at: String,
-    #[serde(default)]
-    pub method: String,
-    #[serde(default)]
-    pub backend: String,
-    #[serde(default)]
-    pub seed: i64,
-    #[serde(default)]
-    pub model: Option<String>,
-    pub target: [f64; 2],
-    #[serde(default)]
-    pub r: f64,
-    #[serde(default)]
-    pub landing: Option<[f64; 2]>,
-    #[serde(default)]
-    pub error_m: Option<f64>,
-    #[serde(default)]
-    pub success: Option<bool>,
-    #[serde(default)]
-    pub planned: Option<Trajectory>,
-    #[serde(default)]
-    pub executed: Option<Trajectory>,
-    #[serde(default)]
-    pub flight_path: Vec<[f64; 3]>,
-    #[serde(default)]
-    pub release: Option<Release>,
-    #[serde(default)]
-    pub measured_landing: Option<[f64; 2]>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct TrialPage {
-    pub total: usize,
-    pub trials: Vec<Trial>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct DatasetSummary {
-    pub name: String,
-    #[serde(default)]
-    pub target_count: usize,
-    #[serde(default)]
-    pub accepted: usize,
-    #[serde(default)]
-    pub created_at: String,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct DatasetList {
-    pub datasets: Vec<DatasetSummary>,
-}
-
-/// A dataset throw: summary row, or with `trajectory` from the single-throw route.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct DatasetThrow {
-    pub index: i64,
-    pub target: [f64; 2],
-    pub r: f64,
-    #[serde(default)]
-    pub steps: usize,
-    #[serde(default)]
-    pub stable: Option<bool>,
-    #[serde(default)]
-    pub trajectory: Option<Trajectory>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct ThrowPage {
-    pub total: usize,
-    pub offset: usize,
-    pub throws: Vec<DatasetThrow>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct ModelSummary {
-    pub name: String,
-    #[serde(default)]
-    pub dataset: String,
-    #[serde(default)]
-    pub status: String,
-    #[serde(default)]
-    pub flow: Option<serde_json::Value>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct ModelList {
-    pub models: Vec<ModelSummary>,
-}
-
-/// Latent codes of a dataset projected to 2-D (flat arrays of equal length).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Latents {
-    #[serde(default)]
-    pub model: String,
-    #[serde(default)]
-    pub dataset: String,
-    pub count: usize,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub r: Vec<f64>,
-    pub index: Vec<i64>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Samples {
-    pub count: usize,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-}
-
+/// A job's last progress (`Job::progress`) as the page shows it.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct Progress {
     #[serde(default)]
@@ -156,6 +26,7 @@ pub struct Progress {
     pub stage: Option<String>,
 }
 
+/// One point of a job's loss history (`Job::losses`).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct LossPoint {
     pub epoch: f64,
@@ -164,62 +35,21 @@ pub struct LossPoint {
     pub val_loss: Option<f64>,
 }
 
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Job {
-    pub id: i64,
-    pub kind: String,
-    #[serde(default)]
-    pub params: serde_json::Value,
-    pub status: String,
-    #[serde(default)]
-    pub progress: Progress,
-    #[serde(default)]
-    pub losses: Vec<LossPoint>,
-    #[serde(default)]
-    pub error: Option<String>,
-    #[serde(default)]
-    pub created_at: String,
+/// A job's progress, read from its open JSON object (missing parts are zero).
+pub fn progress(job: &Job) -> Progress {
+    serde_json::from_value(job.progress.clone()).unwrap_or_default()
 }
 
-impl Job {
-    /// Whether the job can change any more.
-    pub fn finished(&self) -> bool {
-        matches!(
-            self.status.as_str(),
-            "done" | "failed" | "cancelled" | "interrupted"
-        )
-    }
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct JobList {
-    pub jobs: Vec<Job>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Report {
-    pub name: String,
-    #[serde(default)]
-    pub created_at: String,
-    pub markdown: String,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct ReportList {
-    pub reports: Vec<Report>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Pose {
-    pub translation: [f64; 3],
-    pub rotation_xyzw: [f64; 4],
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct RobotDescription {
-    pub urdf: String,
-    pub tcp_link: String,
-    pub world_from_base: Pose,
+/// A job's loss history (points that do not parse are skipped).
+pub fn losses(job: &Job) -> Vec<LossPoint> {
+    job.losses
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|p| serde_json::from_value(p.clone()).ok())
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// The error body of every 4xx/5xx answer.
@@ -247,32 +77,6 @@ pub fn error_words(status: u16, body: &str) -> String {
     }
 }
 
-/// Body of `POST /api/throws`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ThrowRequest {
-    pub x: f64,
-    pub y: f64,
-    pub method: String,
-    pub backend: String,
-    pub seed: u64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub model: Option<String>,
-}
-
-impl RobotDescription {
-    /// The robot model with the shared crate's URDF parser.
-    pub fn robot(&self) -> Result<dammp_shared::Robot, dammp_shared::RobotError> {
-        let t = self.world_from_base.translation;
-        let r = self.world_from_base.rotation_xyzw;
-        let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-            r[3], r[0], r[1], r[2],
-        ));
-        let pose =
-            nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(t[0], t[1], t[2]), rot);
-        dammp_shared::Robot::from_urdf_str(&self.urdf, &self.tcp_link, pose)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -289,33 +93,21 @@ mod tests {
     }
 
     #[test]
-    fn trial_with_motion_parses_and_duration_follows_rate() {
-        let body = r#"{"id":4,"created_at":"t","method":"dammp","backend":"sim","drag":"on","seed":1,
-          "model":null,"target":[1.8,0],"r":1.8,"landing":[1.79,0.01],"error_m":0.014,"success":true,
-          "planned":{"rate_hz":240.0,"release_step":1,"q":[[0,0,0,0,0,0],[0,0,0,0,0,0.1],[0,0,0,0,0,0.2]],"qd":[[0,0,0,0,0,0],[0,0,0,0,0,1],[0,0,0,0,0,1]]},
-          "flight_path":[[0,0,1],[1,0,0.5]],"release":{"position_m":[0,0,1],"velocity_m_per_s":[3,0,0],"time_s":0.5},
-          "landing_kind":"crossing","measured_landing":null}"#;
-        let t: Trial = serde_json::from_str(body).unwrap();
-        assert_eq!(t.id, 4);
-        let p = t.planned.unwrap();
-        assert!((p.duration_s() - 2.0 / 240.0).abs() < 1e-12);
-        assert_eq!(t.flight_path.len(), 2);
-        assert_eq!(t.success, Some(true));
-    }
-
-    #[test]
-    fn throw_request_serialises_the_contract_keys() {
-        let r = ThrowRequest {
-            x: 1.5,
-            y: 0.2,
-            method: "dammp".into(),
-            backend: "sim".into(),
-            seed: 3,
-            model: None,
-        };
-        let v: serde_json::Value = serde_json::to_value(&r).unwrap();
-        assert_eq!(v["x"], 1.5);
-        assert_eq!(v["backend"], "sim");
-        assert!(v.get("model").is_none());
+    fn job_progress_and_losses_read_from_their_objects() {
+        let job: Job = serde_json::from_str(
+            r#"{"id":3,"kind":"plan","params":{},"status":"running",
+                "progress":{"stage":"plan","done":5,"total":20,"fraction":0.25},
+                "losses":[{"stage":"ae","epoch":1,"train_loss":0.5,"val_loss":0.6},{"epoch":"bad"}],
+                "error":null,"result":null,"created_at":"t","started_at":null,"finished_at":null}"#,
+        )
+        .unwrap();
+        assert_eq!(job.status, JobStatus::Running);
+        let p = progress(&job);
+        assert_eq!((p.done, p.total, p.fraction), (5.0, 20.0, 0.25));
+        assert_eq!(p.stage.as_deref(), Some("plan"));
+        let l = losses(&job);
+        assert_eq!(l.len(), 1, "the malformed point is skipped");
+        assert_eq!(l[0].val_loss, Some(0.6));
+        assert_eq!(progress(&Job::default()), Progress::default());
     }
 }

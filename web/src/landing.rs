@@ -1,7 +1,7 @@
 //! The landing scatter: each trial's landing relative to its target, grouped by method
 //! and backend, with success rates per group.
 
-use crate::api::Trial;
+use crate::api::TrialSummary as Trial;
 
 /// Which trials the scatter shows ("" matches every value).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -38,10 +38,12 @@ impl GroupStats {
     }
 }
 
-/// Landing minus target (m) of a trial with a landing.
+/// Landing minus target (m) of a trial: the measured landing where one was imported,
+/// else the executed one; None when that landing is not a finite point.
 pub fn offset(t: &Trial) -> Option<[f64; 2]> {
-    let l = t.measured_landing.or(t.landing)?;
-    Some([l[0] - t.target[0], l[1] - t.target[1]])
+    let l = t.measured_landing.unwrap_or(t.landing);
+    let o = [l[0] - t.target[0], l[1] - t.target[1]];
+    o.iter().all(|v| v.is_finite()).then_some(o)
 }
 
 /// Groups the accepted trials with a landing by method and backend (sorted by name).
@@ -91,11 +93,12 @@ mod tests {
     use super::*;
 
     fn trial(method: &str, backend: &str, target: [f64; 2], landing: Option<[f64; 2]>) -> Trial {
+        // None: a landing that is not a point (skipped by the scatter).
         Trial {
             method: method.into(),
             backend: backend.into(),
             target,
-            landing,
+            landing: landing.unwrap_or([f64::NAN; 2]),
             ..Default::default()
         }
     }

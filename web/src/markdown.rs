@@ -103,9 +103,38 @@ pub fn to_html(md: &str) -> String {
     html
 }
 
+/// A Unix time as `YYYY-MM-DD HH:MM UTC` (the proleptic Gregorian calendar).
+pub fn utc_time(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let secs = unix_s % 86_400;
+    // Days since 1970-01-01 to a civil date (era of 400 years, March-based year).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02} {:02}:{:02} UTC",
+        secs / 3600,
+        secs % 3600 / 60
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unix_times_read_as_utc_dates() {
+        assert_eq!(utc_time(0), "1970-01-01 00:00 UTC");
+        // 2000-02-29 12:34 UTC (a leap day) and 2026-12-17 10:57 UTC.
+        assert_eq!(utc_time(951_827_640), "2000-02-29 12:34 UTC");
+        assert_eq!(utc_time(1_797_505_020), "2026-12-17 10:57 UTC");
+    }
 
     #[test]
     fn tables_headings_and_paragraphs() {

@@ -5,27 +5,29 @@ use axum::extract::{Path, State};
 use axum::http::header;
 use axum::response::IntoResponse;
 use axum::Json;
+use dammp_shared::api::{DatasetList, DatasetSummary, DatasetThrow, ThrowPage as ThrowPageBody};
 use serde::Deserialize;
-use serde_json::{json, Value};
 use utoipa::IntoParams;
 
 use super::error::ApiQuery;
 use super::npz::{self, Array};
 use super::{ApiError, SharedState};
+use crate::app::throwing::trajectory_body;
 use crate::motion::request_from_vector;
 use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use crate::store::Store;
-use crate::throwing::trajectory_json;
 
 /// List all datasets.
 #[utoipa::path(get, path = "/api/datasets", tag = "datasets",
-    responses((status = 200, description = "`{datasets: [{name, created_at, target_count, stored, settings}]}`", body = Value)))]
-pub async fn list_datasets(State(state): State<SharedState>) -> Result<Json<Value>, ApiError> {
+    responses((status = 200, body = DatasetList)))]
+pub async fn list_datasets(
+    State(state): State<SharedState>,
+) -> Result<Json<DatasetList>, ApiError> {
     let data = state.data_dir.clone();
     state
         .blocking(move || {
-            let list = Store::open(&data)?.datasets()?;
-            Ok(Json(json!({"datasets": list})))
+            let datasets = Store::open(&data)?.datasets()?;
+            Ok(Json(DatasetList { datasets }))
         })
         .await
 }
@@ -33,14 +35,14 @@ pub async fn list_datasets(State(state): State<SharedState>) -> Result<Json<Valu
 /// Summary of one dataset (counts, rejections, lengths, throughput).
 #[utoipa::path(get, path = "/api/datasets/{name}", tag = "datasets",
     params(("name" = String, Path, description = "Dataset name")),
-    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, body = DatasetSummary), (status = 404, body = super::error::ErrorBody)))]
 pub async fn get_dataset(
     State(state): State<SharedState>,
     Path(name): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DatasetSummary>, ApiError> {
     let data = state.data_dir.clone();
     state
-        .blocking(move || Ok(Json(json!(Store::open(&data)?.dataset_summary(&name)?))))
+        .blocking(move || Ok(Json(Store::open(&data)?.dataset_summary(&name)?)))
         .await
 }
 
@@ -81,13 +83,13 @@ pub(super) fn page_bounds(
 /// A page of a dataset's throws, optionally filtered by target distance.
 #[utoipa::path(get, path = "/api/datasets/{name}/throws", tag = "datasets",
     params(("name" = String, Path, description = "Dataset name"), ThrowPage),
-    responses((status = 200, description = "`{total, offset, limit, throws: [{index, target, r, steps, stable}]}`", body = Value),
+    responses((status = 200, body = ThrowPageBody),
               (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
 pub async fn list_throws(
     State(state): State<SharedState>,
     Path(name): Path<String>,
     ApiQuery(q): ApiQuery<ThrowPage>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ThrowPageBody>, ApiError> {
     let (offset, limit) = page_bounds(q.offset, q.limit)?;
     for r in [q.r_min, q.r_max].into_iter().flatten() {
         if !r.is_finite() || !(0.0..=100.0).contains(&r) {
@@ -101,9 +103,12 @@ pub async fn list_throws(
         .blocking(move || {
             let (total, throws) =
                 Store::open(&data)?.throw_page(&name, offset, limit, q.r_min, q.r_max)?;
-            Ok(Json(
-                json!({"total": total, "offset": offset, "limit": limit, "throws": throws}),
-            ))
+            Ok(Json(ThrowPageBody {
+                total,
+                offset,
+                limit,
+                throws,
+            }))
         })
         .await
 }
@@ -124,23 +129,29 @@ fn stored_motion(
 /// One throw: its parameters and the trajectory they evaluate to (with the tail).
 #[utoipa::path(get, path = "/api/datasets/{name}/throws/{index}", tag = "datasets",
     params(("name" = String, Path, description = "Dataset name"), ("index" = usize, Path, description = "Throw index")),
-    responses((status = 200, description = "`{index, target, r, steps, params, throw_state, stats, trajectory}`", body = Value),
+    responses((status = 200, body = DatasetThrow),
               (status = 404, body = super::error::ErrorBody)))]
 pub async fn get_throw(
     State(state): State<SharedState>,
     Path((name, index)): Path<(String, usize)>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DatasetThrow>, ApiError> {
     let data = state.data_dir.clone();
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let (t, request, release) = stored_motion(&data, &thrower.setup, &name, index)?;
-            Ok(Json(json!({
-                "index": t.index, "target": t.target, "r": t.target[0].hypot(t.target[1]),
-                "steps": t.steps, "stable": t.stable, "params": t.params,
-                "throw_state": t.throw_state, "stats": t.stats, "planned_release": release,
-                "trajectory": trajectory_json(&request.trajectory, request.release_step, false),
-            })))
+            let (t, request, release) = stored_motion(&data, thrower.setup(), &name, index)?;
+            Ok(Json(DatasetThrow {
+                index: t.index,
+                target: t.target,
+                r: t.target[0].hypot(t.target[1]),
+                steps: t.steps,
+                stable: t.stable,
+                params: t.params,
+                throw_state: t.throw_state,
+                stats: t.stats,
+                planned_release: release,
+                trajectory: trajectory_body(&request.trajectory, request.release_step, false),
+            }))
         })
         .await
 }
@@ -148,21 +159,23 @@ pub async fn get_throw(
 /// One throw as a `dammp.joint_trajectory.v1` document (for another controller).
 #[utoipa::path(get, path = "/api/datasets/{name}/throws/{index}/export", tag = "datasets",
     params(("name" = String, Path, description = "Dataset name"), ("index" = usize, Path, description = "Throw index")),
-    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = ExportedThrow), (status = 404, body = super::error::ErrorBody)))]
 pub async fn export_throw(
     State(state): State<SharedState>,
     Path((name, index)): Path<(String, usize)>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ExportedThrow>, ApiError> {
     let data = state.data_dir.clone();
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let setup = &thrower.setup;
+            let setup = thrower.setup();
             let (_, request, release) = stored_motion(&data, setup, &name, index)?;
-            let doc = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
-            Ok(Json(
-                serde_json::to_value(&doc).map_err(|e| ApiError::internal(e.to_string()))?,
-            ))
+            Ok(Json(ExportedThrow::new(
+                &setup.robot,
+                &setup.scene,
+                &request,
+                &release,
+            )))
         })
         .await
 }

@@ -14,7 +14,6 @@ use utoipa::ToSchema;
 
 use crate::app::{AppError, ErrorKind};
 use crate::store::{StorageFault, StoreError};
-use crate::throwing::ThrowError;
 
 /// Body of every error answer.
 #[derive(Debug, Serialize, ToSchema)]
@@ -128,33 +127,7 @@ impl From<StoreError> for ApiError {
     }
 }
 
-/// Error kinds of storage faults and damaged models.
-const FAULT_KINDS: [&str; 5] = [
-    "storage_full",
-    "storage_busy",
-    "storage_read_only",
-    "storage_damaged",
-    "model_damaged",
-];
-
-/// Whether `kind` names a storage fault or a damaged model.
-pub fn is_fault_kind(kind: &str) -> bool {
-    FAULT_KINDS.contains(&kind)
-}
-
 impl ApiError {
-    /// An answer for an error of one of the [`FAULT_KINDS`], with its status.
-    pub fn fault(kind: &str, message: String) -> Self {
-        let fault = match kind {
-            "storage_full" => StorageFault::Full,
-            "storage_busy" => StorageFault::Busy,
-            "storage_read_only" => StorageFault::ReadOnly,
-            "storage_damaged" => StorageFault::Damaged,
-            _ => return ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", message),
-        };
-        ApiError::storage(fault, &message)
-    }
-
     /// A storage fault: the server stays up and answers what it still can.
     pub fn storage(fault: StorageFault, detail: &str) -> Self {
         let (status, kind, what) = match fault {
@@ -183,27 +156,6 @@ impl ApiError {
     }
 }
 
-impl From<ThrowError> for ApiError {
-    fn from(e: ThrowError) -> Self {
-        let m = e.to_string();
-        match e {
-            ThrowError::Invalid(_) => ApiError::invalid(m),
-            ThrowError::NotFound(_) => ApiError::not_found(m),
-            ThrowError::Unavailable(_) => {
-                ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", m)
-            }
-            ThrowError::Unsafe(_) => {
-                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unsafe_trajectory", m)
-            }
-            ThrowError::Planning(_) => {
-                ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "planning", m)
-            }
-            ThrowError::Fault { kind, .. } => ApiError::fault(kind, m),
-            ThrowError::Internal(_) => ApiError::internal(m),
-        }
-    }
-}
-
 impl From<AppError> for ApiError {
     fn from(e: AppError) -> Self {
         let m = e.message;
@@ -219,6 +171,9 @@ impl From<AppError> for ApiError {
             ErrorKind::Fault(f) => ApiError::storage(f, &m),
             ErrorKind::ModelDamaged => {
                 ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", m)
+            }
+            ErrorKind::Unavailable => {
+                ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", m)
             }
             ErrorKind::Execution
             | ErrorKind::Learning

@@ -8,8 +8,8 @@ use axum::http::StatusCode;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
+use dammp_shared::api::{Job, JobList};
 use futures_util::stream::{self, Stream, StreamExt};
-use serde_json::{json, Value};
 
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
@@ -28,38 +28,37 @@ impl From<JobError> for ApiError {
 }
 
 /// A job as the API shows it: its error message without the data directory's location.
-fn job_json(j: &JobRecord) -> Value {
-    let mut v = serde_json::to_value(j).unwrap_or_else(|_| json!({}));
-    if let Some(e) = j.error.as_deref() {
-        v["error"] = json!(super::hide_paths(e));
+fn job_body(j: &JobRecord) -> Job {
+    Job {
+        error: j.error.as_deref().map(super::hide_paths),
+        ..j.clone()
     }
-    v
 }
 
 /// Start a job: `{"kind": "plan" | "train-ae" | "collect" | "train-fm" | "pipeline" |
 /// "reproduce" | "evaluate", "params": {...}}`.
 #[utoipa::path(post, path = "/api/jobs", tag = "jobs", request_body = JobSpec,
     security((), ("bearer" = [])),
-    responses((status = 202, description = "The queued job", body = Value),
+    responses((status = 202, description = "The queued job", body = Job),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
               (status = 413, body = super::error::ErrorBody)))]
 pub async fn post_job(
     State(state): State<SharedState>,
     ApiJson(spec): ApiJson<JobSpec>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<Job>), ApiError> {
     let job = state.jobs.submit(spec)?;
-    Ok((StatusCode::ACCEPTED, Json(job_json(&job))))
+    Ok((StatusCode::ACCEPTED, Json(job_body(&job))))
 }
 
 /// All jobs, newest first (at most 500).
 #[utoipa::path(get, path = "/api/jobs", tag = "jobs",
-    responses((status = 200, description = "`{jobs: [Job]}`", body = Value)))]
-pub async fn list_jobs(State(state): State<SharedState>) -> Result<Json<Value>, ApiError> {
+    responses((status = 200, body = JobList)))]
+pub async fn list_jobs(State(state): State<SharedState>) -> Result<Json<JobList>, ApiError> {
     let jobs = state.jobs.clone();
     state
         .blocking(move || {
-            let list: Vec<Value> = jobs.list(500)?.iter().map(job_json).collect();
-            Ok(Json(json!({"jobs": list})))
+            let jobs = jobs.list(500)?.iter().map(job_body).collect();
+            Ok(Json(JobList { jobs }))
         })
         .await
 }
@@ -67,42 +66,42 @@ pub async fn list_jobs(State(state): State<SharedState>) -> Result<Json<Value>, 
 /// One job: kind, params, status, progress, losses, error, result, times.
 #[utoipa::path(get, path = "/api/jobs/{id}", tag = "jobs",
     params(("id" = i64, Path, description = "Job id")),
-    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, body = Job), (status = 404, body = super::error::ErrorBody)))]
 pub async fn get_job(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-) -> Result<Json<Value>, ApiError> {
-    Ok(Json(job_json(&state.jobs.get(id)?)))
+) -> Result<Json<Job>, ApiError> {
+    Ok(Json(job_body(&state.jobs.get(id)?)))
 }
 
 /// Cancel a queued or running job (what it committed is kept; it can be resumed).
 #[utoipa::path(post, path = "/api/jobs/{id}/cancel", tag = "jobs",
     params(("id" = i64, Path, description = "Job id")), security((), ("bearer" = [])),
-    responses((status = 200, body = Value), (status = 401, body = super::error::ErrorBody),
+    responses((status = 200, body = Job), (status = 401, body = super::error::ErrorBody),
               (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
 pub async fn cancel_job(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-) -> Result<Json<Value>, ApiError> {
-    Ok(Json(job_json(&state.jobs.cancel(id)?)))
+) -> Result<Json<Job>, ApiError> {
+    Ok(Json(job_body(&state.jobs.cancel(id)?)))
 }
 
 /// Resume an interrupted, cancelled or failed job from what it had stored.
 #[utoipa::path(post, path = "/api/jobs/{id}/resume", tag = "jobs",
     params(("id" = i64, Path, description = "Job id")), security((), ("bearer" = [])),
-    responses((status = 200, body = Value), (status = 401, body = super::error::ErrorBody),
+    responses((status = 200, body = Job), (status = 401, body = super::error::ErrorBody),
               (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
 pub async fn resume_job(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-) -> Result<Json<Value>, ApiError> {
-    Ok(Json(job_json(&state.jobs.resume(id)?)))
+) -> Result<Json<Job>, ApiError> {
+    Ok(Json(job_body(&state.jobs.resume(id)?)))
 }
 
 fn event(job: &JobRecord) -> Result<Event, Infallible> {
     Ok(Event::default()
         .event("job")
-        .data(job_json(job).to_string()))
+        .data(serde_json::to_string(&job_body(job)).expect("plain data")))
 }
 
 /// Live events of a job (Server-Sent Events): `event: job` with the job as JSON on

@@ -4,6 +4,7 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
+use dammp_shared::api::{Latents, Samples};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -13,8 +14,8 @@ use utoipa::IntoParams;
 
 use super::error::ApiQuery;
 use super::{ApiError, SharedState};
+use crate::app::models::load_autoencoder;
 use crate::app::ErrorKind;
-use crate::cli::throw_support::load_autoencoder;
 use crate::learning::encode_latents;
 use crate::store::Store;
 
@@ -154,16 +155,21 @@ fn projection_of(
 /// Latent codes of a dataset projected to 2-D (PCA), with each throw's target distance.
 #[utoipa::path(get, path = "/api/models/{name}/latents", tag = "models",
     params(("name" = String, Path, description = "Model name"), LatentQuery),
-    responses((status = 200, description = "`{model, dataset, count, x, y, r, index, projection}`", body = Value),
+    responses((status = 200, body = Latents),
               (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
 pub async fn latents(
     State(state): State<SharedState>,
     Path(name): Path<String>,
     ApiQuery(q): ApiQuery<LatentQuery>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<Latents>, ApiError> {
     let data = state.data_dir.clone();
     state
-        .blocking(move || projection_of(&data, &name, q.dataset).map(Json))
+        .blocking(move || {
+            let cached = projection_of(&data, &name, q.dataset)?;
+            serde_json::from_value(cached)
+                .map(Json)
+                .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")))
+        })
         .await
 }
 
@@ -182,14 +188,14 @@ pub struct SampleQuery {
 /// model's latents of its own dataset.
 #[utoipa::path(get, path = "/api/models/{name}/samples", tag = "models",
     params(("name" = String, Path, description = "Model name"), SampleQuery),
-    responses((status = 200, description = "`{count, r, x, y}`", body = Value),
+    responses((status = 200, body = Samples),
               (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
               (status = 503, body = super::error::ErrorBody)))]
 pub async fn samples(
     State(state): State<SharedState>,
     Path(name): Path<String>,
     ApiQuery(q): ApiQuery<SampleQuery>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<Samples>, ApiError> {
     let r = q.r.unwrap_or(1.8);
     let n = q.n.unwrap_or(8);
     dammp_shared::vocab::check_distance(r).map_err(|e| ApiError::invalid(format!("r: {e}")))?;
@@ -204,7 +210,7 @@ pub async fn samples(
             let proj = Projection::from_json(&base["projection"])
                 .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
             let store = Store::open(&data)?;
-            let generator = thrower.policy(&store, &name)?;
+            let generator = thrower.generator(&store, &name)?;
             let policy = &generator.policy;
             let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));
             let params = policy
@@ -214,11 +220,12 @@ pub async fn samples(
             let z = encode_latents(&ae, &p_norm, &params)
                 .map_err(|e| ApiError::internal(e.to_string()))?;
             let xy: Vec<[f64; 2]> = z.iter().map(|z| proj.project(z)).collect();
-            Ok(Json(json!({
-                "count": n, "r": r,
-                "x": xy.iter().map(|p| round5(p[0])).collect::<Vec<_>>(),
-                "y": xy.iter().map(|p| round5(p[1])).collect::<Vec<_>>(),
-            })))
+            Ok(Json(Samples {
+                count: n,
+                r,
+                x: xy.iter().map(|p| round5(p[0])).collect(),
+                y: xy.iter().map(|p| round5(p[1])).collect(),
+            }))
         })
         .await
 }

@@ -36,9 +36,9 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
+use crate::app::ThrowService;
 use crate::jobs::JobManager;
-use crate::throwing::Thrower;
-pub use error::{hide_paths, is_fault_kind, ApiError};
+pub use error::{hide_paths, ApiError};
 pub use throws::parse_throw_request;
 
 /// Largest request body accepted (bytes): a `dammp.joint_trajectory.v1` document of a
@@ -50,7 +50,7 @@ pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(120);
 /// What every handler shares.
 pub struct AppState {
     pub data_dir: PathBuf,
-    pub thrower: Arc<Thrower>,
+    pub thrower: Arc<ThrowService>,
     pub jobs: Arc<JobManager>,
     pub token: Option<String>,
     /// The web bundle directory served at `/`.

@@ -2,35 +2,39 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
+use dammp_shared::api::{FlowSummary, LossCurve, ModelList, ModelSummary};
 use serde::Deserialize;
-use serde_json::{json, Value};
 use utoipa::IntoParams;
 
 use super::error::ApiQuery;
 use super::{ApiError, SharedState};
 use crate::store::{ModelRecord, Store};
 
-fn model_json(store: &Store, m: &ModelRecord, full: bool) -> Result<Value, ApiError> {
-    let flow = store.flow(&m.name)?.map(|f| {
-        let mut v =
-            json!({"trials": f.trials, "status": f.status, "metrics": f.metrics, "seed": f.seed});
-        if full {
-            v["config"] = f.config.clone();
-        }
-        v
+/// A model as the API shows it; `full` adds the model's and the flow's settings.
+fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary, ApiError> {
+    let flow = store.flow(&m.name)?.map(|f| FlowSummary {
+        trials: f.trials,
+        status: f.status,
+        metrics: f.metrics,
+        seed: f.seed,
+        config: full.then_some(f.config),
     });
-    let mut v = json!({"name": m.name, "created_at": m.created_at, "dataset": m.dataset,
-        "seed": m.seed, "status": m.status, "metrics": m.metrics, "flow": flow});
-    if full {
-        v["config"] = m.config.clone();
-    }
-    Ok(v)
+    Ok(ModelSummary {
+        name: m.name.clone(),
+        created_at: m.created_at.clone(),
+        dataset: m.dataset.clone(),
+        seed: m.seed,
+        status: m.status.clone(),
+        metrics: m.metrics.clone(),
+        flow,
+        config: full.then(|| m.config.clone()),
+    })
 }
 
 /// All models, newest first, with their flows.
 #[utoipa::path(get, path = "/api/models", tag = "models",
-    responses((status = 200, description = "`{models: [{name, created_at, dataset, seed, status, metrics, flow}]}`", body = Value)))]
-pub async fn list_models(State(state): State<SharedState>) -> Result<Json<Value>, ApiError> {
+    responses((status = 200, body = ModelList)))]
+pub async fn list_models(State(state): State<SharedState>) -> Result<Json<ModelList>, ApiError> {
     let data = state.data_dir.clone();
     state
         .blocking(move || {
@@ -38,10 +42,10 @@ pub async fn list_models(State(state): State<SharedState>) -> Result<Json<Value>
             let mut out = Vec::new();
             for name in store.model_names()? {
                 if let Some(m) = store.model(&name)? {
-                    out.push(model_json(&store, &m, false)?);
+                    out.push(model_body(&store, &m, false)?);
                 }
             }
-            Ok(Json(json!({"models": out})))
+            Ok(Json(ModelList { models: out }))
         })
         .await
 }
@@ -49,11 +53,11 @@ pub async fn list_models(State(state): State<SharedState>) -> Result<Json<Value>
 /// One model with its configuration, metrics and flow.
 #[utoipa::path(get, path = "/api/models/{name}", tag = "models",
     params(("name" = String, Path, description = "Model name")),
-    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, body = ModelSummary), (status = 404, body = super::error::ErrorBody)))]
 pub async fn get_model(
     State(state): State<SharedState>,
     Path(name): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ModelSummary>, ApiError> {
     let data = state.data_dir.clone();
     state
         .blocking(move || {
@@ -61,7 +65,7 @@ pub async fn get_model(
             let m = store
                 .model(&name)?
                 .ok_or_else(|| ApiError::not_found(format!("no model named `{name}`")))?;
-            Ok(Json(model_json(&store, &m, true)?))
+            Ok(Json(model_body(&store, &m, true)?))
         })
         .await
 }
@@ -76,13 +80,13 @@ pub struct LossQuery {
 /// A loss curve, one row per recorded epoch.
 #[utoipa::path(get, path = "/api/models/{name}/loss", tag = "models",
     params(("name" = String, Path, description = "Model name"), LossQuery),
-    responses((status = 200, description = "`{stage, epochs: [{epoch, train_loss, val_loss, seconds}]}`", body = Value),
+    responses((status = 200, body = LossCurve),
               (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
 pub async fn loss_curve(
     State(state): State<SharedState>,
     Path(name): Path<String>,
     ApiQuery(q): ApiQuery<LossQuery>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<LossCurve>, ApiError> {
     let (stage, stored) = match q.stage.as_deref().unwrap_or("ae") {
         "ae" => ("ae", "autoencoder"),
         "fm" => ("fm", "flow"),
@@ -100,7 +104,10 @@ pub async fn loss_curve(
                 return Err(ApiError::not_found(format!("no model named `{name}`")));
             }
             let epochs = store.loss_curve(&name, stored)?;
-            Ok(Json(json!({"stage": stage, "epochs": epochs})))
+            Ok(Json(LossCurve {
+                stage: stage.into(),
+                epochs,
+            }))
         })
         .await
 }

@@ -3,14 +3,14 @@
 
 use axum::extract::State;
 use axum::Json;
-use serde_json::{json, Value};
+use dammp_shared::api::{ReportEntry, ReportList};
 
 use super::{ApiError, SharedState};
 
 /// Reports found in the data directory, newest first, with their markdown.
 #[utoipa::path(get, path = "/api/reports", tag = "reports",
-    responses((status = 200, description = "`{reports: [{name, created_at, markdown}]}`", body = Value)))]
-pub async fn list_reports(State(state): State<SharedState>) -> Result<Json<Value>, ApiError> {
+    responses((status = 200, body = ReportList)))]
+pub async fn list_reports(State(state): State<SharedState>) -> Result<Json<ReportList>, ApiError> {
     let dir = state.data_dir.join("reports");
     state
         .blocking(move || {
@@ -26,17 +26,15 @@ pub async fn list_reports(State(state): State<SharedState>) -> Result<Json<Value
                         .ok()
                         .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
                         .map_or(0, |d| d.as_secs());
-                    out.push((
-                        modified,
-                        json!({"name": e.file_name().to_string_lossy(),
-                        "modified_unix_s": modified, "markdown": text}),
-                    ));
+                    out.push(ReportEntry {
+                        name: e.file_name().to_string_lossy().into_owned(),
+                        modified_unix_s: modified,
+                        markdown: text,
+                    });
                 }
             }
-            out.sort_by_key(|e| std::cmp::Reverse(e.0));
-            Ok(Json(
-                json!({"reports": out.into_iter().map(|(_, v)| v).collect::<Vec<_>>()}),
-            ))
+            out.sort_by_key(|e| std::cmp::Reverse(e.modified_unix_s));
+            Ok(Json(ReportList { reports: out }))
         })
         .await
 }

@@ -5,38 +5,18 @@
 use axum::extract::State;
 use axum::http::StatusCode;
 use axum::Json;
+use dammp_shared::api::{ExecutionResult, ThrowRequest, Trial};
 use serde::Deserialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
+use crate::app::ThrowSpec;
 use crate::simulation::{Drag, ExportedThrow};
-use crate::throwing::{Backend, Method, ThrowSpec};
+use dammp_shared::vocab::Backend;
 
-/// A throw request: the target as `r` (+ `angle_deg`) or as `x`, `y`.
-#[derive(Debug, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ThrowBody {
-    /// Target distance from the base axis (m), with `angle_deg`.
-    pub r: Option<f64>,
-    /// Target angle about the base axis (degrees, default 0).
-    pub angle_deg: Option<f64>,
-    /// Target world x (m), with `y`.
-    pub x: Option<f64>,
-    /// Target world y (m), with `x`.
-    pub y: Option<f64>,
-    pub method: Method,
-    pub backend: Backend,
-    /// Air drag, default on (an evaluation throw). `reality` always has its air.
-    pub drag: Option<String>,
-    #[serde(default)]
-    pub seed: u64,
-    /// Model with a trained flow (DA-MMP; default the newest one).
-    pub model: Option<String>,
-}
-
-fn target_of(b: &ThrowBody) -> Result<[f64; 2], ApiError> {
+fn target_of(b: &ThrowRequest) -> Result<[f64; 2], ApiError> {
     match (b.r, b.angle_deg, b.x, b.y) {
         (Some(r), angle, None, None) => {
             let a = angle.unwrap_or(0.0);
@@ -71,9 +51,9 @@ fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
 }
 
 /// Checks a throw request and turns it into the throw to make.
-pub fn throw_spec(body: ThrowBody) -> Result<ThrowSpec, ApiError> {
+pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
     let target = target_of(&body)?;
-    crate::throwing::check_target(target)?;
+    crate::app::check_target(target)?;
     if let Some(m) = &body.model {
         if !crate::store::is_valid_name(m) {
             return Err(ApiError::invalid(format!(
@@ -94,22 +74,22 @@ pub fn throw_spec(body: ThrowBody) -> Result<ThrowSpec, ApiError> {
 /// The body of `POST /api/throws` as the server reads it: the JSON shape, then every
 /// check [`throw_spec`] makes. An error is the message the API would answer.
 pub fn parse_throw_request(bytes: &[u8]) -> Result<ThrowSpec, String> {
-    let body: ThrowBody = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
+    let body: ThrowRequest = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
     throw_spec(body).map_err(|e| e.message)
 }
 
 /// Throw at a target and answer the stored trial (as `GET /api/trials/{id}`).
-#[utoipa::path(post, path = "/api/throws", tag = "throws", request_body = ThrowBody,
+#[utoipa::path(post, path = "/api/throws", tag = "throws", request_body = ThrowRequest,
     security((), ("bearer" = [])),
-    responses((status = 201, description = "The trial", body = Value),
+    responses((status = 201, description = "The trial", body = Trial),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
               (status = 404, body = super::error::ErrorBody), (status = 413, body = super::error::ErrorBody),
               (status = 422, description = "unsafe_trajectory or planning", body = super::error::ErrorBody),
               (status = 503, description = "no trained model yet", body = super::error::ErrorBody)))]
 pub async fn post_throw(
     State(state): State<SharedState>,
-    ApiJson(body): ApiJson<ThrowBody>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+    ApiJson(body): ApiJson<ThrowRequest>,
+) -> Result<(StatusCode, Json<Trial>), ApiError> {
     let spec = throw_spec(body)?;
     let thrower = state.thrower.clone();
     let data = state.data_dir.clone();
@@ -119,7 +99,7 @@ pub async fn post_throw(
             let (t, d) = crate::store::Store::open(&data)?
                 .throw_trial(outcome.id)?
                 .ok_or_else(|| ApiError::internal("stored trial vanished"))?;
-            Ok(super::trials::trial_json(&t, d))
+            super::trials::trial_body(&t, d)
         })
         .await?;
     Ok((StatusCode::CREATED, Json(trial)))
@@ -142,40 +122,47 @@ pub struct ExecuteBody {
 /// (format, robot, limits, collisions); answers the landing. Nothing is stored.
 #[utoipa::path(post, path = "/api/execute", tag = "throws", request_body = ExecuteBody,
     security((), ("bearer" = [])),
-    responses((status = 200, description = "`{landing, target, error_m, success, backend, seed, drag, landing_kind, release}`", body = Value),
+    responses((status = 200, body = ExecutionResult),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
               (status = 413, body = super::error::ErrorBody),
               (status = 422, description = "unsafe_trajectory", body = super::error::ErrorBody)))]
 pub async fn post_execute(
     State(state): State<SharedState>,
     ApiJson(body): ApiJson<ExecuteBody>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ExecutionResult>, ApiError> {
     let drag = drag_of(body.drag.as_deref())?;
     let thrower = state.thrower.clone();
     state
         .cpu(move || {
-            let setup = &thrower.setup;
+            let setup = thrower.setup();
             let text = body.trajectory.to_string();
-            let doc = ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(|e| {
-                match e {
-                    crate::simulation::ExportError::Limit(_)
-                    | crate::simulation::ExportError::NotAtRest { .. }
-                    | crate::simulation::ExportError::NotFinite { .. } => ApiError::new(
-                        StatusCode::UNPROCESSABLE_ENTITY,
-                        "unsafe_trajectory",
-                        e.to_string(),
-                    ),
-                    _ => ApiError::invalid(e.to_string()),
-                }
-            })?;
+            let doc =
+                ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(
+                    |e| match e {
+                        crate::simulation::ExportError::Limit(_)
+                        | crate::simulation::ExportError::NotAtRest { .. }
+                        | crate::simulation::ExportError::NotFinite { .. } => ApiError::new(
+                            StatusCode::UNPROCESSABLE_ENTITY,
+                            "unsafe_trajectory",
+                            e.to_string(),
+                        ),
+                        _ => ApiError::invalid(e.to_string()),
+                    },
+                )?;
             let request = doc.to_request();
             let e = thrower.execute_checked(&request, body.backend, drag, body.seed)?;
-            Ok(Json(json!({
-                "landing": e.landing.xy, "target": e.target, "error_m": e.error_m, "success": e.success,
-                "backend": e.backend, "seed": e.seed, "drag": if drag.is_on() { "on" } else { "off" },
-                "landing_kind": e.landing.kind, "release": e.release,
-                "max_tracking_error_rad": e.max_tracking_error_rad,
-            })))
+            Ok(Json(ExecutionResult {
+                landing: e.landing.xy,
+                target: e.target,
+                error_m: e.error_m,
+                success: e.success,
+                backend: e.backend,
+                seed: e.seed,
+                drag: drag.name().into(),
+                landing_kind: e.landing.kind.name().into(),
+                release: e.release,
+                max_tracking_error_rad: e.max_tracking_error_rad,
+            }))
         })
         .await
 }

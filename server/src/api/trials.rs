@@ -3,6 +3,7 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
+use dammp_shared::api::{MeasuredTrial, Trial, TrialDetail, TrialPage};
 use serde::Deserialize;
 use serde_json::{json, Value};
 use utoipa::{IntoParams, ToSchema};
@@ -13,21 +14,14 @@ use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use crate::store::{Store, ThrowTrialFilter, ThrowTrialRecord};
 use dammp_shared::vocab::{Backend, Method, Vocabulary};
 
-pub(super) fn summary_json(t: &ThrowTrialRecord) -> Value {
-    let mut v = serde_json::to_value(t).unwrap_or_else(|_| json!({}));
-    v["r"] = json!(t.target[0].hypot(t.target[1]));
-    v
-}
-
-/// The full trial: summary plus detail.
-pub(super) fn trial_json(t: &ThrowTrialRecord, detail: Value) -> Value {
-    let mut v = summary_json(t);
-    if let (Some(obj), Value::Object(d)) = (v.as_object_mut(), detail) {
-        for (k, val) in d {
-            obj.insert(k, val);
-        }
-    }
-    v
+/// The full trial: summary plus the stored detail.
+pub(super) fn trial_body(t: &ThrowTrialRecord, detail: Value) -> Result<Trial, ApiError> {
+    let detail: TrialDetail = serde_json::from_value(detail)
+        .map_err(|e| ApiError::internal(format!("stored trial detail: {e}")))?;
+    Ok(Trial {
+        summary: t.clone(),
+        detail,
+    })
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
@@ -44,12 +38,12 @@ pub struct TrialQuery {
 
 /// Throws, newest first, filtered by method and backend.
 #[utoipa::path(get, path = "/api/trials", tag = "trials", params(TrialQuery),
-    responses((status = 200, description = "`{total, offset, limit, trials: [TrialSummary]}`", body = Value),
+    responses((status = 200, body = TrialPage),
               (status = 400, body = super::error::ErrorBody)))]
 pub async fn list_trials(
     State(state): State<SharedState>,
     ApiQuery(mut q): ApiQuery<TrialQuery>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<TrialPage>, ApiError> {
     let (offset, limit) = super::datasets::page_bounds(q.offset, q.limit)?;
     // An empty filter (the page's "all" choice sends `method=`) filters nothing.
     q.method = q.method.filter(|m| !m.is_empty());
@@ -79,11 +73,13 @@ pub async fn list_trials(
                 method: q.method,
                 backend: q.backend,
             };
-            let (total, list) = Store::open(&data)?.throw_trials(&filter, offset, limit)?;
-            let trials: Vec<Value> = list.iter().map(summary_json).collect();
-            Ok(Json(
-                json!({"total": total, "offset": offset, "limit": limit, "trials": trials}),
-            ))
+            let (total, trials) = Store::open(&data)?.throw_trials(&filter, offset, limit)?;
+            Ok(Json(TrialPage {
+                total,
+                offset,
+                limit,
+                trials,
+            }))
         })
         .await
 }
@@ -97,16 +93,16 @@ fn load(data: &std::path::Path, id: i64) -> Result<(ThrowTrialRecord, Value), Ap
 /// One trial with planned and executed trajectories, ring flight, release and landing.
 #[utoipa::path(get, path = "/api/trials/{id}", tag = "trials",
     params(("id" = i64, Path, description = "Trial id")),
-    responses((status = 200, body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, body = Trial), (status = 404, body = super::error::ErrorBody)))]
 pub async fn get_trial(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<Trial>, ApiError> {
     let data = state.data_dir.clone();
     state
         .blocking(move || {
             let (t, d) = load(&data, id)?;
-            Ok(Json(trial_json(&t, d)))
+            Ok(Json(trial_body(&t, d)?))
         })
         .await
 }
@@ -114,11 +110,11 @@ pub async fn get_trial(
 /// The trial's executed motion as a `dammp.joint_trajectory.v1` document.
 #[utoipa::path(get, path = "/api/trials/{id}/export", tag = "trials",
     params(("id" = i64, Path, description = "Trial id")),
-    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = Value), (status = 404, body = super::error::ErrorBody)))]
+    responses((status = 200, description = "`dammp.joint_trajectory.v1`", body = ExportedThrow), (status = 404, body = super::error::ErrorBody)))]
 pub async fn export_trial(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ExportedThrow>, ApiError> {
     let data = state.data_dir.clone();
     let thrower = state.thrower.clone();
     state
@@ -139,9 +135,13 @@ pub async fn export_trial(
                 release_step,
                 target: t.target,
             };
-            let setup = &thrower.setup;
-            let doc = ExportedThrow::new(&setup.robot, &setup.scene, &request, &planned);
-            Ok(Json(serde_json::to_value(&doc).map_err(|e| ApiError::internal(e.to_string()))?))
+            let setup = thrower.setup();
+            Ok(Json(ExportedThrow::new(
+                &setup.robot,
+                &setup.scene,
+                &request,
+                &planned,
+            )))
         })
         .await
 }
@@ -161,20 +161,20 @@ pub struct LandingBody {
 #[utoipa::path(post, path = "/api/trials/{id}/landing", tag = "trials",
     params(("id" = i64, Path, description = "Trial id")), request_body = LandingBody,
     security((), ("bearer" = [])),
-    responses((status = 200, body = Value), (status = 400, body = super::error::ErrorBody),
+    responses((status = 200, body = MeasuredTrial), (status = 400, body = super::error::ErrorBody),
               (status = 401, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
 pub async fn import_landing(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
     ApiJson(body): ApiJson<LandingBody>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<MeasuredTrial>, ApiError> {
     if !(body.x.is_finite() && body.y.is_finite()) || body.x.abs() > 20.0 || body.y.abs() > 20.0 {
         return Err(ApiError::invalid(
             "landing coordinates must be finite and within 20 m of the base",
         ));
     }
     let data = state.data_dir.clone();
-    let radius = state.thrower.setup.scene.success_radius_m();
+    let radius = state.thrower.setup().scene.success_radius_m();
     state
         .blocking(move || {
             let store = Store::open(&data)?;
@@ -182,15 +182,13 @@ pub async fn import_landing(
                 return Err(ApiError::not_found(format!("no trial with id {id}")));
             }
             let (t, _) = load(&data, id)?;
-            let mut v = summary_json(&t);
             let err = (body.x - t.target[0]).hypot(body.y - t.target[1]);
-            v["measured_error_m"] = json!(err);
-            v["measured_success"] = json!(dammp_shared::task::is_success(
-                [body.x, body.y],
-                t.target,
-                radius
-            ));
-            Ok(Json(v))
+            let success = dammp_shared::task::is_success([body.x, body.y], t.target, radius);
+            Ok(Json(MeasuredTrial {
+                summary: t,
+                measured_error_m: err,
+                measured_success: success,
+            }))
         })
         .await
 }

@@ -1,6 +1,6 @@
 //! The one error type of the layers above the domain: a kind every caller matches
 //! exhaustively (the command line's exit codes and JSON errors, the HTTP API's status
-//! codes, the throw service's outcomes) and a message.
+//! codes) and a message.
 
 use crate::store::{fault_kind, StorageFault, StoreError};
 
@@ -35,6 +35,8 @@ pub enum ErrorKind {
     Fault(StorageFault),
     /// A model's files are missing or damaged.
     ModelDamaged,
+    /// What the request needs does not exist yet (no model with a trained flow).
+    Unavailable,
     /// The job runner failed.
     Jobs,
     /// A benchmark could not run.
@@ -59,6 +61,7 @@ impl ErrorKind {
             ErrorKind::Storage => "storage",
             ErrorKind::Fault(f) => fault_kind(f),
             ErrorKind::ModelDamaged => "model_damaged",
+            ErrorKind::Unavailable => "unavailable",
             ErrorKind::Jobs => "jobs",
             ErrorKind::Bench => "bench",
         }

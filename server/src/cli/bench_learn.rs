@@ -12,8 +12,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
-use super::learn::learn_err;
 use super::output::{parse_list, AppError, Report};
+use crate::app::models::learn_err;
 use crate::learning::flow::standard_normal;
 use crate::learning::fused::pool;
 use crate::learning::training::{optimizer_step, Objective};

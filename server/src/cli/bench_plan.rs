@@ -10,9 +10,8 @@ use serde_json::json;
 
 use super::output::{AppError, Report};
 use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::planning::{PipelineConfig, PlannedThrow, Planner, StageSeconds, TargetRange};
-use crate::simulation::SimStability;
+use crate::app::PlannerParts;
+use crate::planning::{PipelineConfig, PlannedThrow, StageSeconds, TargetRange};
 
 #[derive(Debug, Args)]
 pub struct BenchPlanArgs {
@@ -30,23 +29,16 @@ pub struct BenchPlanArgs {
     pub no_stability_filter: bool,
 }
 
-fn config_error(e: impl std::fmt::Display) -> AppError {
-    AppError::new(ErrorKind::Config, e.to_string())
-}
-
 pub fn run(args: BenchPlanArgs) -> Result<Report, AppError> {
     if args.n == 0 || args.n > 100_000 {
         return Err(AppError::invalid("--n must be in 1..=100000"));
     }
     let range = TargetRange::new(args.r_min, args.r_max, 0.0)
         .map_err(|e| AppError::invalid(e.to_string()))?;
-    let setup = Setup::load_default()?;
-    let (collision, sim) = super::throw::planner_parts(&setup)?;
-    let stability = SimStability { backend: &sim };
+    let parts = PlannerParts::load()?;
     let mut config = PipelineConfig::default();
     config.stability.enabled = !args.no_stability_filter;
-    let planner =
-        Planner::new(&setup, &collision, config, Some(&stability)).map_err(config_error)?;
+    let planner = parts.planner(config)?;
     let threads = rayon::current_num_threads();
     let start = Instant::now();
     let planned: Vec<PlannedThrow> = (0..args.n as u64)

@@ -9,11 +9,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use super::output::{parse_seeds, AppError, Report};
-use super::throw::{default_planner, planner_parts};
 use crate::app::ErrorKind;
-use crate::config::Setup;
+use crate::app::PlannerParts;
 use crate::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
-use crate::simulation::{RealityBackend, SimStability};
+use crate::simulation::RealityBackend;
 
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {
@@ -58,10 +57,9 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     } else {
         parse_seeds(&args.seeds)?
     };
-    let setup = Setup::load_default()?;
-    let (collision, sim) = planner_parts(&setup)?;
-    let stability = SimStability { backend: &sim };
-    let planner = default_planner(&setup, &collision, &stability)?;
+    let parts = PlannerParts::load()?;
+    let (setup, sim) = (&parts.setup, &parts.sim);
+    let planner = parts.default_planner()?;
     let path = args
         .config
         .clone()
@@ -84,20 +82,15 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
         repeats: args.repeats,
         seed: args.seed,
     };
-    let spreads = cal::spreads(&setup, &planner, &reality, config, &mut || bar.inc(1))
+    let spreads = cal::spreads(setup, &planner, &reality, config, &mut || bar.inc(1))
         .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
     let baselines = if seeds.is_empty() {
         None
     } else {
         Some(
-            cal::baselines(
-                &setup,
-                &planner,
-                &reality,
-                &seeds,
-                args.targets,
-                &mut || bar.inc(1),
-            )
+            cal::baselines(setup, &planner, &reality, &seeds, args.targets, &mut || {
+                bar.inc(1)
+            })
             .map_err(|e| AppError::new(ErrorKind::Execution, e))?,
         )
     };

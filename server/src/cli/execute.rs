@@ -9,12 +9,12 @@ use dammp_shared::vocab::Backend;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::ErrorKind;
+use crate::app::{build_backend, ErrorKind};
 use crate::config::Setup;
 use crate::simulation::test_throws::{build_throws, BuiltThrow};
 use crate::simulation::{
-    fly_ring_only, Drag, ExecutionBackend, ExportedThrow, KinematicBackend, RealityBackend,
-    RingState, SimBackend, SimConfig, ThrowRequest,
+    fly_ring_only, Drag, ExecutionBackend, ExportedThrow, RingState, SimBackend, SimConfig,
+    ThrowRequest,
 };
 
 #[derive(Debug, Subcommand)]
@@ -41,26 +41,6 @@ pub enum BenchCommand {
     },
 }
 
-/// Builds the backend of a name.
-pub fn backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend>, AppError> {
-    let config = || {
-        SimConfig::load(&setup.assets_dir)
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))
-    };
-    let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
-    Ok(match which {
-        Backend::Kinematic => {
-            let d = config()?.air.drag_d;
-            Box::new(KinematicBackend::new(scene, robot, d))
-        }
-        Backend::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
-        Backend::Reality => Box::new(
-            RealityBackend::load(SimBackend::new(scene, robot, config()?), &setup.assets_dir)
-                .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?,
-        ),
-    })
-}
-
 /// Reads and validates a `dammp.joint_trajectory.v1` file.
 pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, AppError> {
     let text = std::fs::read_to_string(path)
@@ -78,7 +58,7 @@ pub fn execute(
 ) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     let throw = read_throw(&setup, trajectory)?;
-    let backend = backend(&setup, which)?;
+    let backend = build_backend(&setup, which)?;
     let e = backend
         .execute(&throw.to_request(), seed, drag)
         .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;

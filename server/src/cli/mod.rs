@@ -6,6 +6,7 @@ mod bench_plan;
 mod bench_serve;
 mod bench_soak;
 mod calibrate;
+mod collect;
 mod datasets;
 pub(crate) mod eval_ae;
 pub(crate) mod evaluate;
@@ -21,31 +22,15 @@ mod serve;
 mod steer;
 pub(crate) mod throw;
 
-/// What the HTTP layer reuses of the commands' building blocks.
-pub(crate) mod throw_support {
-    pub(crate) use super::execute::backend;
-    pub(crate) use super::learn::load_autoencoder;
-    pub(crate) use super::throw::{load_generator, planner_parts, sample_safe_throw};
-}
-
 use std::io::Write;
 use std::path::PathBuf;
 
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use dammp_shared::vocab::{Backend, Drag, Vocabulary};
+use dammp_shared::vocab::{Backend, Drag};
 
 pub use output::{AppError, Report};
 
-/// The command-line parser of a vocabulary type ([`dammp_shared::vocab`]): its names
-/// as the possible values (listed by `--help`), parsed into the type.
-pub(crate) fn vocab<T>() -> impl TypedValueParser<Value = T>
-where
-    T: Vocabulary + Send + Sync,
-{
-    PossibleValuesParser::new(T::names())
-        .map(|name| T::from_name(&name).expect("a possible value is a name"))
-}
+pub(crate) use crate::app::request::vocab;
 
 /// DA-MMP ring-tossing workbench.
 #[derive(Debug, Parser)]
@@ -79,7 +64,7 @@ pub enum Command {
     /// List the trials of a trial set (executed throws with their measured landings).
     Trials { name: String },
     /// Plan a dataset of throws (resumes an interrupted one).
-    Plan(plan::PlanArgs),
+    Plan(crate::app::dataset::PlanRequest),
     /// List the datasets of planned throws.
     Datasets,
     /// Inspect one dataset.
@@ -126,17 +111,17 @@ pub enum Command {
         command: execute::BenchCommand,
     },
     /// Train the manifold autoencoder on a dataset of planned throws (resumes).
-    TrainAe(learn::TrainAeArgs),
+    TrainAe(crate::app::training::TrainAeRequest),
     /// Plan throws, execute them on a backend and store the trials for the flow.
-    Collect(throw::CollectArgs),
+    Collect(crate::app::collection::CollectRequest),
     /// Train the latent conditional flow of a model on a trial set (resumes).
-    TrainFm(learn::TrainFmArgs),
+    TrainFm(crate::app::training::TrainFmRequest),
     /// Throw at a target with DA-MMP or the motion-planning baseline.
     Throw(throw::ThrowArgs),
     /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
-    EvalAe(eval_ae::EvalAeArgs),
+    EvalAe(crate::app::reconstruction::EvalAeRequest),
     /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
-    Evaluate(evaluate::EvaluateArgs),
+    Evaluate(crate::app::evaluation::EvaluateRequest),
     /// The `reality` stand-in's calibration figures from motion-planning throws: bias,
     /// spread across plans, spread of one plan repeated, and Table I's baselines.
     CalibrateReality(calibrate::CalibrateArgs),
@@ -174,7 +159,7 @@ pub fn run(cli: Cli) -> i32 {
         } => execute::test_throw(r, index, seed, out.as_ref()),
         Command::Bench { command } => execute::bench(command, cli.json),
         Command::TrainAe(args) => learn::train_ae(&cli.data, cli.json, args),
-        Command::Collect(args) => throw::collect(&cli.data, cli.json, args),
+        Command::Collect(args) => collect::run(&cli.data, cli.json, args),
         Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
         Command::Throw(args) => throw::throw(&cli.data, args),
         Command::EvalAe(args) => eval_ae::run(&cli.data, args),

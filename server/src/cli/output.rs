@@ -11,12 +11,7 @@ pub struct Report {
     pub text: String,
 }
 
-/// Writes one line to standard output. A reader that went away (`dammp ... | head`)
-/// is not an error of the command: the line is dropped.
-pub fn print_line(line: impl std::fmt::Display) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stdout().lock(), "{line}");
-}
+pub use crate::app::write_line as print_line;
 
 /// Prints a result or an error and returns the exit code.
 pub fn emit(result: Result<Report, AppError>, as_json: bool) -> i32 {
@@ -58,6 +53,7 @@ pub fn exit_code(kind: ErrorKind) -> i32 {
         | ErrorKind::Storage
         | ErrorKind::Fault(_)
         | ErrorKind::ModelDamaged
+        | ErrorKind::Unavailable
         | ErrorKind::Jobs
         | ErrorKind::Bench => 1,
     }

@@ -1,167 +1,30 @@
-//! `dammp plan`: generates (or resumes) a dataset of planned throws on all cores.
-//!
-//! Throw `i` of a dataset depends only on the seed and `i` (its own random stream), so
-//! the dataset is identical whatever the thread count, and a run that was killed
-//! resumes by planning exactly the indices that are missing. Finished throws are
-//! committed in batches.
+//! `dammp plan`: the dataset planning of [`crate::app::dataset`] with its report.
 
-use std::collections::BTreeMap;
 use std::path::Path;
-use std::time::Instant;
 
-use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::planning::{PipelineConfig, PlannedThrow, Planner, TargetRange};
-use crate::simulation::SimStability;
-use crate::store::{Store, StoredThrow};
+use crate::app::dataset::{plan, PlanRequest};
+use crate::app::Progress;
 
-#[derive(Debug, Args)]
-pub struct PlanArgs {
-    /// Name of the dataset (created, or resumed if it exists with the same settings).
-    #[arg(long)]
-    pub dataset: String,
-    /// Number of throws the dataset must hold.
-    #[arg(long)]
-    pub n: usize,
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Smallest target distance, metres.
-    #[arg(long, default_value_t = dammp_shared::vocab::PLAN_RANGE_M.0)]
-    pub r_min: f64,
-    /// Largest target distance, metres.
-    #[arg(long, default_value_t = dammp_shared::vocab::PLAN_RANGE_M.1)]
-    pub r_max: f64,
-    /// Target angle about the base axis, degrees (the paper uses 0).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub angle: f64,
-    /// Skip the stability filter (two perturbed simulated executions per throw).
-    #[arg(long)]
-    pub no_stability_filter: bool,
-    /// Throws per committed batch.
-    #[arg(long, default_value_t = 32)]
-    pub batch: usize,
-}
-
-impl PlanArgs {
-    fn validate(&self) -> Result<TargetRange, AppError> {
-        super::learn::check_name("dataset", &self.dataset)?;
-        if self.n == 0 || self.n > 10_000_000 {
-            return Err(AppError::invalid("--n must be between 1 and 10000000"));
-        }
-        if self.batch == 0 {
-            return Err(AppError::invalid("--batch must be positive"));
-        }
-        TargetRange::new(self.r_min, self.r_max, self.angle.to_radians())
-            .map_err(|e| AppError::invalid(e.to_string()))
-    }
-}
-
-fn stored(index: usize, t: PlannedThrow) -> StoredThrow {
-    StoredThrow {
-        index,
-        target: t.state.target_xy,
-        steps: t.params.step_count(),
-        params: t.params.to_vec(),
-        throw_state: serde_json::to_value(&t.state).expect("throw state serializes"),
-        stats: serde_json::to_value(&t.stats).expect("stats serialize"),
-        stable: t.stable,
-    }
-}
-
-pub fn run(data: &Path, as_json: bool, args: PlanArgs) -> Result<Report, AppError> {
-    let range = args.validate()?;
-    let setup = Setup::load_default()?;
-    let mut config = PipelineConfig::default();
-    config.stability.enabled = !args.no_stability_filter;
-    let (collision, sim) = super::throw::planner_parts(&setup)?;
-    let stability = SimStability { backend: &sim };
-    let planner = Planner::new(&setup, &collision, config.clone(), Some(&stability))
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
-    let settings = json!({
-        "seed": args.seed,
-        "r_min": args.r_min,
-        "r_max": args.r_max,
-        "angle_deg": args.angle,
-        "pipeline": config,
-    });
-    let mut store = Store::open(data)?;
-    store.create_or_resume_dataset(&args.dataset, &settings, args.n)?;
-    let done = store.stored_indices(&args.dataset)?;
-    let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
-
-    let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
-    if as_json {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} throws  {per_sec}  eta {eta}  {msg}")
-            .expect("valid template"),
-    );
-    let start = Instant::now();
-    let mut rejected: BTreeMap<String, u64> = BTreeMap::new();
-    let mut added = 0usize;
-    let chunk = args.batch.max(rayon::current_num_threads());
-    for indices in todo.chunks(chunk) {
-        let planned: Vec<(usize, PlannedThrow)> = indices
-            .par_iter()
-            .map(|&i| planner.plan(args.seed, i as u64, &range).map(|t| (i, t)))
-            .collect::<Result<_, _>>()
-            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
-        let rows: Vec<StoredThrow> = planned
-            .into_iter()
-            .map(|(i, t)| {
-                for (reason, n) in &t.stats.rejected {
-                    *rejected.entry(reason.clone()).or_insert(0) += n;
-                }
-                stored(i, t)
-            })
-            .collect();
-        store.insert_throws(&args.dataset, &rows)?;
-        added += rows.len();
-        bar.inc(rows.len() as u64);
-        let total_rejected: u64 = rejected.values().sum();
-        bar.set_message(format!(
-            "accepted {added}, rejected {total_rejected} ({})",
-            rejected
-                .iter()
-                .map(|(k, v)| format!("{k} {v}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-        if as_json {
-            super::output::print_line(
-                json!({"event": "progress", "done": done.len() + added, "total": args.n,
-                       "throws_per_s": added as f64 / start.elapsed().as_secs_f64()}),
-            );
-        }
-    }
-    bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
-    if added > 0 {
-        store.record_dataset_run(&args.dataset, added, wall, rayon::current_num_threads())?;
-    }
-    let summary = store.dataset_summary(&args.dataset)?;
-    let mut json = serde_json::to_value(&summary).expect("summary serializes");
+/// `dammp plan`.
+pub fn run(data: &Path, as_json: bool, args: PlanRequest) -> Result<Report, AppError> {
+    let p = plan(data, Progress::for_json(as_json), &args)?;
+    let mut json = serde_json::to_value(&p).expect("summary serializes");
     json["event"] = json!("done");
-    json["added"] = json!(added);
-    json["wall_s"] = json!(wall);
+    let (added, wall) = (p.added, p.wall_s);
     Ok(Report {
         text: format!(
             "dataset {}: {} of {} throws ({} added in {:.1} s, {:.2} throws/s on {} threads)\nrejected: {}",
             args.dataset,
-            summary.accepted,
+            p.summary.accepted,
             args.n,
             added,
             wall,
             if wall > 0.0 { added as f64 / wall } else { 0.0 },
             rayon::current_num_threads(),
-            serde_json::to_string(&summary.rejected).expect("map serializes"),
+            serde_json::to_string(&p.summary.rejected).expect("map serializes"),
         ),
         json,
     })

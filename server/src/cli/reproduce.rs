@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde_json::json;
 
-use super::learn::Preset;
 use super::output::{AppError, Report};
 use crate::reproduce::{self, Part, ReproducePreset};
+use dammp_shared::vocab::Preset;
 
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {

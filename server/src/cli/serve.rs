@@ -15,10 +15,10 @@ use serde_json::json;
 use super::output::{print_line, AppError, Report};
 use crate::api::{app, AppState};
 use crate::app::ErrorKind;
+use crate::app::ThrowService;
 use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec};
 use crate::store::{StorageFault, Store, DB_FILE};
-use crate::throwing::Thrower;
 
 /// An on/off flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -98,11 +98,10 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             ),
             _ => e.into(),
         })?;
-    let thrower =
-        Arc::new(Thrower::new(&data).map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?);
+    let thrower = Arc::new(ThrowService::new(&data)?);
     let web_dir = args
         .web_dir
-        .unwrap_or_else(|| thrower.setup.assets_dir.join("web"));
+        .unwrap_or_else(|| thrower.setup().assets_dir.join("web"));
     let exe = std::env::current_exe().map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()

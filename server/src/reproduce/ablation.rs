@@ -17,10 +17,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::stages::Ctx;
+use crate::app::models::{learn_err, load_policy, model_dir};
+use crate::app::settings::FlowSettings;
+use crate::app::AppError;
 use crate::app::ErrorKind;
-use crate::cli::learn::{self, learn_err, model_dir, FlowSettings};
-use crate::cli::output::AppError;
-use crate::cli::throw::load_policy;
 use crate::config::Setup;
 use crate::learning::{
     CheckpointDir, FlowObjective, GuidedSampler, Normalizer, SamplerConfig, VelocityNet,
@@ -126,7 +126,7 @@ fn raw_flow(
     ));
     let objective = FlowObjective::new(&net, &record.params, &record.landing, &params, &landings)
         .map_err(learn_err)?;
-    let out = learn::run_loop(
+    let out = crate::app::training::run_loop(
         &mut store,
         model,
         "raw-flow",
@@ -134,7 +134,7 @@ fn raw_flow(
         &settings.training,
         &ckpt,
         None,
-        ctx.json,
+        ctx.progress(),
     )?;
     if out.state.epochs_done < settings.training.max_epochs {
         return Err(AppError::new(

@@ -24,9 +24,9 @@ use serde_json::{json, Value};
 pub use preset::ReproducePreset;
 use stages::{Ctx, Evaluation};
 
+use crate::app::evaluation::{self as evaluate, SeedResult};
+use crate::app::AppError;
 use crate::app::ErrorKind;
-use crate::cli::evaluate::{self, SeedResult};
-use crate::cli::output::AppError;
 use crate::learning::Parameterization;
 use dammp_shared::vocab::{Backend, Method};
 
@@ -217,14 +217,13 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
 /// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
 /// about a second, deterministic, so not a step).
 fn reality_calibration(version: u32) -> Result<Value, AppError> {
-    let setup = crate::config::Setup::load_default()?;
-    let (collision, sim) = crate::cli::throw::planner_parts(&setup)?;
-    let stability = crate::simulation::SimStability { backend: &sim };
-    let planner = crate::cli::throw::default_planner(&setup, &collision, &stability)?;
-    let reality = crate::simulation::RealityBackend::load(sim.clone(), &setup.assets_dir)
+    let parts = crate::app::PlannerParts::load()?;
+    let setup = &parts.setup;
+    let planner = parts.default_planner()?;
+    let reality = crate::simulation::RealityBackend::load(parts.sim.clone(), &setup.assets_dir)
         .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     let s = crate::reality_calibration::spreads(
-        &setup,
+        setup,
         &planner,
         &reality,
         Default::default(),

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::cli::learn::Preset;
+use dammp_shared::vocab::Preset;
 
 /// An autoencoder of Table II / III: trained on the first `rows` throws of the
 /// preset's dataset, with the given capacity.

@@ -8,8 +8,8 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::plots::{self, Panel, Series};
+use crate::app::AppError;
 use crate::app::ErrorKind;
-use crate::cli::output::AppError;
 
 /// The paper's Table I (success rates, %), by backend and method.
 pub const PAPER_TABLE1: [(&str, [(&str, f64); 4]); 2] = [

@@ -6,15 +6,16 @@
 
 use std::path::Path;
 
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use super::preset::ReproducePreset;
-use crate::app::ErrorKind;
-use crate::cli::evaluate::{self, EvaluateArgs, SeedResult};
-use crate::cli::learn::{self, TrainAeArgs, TrainFmArgs};
-use crate::cli::output::AppError;
-use crate::cli::plan::{self, PlanArgs};
-use crate::cli::throw::{self, CollectArgs};
+use crate::app::collection::{collect, CollectRequest};
+use crate::app::dataset::{plan, PlanRequest};
+use crate::app::evaluation::{self, EvaluateRequest, SeedResult};
+use crate::app::models::GeneratorOptions;
+use crate::app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
+use crate::app::training::{train_ae, train_fm, TrainAeRequest, TrainFmRequest};
+use crate::app::{AppError, ErrorKind, Progress};
 use crate::learning::{Parameterization, SamplerConfig};
 use crate::store::{Store, StoreError};
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
@@ -39,15 +40,15 @@ impl Ctx<'_> {
         }
     }
 
+    /// How the steps report.
+    pub fn progress(&self) -> Progress {
+        Progress::for_json(self.json)
+    }
+
     /// Announces a step that computes something.
     pub fn step(&mut self, what: &str) {
         self.computed += 1;
-        if self.json {
-            crate::cli::output::print_line(json!({"event": "stage", "message": what}));
-        } else {
-            use std::io::Write;
-            let _ = writeln!(std::io::stderr(), "reproduce: {what}");
-        }
+        self.progress().stage("reproduce", what);
     }
 
     pub fn store(&self) -> Result<Store, AppError> {
@@ -71,10 +72,10 @@ pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), App
     ctx.step(&format!(
         "plan dataset {name}: {missing} of {n} throws missing"
     ));
-    plan::run(
+    plan(
         ctx.data,
-        ctx.json,
-        PlanArgs {
+        ctx.progress(),
+        &PlanRequest {
             dataset: name.into(),
             n,
             seed,
@@ -119,10 +120,10 @@ pub fn autoencoder(
         spec.hidden,
         spec.latent_dim
     ));
-    learn::train_ae(
+    train_ae(
         ctx.data,
-        ctx.json,
-        TrainAeArgs {
+        ctx.progress(),
+        &TrainAeRequest {
             dataset: p.dataset(),
             model: name.clone(),
             preset: p.ae_schedule,
@@ -162,15 +163,15 @@ pub fn heldout(ctx: &mut Ctx) -> Result<String, AppError> {
 /// Metrics of `model` on the held-out throws (`dammp eval-ae`'s JSON).
 pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, AppError> {
     let heldout = heldout(ctx)?;
-    Ok(crate::cli::eval_ae::run(
+    let r = reconstruct(
         ctx.data,
-        crate::cli::eval_ae::EvalAeArgs {
+        &EvalAeRequest {
             model: model.into(),
             dataset: heldout,
             rows: None,
         },
-    )?
-    .json)
+    )?;
+    Ok(serde_json::to_value(r).expect("plain data"))
 }
 
 /// The DA-MMP model of one backend: a copy of the policy autoencoder with a flow
@@ -183,8 +184,8 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let store = ctx.store()?;
     if store.model(&model).map_err(AppError::from)?.is_none() {
         ctx.step(&format!("copy autoencoder {ae} to {model}"));
-        let src = learn::model_dir(ctx.data, &ae).join("autoencoder.safetensors");
-        let dst_dir = learn::model_dir(ctx.data, &model);
+        let src = crate::app::models::model_dir(ctx.data, &ae).join("autoencoder.safetensors");
+        let dst_dir = crate::app::models::model_dir(ctx.data, &model);
         std::fs::create_dir_all(&dst_dir)
             .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
             .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", src.display())))?;
@@ -201,10 +202,10 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
             "collect {trials}: {} {backend} trials with drag",
             p.collect_n - stored
         ));
-        throw::collect(
+        collect(
             ctx.data,
-            ctx.json,
-            CollectArgs {
+            ctx.progress(),
+            &CollectRequest {
                 trials: trials.clone(),
                 backend,
                 drag: Drag::EXECUTED,
@@ -230,10 +231,10 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
             }
         }
         ctx.step(&format!("train the flow of {model} on {trials}"));
-        learn::train_fm(
+        train_fm(
             ctx.data,
-            ctx.json,
-            TrainFmArgs {
+            ctx.progress(),
+            &TrainFmRequest {
                 model: model.clone(),
                 trials,
                 preset: p.flow_schedule,
@@ -272,8 +273,8 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
     let mut incomplete = false;
     for &m in e.methods {
         for &s in e.seeds {
-            let set = evaluate::trial_set_name(e.model, e.tag, m, s);
-            if !evaluate::is_complete(&store, &set, e.targets, m)? {
+            let set = evaluation::trial_set_name(e.model, e.tag, m, s);
+            if !evaluation::is_complete(&store, &set, e.targets, m)? {
                 incomplete = true;
             }
         }
@@ -293,10 +294,10 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
             e.tag.map(|t| format!(", {t}")).unwrap_or_default()
         ));
     }
-    evaluate::evaluate(
+    evaluation::evaluate(
         ctx.data,
-        ctx.json,
-        &EvaluateArgs {
+        ctx.progress(),
+        &EvaluateRequest {
             model: e.model.into(),
             methods: e.methods.to_vec(),
             backend: e.backend,
@@ -307,7 +308,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
             r_max: e.r.1,
             angle_max: 0.0,
             max_samples: ctx.preset.max_samples,
-            generator: crate::cli::throw::GeneratorArgs {
+            generator: GeneratorOptions {
                 aim: if e.paper_generator {
                     crate::generator::Aim::Condition
                 } else {

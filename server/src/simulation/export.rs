@@ -41,7 +41,8 @@ pub const ROBOT_URDF: &str = "assets/robots/a1/a1.urdf";
 const REST_TOLERANCE: f64 = 1e-6;
 
 /// A pose in the exchange format.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[schema(as = ExportPose)]
 #[serde(deny_unknown_fields)]
 pub struct Pose {
     pub xyz: [f64; 3],
@@ -78,7 +79,7 @@ impl Pose {
 }
 
 /// The tool frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TcpSpec {
     pub link: String,
@@ -86,7 +87,7 @@ pub struct TcpSpec {
 }
 
 /// The thrown ring.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RingSpec {
     pub radius: f64,
@@ -95,7 +96,7 @@ pub struct RingSpec {
 }
 
 /// The planned release of the ring, world frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannedRelease {
     pub position: [f64; 3],
@@ -104,7 +105,7 @@ pub struct PlannedRelease {
 }
 
 /// One throw in `dammp.joint_trajectory.v1`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ExportedThrow {
     pub format: String,
@@ -113,7 +114,9 @@ pub struct ExportedThrow {
     pub joint_names: Vec<String>,
     pub rate_hz: f64,
     pub release_step: usize,
+    #[schema(value_type = Vec<Vec<f64>>)]
     pub positions: Vec<JointVector>,
+    #[schema(value_type = Vec<Vec<f64>>)]
     pub velocities: Vec<JointVector>,
     pub tcp: TcpSpec,
     pub ring_in_tcp: Pose,

@@ -38,7 +38,6 @@ pub use sim_config::{
     AirConfig, ContactConfig, FingerConfig, MotorConfig, RingBodyConfig, SimConfig, SimConfigError,
     SolverConfig,
 };
-pub use stability::SimStability;
 
 use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
 use nalgebra::Vector3;
@@ -57,15 +56,7 @@ pub struct ThrowRequest {
     pub target: [f64; 2],
 }
 
-/// The ring's state at the moment it leaves the gripper (world frame).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ReleaseState {
-    pub position_m: [f64; 3],
-    pub velocity_m_per_s: [f64; 3],
-    pub angular_velocity_rad_per_s: [f64; 3],
-    /// Seconds after the start of the trajectory.
-    pub time_s: f64,
-}
+pub use dammp_shared::api::ReleaseState;
 
 /// What a backend reports for one throw.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -175,6 +175,17 @@ pub enum LandingKind {
     LastPoint,
 }
 
+impl LandingKind {
+    /// The name in JSON (`peg_plane`, `floor`, `last_point`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LandingKind::PegPlane => "peg_plane",
+            LandingKind::Floor => "floor",
+            LandingKind::LastPoint => "last_point",
+        }
+    }
+}
+
 /// Where the ring landed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Landing {

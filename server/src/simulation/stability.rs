@@ -7,12 +7,9 @@ use dammp_shared::{JointTrajectory, JointVector, DOF};
 use super::{Drag, ExecutionBackend, SimBackend, ThrowRequest};
 use crate::planning::StabilityCheck;
 
-/// [`StabilityCheck`] backed by a [`SimBackend`].
-pub struct SimStability<'a> {
-    pub backend: &'a SimBackend,
-}
-
-impl StabilityCheck for SimStability<'_> {
+/// The `sim` backend is the pipeline's [`StabilityCheck`]: a [`crate::planning::Planner`]
+/// borrows it directly.
+impl StabilityCheck for SimBackend {
     fn landings(
         &self,
         motion: &JointTrajectory,
@@ -36,11 +33,9 @@ impl StabilityCheck for SimStability<'_> {
             ..nominal.clone()
         };
         let a = self
-            .backend
             .execute(&nominal, 0, Drag::PLANNING)
             .map_err(|e| e.to_string())?;
         let b = self
-            .backend
             .execute(&perturbed, 1, Drag::PLANNING)
             .map_err(|e| e.to_string())?;
         Ok([a.landing.xy, b.landing.xy])

@@ -5,16 +5,7 @@ use rusqlite::params;
 
 use super::{decode_f64s, Store, StoreError};
 
-/// A page of a dataset: throw summaries without the parameter vectors.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct ThrowSummary {
-    pub index: usize,
-    pub target: [f64; 2],
-    /// Target distance from the base axis (m).
-    pub r: f64,
-    pub steps: usize,
-    pub stable: bool,
-}
+pub use dammp_shared::api::ThrowSummary;
 
 /// One throw of a dataset: index, target [x, y] and parameter vector.
 pub type ParamRow = (usize, [f64; 2], Vec<f64>);

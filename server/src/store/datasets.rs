@@ -8,18 +8,7 @@ use serde_json::Value;
 
 use super::{check_same_settings, decode_f64s, encode_f64s, Store, StoreError};
 
-/// A dataset's identity and progress.
-#[derive(Debug, Clone, Serialize)]
-pub struct DatasetInfo {
-    pub name: String,
-    pub created_at: String,
-    /// The settings it was generated with (command parameters and planner config).
-    pub settings: Value,
-    /// Number of throws the dataset is meant to hold.
-    pub target_count: usize,
-    /// Number of throws stored so far.
-    pub stored: usize,
-}
+pub use dammp_shared::api::{DatasetInfo, DatasetSummary};
 
 /// One planned throw as stored.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -36,22 +25,6 @@ pub struct StoredThrow {
     pub stats: Value,
     /// Whether it passed the stability filter.
     pub stable: bool,
-}
-
-/// Aggregates over a dataset.
-#[derive(Debug, Clone, Serialize)]
-pub struct DatasetSummary {
-    #[serde(flatten)]
-    pub info: DatasetInfo,
-    /// Throws stored (each passed every filter).
-    pub accepted: usize,
-    /// Candidates rejected on the way, by reason.
-    pub rejected: BTreeMap<String, u64>,
-    /// Throws added per second of wall-clock time over all runs.
-    pub throws_per_s: Option<f64>,
-    pub steps_min: Option<usize>,
-    pub steps_mean: Option<f64>,
-    pub steps_max: Option<usize>,
 }
 
 impl Store {

@@ -3,68 +3,16 @@
 //! accepted and updated as it runs, so a restarted server knows what was running.
 
 use rusqlite::{params, OptionalExtension, Row};
-use serde::Serialize;
 use serde_json::Value;
 
 use super::{Store, StoreError};
 
-/// Lifecycle of a job.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JobStatus {
-    Queued,
-    Running,
-    Done,
-    Failed,
-    Cancelled,
-    /// It was running when the server stopped; what it had committed is kept.
-    Interrupted,
-}
+/// One job as stored: the API's job ([`dammp_shared::api::Job`]).
+pub use dammp_shared::api::Job as JobRecord;
+pub use dammp_shared::api::JobStatus;
 
-impl JobStatus {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            JobStatus::Queued => "queued",
-            JobStatus::Running => "running",
-            JobStatus::Done => "done",
-            JobStatus::Failed => "failed",
-            JobStatus::Cancelled => "cancelled",
-            JobStatus::Interrupted => "interrupted",
-        }
-    }
-
-    pub fn parse(text: &str) -> Result<Self, StoreError> {
-        Ok(match text {
-            "queued" => JobStatus::Queued,
-            "running" => JobStatus::Running,
-            "done" => JobStatus::Done,
-            "failed" => JobStatus::Failed,
-            "cancelled" => JobStatus::Cancelled,
-            "interrupted" => JobStatus::Interrupted,
-            other => return Err(StoreError::Corrupt(format!("job status `{other}`"))),
-        })
-    }
-
-    /// Whether the job will not change any more by itself.
-    pub fn is_final(self) -> bool {
-        !matches!(self, JobStatus::Queued | JobStatus::Running)
-    }
-}
-
-/// One job as stored.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct JobRecord {
-    pub id: i64,
-    pub kind: String,
-    pub params: Value,
-    pub status: JobStatus,
-    pub progress: Value,
-    pub losses: Value,
-    pub error: Option<String>,
-    pub result: Option<Value>,
-    pub created_at: String,
-    pub started_at: Option<String>,
-    pub finished_at: Option<String>,
+fn parse_status(text: &str) -> Result<JobStatus, StoreError> {
+    JobStatus::from_name(text).ok_or_else(|| StoreError::Corrupt(format!("job status `{text}`")))
 }
 
 const COLUMNS: &str = "id, kind, params_json, status, progress_json, losses_json, error, \
@@ -99,7 +47,7 @@ fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
 
 fn finish_row(row: (JobRecord, String)) -> Result<JobRecord, StoreError> {
     let (mut job, status) = row;
-    job.status = JobStatus::parse(&status)?;
+    job.status = parse_status(&status)?;
     Ok(job)
 }
 

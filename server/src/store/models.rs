@@ -39,14 +39,7 @@ pub struct FlowRecord {
     pub status: String,
 }
 
-/// One epoch of a loss curve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct EpochRow {
-    pub epoch: usize,
-    pub train_loss: f64,
-    pub val_loss: Option<f64>,
-    pub seconds: f64,
-}
+pub use dammp_shared::api::EpochRow;
 
 fn parse(text: &str) -> Result<Value, StoreError> {
     serde_json::from_str(text).map_err(|e| StoreError::Corrupt(e.to_string()))

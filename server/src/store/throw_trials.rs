@@ -4,7 +4,6 @@
 //! A landing measured by a camera on a real arm can be attached afterwards.
 
 use rusqlite::{params, OptionalExtension, Row};
-use serde::Serialize;
 use serde_json::Value;
 
 use super::{Store, StoreError};
@@ -30,25 +29,8 @@ pub struct NewThrowTrial {
     pub detail: Value,
 }
 
-/// A stored throw without its bulky detail.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ThrowTrialRecord {
-    pub id: i64,
-    pub created_at: String,
-    pub method: String,
-    pub backend: String,
-    pub drag: String,
-    pub seed: u64,
-    pub model: Option<String>,
-    pub target: [f64; 2],
-    pub landing: [f64; 2],
-    pub error_m: f64,
-    pub success: bool,
-    pub resamples: usize,
-    pub attempts: Value,
-    /// A landing measured outside the program (camera), when one was imported.
-    pub measured_landing: Option<[f64; 2]>,
-}
+/// A stored throw without its bulky detail: the API's trial summary.
+pub use dammp_shared::api::TrialSummary as ThrowTrialRecord;
 
 /// Which throws to list.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -73,6 +55,7 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
         seed: r.get::<_, i64>(5)? as u64,
         model: r.get(6)?,
         target: [r.get(7)?, r.get(8)?],
+        r: f64::hypot(r.get(7)?, r.get(8)?),
         landing: [r.get(9)?, r.get(10)?],
         error_m: r.get(11)?,
         success: r.get(12)?,

@@ -28,7 +28,7 @@ fn datasets() {
                     html.push_str(&format!(
                         "<tr data-dataset=\"{n}\"><td>{n}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                         d.target_count,
-                        d.accepted,
+                        d.stored,
                         escape(&d.created_at),
                         n = escape(&d.name)
                     ));
@@ -76,7 +76,7 @@ fn throws() {
                     html.push_str(&format!(
                         "<tr data-throw=\"{}\"><td>{}</td><td>{:.3}</td><td>({:.2}, {:.2})</td><td>{}</td><td>{}</td></tr>",
                         t.index, t.index, t.r, t.target[0], t.target[1], t.steps,
-                        t.stable.map(|s| if s { "yes" } else { "no" }).unwrap_or("-")
+                        if t.stable { "yes" } else { "no" }
                     ));
                 }
                 dom::set_html("throws-table", &html);
@@ -114,8 +114,8 @@ fn trials() {
                     html.push_str(&format!(
                         "<tr data-trial=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                         t.id, t.id, escape(&t.method), escape(&t.backend), t.r,
-                        t.error_m.map(|e| format!("{e:.3}")).unwrap_or_else(|| "-".into()),
-                        match t.success { Some(true) => "success", Some(false) => "miss", None => "-" },
+                        format!("{:.3}", t.error_m),
+                        if t.success { "success" } else { "miss" },
                         escape(&t.created_at)
                     ));
                 }

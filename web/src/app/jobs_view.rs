@@ -46,14 +46,14 @@ impl JobsView {
         let Some(job) = self.selected.and_then(|id| self.jobs.get(&id)) else {
             return Vec::new();
         };
-        if job.losses.is_empty() {
+        let losses = crate::api::losses(job);
+        if losses.is_empty() {
             return Vec::new();
         }
         let lg = |v: f64| v.max(1e-12).log10();
-        let xs =
-            Range::of(job.losses.iter().map(|l| l.epoch)).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+        let xs = Range::of(losses.iter().map(|l| l.epoch)).unwrap_or(Range { lo: 0.0, hi: 1.0 });
         let ys = Range::of(
-            job.losses
+            losses
                 .iter()
                 .flat_map(|l| [Some(lg(l.train_loss)), l.val_loss.map(lg)])
                 .flatten(),
@@ -68,13 +68,11 @@ impl JobsView {
             let n = axes.ndc(x, y);
             [n[0] * 0.95, n[1] * 0.9, 0.0]
         };
-        let train: Vec<[f64; 3]> = job
-            .losses
+        let train: Vec<[f64; 3]> = losses
             .iter()
             .map(|l| pt(l.epoch, lg(l.train_loss)))
             .collect();
-        let val: Vec<[f64; 3]> = job
-            .losses
+        let val: Vec<[f64; 3]> = losses
             .iter()
             .filter_map(|l| l.val_loss.map(|v| pt(l.epoch, lg(v))))
             .collect();
@@ -96,19 +94,19 @@ impl JobsView {
 }
 
 fn row_html(j: &Job) -> String {
-    let pct = (j.progress.fraction.clamp(0.0, 1.0) * 100.0).round();
-    let msg = j
-        .progress
+    let progress = crate::api::progress(j);
+    let pct = (progress.fraction.clamp(0.0, 1.0) * 100.0).round();
+    let msg = progress
         .message
         .clone()
-        .or(j.progress.stage.clone())
+        .or(progress.stage.clone())
         .unwrap_or_default();
     let err = j
         .error
         .as_ref()
         .map(|e| format!("<div class=\"error\">{}</div>", escape(e)))
         .unwrap_or_default();
-    let action = if j.finished() {
+    let action = if j.status.is_final() {
         if matches!(j.status.as_str(), "interrupted" | "cancelled" | "failed") {
             format!("<button data-resume=\"{}\">resume</button>", j.id)
         } else {
@@ -122,9 +120,9 @@ fn row_html(j: &Job) -> String {
          <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}</small>{err}</div>",
         id = j.id,
         kind = escape(&j.kind),
-        status = escape(&j.status),
-        done = j.progress.done,
-        total = j.progress.total,
+        status = escape(j.status.as_str()),
+        done = progress.done,
+        total = progress.total,
         msg = escape(&msg),
     )
 }
@@ -141,9 +139,12 @@ fn render_list() {
         },
     );
     let sel = with(|a| {
-        a.jobs
-            .selected
-            .and_then(|id| a.jobs.jobs.get(&id).map(|j| (id, j.losses.len())))
+        a.jobs.selected.and_then(|id| {
+            a.jobs
+                .jobs
+                .get(&id)
+                .map(|j| (id, crate::api::losses(j).len()))
+        })
     })
     .flatten();
     dom::set_text(
@@ -159,7 +160,7 @@ fn render_list() {
 
 fn update(job: Job) {
     let id = job.id;
-    let finished = job.finished();
+    let finished = job.status.is_final();
     with(|a| {
         a.jobs.jobs.insert(id, job);
         if a.jobs.selected.is_none() {
@@ -189,7 +190,7 @@ fn stream(id: i64) {
             };
             match serde_json::from_str::<Job>(&text) {
                 Ok(job) => {
-                    if job.finished() {
+                    if job.status.is_final() {
                         es2.close();
                         with(|a| a.jobs.streaming.retain(|j| *j != id));
                     }
@@ -208,7 +209,7 @@ fn stream(id: i64) {
         with(|a| a.jobs.streaming.retain(|j| *j != id));
         wasm_bindgen_futures::spawn_local(async move {
             if let Ok(j) = http::get::<Job>(&format!("/api/jobs/{id}")).await {
-                let again = !j.finished();
+                let again = !j.status.is_final();
                 update(j);
                 if again {
                     stream(id);
@@ -225,7 +226,7 @@ pub fn refresh() {
         match http::get::<JobList>("/api/jobs").await {
             Ok(list) => {
                 for j in list.jobs {
-                    let (id, live) = (j.id, !j.finished());
+                    let (id, live) = (j.id, !j.status.is_final());
                     update(j);
                     if live {
                         stream(id);

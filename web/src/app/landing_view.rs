@@ -3,7 +3,7 @@
 
 use super::gpu::{Draw, Layer};
 use super::{dom, http, ortho, with};
-use crate::api::{Trial, TrialPage};
+use crate::api::{TrialPage, TrialSummary as Trial};
 use crate::colormap;
 use crate::landing::{group_of, group_stats, offset, LandingFilter};
 use crate::mesh::{Mesh, Vertex};

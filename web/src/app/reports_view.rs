@@ -3,7 +3,7 @@
 
 use super::{dom, http};
 use crate::api::ReportList;
-use crate::markdown::{escape, to_html};
+use crate::markdown::{escape, to_html, utc_time};
 
 pub fn refresh() {
     wasm_bindgen_futures::spawn_local(async {
@@ -20,7 +20,7 @@ pub fn refresh() {
                         format!(
                             "<article><h2>{}</h2><small>{}</small>{}</article>",
                             escape(&r.name),
-                            escape(&r.created_at),
+                            format!("written {}", utc_time(r.modified_unix_s)),
                             to_html(&r.markdown)
                         )
                     })

@@ -3,13 +3,14 @@
 //! landing marker and success circle), the orbit camera on the mouse, and throwing by
 //! clicking the floor.
 
+use dammp_shared::vocab::{Backend, Method};
 use dammp_shared::{Robot, SceneConfig};
 use nalgebra::Vector3;
 use wasm_bindgen::JsCast;
 
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, mat, with};
-use crate::api::{DatasetThrow, ThrowRequest, Trajectory, Trial};
+use crate::api::{DatasetThrow, ThrowRequest, Trajectory, Trial, TrialSummary};
 use crate::camera::OrbitCamera;
 use crate::mesh::Mesh;
 use crate::route::Route;
@@ -86,12 +87,15 @@ impl SceneView {
     }
 
     /// Marks the landings of stored trials on the floor (the landing history).
-    pub fn set_history(&mut self, gpu: &Gpu, trials: &[Trial]) {
+    pub fn set_history(&mut self, gpu: &Gpu, trials: &[TrialSummary]) {
         let mut m = Mesh::default();
         for t in trials {
-            if let Some(l) = t.measured_landing.or(t.landing) {
-                model::floor_cross(&mut m, l, 0.02, HISTORY);
-            }
+            model::floor_cross(
+                &mut m,
+                t.measured_landing.unwrap_or(t.landing),
+                0.02,
+                HISTORY,
+            );
         }
         self.history = Layer::new(gpu, &m, &[]);
     }
@@ -225,7 +229,7 @@ fn playback(
     let dt = 1.0 / shown.rate_hz.max(1.0);
     let release_t_s = shown.release_step as f64 * dt;
     let release = trial
-        .and_then(|t| t.release.as_ref().map(|r| r.position_m))
+        .and_then(|t| t.detail.release.as_ref().map(|r| r.position_m))
         .or_else(|| flight.first().copied());
     if let Some(r) = release {
         let mut sphere = Mesh::default();
@@ -237,7 +241,7 @@ fn playback(
         );
         m.extend(&sphere);
     }
-    let success = trial.and_then(|t| t.success).unwrap_or(false);
+    let success = trial.is_some_and(|t| t.summary.success);
     m.extend(&model::peg(
         scene,
         target,
@@ -249,7 +253,7 @@ fn playback(
         },
     ));
     let landing = trial
-        .and_then(|t| t.measured_landing.or(t.landing))
+        .map(|t| t.summary.measured_landing.unwrap_or(t.summary.landing))
         .or_else(|| flight.last().map(|p| [p[0], p[1]]));
     if let Some(l) = landing {
         model::floor_cross(&mut m, l, 0.05, if success { SUCCESS } else { MISS });
@@ -260,7 +264,7 @@ fn playback(
     let mut timeline = Timeline::new(duration, dt);
     timeline.playing = true;
     Playback {
-        trial_id: trial.map(|t| t.id),
+        trial_id: trial.map(|t| t.summary.id),
         planned,
         executed,
         flight,
@@ -271,19 +275,10 @@ fn playback(
 }
 
 fn describe_trial(t: &Trial) -> String {
-    let landing = t
-        .landing
-        .map(|l| format!("({:.3}, {:.3}) m", l[0], l[1]))
-        .unwrap_or_else(|| "none".into());
-    let err = t
-        .error_m
-        .map(|e| format!("{:.3} m", e))
-        .unwrap_or_else(|| "-".into());
-    let ok = match t.success {
-        Some(true) => "success",
-        Some(false) => "miss",
-        None => "no landing",
-    };
+    let t = &t.summary;
+    let landing = format!("({:.3}, {:.3}) m", t.landing[0], t.landing[1]);
+    let err = format!("{:.3} m", t.error_m);
+    let ok = if t.success { "success" } else { "miss" };
     format!(
         "trial {} · {} on {} · seed {}\ntarget r = {:.2} m ({:.2}, {:.2})\nlanding {landing} · error {err} · {ok}",
         t.id, t.method, t.backend, t.seed, t.r, t.target[0], t.target[1]
@@ -292,7 +287,7 @@ fn describe_trial(t: &Trial) -> String {
 
 /// Shows a trial with its motion (planned and executed) in the 3D view.
 pub fn show_trial(t: &Trial) {
-    let Some(planned) = t.planned.clone() else {
+    let Some(planned) = t.detail.planned.clone() else {
         return;
     };
     let text = describe_trial(t);
@@ -303,9 +298,9 @@ pub fn show_trial(t: &Trial) {
             &a.scene_config,
             Some(t),
             planned,
-            t.executed.clone(),
-            t.flight_path.clone(),
-            t.target,
+            t.detail.executed.clone(),
+            t.detail.flight_path.clone(),
+            t.summary.target,
         );
         a.scene.playback = Some(p);
     });
@@ -332,10 +327,7 @@ pub fn load_dataset_throw(dataset: String, index: i64) {
         );
         match http::get::<DatasetThrow>(&url).await {
             Ok(t) => {
-                let Some(tr) = t.trajectory.clone() else {
-                    dom::status("the throw has no trajectory", true);
-                    return;
-                };
+                let tr = t.trajectory.clone();
                 with(|a| {
                     let flight = ballistic_flight(&a.robot, &a.scene_config, &tr);
                     a.scene.playback = Some(playback(
@@ -371,14 +363,18 @@ pub fn throw() {
     if busy {
         return;
     }
-    let req = ThrowRequest {
-        x: target.xy_m[0],
-        y: target.xy_m[1],
-        method: dom::value("throw-method"),
-        backend: dom::value("throw-backend"),
-        seed: dom::number("throw-seed", 0.0).max(0.0) as u64,
-        model: None,
+    let (method, backend) = match (
+        dom::value("throw-method").parse::<Method>(),
+        dom::value("throw-backend").parse::<Backend>(),
+    ) {
+        (Ok(m), Ok(b)) => (m, b),
+        (Err(e), _) | (_, Err(e)) => {
+            dom::status(&format!("throw refused: {e}"), true);
+            return;
+        }
     };
+    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
+    let req = ThrowRequest::at(target.xy_m, method, backend, seed);
     with(|a| a.scene.busy = true);
     dom::status(
         &format!(
@@ -393,23 +389,19 @@ pub fn throw() {
         with(|a| a.scene.busy = false);
         match res {
             Ok(t) => {
+                let id = t.summary.id;
                 dom::status(
                     &format!(
-                        "trial {} done: {}",
-                        t.id,
-                        if t.success == Some(true) {
-                            "success"
-                        } else {
-                            "miss"
-                        }
+                        "trial {id} done: {}",
+                        if t.summary.success { "success" } else { "miss" }
                     ),
                     false,
                 );
                 show_trial(&t);
-                with(|a| a.route = Route::Scene { trial: Some(t.id) });
+                with(|a| a.route = Route::Scene { trial: Some(id) });
                 dom::window()
                     .location()
-                    .set_hash(&Route::Scene { trial: Some(t.id) }.hash())
+                    .set_hash(&Route::Scene { trial: Some(id) }.hash())
                     .ok();
                 super::landing_view::refresh();
             }

@@ -1,29 +1,13 @@
 //! `dammp steer` end to end through the binary: JSON lines in, JSON lines out.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
+/// `dammp EXTRA steer` with `input` on standard input: exit code and output lines.
 fn run(input: &str, extra: &[&str]) -> (i32, Vec<serde_json::Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_dammp"))
+    let run = dammp_tests::dammp()
         .args(extra)
-        .arg("steer")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("start dammp");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let lines = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
-    (out.status.code().unwrap(), lines)
+        .args(&["steer"])
+        .stdin(input)
+        .run();
+    (run.code, run.lines())
 }
 
 #[test]

@@ -2,26 +2,17 @@
 //! resumed) -> collect -> train-fm -> throw, with the JSON contract of each step.
 
 use std::path::Path;
-use std::process::Command;
 
 use serde_json::Value;
 
+/// `dammp --data DATA --json ARGS`: its result object (or error object).
 fn dammp(data: &Path, args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_dammp"))
-        .arg("--data")
-        .arg(data)
-        .arg("--json")
+    dammp_tests::dammp()
+        .data(data)
+        .json()
         .args(args)
-        .output()
-        .expect("binary runs");
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    let last = stdout.lines().last().unwrap_or_else(|| {
-        panic!(
-            "no output for {args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        )
-    });
-    serde_json::from_str(last).unwrap()
+        .run()
+        .json()
 }
 
 #[test]

@@ -5,26 +5,13 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
 
 use serde_json::Value;
 
+/// `dammp --data DATA --json ARGS`: whether it exited with 0, and its result object.
 fn dammp(data: &Path, args: &[&str]) -> (bool, Value) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dammp"))
-        .arg("--data")
-        .arg(data)
-        .arg("--json")
-        .args(args)
-        .output()
-        .expect("binary runs");
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    let last = stdout.lines().last().unwrap_or_else(|| {
-        panic!(
-            "no output for {args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        )
-    });
-    (out.status.success(), serde_json::from_str(last).unwrap())
+    let run = dammp_tests::dammp().data(data).json().args(args).run();
+    (run.ok(), run.json())
 }
 
 /// Successes per target from a trial set's rows: attempt a at target i is index a*n+i.

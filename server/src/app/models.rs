@@ -1,0 +1,235 @@
+//! Stored models as the services use them: where their files live, loading a ready
+//! autoencoder, a policy (decoder + flow) and a generator (policy + landing model), and
+//! the errors of learning code in the application's terms.
+
+use std::path::{Path, PathBuf};
+
+use super::settings::{AeSettings, FlowSettings};
+use super::{AppError, ErrorKind};
+use crate::config::Setup;
+use crate::generator::{Aim, Generator, GeneratorConfig, Selection};
+use crate::landing_model::LandingModel;
+use crate::learning::{
+    Autoencoder, LatentPolicy, LearningError, Normalizer, Parameterization, VelocityNet,
+};
+use crate::store::{ModelRecord, Store};
+
+/// A stored model whose weight file is missing or unreadable.
+pub fn model_files_err(model: &str, e: LearningError) -> AppError {
+    match e {
+        LearningError::Io { .. } | LearningError::Checkpoint { .. } | LearningError::Tensor(_) => {
+            AppError::new(
+                ErrorKind::ModelDamaged,
+                format!(
+                    "model `{model}` cannot be loaded ({e}); train it again or restore its files"
+                ),
+            )
+        }
+        _ => learn_err(e),
+    }
+}
+
+/// A learning error: a bad setting or architecture is the caller's, anything else the
+/// training's.
+pub fn learn_err(e: LearningError) -> AppError {
+    match e {
+        LearningError::Setting(_) | LearningError::Architecture(_) => {
+            AppError::invalid(e.to_string())
+        }
+        _ => AppError::new(ErrorKind::Learning, e.to_string()),
+    }
+}
+
+/// The directory of a model's files in the data directory.
+pub fn model_dir(data: &Path, model: &str) -> PathBuf {
+    data.join("models").join(model)
+}
+
+/// Loads a ready model's autoencoder and normalizer.
+pub fn load_autoencoder(
+    data: &Path,
+    store: &Store,
+    model: &str,
+) -> Result<(ModelRecord, Autoencoder, Normalizer), AppError> {
+    let rec = store
+        .model(model)
+        .map_err(AppError::from)?
+        .ok_or_else(|| AppError::new(ErrorKind::NotFound, format!("no model named `{model}`")))?;
+    if rec.status != "ready" {
+        return Err(AppError::invalid(format!(
+            "model `{model}` has not finished training (rerun train-ae to resume)"
+        )));
+    }
+    let settings: AeSettings = serde_json::from_value(rec.config["settings"].clone())
+        .map_err(|e| AppError::new(ErrorKind::Store, format!("model `{model}` settings: {e}")))?;
+    let norm: Normalizer = serde_json::from_value(rec.normalization.clone()).map_err(|e| {
+        AppError::new(
+            ErrorKind::Store,
+            format!("model `{model}` normalization: {e}"),
+        )
+    })?;
+    let ae = Autoencoder::load(
+        &settings.autoencoder,
+        &model_dir(data, model).join("autoencoder.safetensors"),
+    )
+    .map_err(|e| model_files_err(model, e))?;
+    Ok((rec, ae, norm))
+}
+
+/// The vector layout a stored model learned.
+pub fn model_parameterization(rec: &ModelRecord) -> Parameterization {
+    serde_json::from_value::<AeSettings>(rec.config["settings"].clone())
+        .map(|s| s.parameterization)
+        .unwrap_or_default()
+}
+
+/// Refuses a model whose autoencoder does not decode VMP vectors (a waypoint model of
+/// the smoothness ablation cannot drive throws).
+pub fn require_vmp(rec: &ModelRecord) -> Result<(), AppError> {
+    match model_parameterization(rec) {
+        Parameterization::Vmp => Ok(()),
+        p => Err(AppError::invalid(format!(
+            "model `{}` learned {} vectors; flows and throws need a VMP model",
+            rec.name,
+            p.name()
+        ))),
+    }
+}
+
+/// A model's policy (autoencoder decoder + flow) ready for sampling.
+pub fn load_policy(
+    data: &Path,
+    store: &Store,
+    model: &str,
+) -> Result<(LatentPolicy, FlowSettings), AppError> {
+    let (rec, ae, p_norm) = load_autoencoder(data, store, model)?;
+    require_vmp(&rec)?;
+    let flow = store
+        .flow(model)
+        .map_err(AppError::from)?
+        .filter(|f| f.status == "ready")
+        .ok_or_else(|| {
+            AppError::invalid(format!(
+                "model `{model}` has no trained flow (run train-fm)"
+            ))
+        })?;
+    let settings: FlowSettings = serde_json::from_value(flow.config["settings"].clone())
+        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+    let norm = |key: &str| -> Result<Normalizer, AppError> {
+        serde_json::from_value(flow.normalization[key].clone())
+            .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))
+    };
+    let net = VelocityNet::new(&settings.flow, 0, candle_core::DType::F32).map_err(learn_err)?;
+    net.params
+        .load(&model_dir(data, model).join("flow.safetensors"))
+        .map_err(|e| model_files_err(model, e))?;
+    let policy = LatentPolicy::new(
+        &ae,
+        p_norm,
+        &net,
+        norm("latent")?,
+        norm("landing")?,
+        settings.sampler,
+    )
+    .map_err(learn_err)?;
+    Ok((policy, settings))
+}
+
+/// A model's generator: its policy, the landing model fitted on the flow's trials, and
+/// the choices `config`.
+pub fn load_generator(
+    data: &Path,
+    store: &Store,
+    setup: &Setup,
+    model: &str,
+    config: GeneratorConfig,
+) -> Result<Generator, AppError> {
+    let (policy, _) = load_policy(data, store, model)?;
+    let landing = match store.flow(model).map_err(AppError::from)? {
+        Some(flow) => {
+            let trials = store
+                .trials(&flow.trials)
+                .map_err(AppError::from)?
+                .unwrap_or_default();
+            let pairs: Vec<(Vec<f64>, [f64; 2])> =
+                trials.into_iter().map(|t| (t.params, t.landing)).collect();
+            LandingModel::fit(setup, &pairs).map_err(|e| e.to_string())
+        }
+        None => Err("no flow".to_string()),
+    };
+    Ok(Generator {
+        policy,
+        landing,
+        config,
+    })
+}
+
+/// The generator's choices and sampler overrides of a throw or an evaluation
+/// (`--aim`, `--selection`, ... on the command line).
+#[derive(Debug, Clone, clap::Args)]
+pub struct GeneratorOptions {
+    /// Joint-1 turn: per candidate onto its predicted landing azimuth (`release`), or
+    /// by the target's angle from the conditioned azimuth (`condition`, the paper).
+    #[arg(long, value_enum, default_value = "release")]
+    pub aim: Aim,
+    /// Which candidate is executed: the one whose predicted landing is closest to the
+    /// target (`predicted`), or the first safe sample (`first`, the paper).
+    #[arg(long, value_enum, default_value = "predicted")]
+    pub selection: Selection,
+    /// With `--selection predicted`: batches of candidates drawn at most while no safe
+    /// candidate is predicted within `--tolerance` of the target.
+    #[arg(long, default_value_t = GeneratorConfig::default().max_batches)]
+    pub batches: usize,
+    /// With `--selection predicted`: predicted landing error (m) that ends the search.
+    #[arg(long, default_value_t = GeneratorConfig::default().tolerance_m)]
+    pub tolerance: f64,
+    /// Override the guidance weight recorded with the flow.
+    #[arg(long)]
+    pub guidance: Option<f64>,
+    /// Override the midpoint step recorded with the flow.
+    #[arg(long)]
+    pub step_size: Option<f64>,
+    /// Override the initial-noise scale recorded with the flow.
+    #[arg(long)]
+    pub noise_scale: Option<f64>,
+}
+
+impl GeneratorOptions {
+    /// The generator configuration with `candidates` draws (per batch).
+    pub fn config(&self, candidates: usize) -> GeneratorConfig {
+        GeneratorConfig {
+            aim: self.aim,
+            selection: self.selection,
+            candidates,
+            max_batches: self.batches,
+            tolerance_m: self.tolerance,
+        }
+    }
+
+    /// Checks the numbers.
+    pub fn check(&self) -> Result<(), AppError> {
+        if !(1..=64).contains(&self.batches) {
+            return Err(AppError::invalid("--batches must be in 1..=64"));
+        }
+        if !(self.tolerance.is_finite() && (0.0..=1.0).contains(&self.tolerance)) {
+            return Err(AppError::invalid("--tolerance must be in 0..=1 m"));
+        }
+        Ok(())
+    }
+
+    /// Applies the sampler overrides to a loaded policy, checking them.
+    pub fn apply(&self, policy: &mut LatentPolicy) -> Result<(), AppError> {
+        self.check()?;
+        if let Some(w) = self.guidance {
+            policy.sampler.guidance_weight = w;
+        }
+        if let Some(h) = self.step_size {
+            policy.sampler.step_size = h;
+        }
+        if let Some(s) = self.noise_scale {
+            policy.sampler.noise_scale = s;
+        }
+        policy.sampler.steps().map_err(learn_err)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,96 @@
+//! An autoencoder evaluation (`dammp eval-ae`): reconstruction quality of a trained autoencoder on any dataset of
+//! planned throws (typically one planned with another seed, so every row is unseen):
+//! the paper's Table II metrics (normalized parameter RMSE, LRE) and Table III's
+//! smoothness (MSSD of the reconstructed joint paths, beside the MSSD of the stored
+//! throws themselves).
+
+use std::path::Path;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::models::{learn_err, load_autoencoder, model_parameterization};
+use super::{AppError, ErrorKind};
+use crate::learning::manifold::reconstruct_rows;
+use crate::learning::ReconstructionMetrics;
+use crate::store::{Store, StoreError};
+
+#[derive(Debug, Args)]
+pub struct EvalAeRequest {
+    /// A model whose autoencoder has finished training.
+    #[arg(long)]
+    pub model: String,
+    /// Dataset of planned throws to reconstruct.
+    #[arg(long)]
+    pub dataset: String,
+    /// Use only the first N throws of the dataset.
+    #[arg(long)]
+    pub rows: Option<usize>,
+}
+
+/// A model's reconstruction figures on a dataset.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Reconstruction {
+    pub model: String,
+    /// The dataset the model was trained on.
+    pub trained_on: String,
+    pub dataset: String,
+    pub rows: usize,
+    pub rmse_normalized: f64,
+    pub lre_percent: f64,
+    pub max_length_error_steps: f64,
+    /// Mean MSSD of the reconstructed and of the stored paths (None: some L invalid).
+    pub mssd_reconstructed: Option<f64>,
+    pub mssd_dataset: Option<f64>,
+    pub includes_training_rows: bool,
+    pub parameterization: &'static str,
+}
+
+/// Reconstructs a dataset with a model's autoencoder (`dammp eval-ae`).
+pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppError> {
+    let store = Store::open(data).map_err(AppError::from)?;
+    let (record, ae, norm) = load_autoencoder(data, &store, &args.model)?;
+    let info = store.dataset(&args.dataset).map_err(|e| match e {
+        StoreError::UnknownDataset(_) => AppError::new(ErrorKind::NotFound, e.to_string()),
+        e => e.into(),
+    })?;
+    let limit = args.rows.unwrap_or(info.stored).min(info.stored);
+    let rows: Vec<Vec<f64>> = store
+        .throws(&args.dataset, 0, limit)
+        .map_err(AppError::from)?
+        .into_iter()
+        .map(|t| t.params)
+        .collect();
+    let layout = model_parameterization(&record);
+    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
+    let rows = layout.from_vmp_rows(&rows, rate_hz).map_err(learn_err)?;
+    if rows.is_empty() {
+        return Err(AppError::invalid(format!(
+            "dataset `{}` holds no throws",
+            args.dataset
+        )));
+    }
+    let metrics = ReconstructionMetrics::measure(&ae, &norm, &rows).map_err(learn_err)?;
+    let rec = reconstruct_rows(&ae, &norm, &rows).map_err(learn_err)?;
+    let mean_mssd = |set: &[Vec<f64>]| -> Option<f64> {
+        let values: Vec<f64> = set
+            .iter()
+            .filter_map(|p| layout.mssd(p, rate_hz).ok())
+            .collect();
+        (values.len() == set.len()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+    };
+    let (mssd_rec, mssd_data) = (mean_mssd(&rec), mean_mssd(&rows));
+    Ok(Reconstruction {
+        model: args.model.clone(),
+        trained_on: record.dataset.clone(),
+        dataset: args.dataset.clone(),
+        rows: metrics.rows,
+        rmse_normalized: metrics.rmse_normalized,
+        lre_percent: metrics.lre_percent,
+        max_length_error_steps: metrics.max_length_error_steps,
+        mssd_reconstructed: mssd_rec,
+        mssd_dataset: mssd_data,
+        includes_training_rows: record.dataset == args.dataset,
+        parameterization: layout.name(),
+    })
+}

@@ -1,0 +1,27 @@
+//! `dammp collect`: the collection of [`crate::app::collection`] with its report.
+
+use std::path::Path;
+
+use serde_json::json;
+
+use super::output::{AppError, Report};
+use crate::app::collection::{collect, CollectRequest};
+use crate::app::Progress;
+
+/// `dammp collect`.
+pub fn run(data: &Path, as_json: bool, args: CollectRequest) -> Result<Report, AppError> {
+    let s = collect(data, Progress::for_json(as_json), &args)?;
+    let c = &s.coverage;
+    let mut json = serde_json::to_value(&s).expect("plain data");
+    json["event"] = json!("done");
+    Ok(Report {
+        text: format!(
+            "trial set {}: {} trials on {} (drag {}), {} added; {} successes, mean landing error {:.3} m; \
+             landings {:.3}-{:.3} m cover {:.0} % of {}-{} m (largest gap {:.3} m)",
+            s.trials, s.stored, s.backend, args.drag.name(), s.added, s.successes, s.mean_error_m,
+            c.landing_min_m, c.landing_max_m, 100.0 * c.covered_fraction, args.r_min, args.r_max,
+            c.largest_gap_m
+        ),
+        json,
+    })
+}
