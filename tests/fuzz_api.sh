@@ -6,7 +6,8 @@
 #
 #   tests/fuzz_api.sh [--max-examples N]      (default 30 per operation)
 #
-# The virtual environment lives in target/fuzz-venv; the binary is built in release.
+# The virtual environment lives in target/fuzz-venv; the binary is built in release
+# unless DAMMP_BIN names one (e.g. DAMMP_BIN=target/debug/dammp after `cargo build`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 examples=30
@@ -17,8 +18,8 @@ if [ ! -x "$venv/bin/schemathesis" ]; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q "schemathesis>=4,<5"
 fi
-cargo build --release --bin dammp -q
-bin=target/release/dammp
+bin=${DAMMP_BIN:-target/release/dammp}
+if [ -z "${DAMMP_BIN:-}" ]; then cargo build --release --bin dammp -q; fi
 data=$(mktemp -d)
 log=$(mktemp)
 trap 'kill "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -rf "$data" "$log"' EXIT

@@ -553,6 +553,34 @@ impl ThrowRequest {
     }
 }
 
+/// The body of `POST /api/execute`: an uploaded throw document to execute.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct ExecuteRequest {
+    /// A `dammp.joint_trajectory.v1` document.
+    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
+    pub trajectory: Value,
+    pub backend: Backend,
+    /// Air drag, `on` (default) or `off`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<String>,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// The body of `POST /api/trials/{id}/landing`: a landing measured outside the program
+/// (a camera over a real arm's throw).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct LandingRequest {
+    /// World x of the landing (m).
+    pub x: f64,
+    /// World y of the landing (m).
+    pub y: f64,
+}
+
 /// `POST /api/execute`: where an uploaded motion landed (nothing stored).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]

@@ -172,9 +172,9 @@ impl From<AppError> for ApiError {
             ErrorKind::ModelDamaged => {
                 ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", m)
             }
-            ErrorKind::Unavailable => {
-                ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "unavailable", m)
-            }
+            // The model exists but is not ready (no trained flow): the resource's
+            // state, not the server's.
+            ErrorKind::Unavailable => ApiError::new(StatusCode::CONFLICT, "unavailable", m),
             ErrorKind::Execution
             | ErrorKind::Learning
             | ErrorKind::Config

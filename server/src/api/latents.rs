@@ -190,7 +190,7 @@ pub struct SampleQuery {
     params(("name" = String, Path, description = "Model name"), SampleQuery),
     responses((status = 200, body = Samples),
               (status = 400, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
-              (status = 503, body = super::error::ErrorBody)))]
+              (status = 409, description = "unavailable: the model has no trained flow yet", body = super::error::ErrorBody)))]
 pub async fn samples(
     State(state): State<SharedState>,
     Path(name): Path<String>,

@@ -5,16 +5,12 @@
 use axum::extract::State;
 use axum::http::StatusCode;
 use axum::Json;
-use dammp_shared::api::{ExecutionResult, ThrowRequest, Trial};
-use serde::Deserialize;
-use serde_json::Value;
-use utoipa::ToSchema;
+use dammp_shared::api::{ExecuteRequest, ExecutionResult, ThrowRequest, Trial};
 
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use crate::app::ThrowSpec;
 use crate::simulation::{Drag, ExportedThrow};
-use dammp_shared::vocab::Backend;
 
 fn target_of(b: &ThrowRequest) -> Result<[f64; 2], ApiError> {
     match (b.r, b.angle_deg, b.x, b.y) {
@@ -85,7 +81,7 @@ pub fn parse_throw_request(bytes: &[u8]) -> Result<ThrowSpec, String> {
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
               (status = 404, body = super::error::ErrorBody), (status = 413, body = super::error::ErrorBody),
               (status = 422, description = "unsafe_trajectory or planning", body = super::error::ErrorBody),
-              (status = 503, description = "no trained model yet", body = super::error::ErrorBody)))]
+              (status = 409, description = "unavailable: no model with a trained flow yet", body = super::error::ErrorBody)))]
 pub async fn post_throw(
     State(state): State<SharedState>,
     ApiJson(body): ApiJson<ThrowRequest>,
@@ -105,22 +101,9 @@ pub async fn post_throw(
     Ok((StatusCode::CREATED, Json(trial)))
 }
 
-/// An uploaded throw document to execute.
-#[derive(Debug, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ExecuteBody {
-    /// A `dammp.joint_trajectory.v1` document.
-    #[schema(value_type = Object)]
-    pub trajectory: Value,
-    pub backend: Backend,
-    pub drag: Option<String>,
-    #[serde(default)]
-    pub seed: u64,
-}
-
 /// Execute an uploaded `dammp.joint_trajectory.v1` throw after the safety checks
 /// (format, robot, limits, collisions); answers the landing. Nothing is stored.
-#[utoipa::path(post, path = "/api/execute", tag = "throws", request_body = ExecuteBody,
+#[utoipa::path(post, path = "/api/execute", tag = "throws", request_body = ExecuteRequest,
     security((), ("bearer" = [])),
     responses((status = 200, body = ExecutionResult),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
@@ -128,7 +111,7 @@ pub struct ExecuteBody {
               (status = 422, description = "unsafe_trajectory", body = super::error::ErrorBody)))]
 pub async fn post_execute(
     State(state): State<SharedState>,
-    ApiJson(body): ApiJson<ExecuteBody>,
+    ApiJson(body): ApiJson<ExecuteRequest>,
 ) -> Result<Json<ExecutionResult>, ApiError> {
     let drag = drag_of(body.drag.as_deref())?;
     let thrower = state.thrower.clone();

@@ -3,10 +3,10 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
-use dammp_shared::api::{MeasuredTrial, Trial, TrialDetail, TrialPage};
+use dammp_shared::api::{LandingRequest, MeasuredTrial, Trial, TrialDetail, TrialPage};
 use serde::Deserialize;
 use serde_json::{json, Value};
-use utoipa::{IntoParams, ToSchema};
+use utoipa::IntoParams;
 
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
@@ -146,27 +146,17 @@ pub async fn export_trial(
         .await
 }
 
-/// A landing measured outside the program (a camera over a real arm's throw).
-#[derive(Debug, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct LandingBody {
-    /// World x of the landing (m).
-    pub x: f64,
-    /// World y of the landing (m).
-    pub y: f64,
-}
-
 /// Attaches a measured landing to a trial; answers the updated trial summary with the
 /// measured error and success.
 #[utoipa::path(post, path = "/api/trials/{id}/landing", tag = "trials",
-    params(("id" = i64, Path, description = "Trial id")), request_body = LandingBody,
+    params(("id" = i64, Path, description = "Trial id")), request_body = LandingRequest,
     security((), ("bearer" = [])),
     responses((status = 200, body = MeasuredTrial), (status = 400, body = super::error::ErrorBody),
               (status = 401, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
 pub async fn import_landing(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
-    ApiJson(body): ApiJson<LandingBody>,
+    ApiJson(body): ApiJson<LandingRequest>,
 ) -> Result<Json<MeasuredTrial>, ApiError> {
     if !(body.x.is_finite() && body.y.is_finite()) || body.x.abs() > 20.0 || body.y.abs() > 20.0 {
         return Err(ApiError::invalid(

@@ -83,6 +83,25 @@ pub fn model_parameterization(rec: &ModelRecord) -> Parameterization {
         .unwrap_or_default()
 }
 
+/// The first `rows` (default all) stored throws of a dataset as vectors of `layout`
+/// (the stored VMP parameters, or waypoints sampled from their paths). An unknown
+/// dataset is not found.
+pub fn dataset_rows(
+    store: &Store,
+    dataset: &str,
+    rows: Option<usize>,
+    layout: Parameterization,
+) -> Result<Vec<Vec<f64>>, AppError> {
+    let stored = store.dataset(dataset)?.stored;
+    let params: Vec<Vec<f64>> = store
+        .throws(dataset, 0, rows.unwrap_or(stored).min(stored))?
+        .into_iter()
+        .map(|t| t.params)
+        .collect();
+    let rate_hz = Setup::load_default()?.scene.control.rate_hz;
+    layout.from_vmp_rows(&params, rate_hz).map_err(learn_err)
+}
+
 /// Refuses a model whose autoencoder does not decode VMP vectors (a waypoint model of
 /// the smoothness ablation cannot drive throws).
 pub fn require_vmp(rec: &ModelRecord) -> Result<(), AppError> {

@@ -9,11 +9,11 @@ use std::path::Path;
 use clap::Args;
 use serde::Serialize;
 
-use super::models::{learn_err, load_autoencoder, model_parameterization};
-use super::{AppError, ErrorKind};
+use super::models::{dataset_rows, learn_err, load_autoencoder, model_parameterization};
+use super::AppError;
 use crate::learning::manifold::reconstruct_rows;
 use crate::learning::ReconstructionMetrics;
-use crate::store::{Store, StoreError};
+use crate::store::Store;
 
 #[derive(Debug, Args)]
 pub struct EvalAeRequest {
@@ -50,20 +50,9 @@ pub struct Reconstruction {
 pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppError> {
     let store = Store::open(data).map_err(AppError::from)?;
     let (record, ae, norm) = load_autoencoder(data, &store, &args.model)?;
-    let info = store.dataset(&args.dataset).map_err(|e| match e {
-        StoreError::UnknownDataset(_) => AppError::new(ErrorKind::NotFound, e.to_string()),
-        e => e.into(),
-    })?;
-    let limit = args.rows.unwrap_or(info.stored).min(info.stored);
-    let rows: Vec<Vec<f64>> = store
-        .throws(&args.dataset, 0, limit)
-        .map_err(AppError::from)?
-        .into_iter()
-        .map(|t| t.params)
-        .collect();
     let layout = model_parameterization(&record);
+    let rows = dataset_rows(&store, &args.dataset, args.rows, layout)?;
     let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
-    let rows = layout.from_vmp_rows(&rows, rate_hz).map_err(learn_err)?;
     if rows.is_empty() {
         return Err(AppError::invalid(format!(
             "dataset `{}` holds no throws",

@@ -15,7 +15,7 @@ use clap::Args;
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use super::models::{learn_err, load_autoencoder, model_dir, require_vmp};
+use super::models::{dataset_rows, learn_err, load_autoencoder, model_dir, require_vmp};
 use super::request::{check_name, vocab};
 use super::settings::{AeSettings, ConditionScale, FlowSettings};
 use super::{AppError, ErrorKind, Progress};
@@ -24,7 +24,7 @@ use crate::learning::{
     split_rows, train, AeObjective, Autoencoder, CheckpointDir, FlowObjective, LearningError,
     Normalizer, Parameterization, ReconstructionMetrics, SamplerConfig, TrainConfig, VelocityNet,
 };
-use crate::store::{EpochRow, FlowRecord, ModelRecord, Store, StoreError};
+use crate::store::{EpochRow, FlowRecord, ModelRecord, Store};
 use dammp_shared::vocab::Preset;
 
 /// A training run's end: finished (the model or flow is ready) or interrupted
@@ -220,22 +220,7 @@ pub fn train_ae(
     }
     settings.parameterization = args.parameterization;
     let mut store = Store::open(data).map_err(AppError::from)?;
-    let info = store.dataset(&args.dataset).map_err(|e| match e {
-        StoreError::UnknownDataset(_) => AppError::new(ErrorKind::NotFound, e.to_string()),
-        e => e.into(),
-    })?;
-    let limit = args.rows.unwrap_or(info.stored);
-    let rows: Vec<Vec<f64>> = store
-        .throws(&args.dataset, 0, limit)
-        .map_err(AppError::from)?
-        .into_iter()
-        .map(|t| t.params)
-        .collect();
-    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
-    let rows = settings
-        .parameterization
-        .from_vmp_rows(&rows, rate_hz)
-        .map_err(learn_err)?;
+    let rows = dataset_rows(&store, &args.dataset, args.rows, settings.parameterization)?;
     if rows.len() < 4 {
         return Err(AppError::invalid(format!(
             "dataset `{}` holds {} throws; at least 4 are needed",
