@@ -2,7 +2,7 @@
 //! refusal has a message, and what it accepts round-trips through its stored form.
 #![no_main]
 
-use dammp_server::jobs::JobSpec;
+use dammp_server::jobs::{JobPlan, JobSpec};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

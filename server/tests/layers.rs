@@ -1,8 +1,9 @@
 //! The layering rule of ARCHITECTURE.md as a check: the domain modules (and the
 //! storage below them) never name the layers above them (the command line, the HTTP
 //! API, the jobs, the application layer with the throw service, the reproduction), the
-//! application layer never names its adapters, and the HTTP API and the jobs reach the
-//! commands' work through the application layer, never through the command line.
+//! application layer never names its adapters, and the HTTP API, the jobs and reproduce
+//! reach the commands' work through the application layer, never through the command
+//! line.
 
 use std::path::{Path, PathBuf};
 
@@ -141,9 +142,9 @@ fn the_application_layer_never_imports_its_adapters() {
 }
 
 #[test]
-fn the_http_api_and_the_jobs_never_import_the_command_line() {
-    let (checked, found) = violations(&["api", "jobs"], &["cli"]);
-    assert!(checked >= 10, "only {checked} files checked");
+fn the_http_api_the_jobs_and_reproduce_never_import_the_command_line() {
+    let (checked, found) = violations(&["api", "jobs", "reproduce"], &["cli"]);
+    assert!(checked >= 15, "only {checked} files checked");
     assert!(
         found.is_empty(),
         "an adapter imports the command line:\n{}",

@@ -12,7 +12,7 @@
 use std::cell::Cell;
 
 use dammp_server::config::{default_assets_dir, load_scene, Setup};
-use dammp_server::jobs::JobSpec;
+use dammp_server::jobs::{JobPlan, JobSpec};
 use dammp_server::motion::request_from_params;
 use dammp_server::planning::{
     CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,

@@ -22,7 +22,7 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::{watch, Semaphore};
 
 use crate::store::{JobRecord, JobStatus, Store, StoreError};
-pub use spec::JobSpec;
+pub use spec::{JobPlan, JobSpec};
 
 /// Errors of job control.
 #[derive(Debug, thiserror::Error)]

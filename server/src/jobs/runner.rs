@@ -10,7 +10,7 @@ use tokio::io::{AsyncBufReadExt, AsyncReadExt, BufReader};
 use tokio::process::Command;
 use tokio::sync::{watch, Notify, Semaphore};
 
-use super::spec::{JobSpec, Stage};
+use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
 use crate::store::{JobRecord, JobStatus, Store};
 
