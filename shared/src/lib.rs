@@ -7,6 +7,7 @@
 //! threads, no filesystem and no clock.
 
 pub mod api;
+pub mod calendar;
 pub mod jobs;
 pub mod metrics;
 pub mod robot;

@@ -337,8 +337,6 @@ pub fn evaluate(
                         }
                         Err(e) => return Err(e),
                     };
-                    let (drawn, refused) = thrown.candidates();
-                    let predicted = thrown.generated.as_ref().and_then(|g| g.predicted);
                     let index = a * n + i;
                     let exec_seed = execution_seed(seed, index);
                     let e = exec
@@ -355,9 +353,9 @@ pub fn evaluate(
                         success: e.success,
                         steps: thrown.request.release_step,
                         params: thrown.params,
-                        drawn,
-                        refused,
-                        predicted,
+                        drawn: thrown.drawn,
+                        refused: thrown.refused,
+                        predicted: thrown.predicted,
                     };
                     store
                         .insert_trials(&set, std::slice::from_ref(&trial))

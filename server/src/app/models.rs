@@ -84,13 +84,14 @@ pub fn model_parameterization(rec: &ModelRecord) -> Parameterization {
 }
 
 /// The first `rows` (default all) stored throws of a dataset as vectors of `layout`
-/// (the stored VMP parameters, or waypoints sampled from their paths). An unknown
-/// dataset is not found.
+/// (the stored VMP parameters, or waypoints sampled from their paths at the control
+/// rate `rate_hz`). An unknown dataset is not found.
 pub fn dataset_rows(
     store: &Store,
     dataset: &str,
     rows: Option<usize>,
     layout: Parameterization,
+    rate_hz: f64,
 ) -> Result<Vec<Vec<f64>>, AppError> {
     let stored = store.dataset(dataset)?.stored;
     let params: Vec<Vec<f64>> = store
@@ -98,7 +99,6 @@ pub fn dataset_rows(
         .into_iter()
         .map(|t| t.params)
         .collect();
-    let rate_hz = Setup::load_default()?.scene.control.rate_hz;
     layout.from_vmp_rows(&params, rate_hz).map_err(learn_err)
 }
 

@@ -51,8 +51,8 @@ pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppE
     let store = Store::open(data).map_err(AppError::from)?;
     let (record, ae, norm) = load_autoencoder(data, &store, &args.model)?;
     let layout = model_parameterization(&record);
-    let rows = dataset_rows(&store, &args.dataset, args.rows, layout)?;
     let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
+    let rows = dataset_rows(&store, &args.dataset, args.rows, layout, rate_hz)?;
     if rows.is_empty() {
         return Err(AppError::invalid(format!(
             "dataset `{}` holds no throws",

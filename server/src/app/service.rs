@@ -93,15 +93,19 @@ impl PlannerParts {
                 Ok(Motion {
                     request: crate::motion::request_from_plan(&self.setup, &plan, target),
                     params: plan.params.to_vec(),
-                    generated: None,
+                    drawn: 0,
+                    refused: 0,
+                    predicted: None,
                 })
             }
             MotionSource::Generate(generator) => {
                 let g = self.generate(generator, target, rng)?;
                 Ok(Motion {
-                    request: g.request.clone(),
-                    params: g.params.clone(),
-                    generated: Some(g),
+                    request: g.request,
+                    params: g.params,
+                    drawn: g.drawn,
+                    refused: g.refused,
+                    predicted: g.predicted,
                 })
             }
         }
@@ -137,18 +141,11 @@ pub struct Motion {
     pub request: ThrowRequest,
     /// Its 193 VMP parameters (a generated motion's before the joint-1 turn).
     pub params: Vec<f64>,
-    /// The generator's figures (candidates drawn and refused, turn, prediction); `None`
-    /// for a planned motion.
-    pub generated: Option<GeneratedThrow>,
-}
-
-impl Motion {
-    /// Candidates drawn and refused before this motion (0 and 0 for a planned one).
-    pub fn candidates(&self) -> (usize, usize) {
-        self.generated
-            .as_ref()
-            .map_or((0, 0), |g| (g.drawn, g.refused))
-    }
+    /// Generator candidates drawn, and refused before this one (0 for a planned motion).
+    pub drawn: usize,
+    pub refused: usize,
+    /// The landing model's prediction for a generated motion.
+    pub predicted: Option<[f64; 2]>,
 }
 
 /// The execution backend of a name, built from the setup and `assets/config/sim.toml`

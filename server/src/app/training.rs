@@ -220,7 +220,14 @@ pub fn train_ae(
     }
     settings.parameterization = args.parameterization;
     let mut store = Store::open(data).map_err(AppError::from)?;
-    let rows = dataset_rows(&store, &args.dataset, args.rows, settings.parameterization)?;
+    let rate_hz = crate::config::Setup::load_default()?.scene.control.rate_hz;
+    let rows = dataset_rows(
+        &store,
+        &args.dataset,
+        args.rows,
+        settings.parameterization,
+        rate_hz,
+    )?;
     if rows.len() < 4 {
         return Err(AppError::invalid(format!(
             "dataset `{}` holds {} throws; at least 4 are needed",
