@@ -328,6 +328,10 @@ pub struct Samples {
     pub r: f64,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    /// Each sample's landing distance (m) as the flow's landing model predicts it for
+    /// the decoded motion; null where the model has no landing model or the release
+    /// never comes down.
+    pub predicted_r: Vec<Option<f64>>,
 }
 
 /// Lifecycle of a job.

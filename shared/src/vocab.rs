@@ -50,7 +50,9 @@ macro_rules! vocabulary {
     (
         $(#[$meta:meta])*
         $name:ident, $concept:literal {
-            $( $(#[$vmeta:meta])* $variant:ident => $spelling:literal ),+ $(,)?
+            // `tt`, not `literal`: a literal fragment reaches derive macros wrapped in an
+            // invisible group, which utoipa's schema derive does not read as a rename.
+            $( $(#[$vmeta:meta])* $variant:ident => $spelling:tt ),+ $(,)?
         }
     ) => {
         $(#[$meta])*

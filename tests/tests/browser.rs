@@ -2,11 +2,17 @@
 //!
 //! One test drives one browser session through every acceptance check (sharing the
 //! server and browser keeps the run short on two cores): the page loads without
-//! console errors, the canvas shows a rendered scene (pixels of a screenshot, not a
-//! status string), a job started from the page runs to completion with progress,
-//! clicking the floor throws and the landing appears in the scatter, an out-of-range
-//! click is refused with a reason, the latent view shows the dataset's point count, and
-//! the frame time with 90 000 latent points and a playing trial is measured.
+//! console errors and with its icon, the canvas shows a rendered scene (pixels of a
+//! screenshot, not a status string), the job form built from the API's schema shows
+//! defaults and names a bad field (its own check and the server's) without starting a
+//! job, a job started through the form runs to completion with progress, clicking the
+//! floor throws and the landing appears in the scatter, an out-of-range click is
+//! refused with a reason, a batch of throws fills the landings, clicking a landing
+//! selects its trial (the 3D view and the plots follow, through the navigation links
+//! and a key), clicking a latent point selects that throw (the hash keeps it; the
+//! scene and the plots show it), no view scrolls sideways at 1280x720, and the frame
+//! time with 90 000 latent points and a playing trial is measured (printed: a figure,
+//! not a pass/fail timing).
 //!
 //! Needs `/usr/bin/chromium` and `/usr/bin/chromedriver` (Debian's `chromium` and
 //! `chromium-driver`); the test fails, not skips, without them. With
@@ -135,7 +141,7 @@ async fn start_browser(profile: &Path) -> (Proc, Client) {
         "--disable-background-networking",
         "--disable-component-update",
         "--disable-sync",
-        "--window-size=1280,800",
+        "--window-size=1280,720",
         &format!("--user-data-dir={}", profile.display()),
     ];
     let caps = json!({"goog:chromeOptions": {"binary": CHROMIUM, "args": args}});
@@ -246,22 +252,63 @@ async fn click_floor(c: &Client, x: f64, y: f64) {
     .await;
 }
 
+/// Chooses a job kind in the form and waits for its fields.
+async fn choose_kind(c: &Client, kind: &str) {
+    wait_for(
+        c,
+        &format!("Array.from(document.getElementById('job-kind').options).some(o => o.value === '{kind}')"),
+        30,
+    )
+    .await;
+    js(
+        c,
+        &format!(
+            "const k = document.getElementById('job-kind'); k.value = '{kind}';
+             k.dispatchEvent(new Event('change')); return true;"
+        ),
+    )
+    .await;
+    wait_for(
+        c,
+        "document.querySelectorAll('#job-form [name]').length > 0",
+        10,
+    )
+    .await;
+}
+
+/// Fills the form's fields named in `params` (others keep their defaults) and presses
+/// Start.
+async fn submit_form(c: &Client, params: &Value) {
+    let fill: String = params
+        .as_object()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| {
+            let text = match v {
+                Value::String(s) => s.clone(),
+                other => other.to_string(),
+            };
+            format!(
+                "{{ const e = document.querySelector('#job-form [name=\"{k}\"]'); if (!e) throw new Error('no field {k}'); e.value = {}; }}",
+                serde_json::to_string(&text).unwrap()
+            )
+        })
+        .collect();
+    js(
+        c,
+        &format!("{fill} document.getElementById('job-start').click(); return true;"),
+    )
+    .await;
+}
+
 async fn run_job(c: &Client, kind: &str, params: &Value, timeout_s: u64) -> Value {
     goto_view(c, "#/jobs").await;
     // The newest job is listed first; the new one is the first that was not there.
     let first = "(document.querySelector('#job-list .job') ? document.querySelector('#job-list .job').dataset.job : '')";
     let before = js(c, &format!("return {first};")).await;
     let before = before.as_str().unwrap_or("").to_string();
-    js(
-        c,
-        &format!(
-            "document.getElementById('job-kind').value = '{kind}';
-             document.getElementById('job-params').value = {p};
-             document.getElementById('job-start').click(); return true;",
-            p = serde_json::to_string(&params.to_string()).unwrap()
-        ),
-    )
-    .await;
+    choose_kind(c, kind).await;
+    submit_form(c, params).await;
     let id = wait_for(c, &format!("{first} !== '{before}' && {first}"), 20).await;
     let id = id.as_str().unwrap().to_string();
     // Progress shows while it runs, then the final state.
@@ -289,6 +336,39 @@ async fn run_job(c: &Client, kind: &str, params: &Value, timeout_s: u64) -> Valu
     }
 }
 
+/// Dispatches a click (mousemove, mousedown, mouseup, click) at client (x, y) on the
+/// canvas.
+async fn click_canvas_at(c: &Client, p: &Value) {
+    let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+    js(
+        c,
+        &format!(
+            "const cv = document.getElementById('gl');
+             const o = {{clientX: {x}, clientY: {y}, button: 0, bubbles: true}};
+             for (const t of ['mousemove', 'mousedown', 'mouseup', 'click']) cv.dispatchEvent(new MouseEvent(t, o));
+             return true;"
+        ),
+    )
+    .await;
+}
+
+/// The page fits the window's width (no horizontal scroll bar).
+async fn fits_width(c: &Client, view: &str) {
+    let v = js(
+        c,
+        "return [document.documentElement.scrollWidth, window.innerWidth, window.innerHeight];",
+    )
+    .await;
+    assert!(
+        v[0].as_f64().unwrap() <= v[1].as_f64().unwrap(),
+        "{view} scrolls sideways at {v}"
+    );
+}
+
+fn landing_count_expr(n: usize) -> String {
+    format!("document.getElementById('landing-count').textContent === '{n} landings'")
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn web_workbench_in_headless_chromium() {
     let t_start = Instant::now();
@@ -298,6 +378,16 @@ async fn web_workbench_in_headless_chromium() {
     let (_driver, c) = start_browser(profile.path()).await;
     let base = format!("http://127.0.0.1:{port}/");
     c.goto(&base).await.unwrap();
+    // A 1280x720 viewport (the window's frame comes on top of it).
+    let v = js(
+        &c,
+        "return [window.outerWidth - window.innerWidth, window.outerHeight - window.innerHeight];",
+    )
+    .await;
+    let frame = |i: usize| v[i].as_u64().unwrap_or(0) as u32;
+    c.set_window_size(1280 + frame(0), 720 + frame(1))
+        .await
+        .unwrap();
     // The module's exports throw until its wasm is instantiated.
     wait_for(
         &c,
@@ -311,14 +401,65 @@ async fn web_workbench_in_headless_chromium() {
         Vec::<String>::new(),
         "console errors on load"
     );
+    // The page names its icon, and the server has it.
+    let icon = js(
+        &c,
+        "return document.querySelector('link[rel=icon]').getAttribute('href');",
+    )
+    .await;
+    let (status, svg) = http_get(port, &format!("/{}", icon.as_str().unwrap())).unwrap();
+    assert!(status == 200 && svg.contains("<svg"), "favicon: {status}");
     let colours = canvas_colours(&c).await;
     assert!(
         colours >= 8,
         "the 3D canvas shows only {colours} colours: not rendered"
     );
+    fits_width(&c, "3D scene").await;
     screenshot(&c, "scene-empty").await;
 
-    // A small plan job from the page, followed to completion.
+    // The job form is built from the API's schema: every kind, defaults filled in.
+    goto_view(&c, "#/jobs").await;
+    choose_kind(&c, "collect").await;
+    let drag = js(
+        &c,
+        "return document.querySelector('#job-form [name=drag]').value;",
+    )
+    .await;
+    assert_eq!(drag, json!("on"), "collect's default drag");
+    // A bad value is named beside its field and starts nothing.
+    choose_kind(&c, "plan").await;
+    let jobs_before = js(
+        &c,
+        "return document.querySelectorAll('#job-list .job').length;",
+    )
+    .await;
+    submit_form(&c, &json!({"dataset": "browser", "n": "2.5"})).await;
+    let msg = wait_for(
+        &c,
+        "document.querySelector('#job-form .field-error[data-for=n]').textContent",
+        10,
+    )
+    .await;
+    assert!(
+        msg.as_str().unwrap().contains("whole number"),
+        "field message {msg}"
+    );
+    // The server's own check (n must be at least 1) comes back beside the field too.
+    submit_form(&c, &json!({"dataset": "browser", "n": 0})).await;
+    let server_msg = wait_for(&c, "document.getElementById('job-error').textContent", 10).await;
+    assert!(
+        server_msg.as_str().unwrap().contains("not started"),
+        "server refusal {server_msg}"
+    );
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let jobs_after = js(
+        &c,
+        "return document.querySelectorAll('#job-list .job').length;",
+    )
+    .await;
+    assert_eq!(jobs_before, jobs_after, "a refused form started a job");
+
+    // A small plan job from the form, followed to completion.
     let job = run_job(
         &c,
         "plan",
@@ -330,7 +471,7 @@ async fn web_workbench_in_headless_chromium() {
         "plan job {}: bar widths seen {:?}",
         job["id"], job["widths"]
     );
-    screenshot(&c, "jobs").await;
+    fits_width(&c, "jobs").await;
 
     // Throw by clicking the floor; the landing shows up in the landing scatter.
     goto_view(&c, "#/landings").await;
@@ -344,6 +485,15 @@ async fn web_workbench_in_headless_chromium() {
         .parse()
         .unwrap();
     goto_view(&c, "#/scene").await;
+    let methods = js(
+        &c,
+        "return Array.from(document.getElementById('throw-method').options).map(o => o.value);",
+    )
+    .await;
+    assert!(
+        methods.as_array().unwrap().contains(&json!("planning2")),
+        "throw methods {methods}"
+    );
     js(&c, "document.getElementById('throw-method').value = 'planning'; document.getElementById('throw-backend').value = 'sim'; return true;").await;
     click_floor(&c, 0.5, 0.0).await;
     let refused = text(&c, "pick-text").await;
@@ -363,22 +513,95 @@ async fn web_workbench_in_headless_chromium() {
         (r - 1.7f64.hypot(0.1)).abs() < 0.02,
         "picked target text: {picked}"
     );
+    wait_for(&c, &landing_count_expr(before + 1), 90).await;
+    wait_for(&c, "location.hash.startsWith('#/trial/')", 10).await;
+    let info = text(&c, "trial-info").await;
+    assert!(
+        info.contains("error") && info.contains("cm"),
+        "trial info: {info}"
+    );
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    screenshot(&c, "scene-trial").await;
+
+    // A batch of three throws to random targets fills the landings view.
+    js(&c, "document.getElementById('batch-n').value = '3'; document.getElementById('batch-btn').click(); return true;").await;
+    wait_for(
+        &c,
+        "document.getElementById('batch-text').textContent.startsWith('batch: 3 of 3 thrown')",
+        240,
+    )
+    .await;
+    goto_view(&c, "#/landings").await;
+    wait_for(&c, &landing_count_expr(before + 4), 30).await;
+
+    // Clicking a landing selects its trial; the 3D view plays it.
+    let (_, page) = http_get(port, "/api/trials?limit=10").unwrap();
+    let trials: Value = serde_json::from_str(&page).unwrap();
+    let oldest = trials["trials"].as_array().unwrap().last().unwrap()["id"]
+        .as_i64()
+        .unwrap();
+    let p = wait_for(
+        &c,
+        &format!("window.dammp.landing_on_screen({oldest}).length === 2 && Array.from(window.dammp.landing_on_screen({oldest}))"),
+        20,
+    )
+    .await;
+    click_canvas_at(&c, &p).await;
+    wait_for(
+        &c,
+        &format!("window.dammp.selection() === 'trial {oldest}'"),
+        10,
+    )
+    .await;
     wait_for(
         &c,
         &format!(
-            "document.getElementById('landing-count').textContent === '{} landings'",
-            before + 1
+            "document.getElementById('landing-selected').textContent.includes('trial {oldest}')"
         ),
-        90,
+        10,
     )
     .await;
-    wait_for(&c, "location.hash.startsWith('#/trial/')", 10).await;
-    tokio::time::sleep(Duration::from_millis(1500)).await;
-    screenshot(&c, "scene-trial").await;
-    goto_view(&c, "#/plots").await;
-    screenshot(&c, "plots").await;
-    goto_view(&c, "#/landings").await;
+    fits_width(&c, "landings").await;
     screenshot(&c, "landings").await;
+    // The selection travels with the navigation links.
+    js(
+        &c,
+        "document.querySelector('nav a[data-view=scene]').click(); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        &format!("document.getElementById('trial-info').textContent.startsWith('trial {oldest} ')"),
+        20,
+    )
+    .await;
+    // Keyboard: 3 opens the trajectory plots of the same selection.
+    js(
+        &c,
+        "window.dispatchEvent(new KeyboardEvent('keydown', {key: '3'})); return true;",
+    )
+    .await;
+    wait_for(&c, "location.hash.startsWith('#/plots')", 10).await;
+    let title = wait_for(
+        &c,
+        &format!("document.getElementById('plot-title').textContent.startsWith('trial {oldest}') && document.getElementById('plot-title').textContent"),
+        10,
+    )
+    .await;
+    println!("plots: {title}");
+    let labels = wait_for(
+        &c,
+        "document.getElementById('plot-labels').textContent.includes('q̈') && document.getElementById('plot-labels').textContent",
+        10,
+    )
+    .await;
+    let labels = labels.as_str().unwrap();
+    assert!(
+        labels.contains("J6 q [rad]") && labels.contains("t [s]"),
+        "plot labels: {labels}"
+    );
+    fits_width(&c, "plots").await;
+    screenshot(&c, "plots").await;
 
     // Latent view of a model trained from the page on the planned dataset.
     run_job(
@@ -388,6 +611,18 @@ async fn web_workbench_in_headless_chromium() {
         150,
     )
     .await;
+    // The training job's loss curves, on a log scale with axes.
+    let loss_labels = wait_for(
+        &c,
+        "document.getElementById('job-labels').textContent.includes('epoch') && document.getElementById('job-labels').textContent",
+        20,
+    )
+    .await;
+    assert!(
+        loss_labels.as_str().unwrap().contains("loss (log scale)"),
+        "loss plot labels: {loss_labels}"
+    );
+    screenshot(&c, "jobs").await;
     let (_, ds) = http_get(port, "/api/datasets/browser").unwrap();
     let accepted = serde_json::from_str::<Value>(&ds).unwrap()["accepted"]
         .as_u64()
@@ -399,7 +634,60 @@ async fn web_workbench_in_headless_chromium() {
         30,
     )
     .await;
+    // Clicking a latent point selects that throw: the scene and the plots show it.
+    let (_, lat) = http_get(port, "/api/models/browser/latents").unwrap();
+    let lat: Value = serde_json::from_str(&lat).unwrap();
+    let index = lat["index"][accepted as usize / 2].as_i64().unwrap();
+    let p = wait_for(
+        &c,
+        &format!("window.dammp.latent_point_on_screen({index}).length === 2 && Array.from(window.dammp.latent_point_on_screen({index}))"),
+        20,
+    )
+    .await;
+    click_canvas_at(&c, &p).await;
+    let want = format!("throw {index} of browser");
+    wait_for(&c, &format!("window.dammp.selection() === '{want}'"), 10).await;
+    wait_for(
+        &c,
+        &format!("location.hash === '#/latent/browser?throw=browser/{index}'"),
+        10,
+    )
+    .await;
+    fits_width(&c, "latent").await;
     screenshot(&c, "latent").await;
+    // Flow samples need a trained flow: this model has none yet, and the page says so.
+    js(
+        &c,
+        "document.getElementById('sample-btn').click(); return true;",
+    )
+    .await;
+    let no_flow = wait_for(&c, "document.getElementById('sample-text').textContent", 30).await;
+    assert!(
+        no_flow.as_str().unwrap().contains("unavailable"),
+        "samples of a model without a flow: {no_flow}"
+    );
+    js(
+        &c,
+        "document.querySelector('nav a[data-view=scene]').click(); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        &format!("document.getElementById('trial-info').textContent.startsWith('dataset browser · throw {index}')"),
+        20,
+    )
+    .await;
+    js(
+        &c,
+        "document.querySelector('nav a[data-view=plots]').click(); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        &format!("document.getElementById('plot-title').textContent.startsWith('{want}')"),
+        20,
+    )
+    .await;
     goto_view(&c, "#/browser").await;
     wait_for(
         &c,
@@ -407,6 +695,7 @@ async fn web_workbench_in_headless_chromium() {
         20,
     )
     .await;
+    fits_width(&c, "datasets and trials").await;
     screenshot(&c, "browser").await;
     goto_view(&c, "#/reports").await;
     screenshot(&c, "reports").await;
@@ -420,7 +709,7 @@ async fn web_workbench_in_headless_chromium() {
     goto_view(&c, "#/scene").await;
     let normal = js(&c, "return Array.from(window.dammp.frame_stats(3000));").await;
     println!(
-        "frame time, 3D view with a trial (headless Chromium, software rendering): frames {}, mean {:.1} ms, median {:.1} ms",
+        "frame time, 3D view with a throw (headless Chromium, software rendering): frames {}, mean {:.1} ms, median {:.1} ms",
         normal[0], normal[1].as_f64().unwrap(), normal[2].as_f64().unwrap()
     );
     js(&c, "window.dammp.bench_mode(90000); return true;").await;
@@ -443,7 +732,7 @@ async fn web_workbench_in_headless_chromium() {
         tokio::time::sleep(Duration::from_millis(500)).await;
         let n = js(&c, "return window.__raf.length - window.__raf_from;").await;
         let enough =
-            n.as_f64().unwrap_or(0.0) >= 30.0 || t_measure.elapsed() > Duration::from_secs(6);
+            n.as_f64().unwrap_or(0.0) >= 60.0 || t_measure.elapsed() > Duration::from_secs(6);
         if enough && n.as_f64().unwrap_or(0.0) >= 3.0 {
             break;
         }

@@ -149,6 +149,21 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
         );
     }
 
+    // Flow samples for a target carry the landing each would have (the flow's landing
+    // model on the decoded motion).
+    let samples = s.get("/api/models/m/samples?r=1.8&n=4&seed=1");
+    assert_eq!(samples.status, 200, "{}", samples.text());
+    let samples = samples.json();
+    let predicted = samples["predicted_r"].as_array().unwrap();
+    assert_eq!((samples["count"].as_u64(), predicted.len()), (Some(4), 4));
+    assert!(
+        predicted.iter().any(|p| p.is_number())
+            && predicted
+                .iter()
+                .all(|p| p.is_null() || (0.3..5.0).contains(&p.as_f64().unwrap())),
+        "predicted landings {samples}"
+    );
+
     // Export a trial's throw, then import a measured landing for it.
     let all = s.get("/api/trials?method=&backend=").json();
     assert_eq!(all["total"], 2, "empty filters list every trial: {all}");
@@ -201,6 +216,22 @@ fn openapi_document_is_consistent_and_matches_the_routes() {
     let schemas = doc["components"]["schemas"].as_object().unwrap().clone();
     let paths = doc["paths"].as_object().unwrap();
     assert!(paths.len() >= 20, "only {} paths documented", paths.len());
+
+    // The vocabulary documents the spellings the API accepts (the page builds its job
+    // forms from these enums).
+    use dammp_shared::vocab::{Backend, Drag, Method, Preset};
+    for (name, spellings) in [
+        ("Backend", Backend::names()),
+        ("Drag", Drag::names()),
+        ("Method", Method::names()),
+        ("Preset", Preset::names()),
+    ] {
+        assert_eq!(
+            schemas[name]["enum"],
+            json!(spellings),
+            "{name}'s documented values"
+        );
+    }
 
     // Every $ref resolves.
     fn refs(v: &Value, out: &mut Vec<String>) {

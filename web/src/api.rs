@@ -26,6 +26,37 @@ pub struct Progress {
     pub stage: Option<String>,
 }
 
+impl Progress {
+    /// Seconds left at the rate seen since `first` (a moment `(t_s, fraction)` of this
+    /// job's progress seen earlier, `now_s` on the same clock); None before any
+    /// progress was made since.
+    pub fn eta_s(&self, first: (f64, f64), now_s: f64) -> Option<f64> {
+        let gained = self.fraction - first.1;
+        let elapsed = now_s - first.0;
+        (gained > 1e-6 && elapsed > 0.0 && self.fraction < 1.0)
+            .then(|| elapsed / gained * (1.0 - self.fraction).max(0.0))
+    }
+}
+
+/// Short words for a duration in seconds ("42 s", "3 min 5 s", "1 h 2 min").
+pub fn duration_text(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    match s {
+        0..=59 => format!("{s} s"),
+        60..=3599 => format!("{} min {} s", s / 60, s % 60),
+        _ => format!("{} h {} min", s / 3600, s % 3600 / 60),
+    }
+}
+
+/// The clock time (`HH:MM:SS`) of an RFC 3339 timestamp, for narrow tables (the whole
+/// text when it has no time part).
+pub fn clock_time(stamp: &str) -> &str {
+    match stamp.split_once('T') {
+        Some((_, t)) => t.get(..8).unwrap_or(t),
+        None => stamp,
+    }
+}
+
 /// One point of a job's loss history (`Job::losses`).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct LossPoint {
@@ -109,5 +140,31 @@ mod tests {
         assert_eq!(l.len(), 1, "the malformed point is skipped");
         assert_eq!(l[0].val_loss, Some(0.6));
         assert_eq!(progress(&Job::default()), Progress::default());
+    }
+
+    #[test]
+    fn eta_follows_the_rate_since_first_seen() {
+        let p = Progress {
+            fraction: 0.5,
+            ..Default::default()
+        };
+        // 0.25 -> 0.5 in 10 s: 0.5 left takes 20 s.
+        assert!((p.eta_s((0.0, 0.25), 10.0).unwrap() - 20.0).abs() < 1e-9);
+        assert_eq!(p.eta_s((0.0, 0.5), 10.0), None, "no progress since");
+        let done = Progress {
+            fraction: 1.0,
+            ..Default::default()
+        };
+        assert_eq!(done.eta_s((0.0, 0.0), 5.0), None);
+        assert_eq!(duration_text(42.4), "42 s");
+        assert_eq!(duration_text(185.0), "3 min 5 s");
+        assert_eq!(duration_text(3720.0), "1 h 2 min");
+    }
+
+    #[test]
+    fn clock_time_cuts_the_date_and_fraction() {
+        assert_eq!(clock_time("2026-12-19T19:00:21.412Z"), "19:00:21");
+        assert_eq!(clock_time("2026-12-19T19:00Z"), "19:00Z");
+        assert_eq!(clock_time("yesterday"), "yesterday");
     }
 }

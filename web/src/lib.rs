@@ -8,13 +8,16 @@
 
 pub mod api;
 pub mod camera;
+pub mod chart;
 pub mod colormap;
+pub mod job_form;
 pub mod landing;
 pub mod latent;
 pub mod markdown;
 pub mod mesh;
 pub mod plot;
 pub mod route;
+pub mod scatter;
 pub mod scene_model;
 pub mod target;
 pub mod timeline;

@@ -1,34 +1,89 @@
 //! URL per view: the location hash names the view and what it shows, so a trial or a
 //! model's latent space can be linked (`#/trial/12`, `#/latent/quick`, `#/jobs`).
 
-/// Every view of the page and its argument.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Route {
-    /// The 3D scene, empty or with a stored trial.
-    Scene {
-        trial: Option<i64>,
-    },
-    /// A dataset throw opened in the 3D view.
-    DatasetThrow {
+/// What the page has selected: one dataset throw or one stored trial. Every view shows
+/// the same selection (the 3D scene plays it, the plots draw it, the latent and
+/// landing views highlight it) and the location hash keeps it.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum Selection {
+    #[default]
+    None,
+    Throw {
         dataset: String,
         index: i64,
     },
+    Trial(i64),
+}
+
+impl Selection {
+    /// The trial's id, if a trial is selected.
+    pub fn trial(&self) -> Option<i64> {
+        match self {
+            Selection::Trial(id) => Some(*id),
+            _ => None,
+        }
+    }
+
+    /// Short words for captions ("trial 12", "throw 5 of browser").
+    pub fn describe(&self) -> String {
+        match self {
+            Selection::None => "nothing selected".into(),
+            Selection::Throw { dataset, index } => format!("throw {index} of {dataset}"),
+            Selection::Trial(id) => format!("trial {id}"),
+        }
+    }
+
+    fn query(&self) -> String {
+        match self {
+            Selection::None => String::new(),
+            Selection::Throw { dataset, index } => format!("?throw={}/{index}", encode(dataset)),
+            Selection::Trial(id) => format!("?trial={id}"),
+        }
+    }
+
+    fn parse_query(q: &str) -> Selection {
+        let (key, value) = q.split_once('=').unwrap_or((q, ""));
+        match key {
+            "trial" => value
+                .parse()
+                .map(Selection::Trial)
+                .unwrap_or(Selection::None),
+            "throw" => match value.rsplit_once('/') {
+                Some((ds, i)) if !ds.is_empty() => i
+                    .parse()
+                    .map(|index| Selection::Throw {
+                        dataset: decode(ds),
+                        index,
+                    })
+                    .unwrap_or(Selection::None),
+                _ => Selection::None,
+            },
+            _ => Selection::None,
+        }
+    }
+}
+
+/// Every view of the page and its argument.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum View {
+    /// The 3D scene.
+    #[default]
+    Scene,
     Latent {
         model: Option<String>,
     },
-    Plots {
-        trial: Option<i64>,
-    },
+    Plots,
     Landings,
     Jobs,
     Browser,
     Reports,
 }
 
-impl Default for Route {
-    fn default() -> Self {
-        Route::Scene { trial: None }
-    }
+/// A place on the page: the view shown and the selection.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Route {
+    pub view: View,
+    pub selection: Selection,
 }
 
 /// Names of the views in the navigation bar order with their hash prefix.
@@ -43,59 +98,98 @@ pub const VIEWS: [(&str, &str); 7] = [
 ];
 
 impl Route {
-    /// Parses a location hash (with or without the leading `#`). Unknown or malformed
-    /// hashes give the default view.
+    pub fn new(view: View, selection: Selection) -> Route {
+        Route { view, selection }
+    }
+
+    /// Parses a location hash (with or without the leading `#`):
+    /// `#/VIEW[/MODEL][?trial=ID | ?throw=DATASET/INDEX]`, and the short forms of the
+    /// 3D scene `#/trial/ID` and `#/throw/DATASET/INDEX`. Unknown or malformed hashes
+    /// give the default view; a malformed selection gives none.
     pub fn parse(hash: &str) -> Route {
         let h = hash.trim_start_matches('#').trim_start_matches('/');
-        let parts: Vec<&str> = h.split('/').filter(|s| !s.is_empty()).collect();
+        let (path, query) = h.split_once('?').unwrap_or((h, ""));
+        let parts: Vec<&str> = path.split('/').filter(|s| !s.is_empty()).collect();
         let id = |i: usize| parts.get(i).and_then(|s| s.parse::<i64>().ok());
         let name = |i: usize| parts.get(i).map(|s| decode(s));
-        match parts.first().copied() {
-            Some("trial") | Some("scene") => Route::Scene { trial: id(1) },
+        let mut selection = Selection::parse_query(query);
+        let view = match parts.first().copied() {
+            Some("trial") => {
+                if let Some(t) = id(1) {
+                    selection = Selection::Trial(t);
+                }
+                View::Scene
+            }
             Some("throw") => match (name(1), id(2)) {
-                (Some(dataset), Some(index)) => Route::DatasetThrow { dataset, index },
-                _ => Route::default(),
+                (Some(dataset), Some(index)) => {
+                    selection = Selection::Throw { dataset, index };
+                    View::Scene
+                }
+                _ => View::Scene,
             },
-            Some("latent") => Route::Latent { model: name(1) },
-            Some("plots") => Route::Plots { trial: id(1) },
-            Some("landings") => Route::Landings,
-            Some("jobs") => Route::Jobs,
-            Some("browser") => Route::Browser,
-            Some("reports") => Route::Reports,
-            _ => Route::default(),
-        }
+            Some("scene") => View::Scene,
+            Some("latent") => View::Latent { model: name(1) },
+            Some("plots") => {
+                if let Some(t) = id(1) {
+                    selection = Selection::Trial(t);
+                }
+                View::Plots
+            }
+            Some("landings") => View::Landings,
+            Some("jobs") => View::Jobs,
+            Some("browser") => View::Browser,
+            Some("reports") => View::Reports,
+            _ => View::Scene,
+        };
+        Route { view, selection }
     }
 
     /// The hash for this route (the inverse of `parse`).
     pub fn hash(&self) -> String {
-        match self {
-            Route::Scene { trial: Some(t) } => format!("#/trial/{t}"),
-            Route::Scene { trial: None } => "#/scene".into(),
-            Route::DatasetThrow { dataset, index } => {
+        let q = self.selection.query();
+        match (&self.view, &self.selection) {
+            (View::Scene, Selection::Trial(t)) => format!("#/trial/{t}"),
+            (View::Scene, Selection::Throw { dataset, index }) => {
                 format!("#/throw/{}/{index}", encode(dataset))
             }
-            Route::Latent { model: Some(m) } => format!("#/latent/{}", encode(m)),
-            Route::Latent { model: None } => "#/latent".into(),
-            Route::Plots { trial: Some(t) } => format!("#/plots/{t}"),
-            Route::Plots { trial: None } => "#/plots".into(),
-            Route::Landings => "#/landings".into(),
-            Route::Jobs => "#/jobs".into(),
-            Route::Browser => "#/browser".into(),
-            Route::Reports => "#/reports".into(),
+            (View::Scene, Selection::None) => "#/scene".into(),
+            (View::Latent { model: Some(m) }, _) => format!("#/latent/{}{q}", encode(m)),
+            (View::Latent { model: None }, _) => format!("#/latent{q}"),
+            (v, _) => format!("#/{}{q}", v.name()),
         }
     }
 
     /// The navigation entry (first element of `VIEWS`) this route belongs to.
     pub fn view(&self) -> &'static str {
+        self.view.name()
+    }
+}
+
+impl View {
+    pub fn name(&self) -> &'static str {
         match self {
-            Route::Scene { .. } | Route::DatasetThrow { .. } => "scene",
-            Route::Latent { .. } => "latent",
-            Route::Plots { .. } => "plots",
-            Route::Landings => "landings",
-            Route::Jobs => "jobs",
-            Route::Browser => "browser",
-            Route::Reports => "reports",
+            View::Scene => "scene",
+            View::Latent { .. } => "latent",
+            View::Plots => "plots",
+            View::Landings => "landings",
+            View::Jobs => "jobs",
+            View::Browser => "browser",
+            View::Reports => "reports",
         }
+    }
+
+    /// The view named `name` (a `VIEWS` entry) without arguments.
+    pub fn named(name: &str) -> Option<View> {
+        Some(match name {
+            "scene" => View::Scene,
+            "latent" => View::Latent { model: None },
+            "plots" => View::Plots,
+            "landings" => View::Landings,
+            "jobs" => View::Jobs,
+            "browser" => View::Browser,
+            "reports" => View::Reports,
+            _ => return None,
+        })
     }
 }
 
@@ -136,37 +230,76 @@ pub fn decode(s: &str) -> String {
 mod tests {
     use super::*;
 
+    fn throw(ds: &str, i: i64) -> Selection {
+        Selection::Throw {
+            dataset: ds.into(),
+            index: i,
+        }
+    }
+
     #[test]
     fn every_route_round_trips_through_its_hash() {
-        let routes = [
-            Route::Scene { trial: None },
-            Route::Scene { trial: Some(12) },
-            Route::DatasetThrow {
-                dataset: "my set".into(),
-                index: 7,
-            },
-            Route::Latent {
+        let views = [
+            View::Scene,
+            View::Latent {
                 model: Some("quick/α".into()),
             },
-            Route::Latent { model: None },
-            Route::Plots { trial: Some(3) },
-            Route::Plots { trial: None },
-            Route::Landings,
-            Route::Jobs,
-            Route::Browser,
-            Route::Reports,
+            View::Latent { model: None },
+            View::Plots,
+            View::Landings,
+            View::Jobs,
+            View::Browser,
+            View::Reports,
         ];
-        for r in routes {
-            assert_eq!(Route::parse(&r.hash()), r, "{}", r.hash());
+        let selections = [Selection::None, Selection::Trial(12), throw("my set/2", 7)];
+        for v in &views {
+            for s in &selections {
+                let r = Route::new(v.clone(), s.clone());
+                assert_eq!(Route::parse(&r.hash()), r, "{}", r.hash());
+            }
         }
+        for (name, _) in VIEWS {
+            assert_eq!(View::named(name).unwrap().name(), name);
+        }
+    }
+
+    #[test]
+    fn short_forms_and_selections_parse() {
+        assert_eq!(
+            Route::parse("#/trial/12"),
+            Route::new(View::Scene, Selection::Trial(12))
+        );
+        assert_eq!(
+            Route::parse("#/throw/a%20b/3"),
+            Route::new(View::Scene, throw("a b", 3))
+        );
+        assert_eq!(
+            Route::parse("#/plots/4"),
+            Route::new(View::Plots, Selection::Trial(4))
+        );
+        assert_eq!(
+            Route::parse("#/landings?trial=9"),
+            Route::new(View::Landings, Selection::Trial(9))
+        );
+        assert_eq!(
+            Route::parse("#/latent/m?throw=ds/5").selection,
+            throw("ds", 5)
+        );
+        assert_eq!(
+            Route::new(View::Scene, Selection::Trial(3)).hash(),
+            "#/trial/3"
+        );
     }
 
     #[test]
     fn malformed_hashes_fall_back_to_the_scene() {
         assert_eq!(Route::parse(""), Route::default());
         assert_eq!(Route::parse("#/nonsense/1"), Route::default());
-        assert_eq!(Route::parse("#/trial/abc"), Route::Scene { trial: None });
+        assert_eq!(Route::parse("#/trial/abc"), Route::default());
         assert_eq!(Route::parse("#/throw/x"), Route::default());
+        assert_eq!(Route::parse("#/jobs?trial=x").selection, Selection::None);
+        assert_eq!(Route::parse("#/jobs?throw=/4").selection, Selection::None);
+        assert_eq!(Route::parse("#/jobs?what=4").selection, Selection::None);
         assert_eq!(decode("a%2"), "a%2");
         assert_eq!(decode("%41%zz"), "A%zz");
     }

@@ -89,6 +89,29 @@ impl TargetRangeConfig {
     }
 }
 
+/// `n` targets for a batch of throws, spread uniformly over distances `r_m` and
+/// angles within +-`angle_max_rad`, from a seeded generator (the same seed gives the
+/// same batch).
+pub fn batch_targets(n: usize, seed: u64, r_m: (f64, f64), angle_max_rad: f64) -> Vec<Target> {
+    // splitmix64: a small, well-mixed generator; 53 bits per uniform draw.
+    let mut state = seed ^ 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let r = r_m.0 + (r_m.1 - r_m.0) * uniform();
+            let a = angle_max_rad * (2.0 * uniform() - 1.0);
+            Target::from_xy([r * a.cos(), r * a.sin()])
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,5 +147,21 @@ mod tests {
         ));
         let msg = c.check([3.0, 0.0]).unwrap_err().to_string();
         assert!(msg.contains("3.00 m") && msg.contains("2.50 m"), "{msg}");
+    }
+
+    #[test]
+    fn batch_targets_stay_in_range_and_repeat_by_seed() {
+        let cfg = TargetRangeConfig::default();
+        let a = batch_targets(200, 7, (1.5, 2.0), 0.5);
+        assert_eq!(a.len(), 200);
+        for t in &a {
+            assert!((1.5..=2.0).contains(&t.r_m), "{t:?}");
+            assert!(t.angle_rad.abs() <= 0.5 + 1e-12);
+            assert!(cfg.check(t.xy_m).is_ok());
+        }
+        assert_eq!(a, batch_targets(200, 7, (1.5, 2.0), 0.5));
+        assert_ne!(a[0], batch_targets(1, 8, (1.5, 2.0), 0.5)[0]);
+        let spread = a.iter().map(|t| t.r_m).fold(f64::INFINITY, f64::min);
+        assert!(spread < 1.55, "distances cover the range");
     }
 }

@@ -1,9 +1,12 @@
-//! Trajectory plots: q and q̇ of the six joints over time, planned against executed,
-//! with the joint limits and the release step. Twelve panels (a column for q, one for
-//! q̇, a row per joint) are laid out in the canvas's normalised device coordinates and
-//! drawn as one line mesh; labels are placed by the page from `Panel::rect_ndc`.
+//! Trajectory plots: position q, velocity q̇ and acceleration q̈ of the six joints over
+//! time, the planned motion dashed and the executed one solid, with the joint limits
+//! where they come near the motion and the release step. Eighteen panels (a column per
+//! quantity, a row per joint) with ticks and units; a time range can be zoomed.
+//! Panels are laid out in the canvas's normalised device coordinates and drawn as one
+//! line mesh; tick labels and titles are HTML labels (see `chart`).
 
 use crate::api::Trajectory;
+use crate::chart::{dashed, Label, Panel, TickStyle};
 use crate::mesh::Mesh;
 use crate::plot::{Axes, Range};
 
@@ -14,9 +17,8 @@ pub struct PlotStyle {
     pub executed: [f32; 4],
     pub limit: [f32; 4],
     pub release: [f32; 4],
-    pub frame: [f32; 4],
-    /// Gap between panels as a fraction of the canvas (NDC units / 2).
-    pub gap: f64,
+    /// Margins around each panel, pixels: left (tick labels), right, top, bottom.
+    pub margins_px: [f64; 4],
 }
 
 impl Default for PlotStyle {
@@ -26,148 +28,245 @@ impl Default for PlotStyle {
             executed: [1.0, 0.55, 0.2, 1.0],
             limit: [0.85, 0.25, 0.25, 1.0],
             release: [0.4, 0.9, 0.4, 1.0],
-            frame: [0.45, 0.48, 0.55, 1.0],
-            gap: 0.035,
+            margins_px: [44.0, 8.0, 4.0, 6.0],
         }
     }
 }
 
-/// One panel: what it shows, its data axes and where it sits in NDC.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Panel {
-    pub joint: usize,
-    /// false: position q (rad); true: velocity q̇ (rad/s).
-    pub velocity: bool,
-    pub axes: Axes,
-    /// (x0, y0, x1, y1) in NDC, y up.
-    pub rect_ndc: [f64; 4],
+/// What a panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    Position,
+    Velocity,
+    Acceleration,
 }
 
-impl Panel {
-    fn to_ndc(&self, t: f64, v: f64) -> [f64; 3] {
-        let u = self.axes.ndc(t, v);
-        let [x0, y0, x1, y1] = self.rect_ndc;
-        [
-            x0 + (u[0] + 1.0) / 2.0 * (x1 - x0),
-            y0 + (u[1] + 1.0) / 2.0 * (y1 - y0),
-            0.0,
-        ]
+impl Quantity {
+    pub const ALL: [Quantity; 3] = [
+        Quantity::Position,
+        Quantity::Velocity,
+        Quantity::Acceleration,
+    ];
+
+    pub fn label(&self) -> &'static str {
+        match self {
+            Quantity::Position => "q [rad]",
+            Quantity::Velocity => "q̇ [rad/s]",
+            Quantity::Acceleration => "q̈ [rad/s²]",
+        }
     }
 }
 
-/// Joint limits shown in the plots: position (lower, upper) and speed per joint.
+/// One panel: which joint and quantity, its axes and where it sits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointPanel {
+    pub joint: usize,
+    pub quantity: Quantity,
+    pub panel: Panel,
+}
+
+/// Joint limits shown in the plots: position (lower, upper), speed and acceleration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
     pub lower: [f64; 6],
     pub upper: [f64; 6],
     pub velocity: [f64; 6],
+    pub acceleration: [f64; 6],
 }
 
-fn rect(col: usize, row: usize, gap: f64) -> [f64; 4] {
-    // Two columns and six rows over the NDC square [-1, 1]^2.
-    let w = 1.0;
-    let h = 2.0 / 6.0;
-    let x0 = -1.0 + col as f64 * w + gap;
-    let y1 = 1.0 - row as f64 * h - gap;
-    [
-        x0,
-        1.0 - (row + 1) as f64 * h + gap,
-        -1.0 + (col + 1) as f64 * w - gap / 2.0,
-        y1,
-    ]
+impl Limits {
+    fn of(&self, q: Quantity, joint: usize) -> (f64, f64) {
+        match q {
+            Quantity::Position => (self.lower[joint], self.upper[joint]),
+            Quantity::Velocity => (-self.velocity[joint], self.velocity[joint]),
+            Quantity::Acceleration => (-self.acceleration[joint], self.acceleration[joint]),
+        }
+    }
 }
 
-fn series(tr: &Trajectory, joint: usize, velocity: bool) -> impl Iterator<Item = (f64, f64)> + '_ {
+/// (t, value) of one joint's quantity; accelerations by central differences of q̇.
+pub fn series(tr: &Trajectory, joint: usize, q: Quantity) -> Vec<(f64, f64)> {
     let dt = 1.0 / tr.rate_hz.max(1.0);
-    let rows = if velocity { &tr.qd } else { &tr.q };
-    rows.iter()
-        .enumerate()
-        .map(move |(k, r)| (k as f64 * dt, r[joint]))
+    match q {
+        Quantity::Position => {
+            tr.q.iter()
+                .enumerate()
+                .map(|(k, r)| (k as f64 * dt, r[joint]))
+                .collect()
+        }
+        Quantity::Velocity => tr
+            .qd
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (k as f64 * dt, r[joint]))
+            .collect(),
+        Quantity::Acceleration => {
+            let n = tr.qd.len();
+            (0..n)
+                .map(|k| {
+                    let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                    let span = (b - a).max(1) as f64 * dt;
+                    (k as f64 * dt, (tr.qd[b][joint] - tr.qd[a][joint]) / span)
+                })
+                .collect()
+        }
+    }
 }
 
-/// The twelve panels and their line mesh for the planned and (optional) executed
-/// trajectories.
+/// The value range of a panel: the motion within the shown time range, widened to a
+/// limit that lies within a quarter span of it (a limit far away would flatten the
+/// curve; it is named in the title instead).
+fn value_range(values: &[f64], lim: (f64, f64)) -> Range {
+    let data = Range::of(values.iter().copied()).unwrap_or(Range {
+        lo: lim.0,
+        hi: lim.1,
+    });
+    let span = (data.hi - data.lo).max(1e-3);
+    let mut r = data;
+    if lim.0 >= data.lo - 0.25 * span {
+        r = r.include(lim.0);
+    }
+    if lim.1 <= data.hi + 0.25 * span {
+        r = r.include(lim.1);
+    }
+    r.padded(0.08)
+}
+
+/// The 18 panels, their line mesh and labels for the planned and (optional) executed
+/// trajectories on a `width_px` x `height_px` canvas, showing `time` (the whole motion
+/// when None).
 pub fn build(
     planned: &Trajectory,
     executed: Option<&Trajectory>,
     limits: &Limits,
+    time: Option<Range>,
+    size_px: (f64, f64),
     style: &PlotStyle,
-) -> (Vec<Panel>, Mesh) {
-    let mut panels = Vec::new();
-    let mut m = Mesh::default();
+) -> (Vec<JointPanel>, Mesh, Vec<Label>) {
+    let (w, h) = (size_px.0.max(100.0), size_px.1.max(100.0));
     let all: Vec<&Trajectory> = std::iter::once(planned).chain(executed).collect();
     let t_max = all
         .iter()
         .map(|t| t.duration_s())
         .fold(0.0, f64::max)
         .max(1e-3);
-    for velocity in [false, true] {
+    let t = time.unwrap_or(Range { lo: 0.0, hi: t_max });
+    let mut panels = Vec::new();
+    let mut m = Mesh::default();
+    let mut labels = Vec::new();
+    let bottom_px = 16.0; // x tick labels under the last row
+    let [ml, mr, mt, mb] = style.margins_px;
+    let col_w = w / 3.0;
+    let row_h = (h - bottom_px) / 6.0;
+    for (c, quantity) in Quantity::ALL.into_iter().enumerate() {
         for joint in 0..6 {
-            let (lo, hi) = if velocity {
-                (-limits.velocity[joint], limits.velocity[joint])
-            } else {
-                (limits.lower[joint], limits.upper[joint])
+            let lim = limits.of(quantity, joint);
+            let curves: Vec<Vec<(f64, f64)>> = all
+                .iter()
+                .map(|tr| {
+                    series(tr, joint, quantity)
+                        .into_iter()
+                        .filter(|(s, _)| *s >= t.lo && *s <= t.hi)
+                        .collect()
+                })
+                .collect();
+            let values: Vec<f64> = curves.iter().flatten().map(|(_, v)| *v).collect();
+            let x0 = c as f64 * col_w + ml;
+            let x1 = (c + 1) as f64 * col_w - mr;
+            let y_top = joint as f64 * row_h + mt;
+            let y_bot = (joint + 1) as f64 * row_h - mb;
+            let panel = Panel {
+                axes: Axes {
+                    x: t,
+                    y: value_range(&values, lim),
+                },
+                rect_ndc: [
+                    -1.0 + 2.0 * x0 / w,
+                    1.0 - 2.0 * y_bot / h,
+                    -1.0 + 2.0 * x1 / w,
+                    1.0 - 2.0 * y_top / h,
+                ],
             };
-            let mut yr = Range { lo, hi };
-            for tr in &all {
-                for (_, v) in series(tr, joint, velocity) {
-                    yr = yr.include(v);
+            labels.extend(panel.decorate(
+                &mut m,
+                &TickStyle {
+                    x_labels: joint == 5,
+                    y_ticks: 3,
+                    ..Default::default()
+                },
+            ));
+            let mut title = format!("J{} {}", joint + 1, quantity.label());
+            for (v, side) in [(lim.0, "min"), (lim.1, "max")] {
+                if v >= panel.axes.y.lo && v <= panel.axes.y.hi {
+                    m.line(panel.point(t.lo, v), panel.point(t.hi, v), style.limit);
+                } else if side == "max" {
+                    title.push_str(&format!(" · limit ±{:.3}", lim.1.abs().max(lim.0.abs())));
                 }
             }
-            let p = Panel {
+            labels.push(panel.title(title));
+            let t_rel = planned.release_step as f64 / planned.rate_hz.max(1.0);
+            if t_rel >= t.lo && t_rel <= t.hi {
+                m.line(
+                    panel.point(t_rel, panel.axes.y.lo),
+                    panel.point(t_rel, panel.axes.y.hi),
+                    style.release,
+                );
+            }
+            // Executed solid first, the plan dashed over it: both stay visible where
+            // they coincide.
+            for (k, curve) in curves.iter().enumerate().rev() {
+                let pts: Vec<[f64; 3]> = curve.iter().map(|(s, v)| panel.point(*s, *v)).collect();
+                if k == 0 && executed.is_some() {
+                    dashed(&mut m, &pts, 0.012, style.planned);
+                } else if k == 0 {
+                    m.polyline(&pts, style.planned);
+                } else {
+                    m.polyline(&pts, style.executed);
+                }
+            }
+            panels.push(JointPanel {
                 joint,
-                velocity,
-                axes: Axes {
-                    x: Range { lo: 0.0, hi: t_max },
-                    y: yr.padded(0.05),
-                },
-                rect_ndc: rect(usize::from(velocity), joint, style.gap),
-            };
-            draw_panel(&mut m, &p, planned, executed, (lo, hi), style);
-            panels.push(p);
+                quantity,
+                panel,
+            });
         }
     }
-    (panels, m)
+    if let Some(p) = panels
+        .iter()
+        .find(|p| p.joint == 5 && p.quantity == Quantity::Position)
+    {
+        let (l, tp) = crate::chart::pct([p.panel.rect_ndc[0], -1.0]);
+        labels.push(Label {
+            left_pct: l,
+            top_pct: tp - 100.0 * 14.0 / h,
+            text: "t [s]".into(),
+            anchor: crate::chart::Anchor::Corner,
+        });
+    }
+    (panels, m, labels)
 }
 
-fn draw_panel(
-    m: &mut Mesh,
-    p: &Panel,
-    planned: &Trajectory,
-    executed: Option<&Trajectory>,
-    lim: (f64, f64),
-    s: &PlotStyle,
-) {
-    let [x0, y0, x1, y1] = p.rect_ndc;
-    m.polyline(
-        &[
-            [x0, y0, 0.0],
-            [x1, y0, 0.0],
-            [x1, y1, 0.0],
-            [x0, y1, 0.0],
-            [x0, y0, 0.0],
-        ],
-        s.frame,
-    );
-    let t_max = p.axes.x.hi;
-    for v in [lim.0, lim.1] {
-        m.line(p.to_ndc(0.0, v), p.to_ndc(t_max, v), s.limit);
+/// The playhead at time `t_s` across every panel, as a line mesh in NDC.
+pub fn playhead(panels: &[JointPanel], t_s: f64, rgba: [f32; 4]) -> Mesh {
+    let mut m = Mesh::default();
+    for p in panels {
+        let x = p.panel.axes.x;
+        if t_s >= x.lo && t_s <= x.hi {
+            let y = p.panel.axes.y;
+            m.line(p.panel.point(t_s, y.lo), p.panel.point(t_s, y.hi), rgba);
+        }
     }
-    let zero = p.axes.y.lo.max(0.0).min(p.axes.y.hi);
-    m.line(p.to_ndc(0.0, zero), p.to_ndc(t_max, zero), s.frame);
-    let t_rel = planned.release_step as f64 / planned.rate_hz.max(1.0);
-    m.line(
-        p.to_ndc(t_rel, p.axes.y.lo),
-        p.to_ndc(t_rel, p.axes.y.hi),
-        s.release,
-    );
-    for (tr, col) in std::iter::once((planned, s.planned)).chain(executed.map(|e| (e, s.executed)))
-    {
-        let pts: Vec<[f64; 3]> = series(tr, p.joint, p.velocity)
-            .map(|(t, v)| p.to_ndc(t, v))
-            .collect();
-        m.polyline(&pts, col);
-    }
+    m
+}
+
+/// The time range after zooming `range` by `factor` (< 1 zooms in) about `at_s`,
+/// kept inside [0, duration] and at least 20 ms wide.
+pub fn zoom(range: Range, at_s: f64, factor: f64, duration_s: f64) -> Range {
+    let span = ((range.hi - range.lo) * factor).clamp(0.02, duration_s.max(0.02));
+    let u = ((at_s - range.lo) / (range.hi - range.lo)).clamp(0.0, 1.0);
+    let mut lo = at_s - u * span;
+    lo = lo.clamp(0.0, (duration_s - span).max(0.0));
+    Range { lo, hi: lo + span }
 }
 
 #[cfg(test)]
@@ -175,8 +274,11 @@ mod tests {
     use super::*;
 
     fn ramp_traj(n: usize) -> Trajectory {
+        // q = 0.01 k, q̇ = 2.4 t² (so q̈ = 4.8 t)
         let q = (0..n).map(|k| [k as f64 * 0.01; 6]).collect();
-        let qd = (0..n).map(|_| [2.4; 6]).collect();
+        let qd = (0..n)
+            .map(|k| [2.4 * (k as f64 / 240.0).powi(2); 6])
+            .collect();
         Trajectory {
             rate_hz: 240.0,
             release_step: n / 2,
@@ -190,51 +292,98 @@ mod tests {
             lower: [-1.0; 6],
             upper: [1.0; 6],
             velocity: [3.0; 6],
+            acceleration: [5.0; 6],
         }
     }
 
     #[test]
-    fn panels_tile_the_canvas_without_overlap() {
-        let (panels, _) = build(&ramp_traj(50), None, &limits(), &PlotStyle::default());
-        assert_eq!(panels.len(), 12);
+    fn eighteen_panels_tile_the_canvas_without_overlap() {
+        let (panels, _, labels) = build(
+            &ramp_traj(50),
+            None,
+            &limits(),
+            None,
+            (900.0, 600.0),
+            &PlotStyle::default(),
+        );
+        assert_eq!(panels.len(), 18);
         for (i, a) in panels.iter().enumerate() {
-            let r = a.rect_ndc;
-            assert!(
-                r[0] >= -1.0
-                    && r[2] <= 1.0
-                    && r[1] >= -1.0
-                    && r[3] <= 1.0
-                    && r[0] < r[2]
-                    && r[1] < r[3]
-            );
+            let r = a.panel.rect_ndc;
+            assert!(r[0] >= -1.0 && r[2] <= 1.0 && r[1] >= -1.0 && r[3] <= 1.0);
+            assert!(r[0] < r[2] && r[1] < r[3]);
             for b in &panels[i + 1..] {
-                let s = b.rect_ndc;
+                let s = b.panel.rect_ndc;
                 let overlap = r[0] < s[2] && s[0] < r[2] && r[1] < s[3] && s[1] < r[3];
                 assert!(!overlap, "{r:?} {s:?}");
             }
         }
+        assert!(labels.iter().any(|l| l.text.starts_with("J1 q̈ [rad/s²]")));
+        assert!(labels.iter().any(|l| l.text == "t [s]"));
     }
 
     #[test]
-    fn axes_contain_limits_and_data_and_lines_stay_in_their_panel() {
-        let planned = ramp_traj(241); // q reaches 2.4 rad, above the 1 rad limit
-        let (panels, m) = build(
+    fn accelerations_are_the_derivative_of_velocity() {
+        let tr = ramp_traj(241);
+        let a = series(&tr, 2, Quantity::Acceleration);
+        // Central differences are exact for a quadratic: q̈(t) = 4.8 t inside.
+        for (t, v) in &a[1..240] {
+            assert!((v - 4.8 * t).abs() < 1e-9, "t {t}: {v}");
+        }
+    }
+
+    #[test]
+    fn axes_follow_the_motion_and_show_near_limits() {
+        let planned = ramp_traj(241); // q reaches 2.4 rad, q̇ 2.4 rad/s, q̈ 4.8 rad/s²
+        let (panels, m, labels) = build(
             &planned,
             Some(&ramp_traj(100)),
             &limits(),
+            None,
+            (900.0, 600.0),
             &PlotStyle::default(),
         );
-        let q0 = &panels[0];
-        assert!(q0.axes.y.lo <= -1.0 && q0.axes.y.hi >= 2.4);
+        let q0 = &panels[0].panel;
+        assert!(q0.axes.y.hi >= 2.4 && q0.axes.y.lo <= 0.0);
+        // The upper position limit 1.0 lies inside the data: drawn, not named.
+        assert!(
+            q0.axes.y.lo > -1.0,
+            "a far lower limit does not stretch the axis"
+        );
+        let acc = panels
+            .iter()
+            .find(|p| p.quantity == Quantity::Acceleration && p.joint == 0)
+            .unwrap();
+        assert!(
+            acc.panel.axes.y.hi >= 5.0,
+            "the near acceleration limit is shown"
+        );
         assert!((q0.axes.x.hi - 1.0).abs() < 1e-12);
-        let qd0 = &panels[6];
-        assert!(qd0.velocity && qd0.axes.y.lo <= -3.0 && qd0.axes.y.hi >= 3.0);
-        // The curve's last point (t = 1 s, q = 2.4) sits inside panel 0's rectangle.
-        let p = q0.to_ndc(1.0, 2.4);
-        let r = q0.rect_ndc;
-        assert!(p[0] <= r[2] + 1e-12 && p[1] <= r[3] && p[1] >= r[1]);
         for v in &m.lines {
             assert!(v.pos[0].abs() <= 1.0 && v.pos[1].abs() <= 1.0);
         }
+        assert!(labels.iter().any(|l| l.text.starts_with("J1 q̇ [rad/s]")));
+    }
+
+    #[test]
+    fn zoom_keeps_the_cursor_time_and_the_bounds() {
+        let r = Range { lo: 0.0, hi: 2.0 };
+        let z = zoom(r, 0.5, 0.5, 2.0);
+        assert!((z.hi - z.lo - 1.0).abs() < 1e-12);
+        assert!((z.unit(0.5) - r.unit(0.5)).abs() < 1e-12);
+        let out = zoom(z, 1.0, 10.0, 2.0);
+        assert_eq!(out, Range { lo: 0.0, hi: 2.0 });
+        let tiny = zoom(r, 1.9, 1e-6, 2.0);
+        assert!((tiny.hi - tiny.lo - 0.02).abs() < 1e-12 && tiny.hi <= 2.0);
+        let (panels, _, _) = build(
+            &ramp_traj(241),
+            None,
+            &limits(),
+            Some(Range { lo: 0.2, hi: 0.4 }),
+            (900.0, 600.0),
+            &PlotStyle::default(),
+        );
+        assert_eq!(panels[0].panel.axes.x, Range { lo: 0.2, hi: 0.4 });
+        assert_eq!(playhead(&panels, 0.3, [1.0; 4]).lines.len(), 36);
+        assert!(playhead(&panels, 0.5, [1.0; 4]).lines.is_empty());
     }
 }

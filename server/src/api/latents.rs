@@ -1,6 +1,7 @@
 //! The latent-space view's data: a model's latent codes of a dataset projected to 2-D
 //! by PCA (computed once, then cached in the database), and flow samples for a target
-//! projected the same way.
+//! projected the same way, each with the landing distance the flow's landing model
+//! predicts for it.
 
 use axum::extract::{Path, State};
 use axum::Json;
@@ -16,8 +17,10 @@ use super::error::ApiQuery;
 use super::{ApiError, SharedState};
 use crate::app::models::load_autoencoder;
 use crate::app::ErrorKind;
+use crate::landing_model::ballistic;
 use crate::learning::encode_latents;
 use crate::store::Store;
+use dammp_shared::vmp::VmpParams;
 
 /// Rows encoded per batch (bounds memory for 90 000-throw datasets).
 const ENCODE_BATCH: usize = 4096;
@@ -185,7 +188,7 @@ pub struct SampleQuery {
 }
 
 /// Flow samples for a target (on the x axis), re-encoded and projected like the
-/// model's latents of its own dataset.
+/// model's latents of its own dataset, with each one's predicted landing distance.
 #[utoipa::path(get, path = "/api/models/{name}/samples", tag = "models",
     params(("name" = String, Path, description = "Model name"), SampleQuery),
     responses((status = 200, body = Samples),
@@ -220,11 +223,21 @@ pub async fn samples(
             let z = encode_latents(&ae, &p_norm, &params)
                 .map_err(|e| ApiError::internal(e.to_string()))?;
             let xy: Vec<[f64; 2]> = z.iter().map(|z| proj.project(z)).collect();
+            let landing = generator.landing.as_ref().ok();
+            let predicted_r = params
+                .iter()
+                .map(|p| {
+                    let vmp = VmpParams::from_slice(p).ok()?;
+                    let b = ballistic(thrower.setup(), &vmp)?;
+                    Some(round5(landing?.predict(&b).r_m))
+                })
+                .collect();
             Ok(Json(Samples {
                 count: n,
                 r,
                 x: xy.iter().map(|p| round5(p[0])).collect(),
                 y: xy.iter().map(|p| round5(p[1])).collect(),
+                predicted_r,
             }))
         })
         .await

@@ -1,5 +1,6 @@
 //! Dataset and trial browser: paginated, filterable tables of datasets, their throws
-//! and the stored trials; selecting a row opens it in the 3D view.
+//! and the stored trials; clicking a row selects it and opens it in the 3D view; the
+//! selected row is marked.
 
 use std::cell::Cell;
 
@@ -8,7 +9,7 @@ use wasm_bindgen::JsCast;
 use super::{dom, http};
 use crate::api::{DatasetList, ThrowPage, TrialPage};
 use crate::markdown::escape;
-use crate::route::{encode, Route};
+use crate::route::{encode, Route, Selection, View};
 
 const PAGE: usize = 50;
 
@@ -71,10 +72,20 @@ fn throws() {
     wasm_bindgen_futures::spawn_local(async move {
         match http::get::<ThrowPage>(&url).await {
             Ok(p) => {
+                let selected = super::with(|a| match &a.route.selection {
+                    Selection::Throw { dataset, index } if *dataset == ds => Some(*index),
+                    _ => None,
+                })
+                .flatten();
                 let mut html = String::from("<tr><th>index</th><th>r [m]</th><th>target</th><th>steps</th><th>stable</th></tr>");
                 for t in &p.throws {
+                    let class = if selected == Some(t.index as i64) {
+                        " class=\"selected\""
+                    } else {
+                        ""
+                    };
                     html.push_str(&format!(
-                        "<tr data-throw=\"{}\"><td>{}</td><td>{:.3}</td><td>({:.2}, {:.2})</td><td>{}</td><td>{}</td></tr>",
+                        "<tr data-throw=\"{}\"{class}><td>{}</td><td>{:.3}</td><td>({:.2}, {:.2})</td><td>{}</td><td>{}</td></tr>",
                         t.index, t.index, t.r, t.target[0], t.target[1], t.steps,
                         if t.stable { "yes" } else { "no" }
                     ));
@@ -109,14 +120,21 @@ fn trials() {
     wasm_bindgen_futures::spawn_local(async move {
         match http::get::<TrialPage>(&url).await {
             Ok(p) => {
-                let mut html = String::from("<tr><th>id</th><th>method</th><th>backend</th><th>r [m]</th><th>error [m]</th><th>result</th><th>created</th></tr>");
+                let selected = super::with(|a| a.route.selection.trial()).flatten();
+                let mut html = String::from("<tr><th>id</th><th>method</th><th>backend</th><th>r [m]</th><th>error [cm]</th><th>result</th><th>time</th></tr>");
                 for t in &p.trials {
+                    let class = if selected == Some(t.id) {
+                        " class=\"selected\""
+                    } else {
+                        ""
+                    };
                     html.push_str(&format!(
-                        "<tr data-trial=\"{}\"><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                        "<tr data-trial=\"{}\"{class}><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td title=\"{}\">{}</td></tr>",
                         t.id, t.id, escape(&t.method), escape(&t.backend), t.r,
-                        format!("{:.3}", t.error_m),
+                        t.error_m * 100.0,
                         if t.success { "success" } else { "miss" },
-                        escape(&t.created_at)
+                        escape(&t.created_at),
+                        escape(crate::api::clock_time(&t.created_at))
                     ));
                 }
                 dom::set_html("trials-table", &html);
@@ -170,18 +188,15 @@ pub fn install() {
     dom::on_id("throws-table", "click", |e: web_sys::Event| {
         if let Some(i) = row_attr(&e, "data-throw").and_then(|s| s.parse().ok()) {
             let dataset = dom::value("throws-dataset");
-            dom::window()
-                .location()
-                .set_hash(&Route::DatasetThrow { dataset, index: i }.hash())
-                .ok();
+            super::go(&Route::new(
+                View::Scene,
+                Selection::Throw { dataset, index: i },
+            ));
         }
     });
     dom::on_id("trials-table", "click", |e: web_sys::Event| {
         if let Some(id) = row_attr(&e, "data-trial").and_then(|s| s.parse().ok()) {
-            dom::window()
-                .location()
-                .set_hash(&Route::Scene { trial: Some(id) }.hash())
-                .ok();
+            super::go(&Route::new(View::Scene, Selection::Trial(id)));
         }
     });
     dom::on_id("throws-prev", "click", |_: web_sys::Event| {

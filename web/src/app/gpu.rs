@@ -1,16 +1,38 @@
 //! The wgpu renderer: one surface on the page's canvas, three pipelines (triangles,
 //! lines, instanced point sprites) sharing one unlit shader, and per-draw uniforms in a
 //! dynamically offset buffer. Geometry lives in `Layer`s uploaded when it changes.
+//!
+//! Point clouds (`crate::scatter`) are read from textures by their own pipeline
+//! (`cloud.wgsl`: one draw call, no vertex buffer) into a picture of the cloud's
+//! viewport, kept with the layer and redrawn only when its matrix, viewport or point
+//! size changes; every frame composites that picture (`blit.wgsl`). A frame with 90 000
+//! static points thus costs one textured triangle, and one redraw of the cloud when it
+//! changes.
+
+use std::cell::RefCell;
 
 use wgpu::util::DeviceExt;
 
 use crate::mesh::{pack, Mesh, Vertex, VERTEX_FLOATS};
+use crate::scatter::{Packed, LUT_SIZE};
 
 /// Bytes between two draws' uniforms (WebGPU's minimum uniform offset alignment).
 const UNIFORM_STRIDE: u64 = 256;
 /// Most draws in one frame.
 const MAX_DRAWS: u64 = 64;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Format of a cloud's cached picture.
+const PICTURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// What a cloud's picture was drawn for: matrix, picture size, point size.
+type PictureKey = ([f32; 16], u32, u32, f32);
+
+/// A cloud drawn into a texture, with the bind group that composites it.
+struct Picture {
+    key: PictureKey,
+    view: wgpu::TextureView,
+    bind: wgpu::BindGroup,
+}
 
 /// GPU buffers of one mesh (and optional point sprites).
 #[derive(Default)]
@@ -18,6 +40,8 @@ pub struct Layer {
     tris: Option<(wgpu::Buffer, u32)>,
     lines: Option<(wgpu::Buffer, u32)>,
     points: Option<(wgpu::Buffer, u32)>,
+    cloud: Option<(wgpu::BindGroup, u32)>,
+    picture: RefCell<Option<Picture>>,
 }
 
 /// One draw: a layer seen through a matrix inside a viewport (pixels x, y, w, h).
@@ -38,6 +62,10 @@ pub struct Gpu {
     tri: wgpu::RenderPipeline,
     line: wgpu::RenderPipeline,
     point: wgpu::RenderPipeline,
+    cloud: wgpu::RenderPipeline,
+    cloud_layout: wgpu::BindGroupLayout,
+    blit: wgpu::RenderPipeline,
+    blit_layout: wgpu::BindGroupLayout,
     uniforms: wgpu::Buffer,
     bind: wgpu::BindGroup,
     /// "WebGPU" or "WebGL2".
@@ -64,6 +92,82 @@ impl Layer {
             tris: buffer(&gpu.device, &mesh.triangles),
             lines: buffer(&gpu.device, &mesh.lines),
             points: buffer(&gpu.device, points),
+            ..Default::default()
+        }
+    }
+
+    /// Uploads a point cloud (one texel per point) and its colour table.
+    pub fn cloud(gpu: &Gpu, packed: &Packed, table: &[[u8; 4]]) -> Layer {
+        if packed.count == 0 {
+            return Layer::default();
+        }
+        let texture = |label, width: u32, height: u32, format, bytes: &[u8], texel: u32| {
+            let size = wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            };
+            let t = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            gpu.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &t,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                bytes,
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(width * texel),
+                    rows_per_image: Some(height),
+                },
+                size,
+            );
+            t.create_view(&Default::default())
+        };
+        let data = texture(
+            "cloud",
+            packed.width,
+            packed.height,
+            wgpu::TextureFormat::Rgba32Float,
+            bytemuck::cast_slice(&packed.texels),
+            16,
+        );
+        let lut_bytes: Vec<u8> = table.iter().take(LUT_SIZE).flatten().copied().collect();
+        let lut = texture(
+            "colour table",
+            (lut_bytes.len() / 4) as u32,
+            1,
+            wgpu::TextureFormat::Rgba8Unorm,
+            &lut_bytes,
+            4,
+        );
+        let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cloud"),
+            layout: &gpu.cloud_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&data),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&lut),
+                },
+            ],
+        });
+        Layer {
+            cloud: Some((bind, packed.count)),
+            ..Default::default()
         }
     }
 }
@@ -149,6 +253,81 @@ impl PipelineParts<'_> {
     }
 }
 
+/// A pipeline without vertex buffers: `vs`/`fs` of `source`, group 0 the uniforms,
+/// group 1 `group1`.
+struct BufferlessPipeline<'a> {
+    label: &'a str,
+    source: &'a str,
+    vs: &'a str,
+    fs: &'a str,
+    format: wgpu::TextureFormat,
+    blend: Option<wgpu::BlendState>,
+    depth: Option<wgpu::DepthStencilState>,
+}
+
+impl BufferlessPipeline<'_> {
+    fn make(
+        &self,
+        device: &wgpu::Device,
+        uniforms: &wgpu::BindGroupLayout,
+        group1: &wgpu::BindGroupLayout,
+    ) -> wgpu::RenderPipeline {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(self.label),
+            source: wgpu::ShaderSource::Wgsl(self.source.into()),
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(self.label),
+            bind_group_layouts: &[uniforms, group1],
+            push_constant_ranges: &[],
+        });
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(self.vs),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(self.fs),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend: self.blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: Default::default(),
+            depth_stencil: self.depth.clone(),
+            multisample: Default::default(),
+            multiview: None,
+            cache: None,
+        })
+    }
+}
+
+fn picture_texture(device: &wgpu::Device, w: u32, h: u32) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("cloud picture"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: PICTURE_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
 impl Gpu {
     /// Opens the renderer on `canvas`: WebGPU if the browser offers a working adapter
     /// (and `webgl` is false), WebGL2 otherwise.
@@ -217,7 +396,7 @@ impl Gpu {
             label: None,
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
@@ -259,6 +438,50 @@ impl Gpu {
         let tri = parts.make(T::TriangleList, "vs_main", S::Vertex);
         let line = parts.make(T::LineList, "vs_main", S::Vertex);
         let point = parts.make(T::TriangleList, "vs_point", S::Instance);
+        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let cloud_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cloud"),
+            entries: &[texture_entry(0), texture_entry(1)],
+        });
+        let cloud = BufferlessPipeline {
+            label: "cloud",
+            source: include_str!("cloud.wgsl"),
+            vs: "vs_cloud",
+            fs: "fs_cloud",
+            format: PICTURE_FORMAT,
+            blend: None,
+            depth: None,
+        }
+        .make(&device, &bgl, &cloud_layout);
+        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cloud picture"),
+            entries: &[texture_entry(0)],
+        });
+        let blit = BufferlessPipeline {
+            label: "blit",
+            source: include_str!("blit.wgsl"),
+            vs: "vs_blit",
+            fs: "fs_blit",
+            format,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            depth: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: false,
+                depth_compare: wgpu::CompareFunction::Always,
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+        }
+        .make(&device, &bgl, &blit_layout);
         let depth = depth_view(&device, w, h);
         Ok(Gpu {
             surface,
@@ -269,6 +492,10 @@ impl Gpu {
             tri,
             line,
             point,
+            cloud,
+            cloud_layout,
+            blit,
+            blit_layout,
             uniforms,
             bind,
             backend,
@@ -303,12 +530,26 @@ impl Gpu {
         };
         let view = frame.texture.create_view(&Default::default());
         let n = draws.len().min(MAX_DRAWS as usize);
+        let (w, h) = (self.config.width as f32, self.config.height as f32);
+        // Each draw's viewport inside the surface: x, y, width, height.
+        let clamp_vp = |vp: [f32; 4]| {
+            let (x0, y0) = (vp[0].clamp(0.0, w - 1.0), vp[1].clamp(0.0, h - 1.0));
+            [
+                x0,
+                y0,
+                vp[2].min(w - x0).max(1.0),
+                vp[3].min(h - y0).max(1.0),
+            ]
+        };
         for (i, d) in draws[..n].iter().enumerate() {
             let vp = d.viewport;
+            let c = clamp_vp(vp);
             let mut u = [0f32; 20];
             u[..16].copy_from_slice(&d.clip_from_world);
             u[16] = d.point_px / vp[2].max(1.0);
             u[17] = d.point_px / vp[3].max(1.0);
+            u[18] = c[0];
+            u[19] = c[1];
             self.queue.write_buffer(
                 &self.uniforms,
                 i as u64 * UNIFORM_STRIDE,
@@ -316,6 +557,13 @@ impl Gpu {
             );
         }
         let mut enc = self.device.create_command_encoder(&Default::default());
+        for (i, d) in draws[..n].iter().enumerate() {
+            if let Some((bind, count)) = &d.layer.cloud {
+                let c = clamp_vp(d.viewport);
+                let key: PictureKey = (d.clip_from_world, c[2] as u32, c[3] as u32, d.point_px);
+                self.redraw_picture(&mut enc, d.layer, key, bind, *count, i);
+            }
+        }
         {
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: None,
@@ -344,11 +592,8 @@ impl Gpu {
                 timestamp_writes: None,
                 occlusion_query_set: None,
             });
-            let (w, h) = (self.config.width as f32, self.config.height as f32);
             for (i, d) in draws[..n].iter().enumerate() {
-                let [x, y, vw, vh] = d.viewport;
-                let (x0, y0) = (x.clamp(0.0, w - 1.0), y.clamp(0.0, h - 1.0));
-                let (vw, vh) = (vw.min(w - x0).max(1.0), vh.min(h - y0).max(1.0));
+                let [x0, y0, vw, vh] = clamp_vp(d.viewport);
                 pass.set_viewport(x0, y0, vw, vh, 0.0, 1.0);
                 pass.set_bind_group(0, &self.bind, &[(i as u64 * UNIFORM_STRIDE) as u32]);
                 if let Some((b, count)) = &d.layer.tris {
@@ -366,9 +611,66 @@ impl Gpu {
                     pass.set_vertex_buffer(0, b.slice(..));
                     pass.draw(0..6, 0..*count);
                 }
+                if let Some(p) = d.layer.picture.borrow().as_ref() {
+                    pass.set_pipeline(&self.blit);
+                    pass.set_bind_group(1, &p.bind, &[]);
+                    pass.draw(0..3, 0..1);
+                }
             }
         }
         self.queue.submit([enc.finish()]);
         frame.present();
+    }
+
+    /// Draws a cloud into its layer's picture unless the picture already shows it for
+    /// `key` (draw `slot`'s uniforms hold its matrix and point size).
+    fn redraw_picture(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        layer: &Layer,
+        key: PictureKey,
+        cloud: &wgpu::BindGroup,
+        count: u32,
+        slot: usize,
+    ) {
+        let mut picture = layer.picture.borrow_mut();
+        if picture.as_ref().is_some_and(|p| p.key == key) {
+            return;
+        }
+        let (w, h) = (key.1.max(1), key.2.max(1));
+        let view = match picture.take() {
+            Some(p) if (p.key.1, p.key.2) == (w, h) => p.view,
+            _ => picture_texture(&self.device, w, h),
+        };
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("cloud picture"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+            });
+            pass.set_pipeline(&self.cloud);
+            pass.set_bind_group(0, &self.bind, &[(slot as u64 * UNIFORM_STRIDE) as u32]);
+            pass.set_bind_group(1, cloud, &[]);
+            pass.draw(0..6 * count, 0..1);
+        }
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cloud picture"),
+            layout: &self.blit_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&view),
+            }],
+        });
+        *picture = Some(Picture { key, view, bind });
     }
 }

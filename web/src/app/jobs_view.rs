@@ -1,6 +1,8 @@
-//! Jobs: start plan / train-ae / collect / train-fm / pipeline with their parameters,
-//! follow each running job over its event stream (progress bar, status, errors in
-//! words), cancel or resume it, and draw the selected job's loss curves.
+//! Jobs: a form per job kind built from the API's schema (`crate::job_form`), with
+//! defaults and a message beside each field the request gets wrong; each running job
+//! followed over its event stream (progress bar with the time left, status, errors in
+//! words), cancel or resume it, and the selected job's loss curves on a log scale with
+//! axes.
 
 use std::collections::BTreeMap;
 
@@ -9,7 +11,9 @@ use wasm_bindgen::JsCast;
 
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, identity, with};
-use crate::api::{Job, JobList};
+use crate::api::{duration_text, Job, JobList};
+use crate::chart::{inset, Label, Panel, TickStyle};
+use crate::job_form::{field_named_in, forms, params, FieldKind, JobForm};
 use crate::markdown::escape;
 use crate::mesh::Mesh;
 use crate::plot::{Axes, Range};
@@ -20,25 +24,24 @@ pub struct JobsView {
     selected: Option<i64>,
     /// Jobs whose event stream is open.
     streaming: Vec<i64>,
+    /// The forms of every job kind, from the API's schema.
+    forms: Vec<JobForm>,
+    /// When each job was first seen running and how far it was (page clock s, fraction).
+    first_seen: BTreeMap<i64, (f64, f64)>,
+    /// The loss plot's labels were written for (job, epochs, canvas size).
+    labelled: Option<(i64, usize, (u32, u32))>,
 }
 
-/// Default parameters of each job kind (the API's documented keys).
-pub fn default_params(kind: &str) -> &'static str {
-    match kind {
-        "plan" => r#"{"dataset": "default", "n": 20, "seed": 0, "r_min": 1.0, "r_max": 2.5}"#,
-        "train-ae" => r#"{"dataset": "default", "model": "default", "preset": "quick"}"#,
-        "collect" => {
-            r#"{"trials": "default", "backend": "sim", "drag": "on", "n": 20, "r_min": 1.0, "r_max": 2.5, "seed": 0}"#
-        }
-        "train-fm" => r#"{"model": "default", "trials": "default", "preset": "quick"}"#,
-        _ => r#"{"preset": "quick"}"#,
-    }
+const LOSS_MARGINS: [f64; 4] = [56.0, 14.0, 12.0, 30.0];
+
+fn now_s() -> f64 {
+    js_sys::Date::now() / 1000.0
 }
 
 impl JobsView {
     /// Loss curves of the selected job, log10 of the loss over epochs, in NDC.
     pub fn draws<'a>(
-        &'a self,
+        &'a mut self,
         gpu: &Gpu,
         vp: [f32; 4],
         owned: &mut Vec<(Layer, [f32; 16], [f32; 4], f32)>,
@@ -59,42 +62,59 @@ impl JobsView {
                 .flatten(),
         )
         .unwrap_or(Range { lo: 0.0, hi: 1.0 });
-        let axes = Axes {
-            x: xs.padded(0.03),
-            y: ys.padded(0.08),
+        let panel = Panel {
+            axes: Axes {
+                x: xs.padded(0.03),
+                y: ys.padded(0.08),
+            },
+            rect_ndc: inset(vp[2] as f64, vp[3] as f64, LOSS_MARGINS),
         };
         let mut m = Mesh::default();
-        let pt = |x: f64, y: f64| {
-            let n = axes.ndc(x, y);
-            [n[0] * 0.95, n[1] * 0.9, 0.0]
-        };
+        let labels = panel.decorate(
+            &mut m,
+            &TickStyle {
+                y_log10: true,
+                ..Default::default()
+            },
+        );
         let train: Vec<[f64; 3]> = losses
             .iter()
-            .map(|l| pt(l.epoch, lg(l.train_loss)))
+            .map(|l| panel.point(l.epoch, lg(l.train_loss)))
             .collect();
         let val: Vec<[f64; 3]> = losses
             .iter()
-            .filter_map(|l| l.val_loss.map(|v| pt(l.epoch, lg(v))))
+            .filter_map(|l| l.val_loss.map(|v| panel.point(l.epoch, lg(v))))
             .collect();
-        m.polyline(
-            &[
-                [-0.95, -0.9, 0.0],
-                [0.95, -0.9, 0.0],
-                [0.95, 0.9, 0.0],
-                [-0.95, 0.9, 0.0],
-                [-0.95, -0.9, 0.0],
-            ],
-            [0.4, 0.42, 0.5, 1.0],
-        );
         m.polyline(&train, [0.35, 0.65, 1.0, 1.0]);
         m.polyline(&val, [1.0, 0.55, 0.2, 1.0]);
         owned.push((Layer::new(gpu, &m, &[]), identity(), vp, 0.0));
+        let key = (job.id, losses.len(), (vp[2] as u32, vp[3] as u32));
+        if self.labelled != Some(key) {
+            self.labelled = Some(key);
+            let mut html: String = labels.iter().map(Label::html).collect();
+            html.push_str(&panel.title("loss (log scale)").html());
+            html.push_str(
+                &Label {
+                    left_pct: 50.0,
+                    top_pct: 100.0 - 100.0 * 14.0 / vp[3].max(1.0) as f64,
+                    text: "epoch".into(),
+                    anchor: crate::chart::Anchor::Below,
+                }
+                .html(),
+            );
+            dom::set_html("job-labels", &html);
+        }
         Vec::new()
     }
 }
 
-fn row_html(j: &Job) -> String {
+fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
     let progress = crate::api::progress(j);
+    let eta = first_seen
+        .filter(|_| !j.status.is_final())
+        .and_then(|f| progress.eta_s(f, now_s()))
+        .map(|s| format!(" · about {} left", duration_text(s)))
+        .unwrap_or_default();
     let pct = (progress.fraction.clamp(0.0, 1.0) * 100.0).round();
     let msg = progress
         .message
@@ -117,7 +137,7 @@ fn row_html(j: &Job) -> String {
     };
     format!(
         "<div class=\"job {status}\" data-job=\"{id}\" id=\"job-{id}\"><b>#{id} {kind}</b> <span class=\"job-status\">{status}</span> {action}\
-         <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}</small>{err}</div>",
+         <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}{eta}</small>{err}</div>",
         id = j.id,
         kind = escape(&j.kind),
         status = escape(j.status.as_str()),
@@ -128,8 +148,15 @@ fn row_html(j: &Job) -> String {
 }
 
 fn render_list() {
-    let html =
-        with(|a| a.jobs.jobs.values().rev().map(row_html).collect::<String>()).unwrap_or_default();
+    let html = with(|a| {
+        a.jobs
+            .jobs
+            .values()
+            .rev()
+            .map(|j| row_html(j, a.jobs.first_seen.get(&j.id).copied()))
+            .collect::<String>()
+    })
+    .unwrap_or_default();
     dom::set_html(
         "job-list",
         if html.is_empty() {
@@ -162,6 +189,10 @@ fn update(job: Job) {
     let id = job.id;
     let finished = job.status.is_final();
     with(|a| {
+        if job.status.as_str() == "running" && !a.jobs.first_seen.contains_key(&id) {
+            let f = crate::api::progress(&job).fraction;
+            a.jobs.first_seen.insert(id, (now_s(), f));
+        }
         a.jobs.jobs.insert(id, job);
         if a.jobs.selected.is_none() {
             a.jobs.selected = Some(id);
@@ -239,15 +270,109 @@ pub fn refresh() {
     });
 }
 
-fn start() {
+/// The form of the kind chosen in `job-kind`.
+fn current_form() -> Option<JobForm> {
     let kind = dom::value("job-kind");
-    let params: serde_json::Value = match serde_json::from_str(&dom::value("job-params")) {
-        Ok(v) => v,
-        Err(e) => {
-            return dom::set_text("job-error", &format!("parameters are not valid JSON: {e}"))
+    with(|a| a.jobs.forms.iter().find(|f| f.kind == kind).cloned()).flatten()
+}
+
+/// Writes the chosen kind's fields (with their defaults) into `job-form`.
+fn render_form() {
+    let Some(form) = current_form() else {
+        return;
+    };
+    let mut html = String::new();
+    for f in &form.fields {
+        let id = format!("job-field-{}", f.name);
+        let hint = match &f.kind {
+            FieldKind::Choices(n) => format!("some of {} (comma-separated)", n.join(", ")),
+            FieldKind::Integers => "whole numbers, comma-separated".into(),
+            _ if f.nullable => "optional".into(),
+            _ => String::new(),
+        };
+        let title = escape(&[f.doc.as_str(), hint.as_str()].join(" ").trim().to_string());
+        let input = match &f.kind {
+            FieldKind::Choice(names) => {
+                let mut sel = format!("<select id=\"{id}\" name=\"{}\">", escape(&f.name));
+                if f.nullable || !f.required && f.default.is_empty() {
+                    sel.push_str("<option value=\"\">(default)</option>");
+                }
+                for n in names {
+                    let chosen = if *n == f.default { " selected" } else { "" };
+                    sel.push_str(&format!("<option{chosen}>{}</option>", escape(n)));
+                }
+                sel.push_str("</select>");
+                sel
+            }
+            FieldKind::Integer { .. } | FieldKind::Number { .. } => format!(
+                "<input id=\"{id}\" name=\"{}\" type=\"number\" step=\"any\" value=\"{}\">",
+                escape(&f.name),
+                escape(&f.default)
+            ),
+            _ => format!(
+                "<input id=\"{id}\" name=\"{}\" type=\"text\" value=\"{}\" placeholder=\"{}\">",
+                escape(&f.name),
+                escape(&f.default),
+                escape(&hint)
+            ),
+        };
+        let star = if f.required { " *" } else { "" };
+        html.push_str(&format!(
+            "<label title=\"{title}\">{}{star} {input}<small class=\"field-error error\" data-for=\"{}\"></small></label>",
+            escape(&f.name),
+            escape(&f.name)
+        ));
+    }
+    dom::set_html("job-form", &html);
+    dom::set_text("job-doc", &form.doc);
+    dom::set_text("job-error", "");
+}
+
+/// Shows `message` beside field `name` (all field messages cleared first when `name`
+/// is None).
+fn field_message(name: Option<&str>, message: &str) {
+    let list = dom::document()
+        .query_selector_all("#job-form .field-error")
+        .expect("selector");
+    for i in 0..list.length() {
+        if let Some(e) = list
+            .item(i)
+            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
+        {
+            let this = e.get_attribute("data-for");
+            if name.is_none() {
+                e.set_text_content(Some(""));
+            } else if this.as_deref() == name {
+                e.set_text_content(Some(message));
+            }
+        }
+    }
+}
+
+fn start() {
+    let Some(form) = current_form() else {
+        return dom::set_text("job-error", "the job forms have not loaded");
+    };
+    let values: Vec<(String, String)> = form
+        .fields
+        .iter()
+        .map(|f| (f.name.clone(), dom::value(&format!("job-field-{}", f.name))))
+        .collect();
+    field_message(None, "");
+    let params = match params(&form, &values) {
+        Ok(p) => p,
+        Err(errors) => {
+            for e in &errors {
+                field_message(Some(&e.field), &e.message);
+            }
+            return dom::set_text(
+                "job-error",
+                &format!("not started: {} field(s) to fix", errors.len()),
+            );
         }
     };
     dom::set_text("job-error", "");
+    let kind = form.kind.clone();
     wasm_bindgen_futures::spawn_local(async move {
         let body = serde_json::json!({"kind": kind, "params": params});
         match http::post::<Job>("/api/jobs", &body).await {
@@ -257,7 +382,29 @@ fn start() {
                 update(j);
                 stream(id);
             }
-            Err(e) => dom::set_text("job-error", &format!("not started: {e}")),
+            Err(e) => {
+                if let Some(field) = field_named_in(&form, &e) {
+                    field_message(Some(&field), &e);
+                }
+                dom::set_text("job-error", &format!("not started: {e}"));
+            }
+        }
+    });
+}
+
+/// Loads the job forms from the API's OpenAPI document.
+fn load_forms() {
+    wasm_bindgen_futures::spawn_local(async {
+        match http::get::<serde_json::Value>("/api/openapi.json").await {
+            Ok(doc) => {
+                let f = forms(&doc);
+                let options: Vec<(String, String)> =
+                    f.iter().map(|f| (f.kind.clone(), f.kind.clone())).collect();
+                dom::set_options("job-kind", &options);
+                with(|a| a.jobs.forms = f);
+                render_form();
+            }
+            Err(e) => dom::set_text("job-error", &format!("job forms: {e}")),
         }
     });
 }
@@ -275,13 +422,8 @@ fn act(id: i64, what: &'static str) {
 }
 
 pub fn install() {
-    dom::by_id("job-params").set_text_content(Some(default_params("plan")));
-    dom::on_id("job-kind", "change", |_: web_sys::Event| {
-        let p = default_params(&dom::value("job-kind"));
-        let ta: web_sys::HtmlTextAreaElement =
-            dom::by_id("job-params").dyn_into().expect("textarea");
-        ta.set_value(p);
-    });
+    load_forms();
+    dom::on_id("job-kind", "change", |_: web_sys::Event| render_form());
     dom::on_id("job-start", "click", |_: web_sys::Event| start());
     dom::on_id("job-list", "click", |e: web_sys::Event| {
         let Some(t) = e

@@ -1,100 +1,194 @@
 //! The latent view: a model's latent codes of a dataset (projected to 2-D by the
-//! server) as point sprites coloured by target distance, flow samples for a chosen
-//! target overlaid, hover naming the throw and click opening it in the 3D view.
+//! server) as one texture-fed point cloud with axes, coloured by a chosen attribute,
+//! flow samples for a chosen target overlaid, hover naming the throw and click
+//! selecting it (the 3D view plays it, the plots draw it, the point stays
+//! highlighted).
 
-use super::gpu::{Draw, Layer};
-use super::{dom, http, ortho, with};
+use super::gpu::{Draw, Gpu, Layer};
+use super::{dom, http, with};
 use crate::api::{Latents, ModelList, Samples};
+use crate::chart::{inset, Label, Panel, TickStyle};
 use crate::colormap;
 use crate::latent::PointIndex;
 use crate::mesh::{Mesh, Vertex};
-use crate::plot::{ticks, Range};
-use crate::route::{encode, Route};
+use crate::plot::Range;
+use crate::route::{encode, Route, Selection, View};
+use crate::scatter::{pack, Scale};
 
 const SAMPLE: [f32; 4] = [1.0, 0.2, 0.3, 1.0];
-const AXIS: [f32; 4] = [0.3, 0.33, 0.38, 1.0];
+const OUTLINE: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
+/// Margins of the scatter's panel, pixels: left, right, top, bottom.
+const MARGINS: [f64; 4] = [52.0, 14.0, 12.0, 30.0];
+/// Point size, pixels, for a cloud of `n` points: small clouds get big points.
+fn point_px(n: usize) -> f32 {
+    match n {
+        0..=2_000 => 6.0,
+        2_001..=20_000 => 4.0,
+        _ => 3.0,
+    }
+}
+
+/// What colours the points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColourBy {
+    #[default]
+    TargetDistance,
+    /// Position in the dataset (planning order).
+    Index,
+}
 
 #[derive(Default)]
 pub struct LatentView {
     model: Option<String>,
     data: Option<Latents>,
     index: Option<PointIndex>,
-    points: Layer,
+    colour_by: ColourBy,
+    cloud: Layer,
+    /// Flow samples: a white outline and the fill coloured by predicted landing.
+    sample_outline: Layer,
     samples: Layer,
-    axes_layer: Layer,
+    /// The colour ramp's range of the target distances (samples share it).
     r_range: Option<Range>,
+    highlight: super::marker::Marker,
+    /// The frame and grid for the canvas size in `laid_out`.
+    decor: Layer,
+    laid_out: (u32, u32),
+    panel: Option<Panel>,
 }
 
 impl LatentView {
-    pub fn draws(&self, vp: [f32; 4]) -> Vec<Draw<'_>> {
+    pub fn draws<'a>(
+        &'a mut self,
+        gpu: &Gpu,
+        vp: [f32; 4],
+        labels_id: Option<&str>,
+    ) -> Vec<Draw<'a>> {
         let Some(idx) = &self.index else {
             return Vec::new();
         };
-        let m = ortho(&idx.axes);
-        vec![
+        let size = (vp[2] as u32, vp[3] as u32);
+        if self.laid_out != size || self.panel.is_none() {
+            let panel = Panel {
+                axes: idx.axes,
+                rect_ndc: inset(vp[2] as f64, vp[3] as f64, MARGINS),
+            };
+            let mut m = Mesh::default();
+            let mut labels = panel.decorate(&mut m, &TickStyle::default());
+            labels.push(Label {
+                left_pct: 50.0,
+                top_pct: 100.0 - 100.0 * 14.0 / vp[3].max(1.0) as f64,
+                text: "latent PC 1".into(),
+                anchor: crate::chart::Anchor::Below,
+            });
+            labels.push(panel.title("latent PC 2"));
+            self.decor = Layer::new(gpu, &m, &[]);
+            self.panel = Some(panel);
+            self.laid_out = size;
+            if let Some(id) = labels_id {
+                dom::set_html(id, &labels.iter().map(Label::html).collect::<String>());
+            }
+        }
+        let m = self.panel.as_ref().expect("laid out").clip_from_data();
+        let d = |layer, px| Draw {
+            layer,
+            clip_from_world: m,
+            viewport: vp,
+            point_px: px,
+        };
+        let identity = super::identity();
+        let px = point_px(idx.x.len());
+        let mut draws = vec![
             Draw {
-                layer: &self.axes_layer,
-                clip_from_world: m,
+                layer: &self.decor,
+                clip_from_world: identity,
                 viewport: vp,
                 point_px: 0.0,
             },
-            Draw {
-                layer: &self.points,
-                clip_from_world: m,
-                viewport: vp,
-                point_px: 2.0,
-            },
-            Draw {
-                layer: &self.samples,
-                clip_from_world: m,
-                viewport: vp,
-                point_px: 4.0,
-            },
-        ]
+            d(&self.cloud, px),
+            d(&self.sample_outline, 9.0),
+            d(&self.samples, 6.0),
+        ];
+        draws.extend(self.highlight.draws(m, vp, px.max(5.0)));
+        draws
     }
 
-    fn set(&mut self, gpu: &super::gpu::Gpu, data: Latents) {
-        let idx = PointIndex::new(data.x.clone(), data.y.clone());
-        let rr = Range::of(data.r.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
-        let pts: Vec<Vertex> = (0..data.x.len().min(data.y.len()))
-            .map(|i| {
-                let c = colormap::ramp_in(data.r.get(i).copied().unwrap_or(0.0), rr.lo, rr.hi);
-                Vertex {
-                    pos: [data.x[i] as f32, data.y[i] as f32, 0.0],
-                    color: [c[0], c[1], c[2], 1.0],
-                }
-            })
-            .collect();
-        let mut axes = Mesh::default();
-        let (ax, ay) = (idx.axes.x, idx.axes.y);
-        for x in ticks(ax, 8) {
-            axes.line([x, ay.lo, 0.0], [x, ay.hi, 0.0], AXIS);
-        }
-        for y in ticks(ay, 8) {
-            axes.line([ax.lo, y, 0.0], [ax.hi, y, 0.0], AXIS);
-        }
-        self.points = super::gpu::Layer::new(gpu, &Mesh::default(), &pts);
-        self.axes_layer = super::gpu::Layer::new(gpu, &axes, &[]);
+    fn upload(&mut self, gpu: &Gpu) {
+        let Some(data) = &self.data else { return };
+        let n = data.x.len().min(data.y.len());
+        let (values, scale): (Vec<f64>, Scale) = match self.colour_by {
+            ColourBy::TargetDistance => {
+                let r = Range::of(data.r.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+                (data.r.clone(), Scale::Ramp { lo: r.lo, hi: r.hi })
+            }
+            ColourBy::Index => (
+                (0..n).map(|i| i as f64).collect(),
+                Scale::Ramp {
+                    lo: 0.0,
+                    hi: n.saturating_sub(1) as f64,
+                },
+            ),
+        };
+        let packed = pack(n, |i| {
+            let v = values.get(i).copied().unwrap_or(f64::NAN);
+            ([data.x[i], data.y[i]], scale.unit(v), 1.0)
+        });
+        self.cloud = Layer::cloud(gpu, &packed, &scale.table());
+        let legend = match (self.colour_by, scale) {
+            (ColourBy::TargetDistance, Scale::Ramp { lo, hi }) => {
+                format!("target distance {}", ramp_legend(lo, hi, " m"))
+            }
+            (ColourBy::Index, Scale::Ramp { lo, hi }) => {
+                format!("throw index {}", ramp_legend(lo, hi, ""))
+            }
+            _ => String::new(),
+        };
+        dom::set_html("latent-legend", &legend);
+    }
+
+    fn set(&mut self, gpu: &Gpu, data: Latents) {
+        self.index = Some(PointIndex::new(data.x.clone(), data.y.clone()));
         self.samples = Layer::default();
-        self.index = Some(idx);
-        self.r_range = Some(rr);
+        self.sample_outline = Layer::default();
+        self.r_range = Range::of(data.r.iter().copied());
+        self.panel = None;
         let text = format!("{} points", data.count);
         self.data = Some(data);
+        self.upload(gpu);
         dom::set_text("latent-count", &text);
-        dom::set_html(
-            "latent-legend",
-            &format!(
-                "target distance: <span style=\"color:{}\">■</span> {:.2} m … <span style=\"color:{}\">■</span> {:.2} m",
-                colormap::css(colormap::ramp(0.0)),
-                rr.lo,
-                colormap::css(colormap::ramp(1.0)),
-                rr.hi
-            ),
-        );
+    }
+
+    /// The colour point `i` has in the cloud.
+    fn colour_of(&self, i: usize) -> [f32; 4] {
+        let Some(d) = &self.data else {
+            return [1.0; 4];
+        };
+        let c = match self.colour_by {
+            ColourBy::TargetDistance => {
+                let r = self.r_range.unwrap_or(Range { lo: 0.0, hi: 1.0 });
+                colormap::ramp_in(d.r.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
+            }
+            ColourBy::Index => colormap::ramp(i as f64 / d.x.len().saturating_sub(1).max(1) as f64),
+        };
+        [c[0], c[1], c[2], 1.0]
+    }
+
+    /// The point of the selected throw, marked if it belongs to the shown dataset.
+    fn rehighlight(&mut self, gpu: &Gpu, selection: &Selection) {
+        self.highlight = Default::default();
+        let (Some(d), Selection::Throw { dataset, index }) = (&self.data, selection) else {
+            return;
+        };
+        if *dataset != d.dataset {
+            return;
+        }
+        if let Some(i) = d.index.iter().position(|k| k == index) {
+            let pos = [d.x[i] as f32, d.y[i] as f32];
+            self.highlight = super::marker::Marker::at(gpu, pos, self.colour_of(i));
+        }
     }
 
     /// Synthetic codes for frame-time measurement: `n` points on a noisy spiral.
-    pub fn load_synthetic(&mut self, gpu: &super::gpu::Gpu, n: usize) {
+    pub fn load_synthetic(&mut self, gpu: &Gpu, n: usize) {
         let mut d = Latents {
             model: "synthetic".into(),
             dataset: "synthetic".into(),
@@ -117,6 +211,23 @@ impl LatentView {
         }
         self.set(gpu, d);
     }
+}
+
+fn ramp_legend(lo: f64, hi: f64, unit: &str) -> String {
+    format!(
+        "<span style=\"color:{}\">■</span> {lo:.2}{unit} … <span style=\"color:{}\">■</span> {hi:.2}{unit}",
+        colormap::css(colormap::ramp(0.0)),
+        colormap::css(colormap::ramp(1.0)),
+    )
+}
+
+/// Follows the page's selection.
+pub fn highlight() {
+    with(|a| {
+        let sel = a.route.selection.clone();
+        let gpu = &a.gpu;
+        a.latent.rehighlight(gpu, &sel);
+    });
 }
 
 /// Opens the view for `model` (or the newest model) and loads its latents.
@@ -148,6 +259,7 @@ pub fn open(model: Option<String>) {
         if with(|a| a.latent.model.as_deref() == Some(name.as_str()) && a.latent.data.is_some())
             .unwrap_or(false)
         {
+            highlight();
             return;
         }
         dom::set_text("latent-count", "loading...");
@@ -158,6 +270,7 @@ pub fn open(model: Option<String>) {
                     let gpu = &a.gpu;
                     a.latent.set(gpu, d);
                 });
+                highlight();
             }
             Err(e) => {
                 dom::set_text("latent-count", &format!("no latents: {e}"));
@@ -173,29 +286,58 @@ fn load_samples() {
     };
     let r = dom::number("sample-r", 1.8);
     wasm_bindgen_futures::spawn_local(async move {
-        let url = format!(
-            "/api/models/{}/samples?r={r}&angle_deg=0&n=64&seed=0",
-            encode(&model)
-        );
+        let url = format!("/api/models/{}/samples?r={r}&n=64&seed=0", encode(&model));
         match http::get::<Samples>(&url).await {
             Ok(s) => {
-                let pts: Vec<Vertex> =
-                    s.x.iter()
-                        .zip(&s.y)
-                        .map(|(x, y)| Vertex {
-                            pos: [*x as f32, *y as f32, 0.0],
-                            color: SAMPLE,
-                        })
-                        .collect();
-                with(|a| a.latent.samples = Layer::new(&a.gpu, &Mesh::default(), &pts));
-                dom::set_text(
-                    "sample-text",
-                    &format!("{} samples for r = {r:.2} m", s.count),
-                );
+                let text = with(|a| {
+                    let radius = a.scene_config.success_radius_m();
+                    let v = &mut a.latent;
+                    let rr = v.r_range.unwrap_or(Range {
+                        lo: r - 0.5,
+                        hi: r + 0.5,
+                    });
+                    let (mut fill, mut outline) = (Vec::new(), Vec::new());
+                    for (i, (x, y)) in s.x.iter().zip(&s.y).enumerate() {
+                        let pos = [*x as f32, *y as f32, 0.0];
+                        let color = match s.predicted_r.get(i).copied().flatten() {
+                            Some(p) => {
+                                let c = colormap::ramp_in(p, rr.lo, rr.hi);
+                                [c[0], c[1], c[2], 1.0]
+                            }
+                            None => SAMPLE,
+                        };
+                        fill.push(Vertex { pos, color });
+                        outline.push(Vertex {
+                            pos,
+                            color: OUTLINE,
+                        });
+                    }
+                    v.samples = Layer::new(&a.gpu, &Mesh::default(), &fill);
+                    v.sample_outline = Layer::new(&a.gpu, &Mesh::default(), &outline);
+                    samples_text(&s, radius)
+                });
+                dom::set_text("sample-text", &text.unwrap_or_default());
             }
             Err(e) => dom::set_text("sample-text", &format!("no samples: {e}")),
         }
     });
+}
+
+/// Words for a sample set: how many, and where the landing model puts them.
+fn samples_text(s: &Samples, radius_m: f64) -> String {
+    let p: Vec<f64> = s.predicted_r.iter().flatten().copied().collect();
+    let head = format!("{} samples for r = {:.2} m (white rings)", s.count, s.r);
+    if p.is_empty() {
+        return format!("{head}; no landing model to predict their landings");
+    }
+    let mean = p.iter().sum::<f64>() / p.len() as f64;
+    let sd = (p.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / p.len() as f64).sqrt();
+    let near = p.iter().filter(|v| (*v - s.r).abs() <= radius_m).count();
+    format!(
+        "{head}, filled by predicted landing distance: {mean:.2} ± {sd:.2} m; {near} of {} within {:.0} cm of the target distance",
+        p.len(),
+        radius_m * 100.0
+    )
 }
 
 /// The dataset throw under the cursor, as (dataset, index, r).
@@ -208,14 +350,20 @@ fn hovered(e: &web_sys::MouseEvent) -> Option<(String, i64, f64)> {
     );
     let (w, h) = (rect.width(), rect.height());
     with(|a| {
-        if a.route.view() != "latent" {
+        if a.route.view() != "latent" || a.bench {
             return None;
         }
         let idx = a.latent.index.as_ref()?;
         let d = a.latent.data.as_ref()?;
-        let p = idx.axes.data([2.0 * x / w - 1.0, 1.0 - 2.0 * y / h]);
-        let units_per_px_y = (idx.axes.y.hi - idx.axes.y.lo) / h;
-        let units_per_px_x = (idx.axes.x.hi - idx.axes.x.lo) / w;
+        let panel = a.latent.panel.as_ref()?;
+        let ndc = [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h];
+        if !panel.contains(ndc) {
+            return None;
+        }
+        let p = panel.from_ndc(ndc);
+        let [x0, y0, x1, y1] = panel.rect_ndc;
+        let units_per_px_y = (idx.axes.y.hi - idx.axes.y.lo) / ((y1 - y0) / 2.0 * h);
+        let units_per_px_x = (idx.axes.x.hi - idx.axes.x.lo) / ((x1 - x0) / 2.0 * w);
         let i = idx.nearest(
             p[0],
             p[1],
@@ -231,30 +379,63 @@ fn hovered(e: &web_sys::MouseEvent) -> Option<(String, i64, f64)> {
     .flatten()
 }
 
+/// Canvas (CSS pixel) position of dataset throw `index` in the latent view, for tests
+/// that click a point.
+pub fn point_on_screen(index: i64) -> Option<[f64; 2]> {
+    let r = dom::by_id("gl").get_bounding_client_rect();
+    with(|a| {
+        let d = a.latent.data.as_ref()?;
+        let panel = a.latent.panel.as_ref()?;
+        let i = d.index.iter().position(|k| *k == index)?;
+        let n = panel.to_ndc(d.x[i], d.y[i]);
+        Some([
+            r.left() + (n[0] + 1.0) / 2.0 * r.width(),
+            r.top() + (1.0 - n[1]) / 2.0 * r.height(),
+        ])
+    })
+    .flatten()
+}
+
 pub fn install() {
     let canvas = dom::by_id("gl");
     dom::on(&canvas, "mousemove", |e: web_sys::MouseEvent| {
         if let Some((ds, i, r)) = hovered(&e) {
             dom::set_text(
                 "latent-hover",
-                &format!("throw {i} of {ds}: r = {r:.3} m (click to open)"),
+                &format!("throw {i} of {ds}: r = {r:.3} m (click to select)"),
             );
         }
     });
     dom::on(&canvas, "click", |e: web_sys::MouseEvent| {
-        if let Some((dataset, index, _)) = hovered(&e) {
-            dom::window()
-                .location()
-                .set_hash(&Route::DatasetThrow { dataset, index }.hash())
-                .ok();
+        if let Some((dataset, index, r)) = hovered(&e) {
+            dom::set_html(
+                "latent-selected",
+                &format!(
+                    "selected throw {index} of {} (r = {r:.3} m): <a href=\"{}\">3D</a> · <a href=\"{}\">plots</a>",
+                    crate::markdown::escape(&dataset),
+                    Route::new(View::Scene, Selection::Throw { dataset: dataset.clone(), index }).hash(),
+                    Route::new(View::Plots, Selection::Throw { dataset: dataset.clone(), index }).hash(),
+                ),
+            );
+            super::select(Selection::Throw { dataset, index });
         }
     });
     dom::on_id("latent-model", "change", |_: web_sys::Event| {
         let m = dom::value("latent-model");
-        dom::window()
-            .location()
-            .set_hash(&Route::Latent { model: Some(m) }.hash())
-            .ok();
+        let sel = with(|a| a.route.selection.clone()).unwrap_or_default();
+        super::go(&Route::new(View::Latent { model: Some(m) }, sel));
+    });
+    dom::on_id("latent-colour", "change", |_: web_sys::Event| {
+        let by = match dom::value("latent-colour").as_str() {
+            "index" => ColourBy::Index,
+            _ => ColourBy::TargetDistance,
+        };
+        with(|a| {
+            a.latent.colour_by = by;
+            let gpu = &a.gpu;
+            a.latent.upload(gpu);
+        });
+        highlight();
     });
     dom::on_id("sample-btn", "click", |_: web_sys::Event| load_samples());
 }

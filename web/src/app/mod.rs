@@ -12,6 +12,7 @@ mod http;
 mod jobs_view;
 mod landing_view;
 mod latent_view;
+mod marker;
 mod plots_view;
 mod reports_view;
 mod scene_view;
@@ -24,8 +25,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use crate::api::RobotDescription;
-use crate::plot::Axes;
-use crate::route::Route;
+use crate::route::{Route, Selection, View, VIEWS};
 use gpu::{Draw, Gpu, Layer};
 
 /// Background colour of every view.
@@ -45,6 +45,8 @@ pub struct App {
     frame_ms: Vec<f64>,
     /// Draw the scene and the latent scatter side by side (frame-time measurement).
     bench: bool,
+    /// The first navigation has run (it loads the selection of the opening hash).
+    started: bool,
 }
 
 thread_local! {
@@ -63,20 +65,6 @@ fn mat(m: &Matrix4<f64>) -> [f32; 16] {
         *o = *v as f32;
     }
     out
-}
-
-/// Orthographic clip matrix showing `axes` over the whole viewport (z = 0 at depth 0.5).
-fn ortho(axes: &Axes) -> [f32; 16] {
-    let sx = 2.0 / (axes.x.hi - axes.x.lo);
-    let sy = 2.0 / (axes.y.hi - axes.y.lo);
-    let mut m = Matrix4::identity();
-    m[(0, 0)] = sx;
-    m[(1, 1)] = sy;
-    m[(2, 2)] = 0.0;
-    m[(0, 3)] = -1.0 - axes.x.lo * sx;
-    m[(1, 3)] = -1.0 - axes.y.lo * sy;
-    m[(2, 3)] = 0.5;
-    mat(&m)
 }
 
 fn identity() -> [f32; 16] {
@@ -144,11 +132,13 @@ async fn boot() -> Result<(), String> {
             jobs: Default::default(),
             frame_ms: Vec::new(),
             bench: false,
+            started: false,
         })
     });
     scene_view::install();
     latent_view::install();
     landing_view::install();
+    plots_view::install();
     jobs_view::install();
     browser_view::install();
     install_keys();
@@ -157,6 +147,29 @@ async fn boot() -> Result<(), String> {
     dom::status("ready", false);
     request_frame();
     Ok(())
+}
+
+/// Selects a dataset throw or a trial: the 3D scene plays it, the plots draw it, the
+/// latent and landing views highlight it, and the location hash keeps it (the view
+/// shown stays).
+pub fn select(selection: Selection) {
+    let view = with(|a| a.route.view.clone()).unwrap_or_default();
+    go(&Route::new(view, selection));
+}
+
+/// Moves the page to `route` (through the location hash, so history and links work).
+pub fn go(route: &Route) {
+    dom::window().location().set_hash(&route.hash()).ok();
+}
+
+/// Called when the selection's motion has been loaded into the 3D view: the other
+/// views follow it.
+pub fn selection_loaded() {
+    plots_view::plot_current();
+    landing_view::highlight();
+    latent_view::highlight();
+    let words = with(|a| a.route.selection.describe()).unwrap_or_default();
+    dom::set_text("selection-text", &words);
 }
 
 /// Shows the view named by the location hash and loads what it needs.
@@ -183,36 +196,47 @@ fn navigate() {
             .item(i)
             .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
         {
-            dom::toggle_class(
-                &a,
-                "active",
-                a.get_attribute("data-view").as_deref() == Some(view),
-            );
-        }
-    }
-    if let Ok(host) = dom::document().query_selector(&format!("#view-{view} .canvas-host")) {
-        if let Some(host) = host {
-            host.append_child(&dom::by_id("gl")).ok();
-        }
-    }
-    with(|a| a.route = route.clone());
-    match route {
-        Route::Scene { trial } => {
-            if let Some(id) = trial {
-                scene_view::load_trial(id);
+            let name = a.get_attribute("data-view").unwrap_or_default();
+            dom::toggle_class(&a, "active", name == view);
+            // Every link keeps the selection.
+            if let Some(v) = View::named(&name) {
+                a.set_attribute("href", &Route::new(v, route.selection.clone()).hash())
+                    .ok();
             }
         }
-        Route::DatasetThrow { dataset, index } => scene_view::load_dataset_throw(dataset, index),
-        Route::Latent { model } => latent_view::open(model),
-        Route::Plots { trial } => plots_view::open(trial),
-        Route::Landings => landing_view::refresh(),
-        Route::Jobs => jobs_view::refresh(),
-        Route::Browser => browser_view::refresh(),
-        Route::Reports => reports_view::refresh(),
+    }
+    if let Ok(Some(host)) = dom::document().query_selector(&format!("#view-{view} .canvas-host")) {
+        host.append_child(&dom::by_id("gl")).ok();
+    }
+    let changed = with(|a| {
+        let before = std::mem::replace(&mut a.route, route.clone());
+        let started = std::mem::replace(&mut a.started, true);
+        !started || before.selection != route.selection
+    })
+    .unwrap_or(false);
+    if changed {
+        match &route.selection {
+            Selection::Trial(id) => scene_view::load_trial(*id),
+            Selection::Throw { dataset, index } => {
+                scene_view::load_dataset_throw(dataset.clone(), *index)
+            }
+            Selection::None => {}
+        }
+        dom::set_text("selection-text", &route.selection.describe());
+    }
+    match route.view {
+        View::Scene => {}
+        View::Latent { model } => latent_view::open(model),
+        View::Plots => plots_view::plot_current(),
+        View::Landings => landing_view::refresh(),
+        View::Jobs => jobs_view::refresh(),
+        View::Browser => browser_view::refresh(),
+        View::Reports => reports_view::refresh(),
     }
 }
 
-/// Space plays or pauses the trial, arrow keys step it (shift: ten steps).
+/// Space plays or pauses the motion, arrow keys step it (shift: ten steps), `t`
+/// throws to the picked target, `r` repeats the last throw, 1-7 open the views.
 fn install_keys() {
     dom::on(&dom::window(), "keydown", |e: web_sys::KeyboardEvent| {
         let typing = dom::document()
@@ -222,8 +246,27 @@ fn install_keys() {
         if typing {
             return;
         }
+        if e.ctrl_key() || e.alt_key() || e.meta_key() {
+            return;
+        }
+        let key = e.key();
+        if let Some(view) = key
+            .parse::<usize>()
+            .ok()
+            .and_then(|k| VIEWS.get(k.wrapping_sub(1)))
+            .and_then(|(name, _)| View::named(name))
+        {
+            let selection = with(|a| a.route.selection.clone()).unwrap_or_default();
+            go(&Route::new(view, selection));
+            return e.prevent_default();
+        }
+        match key.as_str() {
+            "t" => return scene_view::throw(),
+            "r" => return scene_view::repeat(),
+            _ => {}
+        }
         let n = if e.shift_key() { 10 } else { 1 };
-        let handled = with(|a| match e.key().as_str() {
+        let handled = with(|a| match key.as_str() {
             " " => a.scene.timeline_mut().map(|t| t.toggle()).is_some(),
             "ArrowRight" => a.scene.timeline_mut().map(|t| t.step(n)).is_some(),
             "ArrowLeft" => a.scene.timeline_mut().map(|t| t.step(-n)).is_some(),
@@ -283,7 +326,7 @@ fn frame(t_ms: f64) {
             let mut draws = a
                 .scene
                 .draws(&a.gpu, &a.robot, &a.scene_config, left, &mut owned);
-            draws.extend(a.latent.draws(right));
+            draws.extend(a.latent.draws(&a.gpu, right, None));
             a.gpu.render(CLEAR, &draws_from(&owned, draws));
             return;
         }
@@ -291,9 +334,9 @@ fn frame(t_ms: f64) {
             "scene" => a
                 .scene
                 .draws(&a.gpu, &a.robot, &a.scene_config, full, &mut owned),
-            "latent" => a.latent.draws(full),
-            "plots" => a.plots.draws(full),
-            "landings" => a.landings.draws(full),
+            "latent" => a.latent.draws(&a.gpu, full, Some("latent-labels")),
+            "plots" => a.plots.draws(&a.gpu, full, &a.scene, &mut owned),
+            "landings" => a.landings.draws(&a.gpu, full),
             "jobs" => a.jobs.draws(&a.gpu, full, &mut owned),
             _ => Vec::new(),
         };
@@ -360,6 +403,30 @@ pub fn bench_mode(n: usize) {
             t.looping = true;
         }
     });
+}
+
+/// Client (CSS pixel) position of dataset throw `index` in the latent view (empty when
+/// it is not shown), for tests that click a point.
+#[wasm_bindgen]
+pub fn latent_point_on_screen(index: f64) -> Vec<f64> {
+    latent_view::point_on_screen(index as i64)
+        .map(|p| p.to_vec())
+        .unwrap_or_default()
+}
+
+/// Client (CSS pixel) position of trial `id`'s landing in the landings view (empty
+/// when it is not shown), for tests that click a landing.
+#[wasm_bindgen]
+pub fn landing_on_screen(id: f64) -> Vec<f64> {
+    landing_view::point_on_screen(id as i64)
+        .map(|p| p.to_vec())
+        .unwrap_or_default()
+}
+
+/// The page's selection in words ("trial 12", "throw 5 of browser").
+#[wasm_bindgen]
+pub fn selection() -> String {
+    with(|a| a.route.selection.describe()).unwrap_or_default()
 }
 
 /// Whether the app has started (for tests waiting on the page).

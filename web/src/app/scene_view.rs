@@ -13,7 +13,7 @@ use super::{dom, http, mat, with};
 use crate::api::{DatasetThrow, ThrowRequest, Trajectory, Trial, TrialSummary};
 use crate::camera::OrbitCamera;
 use crate::mesh::Mesh;
-use crate::route::Route;
+use crate::route::{Route, Selection, View};
 use crate::scene_model::{self as model, SceneStyle};
 use crate::target::{Target, TargetRangeConfig};
 use crate::timeline::Timeline;
@@ -57,6 +57,10 @@ pub struct SceneView {
     pick: Option<Target>,
     drag: Option<Drag>,
     busy: bool,
+    /// The last throw posted (for repeating it).
+    last: Option<ThrowRequest>,
+    /// Throws left in the running batch; 0 when none runs (set to 0 to cancel).
+    batch_left: usize,
 }
 
 impl SceneView {
@@ -73,6 +77,8 @@ impl SceneView {
             pick: None,
             drag: None,
             busy: false,
+            last: None,
+            batch_left: 0,
         }
     }
 
@@ -275,14 +281,35 @@ fn playback(
 }
 
 fn describe_trial(t: &Trial) -> String {
-    let t = &t.summary;
-    let landing = format!("({:.3}, {:.3}) m", t.landing[0], t.landing[1]);
-    let err = format!("{:.3} m", t.error_m);
-    let ok = if t.success { "success" } else { "miss" };
-    format!(
-        "trial {} · {} on {} · seed {}\ntarget r = {:.2} m ({:.2}, {:.2})\nlanding {landing} · error {err} · {ok}",
-        t.id, t.method, t.backend, t.seed, t.r, t.target[0], t.target[1]
-    )
+    let s = &t.summary;
+    let landing = format!("({:.3}, {:.3}) m", s.landing[0], s.landing[1]);
+    let ok = if s.success { "success" } else { "miss" };
+    let mut text = format!(
+        "trial {} · {} on {} · seed {}\ntarget r = {:.2} m ({:.2}, {:.2})\nlanding {landing}\nerror {:.1} cm · {ok}",
+        s.id,
+        s.method,
+        s.backend,
+        s.seed,
+        s.r,
+        s.target[0],
+        s.target[1],
+        s.error_m * 100.0
+    );
+    let g = &t.detail.generator;
+    if let (Some(drawn), Some(refused)) = (g["drawn"].as_u64(), g["refused"].as_u64()) {
+        text.push_str(&format!(
+            "\ncandidates: {drawn} drawn, {refused} refused by the safety check"
+        ));
+    } else if s.resamples > 0 {
+        text.push_str(&format!("\ncandidates refused: {}", s.resamples));
+    }
+    if let Some(first) = t.detail.refusals.first() {
+        text.push_str(&format!("\nfirst refusal: {first}"));
+    }
+    if let Some(n) = s.attempts.as_array().map(|a| a.len()).filter(|n| *n > 1) {
+        text.push_str(&format!("\nattempts: {n}"));
+    }
+    text
 }
 
 /// Shows a trial with its motion (planned and executed) in the 3D view.
@@ -305,6 +332,7 @@ pub fn show_trial(t: &Trial) {
         a.scene.playback = Some(p);
     });
     dom::set_text("trial-info", &text);
+    super::selection_loaded();
 }
 
 pub fn load_trial(id: i64) {
@@ -345,10 +373,23 @@ pub fn load_dataset_throw(dataset: String, index: i64) {
                     "trial-info",
                     &format!("dataset {dataset} · throw {index}\ntarget r = {:.2} m ({:.2}, {:.2})\nplanned motion, ballistic flight", t.r, t.target[0], t.target[1]),
                 );
+                super::selection_loaded();
             }
             Err(e) => dom::status(&format!("throw {index} of {dataset}: {e}"), true),
         }
     });
+}
+
+/// The throw panel's method, backend and seed, or why they are refused.
+fn panel_request(target: [f64; 2]) -> Result<ThrowRequest, String> {
+    let method = dom::value("throw-method")
+        .parse::<Method>()
+        .map_err(|e| e.to_string())?;
+    let backend = dom::value("throw-backend")
+        .parse::<Backend>()
+        .map_err(|e| e.to_string())?;
+    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
+    Ok(ThrowRequest::at(target, method, backend, seed))
 }
 
 /// Posts a throw to the picked target with the panel's settings and plays it.
@@ -363,50 +404,136 @@ pub fn throw() {
     if busy {
         return;
     }
-    let (method, backend) = match (
-        dom::value("throw-method").parse::<Method>(),
-        dom::value("throw-backend").parse::<Backend>(),
-    ) {
-        (Ok(m), Ok(b)) => (m, b),
-        (Err(e), _) | (_, Err(e)) => {
-            dom::status(&format!("throw refused: {e}"), true);
-            return;
+    match panel_request(target.xy_m) {
+        Ok(req) => post(req),
+        Err(e) => dom::status(&format!("throw refused: {e}"), true),
+    }
+}
+
+/// Repeats the last throw with the next seed.
+pub fn repeat() {
+    let Some(Some(mut req)) = with(|a| {
+        if a.scene.busy {
+            None
+        } else {
+            a.scene.last.clone()
         }
+    }) else {
+        return dom::status("nothing to repeat yet: throw first", true);
     };
-    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
-    let req = ThrowRequest::at(target.xy_m, method, backend, seed);
-    with(|a| a.scene.busy = true);
+    req.seed += 1;
+    dom::input("throw-seed").set_value(&req.seed.to_string());
+    post(req);
+}
+
+/// Sends one throw; plays it and shows it as the selection when it returns.
+fn post(req: ThrowRequest) {
+    with(|a| {
+        a.scene.busy = true;
+        a.scene.last = Some(req.clone());
+    });
+    let r = req.x.unwrap_or(0.0).hypot(req.y.unwrap_or(0.0));
     dom::status(
         &format!(
-            "throwing to r = {:.2} m with {} on {}...",
-            target.r_m, req.method, req.backend
+            "throwing to r = {r:.2} m with {} on {}...",
+            req.method, req.backend
         ),
         false,
     );
     wasm_bindgen_futures::spawn_local(async move {
-        let body = serde_json::to_value(&req).expect("serialisable");
-        let res = http::post::<Trial>("/api/throws", &body).await;
+        let ok = send(&req).await;
         with(|a| a.scene.busy = false);
-        match res {
-            Ok(t) => {
-                let id = t.summary.id;
-                dom::status(
-                    &format!(
-                        "trial {id} done: {}",
-                        if t.summary.success { "success" } else { "miss" }
-                    ),
-                    false,
-                );
-                show_trial(&t);
-                with(|a| a.route = Route::Scene { trial: Some(id) });
-                dom::window()
-                    .location()
-                    .set_hash(&Route::Scene { trial: Some(id) }.hash())
-                    .ok();
-                super::landing_view::refresh();
-            }
-            Err(e) => dom::status(&format!("throw refused: {e}"), true),
+        if ok.is_some() {
+            super::landing_view::refresh();
         }
+    });
+}
+
+/// Posts `req`; when it runs, shows the trial and selects it, and answers whether the
+/// throw hit its target.
+async fn send(req: &ThrowRequest) -> Option<bool> {
+    let body = serde_json::to_value(req).expect("serialisable");
+    match http::post::<Trial>("/api/throws", &body).await {
+        Ok(t) => {
+            let id = t.summary.id;
+            dom::status(
+                &format!(
+                    "trial {id} done: {} ({:.1} cm)",
+                    if t.summary.success { "success" } else { "miss" },
+                    t.summary.error_m * 100.0
+                ),
+                false,
+            );
+            let view = with(|a| {
+                a.route.selection = Selection::Trial(id);
+                a.route.view.clone()
+            })
+            .unwrap_or(View::Scene);
+            show_trial(&t);
+            super::go(&Route::new(view, Selection::Trial(id)));
+            Some(t.summary.success)
+        }
+        Err(e) => {
+            dom::status(&format!("throw refused: {e}"), true);
+            None
+        }
+    }
+}
+
+/// Throws `batch-n` times to random targets in the evaluation range (seeded by the
+/// panel's seed), one after the other, filling the landings view; cancellable.
+fn batch() {
+    if with(|a| a.scene.busy).unwrap_or(true) {
+        return;
+    }
+    let n = dom::number("batch-n", 10.0).clamp(1.0, 200.0) as usize;
+    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
+    let targets = crate::target::batch_targets(
+        n,
+        seed,
+        dammp_shared::vocab::EVALUATION_RANGE_M,
+        30f64.to_radians(),
+    );
+    let first = match panel_request(targets[0].xy_m) {
+        Ok(r) => r,
+        Err(e) => return dom::status(&format!("batch refused: {e}"), true),
+    };
+    with(|a| {
+        a.scene.busy = true;
+        a.scene.batch_left = n;
+    });
+    dom::by_id("batch-cancel").set_hidden(false);
+    wasm_bindgen_futures::spawn_local(async move {
+        let (mut done, mut hits) = (0usize, 0usize);
+        for (k, t) in targets.iter().enumerate() {
+            if with(|a| a.scene.batch_left).unwrap_or(0) == 0 {
+                break;
+            }
+            let mut req = first.clone();
+            req.x = Some(t.xy_m[0]);
+            req.y = Some(t.xy_m[1]);
+            req.seed = seed + k as u64;
+            dom::set_text(
+                "batch-text",
+                &format!("batch: throw {} of {n} (r = {:.2} m)...", k + 1, t.r_m),
+            );
+            let Some(hit) = send(&req).await else {
+                break;
+            };
+            done += 1;
+            hits += usize::from(hit);
+            with(|a| a.scene.batch_left = a.scene.batch_left.saturating_sub(1));
+            super::landing_view::refresh();
+        }
+        with(|a| {
+            a.scene.busy = false;
+            a.scene.batch_left = 0;
+        });
+        dom::by_id("batch-cancel").set_hidden(true);
+        dom::set_text(
+            "batch-text",
+            &format!("batch: {done} of {n} thrown, {hits} successes"),
+        );
     });
 }
 
@@ -515,6 +642,11 @@ pub fn install() {
         }
     });
     dom::on_id("throw-btn", "click", |_: web_sys::Event| throw());
+    dom::on_id("repeat-btn", "click", |_: web_sys::Event| repeat());
+    dom::on_id("batch-btn", "click", |_: web_sys::Event| batch());
+    dom::on_id("batch-cancel", "click", |_: web_sys::Event| {
+        with(|a| a.scene.batch_left = 0);
+    });
     dom::on_id("play-btn", "click", |_: web_sys::Event| {
         with(|a| a.scene.timeline_mut().map(|t| t.toggle()));
     });
