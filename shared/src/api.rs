@@ -313,6 +313,9 @@ pub struct Latents {
     pub r: Vec<f64>,
     /// Each throw's index in the dataset.
     pub index: Vec<i64>,
+    /// Each throw's L, the control steps up to release (empty in projections cached
+    /// before it was recorded).
+    pub steps: Vec<f64>,
     /// The projection (mean and two principal axes).
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub projection: Value,

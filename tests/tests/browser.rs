@@ -463,7 +463,7 @@ async fn web_workbench_in_headless_chromium() {
     let job = run_job(
         &c,
         "plan",
-        &json!({"dataset": "browser", "n": 20, "seed": 0, "r_min": 1.2, "r_max": 2.2}),
+        &json!({"dataset": "browser", "n": 200, "seed": 0, "r_min": 1.2, "r_max": 2.2}),
         120,
     )
     .await;
@@ -520,8 +520,6 @@ async fn web_workbench_in_headless_chromium() {
         info.contains("error") && info.contains("cm"),
         "trial info: {info}"
     );
-    tokio::time::sleep(Duration::from_millis(1500)).await;
-    screenshot(&c, "scene-trial").await;
 
     // A batch of three throws to random targets fills the landings view.
     js(&c, "document.getElementById('batch-n').value = '3'; document.getElementById('batch-btn').click(); return true;").await;
@@ -562,7 +560,6 @@ async fn web_workbench_in_headless_chromium() {
     )
     .await;
     fits_width(&c, "landings").await;
-    screenshot(&c, "landings").await;
     // The selection travels with the navigation links.
     js(
         &c,
@@ -654,7 +651,6 @@ async fn web_workbench_in_headless_chromium() {
     )
     .await;
     fits_width(&c, "latent").await;
-    screenshot(&c, "latent").await;
     // Flow samples need a trained flow: this model has none yet, and the page says so.
     js(
         &c,
@@ -688,6 +684,58 @@ async fn web_workbench_in_headless_chromium() {
         20,
     )
     .await;
+    // A flow on collected trials: its samples for a target carry predicted landings.
+    run_job(
+        &c,
+        "collect",
+        &json!({"trials": "browser-sim", "backend": "sim", "n": 24, "r_min": 1.3, "r_max": 2.1}),
+        300,
+    )
+    .await;
+    run_job(
+        &c,
+        "train-fm",
+        &json!({"model": "browser", "trials": "browser-sim", "preset": "quick"}),
+        300,
+    )
+    .await;
+    goto_view(&c, &format!("#/latent/browser?throw=browser/{index}")).await;
+    js(&c, "document.getElementById('sample-r').value = '1.7'; document.getElementById('sample-btn').click(); return true;").await;
+    let sampled = wait_for(
+        &c,
+        "document.getElementById('sample-text').textContent.startsWith('64 samples') && document.getElementById('sample-text').textContent",
+        60,
+    )
+    .await;
+    println!("flow samples: {sampled}");
+    screenshot(&c, "latent").await;
+    // DA-MMP throws from the panel name their candidates.
+    goto_view(&c, "#/scene").await;
+    js(&c, "document.getElementById('throw-method').value = 'dammp'; document.getElementById('batch-n').value = '4'; document.getElementById('throw-seed').value = '10'; document.getElementById('batch-btn').click(); return true;").await;
+    let batch = wait_for(
+        &c,
+        "/^batch: \\d+ of 4 thrown/.test(document.getElementById('batch-text').textContent) && document.getElementById('batch-text').textContent",
+        300,
+    )
+    .await;
+    println!("DA-MMP {batch}");
+    let thrown: usize = batch.as_str().unwrap()["batch: ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(thrown >= 1, "no DA-MMP throw ran: {batch}");
+    let info = text(&c, "trial-info").await;
+    assert!(
+        info.contains("dammp on sim") && info.contains("candidates:"),
+        "DA-MMP trial info: {info}"
+    );
+    screenshot(&c, "scene-trial").await;
+    goto_view(&c, "#/landings").await;
+    wait_for(&c, &landing_count_expr(before + 4 + thrown), 30).await;
+    screenshot(&c, "landings").await;
+
     goto_view(&c, "#/browser").await;
     wait_for(
         &c,

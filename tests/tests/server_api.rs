@@ -110,6 +110,16 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     assert_eq!(lat["count"], accepted, "{lat}");
     assert_eq!(lat["x"].as_array().unwrap().len(), accepted);
     assert_eq!(lat["y"].as_array().unwrap().len(), accepted);
+    // Each code's L is its throw's step count up to release.
+    let steps = lat["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), accepted);
+    let first = lat["index"][0].as_u64().unwrap();
+    let row = throws.iter().find(|t| t["index"] == first).unwrap();
+    assert!(
+        (steps[0].as_f64().unwrap() - row["steps"].as_f64().unwrap()).abs() <= 1.0,
+        "L {} of throw {first}: {row}",
+        steps[0]
+    );
     let again = s.get("/api/models/m/latents?dataset=d").json();
     assert_eq!(lat, again);
     let loss = s.get("/api/models/m/loss?stage=ae").json();

@@ -20,7 +20,7 @@ use crate::app::ErrorKind;
 use crate::landing_model::ballistic;
 use crate::learning::encode_latents;
 use crate::store::Store;
-use dammp_shared::vmp::VmpParams;
+use dammp_shared::vmp::{VmpParams, STEPS_OFFSET};
 
 /// Rows encoded per batch (bounds memory for 90 000-throw datasets).
 const ENCODE_BATCH: usize = 4096;
@@ -149,13 +149,15 @@ fn projection_of(
         "y": xy.iter().map(|p| round5(p[1])).collect::<Vec<_>>(),
         "r": rows.iter().map(|r| round5(r.1[0].hypot(r.1[1]))).collect::<Vec<_>>(),
         "index": rows.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "steps": rows.iter().map(|r| r.2.get(STEPS_OFFSET).copied().unwrap_or(f64::NAN).round()).collect::<Vec<_>>(),
         "projection": proj.to_json(),
     });
     store.put_latent_projection(model, &dataset, &out)?;
     Ok(out)
 }
 
-/// Latent codes of a dataset projected to 2-D (PCA), with each throw's target distance.
+/// Latent codes of a dataset projected to 2-D (PCA), with each throw's target distance
+/// and L.
 #[utoipa::path(get, path = "/api/models/{name}/latents", tag = "models",
     params(("name" = String, Path, description = "Model name"), LatentQuery),
     responses((status = 200, body = Latents),

@@ -32,7 +32,8 @@ pub struct JobsView {
     labelled: Option<(i64, usize, (u32, u32))>,
 }
 
-const LOSS_MARGINS: [f64; 4] = [56.0, 14.0, 12.0, 30.0];
+/// Margins of the loss plot, pixels: left, right, top (room for the caption), bottom.
+const LOSS_MARGINS: [f64; 4] = [56.0, 14.0, 30.0, 30.0];
 
 fn now_s() -> f64 {
     js_sys::Date::now() / 1000.0
@@ -49,11 +50,20 @@ impl JobsView {
         let Some(job) = self.selected.and_then(|id| self.jobs.get(&id)) else {
             return Vec::new();
         };
-        let losses = crate::api::losses(job);
+        // A log scale shows positive losses only.
+        let positive = |v: &f64| v.is_finite() && *v > 0.0;
+        let losses: Vec<_> = crate::api::losses(job)
+            .into_iter()
+            .filter(|l| positive(&l.train_loss))
+            .map(|mut l| {
+                l.val_loss = l.val_loss.filter(positive);
+                l
+            })
+            .collect();
         if losses.is_empty() {
             return Vec::new();
         }
-        let lg = |v: f64| v.max(1e-12).log10();
+        let lg = |v: f64| v.log10();
         let xs = Range::of(losses.iter().map(|l| l.epoch)).unwrap_or(Range { lo: 0.0, hi: 1.0 });
         let ys = Range::of(
             losses

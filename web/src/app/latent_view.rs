@@ -1,8 +1,8 @@
 //! The latent view: a model's latent codes of a dataset (projected to 2-D by the
-//! server) as one texture-fed point cloud with axes, coloured by a chosen attribute,
-//! flow samples for a chosen target overlaid, hover naming the throw and click
-//! selecting it (the 3D view plays it, the plots draw it, the point stays
-//! highlighted).
+//! server) as one texture-fed point cloud with axes, coloured by a chosen attribute
+//! (target distance, L, dataset order); flow samples for a chosen target overlaid and
+//! filled by their predicted landing distance; hover naming the throw and click
+//! selecting it (the 3D view plays it, the plots draw it, the point stays marked).
 
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, with};
@@ -33,6 +33,8 @@ fn point_px(n: usize) -> f32 {
 pub enum ColourBy {
     #[default]
     TargetDistance,
+    /// L, the control steps up to release.
+    Steps,
     /// Position in the dataset (planning order).
     Index,
 }
@@ -120,6 +122,10 @@ impl LatentView {
                 let r = Range::of(data.r.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
                 (data.r.clone(), Scale::Ramp { lo: r.lo, hi: r.hi })
             }
+            ColourBy::Steps => {
+                let r = Range::of(data.steps.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+                (data.steps.clone(), Scale::Ramp { lo: r.lo, hi: r.hi })
+            }
             ColourBy::Index => (
                 (0..n).map(|i| i as f64).collect(),
                 Scale::Ramp {
@@ -136,6 +142,9 @@ impl LatentView {
         let legend = match (self.colour_by, scale) {
             (ColourBy::TargetDistance, Scale::Ramp { lo, hi }) => {
                 format!("target distance {}", ramp_legend(lo, hi, " m"))
+            }
+            (ColourBy::Steps, Scale::Ramp { lo, hi }) => {
+                format!("L (steps to release) {}", ramp_legend(lo, hi, ""))
             }
             (ColourBy::Index, Scale::Ramp { lo, hi }) => {
                 format!("throw index {}", ramp_legend(lo, hi, ""))
@@ -166,6 +175,10 @@ impl LatentView {
             ColourBy::TargetDistance => {
                 let r = self.r_range.unwrap_or(Range { lo: 0.0, hi: 1.0 });
                 colormap::ramp_in(d.r.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
+            }
+            ColourBy::Steps => {
+                let r = Range::of(d.steps.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+                colormap::ramp_in(d.steps.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
             }
             ColourBy::Index => colormap::ramp(i as f64 / d.x.len().saturating_sub(1).max(1) as f64),
         };
@@ -428,6 +441,7 @@ pub fn install() {
     dom::on_id("latent-colour", "change", |_: web_sys::Event| {
         let by = match dom::value("latent-colour").as_str() {
             "index" => ColourBy::Index,
+            "steps" => ColourBy::Steps,
             _ => ColourBy::TargetDistance,
         };
         with(|a| {
