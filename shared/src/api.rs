@@ -298,8 +298,9 @@ pub struct LossCurve {
     pub epochs: Vec<EpochRow>,
 }
 
-/// `GET /api/models/{name}/latents`: a dataset's latent codes projected to 2-D (flat
-/// arrays of equal length).
+/// `GET /api/models/{name}/latents`: a dataset's latent codes (or a trial set's, with
+/// `?trials=SET`) projected to 2-D along the model's dataset axes (flat arrays of
+/// equal length).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(default)]
@@ -316,6 +317,13 @@ pub struct Latents {
     /// Each throw's L, the control steps up to release (empty in projections cached
     /// before it was recorded).
     pub steps: Vec<f64>,
+    /// With `?trials=SET`: the trial set whose executed motions these codes are (then
+    /// `index` holds trial indices, `r` the landing distances).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trials: Option<String>,
+    /// With `?trials=SET`: whether each trial hit its target.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub success: Vec<bool>,
     /// The projection (mean and two principal axes).
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub projection: Value,

@@ -708,6 +708,13 @@ async fn web_workbench_in_headless_chromium() {
     )
     .await;
     println!("flow samples: {sampled}");
+    // The flow's collected trials sit on the same axes.
+    wait_for(
+        &c,
+        "document.getElementById('latent-trials').textContent.includes('24 collected trials of browser-sim')",
+        30,
+    )
+    .await;
     screenshot(&c, "latent").await;
     // DA-MMP throws from the panel name their candidates.
     goto_view(&c, "#/scene").await;

@@ -122,6 +122,20 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     );
     let again = s.get("/api/models/m/latents?dataset=d").json();
     assert_eq!(lat, again);
+    // The collected trials' executed motions on the same axes, with their outcomes.
+    let tl = s.get("/api/models/m/latents?trials=t");
+    assert_eq!(tl.status, 200, "{}", tl.text());
+    let tl = tl.json();
+    assert_eq!(
+        (tl["trials"].as_str(), tl["count"].as_u64()),
+        (Some("t"), Some(4)),
+        "{tl}"
+    );
+    for key in ["x", "y", "r", "index", "steps", "success"] {
+        assert_eq!(tl[key].as_array().map(|a| a.len()), Some(4), "{key}: {tl}");
+    }
+    assert_eq!(tl["projection"], lat["projection"]);
+    assert_eq!(s.get("/api/models/m/latents?trials=nope").status, 404);
     let loss = s.get("/api/models/m/loss?stage=ae").json();
     assert!(!loss["epochs"].as_array().unwrap().is_empty(), "{loss}");
 

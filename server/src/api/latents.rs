@@ -107,6 +107,9 @@ fn round5(v: f64) -> f64 {
 pub struct LatentQuery {
     /// Dataset to encode (default: the model's own).
     pub dataset: Option<String>,
+    /// A trial set to encode instead (its executed motions), projected along the
+    /// model's dataset axes.
+    pub trials: Option<String>,
 }
 
 /// The projection of a model's latents of a dataset, computing and caching it once.
@@ -157,7 +160,8 @@ fn projection_of(
 }
 
 /// Latent codes of a dataset projected to 2-D (PCA), with each throw's target distance
-/// and L.
+/// and L; with `trials`, the codes of a trial set's executed motions on the same axes,
+/// with each trial's landing distance and success.
 #[utoipa::path(get, path = "/api/models/{name}/latents", tag = "models",
     params(("name" = String, Path, description = "Model name"), LatentQuery),
     responses((status = 200, body = Latents),
@@ -171,11 +175,54 @@ pub async fn latents(
     state
         .blocking(move || {
             let cached = projection_of(&data, &name, q.dataset)?;
+            if let Some(set) = q.trials {
+                return trial_latents(&data, &name, &set, &cached).map(Json);
+            }
             serde_json::from_value(cached)
                 .map(Json)
                 .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")))
         })
         .await
+}
+
+/// The latent codes of a trial set's executed motions, projected like `base` (the
+/// model's dataset projection), with each trial's landing distance and success.
+fn trial_latents(
+    data: &std::path::Path,
+    model: &str,
+    set: &str,
+    base: &Value,
+) -> Result<Latents, ApiError> {
+    let proj = Projection::from_json(&base["projection"])
+        .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
+    let store = Store::open(data)?;
+    let trials = store
+        .trials(set)?
+        .ok_or_else(|| ApiError::not_found(format!("no trial set named `{set}`")))?;
+    let (_, ae, p_norm) = load_autoencoder(data, &store, model)?;
+    let mut xy = Vec::with_capacity(trials.len());
+    for chunk in trials.chunks(ENCODE_BATCH) {
+        let params: Vec<Vec<f64>> = chunk.iter().map(|t| t.params.clone()).collect();
+        let z =
+            encode_latents(&ae, &p_norm, &params).map_err(|e| ApiError::internal(e.to_string()))?;
+        xy.extend(z.iter().map(|z| proj.project(z)));
+    }
+    Ok(Latents {
+        model: model.to_string(),
+        dataset: base["dataset"].as_str().unwrap_or_default().to_string(),
+        count: trials.len(),
+        x: xy.iter().map(|p| round5(p[0])).collect(),
+        y: xy.iter().map(|p| round5(p[1])).collect(),
+        r: trials
+            .iter()
+            .map(|t| round5(t.landing[0].hypot(t.landing[1])))
+            .collect(),
+        index: trials.iter().map(|t| t.index as i64).collect(),
+        steps: trials.iter().map(|t| t.steps as f64).collect(),
+        trials: Some(set.to_string()),
+        success: trials.iter().map(|t| t.success).collect(),
+        projection: base["projection"].clone(),
+    })
 }
 
 #[derive(Debug, Deserialize, IntoParams)]

@@ -1,6 +1,7 @@
 //! The latent view: a model's latent codes of a dataset (projected to 2-D by the
 //! server) as one texture-fed point cloud with axes, coloured by a chosen attribute
-//! (target distance, L, dataset order); flow samples for a chosen target overlaid and
+//! (target distance, L, dataset order, dataset against trials); the flow's collected
+//! trials on the same axes (green hit, red miss); flow samples for a chosen target overlaid and
 //! filled by their predicted landing distance; hover naming the throw and click
 //! selecting it (the 3D view plays it, the plots draw it, the point stays marked).
 
@@ -16,6 +17,30 @@ use crate::route::{encode, Route, Selection, View};
 use crate::scatter::{pack, Scale};
 
 const SAMPLE: [f32; 4] = [1.0, 0.2, 0.3, 1.0];
+const DATASET_GREY: [u8; 4] = [110, 116, 128, 255];
+/// Colour table of the trials: entry 0 a miss, every other a hit.
+fn success_table() -> Vec<[u8; 4]> {
+    (0..crate::scatter::LUT_SIZE)
+        .map(|k| {
+            if k == 0 {
+                [240, 80, 80, 255]
+            } else {
+                [80, 230, 110, 255]
+            }
+        })
+        .collect()
+}
+
+fn trials_legend(t: &Option<Latents>) -> String {
+    match t {
+        Some(t) => format!(
+            "the flow's {} collected trials of {}: <span style=\"color:#50e66e\">■</span> hit, <span style=\"color:#f05050\">■</span> miss",
+            t.count,
+            crate::markdown::escape(t.trials.as_deref().unwrap_or(""))
+        ),
+        None => "no flow trials (train a flow to see them)".into(),
+    }
+}
 const OUTLINE: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
 /// Margins of the scatter's panel, pixels: left, right, top, bottom.
 const MARGINS: [f64; 4] = [52.0, 14.0, 12.0, 30.0];
@@ -37,6 +62,8 @@ pub enum ColourBy {
     Steps,
     /// Position in the dataset (planning order).
     Index,
+    /// The dataset grey, so the flow's trials (always coloured by success) stand out.
+    Source,
 }
 
 #[derive(Default)]
@@ -46,6 +73,10 @@ pub struct LatentView {
     index: Option<PointIndex>,
     colour_by: ColourBy,
     cloud: Layer,
+    /// The flow's collected trials on the same axes: codes and the cloud (green hit,
+    /// red miss).
+    trials: Option<Latents>,
+    trial_cloud: Layer,
     /// Flow samples: a white outline and the fill coloured by predicted landing.
     sample_outline: Layer,
     samples: Layer,
@@ -107,6 +138,7 @@ impl LatentView {
                 point_px: 0.0,
             },
             d(&self.cloud, px),
+            d(&self.trial_cloud, px + 2.0),
             d(&self.sample_outline, 9.0),
             d(&self.samples, 6.0),
         ];
@@ -126,7 +158,7 @@ impl LatentView {
                 let r = Range::of(data.steps.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
                 (data.steps.clone(), Scale::Ramp { lo: r.lo, hi: r.hi })
             }
-            ColourBy::Index => (
+            ColourBy::Index | ColourBy::Source => (
                 (0..n).map(|i| i as f64).collect(),
                 Scale::Ramp {
                     lo: 0.0,
@@ -138,7 +170,12 @@ impl LatentView {
             let v = values.get(i).copied().unwrap_or(f64::NAN);
             ([data.x[i], data.y[i]], scale.unit(v), 1.0)
         });
-        self.cloud = Layer::cloud(gpu, &packed, &scale.table());
+        let table = if self.colour_by == ColourBy::Source {
+            vec![DATASET_GREY; crate::scatter::LUT_SIZE]
+        } else {
+            scale.table()
+        };
+        self.cloud = Layer::cloud(gpu, &packed, &table);
         let legend = match (self.colour_by, scale) {
             (ColourBy::TargetDistance, Scale::Ramp { lo, hi }) => {
                 format!("target distance {}", ramp_legend(lo, hi, " m"))
@@ -149,6 +186,9 @@ impl LatentView {
             (ColourBy::Index, Scale::Ramp { lo, hi }) => {
                 format!("throw index {}", ramp_legend(lo, hi, ""))
             }
+            (ColourBy::Source, _) => {
+                format!("dataset throws grey, {}", trials_legend(&self.trials))
+            }
             _ => String::new(),
         };
         dom::set_html("latent-legend", &legend);
@@ -158,12 +198,35 @@ impl LatentView {
         self.index = Some(PointIndex::new(data.x.clone(), data.y.clone()));
         self.samples = Layer::default();
         self.sample_outline = Layer::default();
+        self.trial_cloud = Layer::default();
+        self.trials = None;
         self.r_range = Range::of(data.r.iter().copied());
         self.panel = None;
         let text = format!("{} points", data.count);
         self.data = Some(data);
         self.upload(gpu);
         dom::set_text("latent-count", &text);
+    }
+
+    /// Shows a flow's collected trials over the codes.
+    fn set_trials(&mut self, gpu: &Gpu, t: Option<Latents>) {
+        self.trial_cloud = match &t {
+            Some(t) => {
+                let n = t.x.len().min(t.y.len());
+                let packed = pack(n, |i| {
+                    let hit = t.success.get(i).copied().unwrap_or(false);
+                    (
+                        [t.x[i], t.y[i]],
+                        Scale::Categories.unit(f64::from(u8::from(hit))),
+                        1.0,
+                    )
+                });
+                Layer::cloud(gpu, &packed, &success_table())
+            }
+            None => Layer::default(),
+        };
+        self.trials = t;
+        dom::set_html("latent-trials", &trials_legend(&self.trials));
     }
 
     /// The colour point `i` has in the cloud.
@@ -181,6 +244,10 @@ impl LatentView {
                 colormap::ramp_in(d.steps.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
             }
             ColourBy::Index => colormap::ramp(i as f64 / d.x.len().saturating_sub(1).max(1) as f64),
+            ColourBy::Source => {
+                let g = DATASET_GREY.map(|b| b as f32 / 255.0);
+                [g[0], g[1], g[2]]
+            }
         };
         [c[0], c[1], c[2], 1.0]
     }
@@ -269,10 +336,19 @@ pub fn open(model: Option<String>) {
             return;
         };
         dom::select("latent-model").set_value(&name);
+        let flow_trials = list
+            .models
+            .iter()
+            .find(|m| m.name == name)
+            .and_then(|m| m.flow.as_ref().map(|f| f.trials.clone()));
         if with(|a| a.latent.model.as_deref() == Some(name.as_str()) && a.latent.data.is_some())
             .unwrap_or(false)
         {
             highlight();
+            let shown = with(|a| a.latent.trials.as_ref().and_then(|t| t.trials.clone())).flatten();
+            if shown != flow_trials {
+                load_trials(&name, flow_trials).await;
+            }
             return;
         }
         dom::set_text("latent-count", "loading...");
@@ -284,12 +360,38 @@ pub fn open(model: Option<String>) {
                     a.latent.set(gpu, d);
                 });
                 highlight();
+                load_trials(&name, flow_trials).await;
             }
             Err(e) => {
                 dom::set_text("latent-count", &format!("no latents: {e}"));
                 dom::status(&format!("latents of {name}: {e}"), true);
             }
         }
+    });
+}
+
+/// Loads the codes of the flow's trial set `set` (none: clears them).
+async fn load_trials(model: &str, set: Option<String>) {
+    let trials = match set {
+        Some(set) => {
+            let url = format!(
+                "/api/models/{}/latents?trials={}",
+                encode(model),
+                encode(&set)
+            );
+            match http::get::<Latents>(&url).await {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    dom::status(&format!("trials of {set}: {e}"), true);
+                    None
+                }
+            }
+        }
+        None => None,
+    };
+    with(|a| {
+        let gpu = &a.gpu;
+        a.latent.set_trials(gpu, trials);
     });
 }
 
@@ -442,6 +544,7 @@ pub fn install() {
         let by = match dom::value("latent-colour").as_str() {
             "index" => ColourBy::Index,
             "steps" => ColourBy::Steps,
+            "source" => ColourBy::Source,
             _ => ColourBy::TargetDistance,
         };
         with(|a| {
