@@ -2679,7 +2679,7 @@ function __wbg_get_imports() {
         const ret = makeMutClosure(arg0, arg1, 14, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper3871 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper3872 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 570, __wbg_adapter_44);
         return addHeapObject(ret);
     };

@@ -16,6 +16,7 @@ mod marker;
 mod plots_view;
 mod reports_view;
 mod scene_view;
+mod throw_panel;
 
 use std::cell::RefCell;
 
@@ -136,6 +137,7 @@ async fn boot() -> Result<(), String> {
         })
     });
     scene_view::install();
+    throw_panel::install();
     latent_view::install();
     landing_view::install();
     plots_view::install();
@@ -261,8 +263,8 @@ fn install_keys() {
             return e.prevent_default();
         }
         match key.as_str() {
-            "t" => return scene_view::throw(),
-            "r" => return scene_view::repeat(),
+            "t" => return throw_panel::throw(),
+            "r" => return throw_panel::repeat(),
             _ => {}
         }
         let n = if e.shift_key() { 10 } else { 1 };

@@ -1,9 +1,8 @@
 //! The 3D view: the scene, a trial or dataset throw played on the timeline (executed
 //! arm solid, planned arm ghosted, TCP paths of both, ring flight, release point,
-//! landing marker and success circle), the orbit camera on the mouse, and throwing by
-//! clicking the floor.
+//! landing marker and success circle), the orbit camera on the mouse, and picking a
+//! target by clicking the floor (the throw panel, `throw_panel`, sends the throws).
 
-use dammp_shared::vocab::{Backend, Method};
 use dammp_shared::{Robot, SceneConfig};
 use nalgebra::Vector3;
 use wasm_bindgen::JsCast;
@@ -13,7 +12,6 @@ use super::{dom, http, mat, with};
 use crate::api::{DatasetThrow, ThrowRequest, Trajectory, Trial, TrialSummary};
 use crate::camera::OrbitCamera;
 use crate::mesh::Mesh;
-use crate::route::{Route, Selection, View};
 use crate::scene_model::{self as model, SceneStyle};
 use crate::target::{Target, TargetRangeConfig};
 use crate::timeline::Timeline;
@@ -54,13 +52,14 @@ pub struct SceneView {
     history: Layer,
     pub playback: Option<Playback>,
     range: TargetRangeConfig,
-    pick: Option<Target>,
+    pub(super) pick: Option<Target>,
     drag: Option<Drag>,
-    busy: bool,
+    /// A throw is on its way (the panel sends one at a time).
+    pub(super) busy: bool,
     /// The last throw posted (for repeating it).
-    last: Option<ThrowRequest>,
+    pub(super) last: Option<ThrowRequest>,
     /// Throws left in the running batch; 0 when none runs (set to 0 to cancel).
-    batch_left: usize,
+    pub(super) batch_left: usize,
 }
 
 impl SceneView {
@@ -380,163 +379,6 @@ pub fn load_dataset_throw(dataset: String, index: i64) {
     });
 }
 
-/// The throw panel's method, backend and seed, or why they are refused.
-fn panel_request(target: [f64; 2]) -> Result<ThrowRequest, String> {
-    let method = dom::value("throw-method")
-        .parse::<Method>()
-        .map_err(|e| e.to_string())?;
-    let backend = dom::value("throw-backend")
-        .parse::<Backend>()
-        .map_err(|e| e.to_string())?;
-    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
-    Ok(ThrowRequest::at(target, method, backend, seed))
-}
-
-/// Posts a throw to the picked target with the panel's settings and plays it.
-pub fn throw() {
-    let Some((target, busy)) = with(|a| (a.scene.pick, a.scene.busy)) else {
-        return;
-    };
-    let Some(target) = target else {
-        dom::set_text("pick-text", "click the floor to pick a target first");
-        return;
-    };
-    if busy {
-        return;
-    }
-    match panel_request(target.xy_m) {
-        Ok(req) => post(req),
-        Err(e) => dom::status(&format!("throw refused: {e}"), true),
-    }
-}
-
-/// Repeats the last throw with the next seed.
-pub fn repeat() {
-    let Some(Some(mut req)) = with(|a| {
-        if a.scene.busy {
-            None
-        } else {
-            a.scene.last.clone()
-        }
-    }) else {
-        return dom::status("nothing to repeat yet: throw first", true);
-    };
-    req.seed += 1;
-    dom::input("throw-seed").set_value(&req.seed.to_string());
-    post(req);
-}
-
-/// Sends one throw; plays it and shows it as the selection when it returns.
-fn post(req: ThrowRequest) {
-    with(|a| {
-        a.scene.busy = true;
-        a.scene.last = Some(req.clone());
-    });
-    let r = req.x.unwrap_or(0.0).hypot(req.y.unwrap_or(0.0));
-    dom::status(
-        &format!(
-            "throwing to r = {r:.2} m with {} on {}...",
-            req.method, req.backend
-        ),
-        false,
-    );
-    wasm_bindgen_futures::spawn_local(async move {
-        let ok = send(&req).await;
-        with(|a| a.scene.busy = false);
-        if ok.is_some() {
-            super::landing_view::refresh();
-        }
-    });
-}
-
-/// Posts `req`; when it runs, shows the trial and selects it, and answers whether the
-/// throw hit its target.
-async fn send(req: &ThrowRequest) -> Option<bool> {
-    let body = serde_json::to_value(req).expect("serialisable");
-    match http::post::<Trial>("/api/throws", &body).await {
-        Ok(t) => {
-            let id = t.summary.id;
-            dom::status(
-                &format!(
-                    "trial {id} done: {} ({:.1} cm)",
-                    if t.summary.success { "success" } else { "miss" },
-                    t.summary.error_m * 100.0
-                ),
-                false,
-            );
-            let view = with(|a| {
-                a.route.selection = Selection::Trial(id);
-                a.route.view.clone()
-            })
-            .unwrap_or(View::Scene);
-            show_trial(&t);
-            super::go(&Route::new(view, Selection::Trial(id)));
-            Some(t.summary.success)
-        }
-        Err(e) => {
-            dom::status(&format!("throw refused: {e}"), true);
-            None
-        }
-    }
-}
-
-/// Throws `batch-n` times to random targets in the evaluation range (seeded by the
-/// panel's seed), one after the other, filling the landings view; cancellable.
-fn batch() {
-    if with(|a| a.scene.busy).unwrap_or(true) {
-        return;
-    }
-    let n = dom::number("batch-n", 10.0).clamp(1.0, 200.0) as usize;
-    let seed = dom::number("throw-seed", 0.0).max(0.0) as u64;
-    let targets = crate::target::batch_targets(
-        n,
-        seed,
-        dammp_shared::vocab::EVALUATION_RANGE_M,
-        30f64.to_radians(),
-    );
-    let first = match panel_request(targets[0].xy_m) {
-        Ok(r) => r,
-        Err(e) => return dom::status(&format!("batch refused: {e}"), true),
-    };
-    with(|a| {
-        a.scene.busy = true;
-        a.scene.batch_left = n;
-    });
-    dom::by_id("batch-cancel").set_hidden(false);
-    wasm_bindgen_futures::spawn_local(async move {
-        let (mut done, mut hits) = (0usize, 0usize);
-        for (k, t) in targets.iter().enumerate() {
-            if with(|a| a.scene.batch_left).unwrap_or(0) == 0 {
-                break;
-            }
-            let mut req = first.clone();
-            req.x = Some(t.xy_m[0]);
-            req.y = Some(t.xy_m[1]);
-            req.seed = seed + k as u64;
-            dom::set_text(
-                "batch-text",
-                &format!("batch: throw {} of {n} (r = {:.2} m)...", k + 1, t.r_m),
-            );
-            let Some(hit) = send(&req).await else {
-                break;
-            };
-            done += 1;
-            hits += usize::from(hit);
-            with(|a| a.scene.batch_left = a.scene.batch_left.saturating_sub(1));
-            super::landing_view::refresh();
-        }
-        with(|a| {
-            a.scene.busy = false;
-            a.scene.batch_left = 0;
-        });
-        dom::by_id("batch-cancel").set_hidden(true);
-        dom::set_text(
-            "batch-text",
-            &format!("batch: {done} of {n} thrown, {hits} successes"),
-        );
-    });
-}
-
 fn canvas_xy(e: &web_sys::MouseEvent) -> (f64, f64, f64, f64) {
     let c = dom::by_id("gl");
     let r = c.get_bounding_client_rect();
@@ -573,7 +415,7 @@ fn pick_at(x: f64, y: f64, w: f64, h: f64) {
             );
             dom::toggle_class(&dom::by_id("pick-text"), "error", false);
             if dom::input("throw-on-click").checked() {
-                throw();
+                super::throw_panel::throw();
             }
         }
         Some(Err(reason)) => {
@@ -588,7 +430,7 @@ fn in_scene() -> bool {
     with(|a| a.route.view() == "scene" && !a.bench).unwrap_or(false)
 }
 
-/// Mouse camera and picking on the canvas, the throw panel and the timeline.
+/// Mouse camera and picking on the canvas, and the timeline.
 pub fn install() {
     let canvas = dom::by_id("gl");
     dom::on(&canvas, "contextmenu", |e: web_sys::Event| {
@@ -640,12 +482,6 @@ pub fn install() {
             e.prevent_default();
             with(|a| a.scene.camera.zoom(e.delta_y()));
         }
-    });
-    dom::on_id("throw-btn", "click", |_: web_sys::Event| throw());
-    dom::on_id("repeat-btn", "click", |_: web_sys::Event| repeat());
-    dom::on_id("batch-btn", "click", |_: web_sys::Event| batch());
-    dom::on_id("batch-cancel", "click", |_: web_sys::Event| {
-        with(|a| a.scene.batch_left = 0);
     });
     dom::on_id("play-btn", "click", |_: web_sys::Event| {
         with(|a| a.scene.timeline_mut().map(|t| t.toggle()));
