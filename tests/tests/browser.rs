@@ -651,6 +651,34 @@ async fn web_workbench_in_headless_chromium() {
     )
     .await;
     fits_width(&c, "latent").await;
+    // The wheel zooms the latent axes about the cursor; a double click shows every point.
+    let whole = text(&c, "latent-labels").await;
+    js(
+        &c,
+        "const cv = document.getElementById('gl'); const r = cv.getBoundingClientRect();
+         cv.dispatchEvent(new WheelEvent('wheel', {clientX: r.left + r.width / 2, clientY: r.top + r.height / 2, deltaY: -100, bubbles: true, cancelable: true}));
+         return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        &format!(
+            "document.getElementById('latent-labels').textContent !== {}",
+            serde_json::to_string(&whole).unwrap()
+        ),
+        10,
+    )
+    .await;
+    js(&c, "document.getElementById('gl').dispatchEvent(new MouseEvent('dblclick', {bubbles: true})); return true;").await;
+    wait_for(
+        &c,
+        &format!(
+            "document.getElementById('latent-labels').textContent === {}",
+            serde_json::to_string(&whole).unwrap()
+        ),
+        10,
+    )
+    .await;
     // Flow samples need a trained flow: this model has none yet, and the page says so.
     js(
         &c,

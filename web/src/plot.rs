@@ -109,6 +109,33 @@ impl Axes {
         ]
     }
 
+    /// The axes scaled by `factor` (< 1 zooms in) about the data point `at`, which keeps
+    /// its place on screen.
+    pub fn zoomed(self, at: [f64; 2], factor: f64) -> Axes {
+        let z = |r: Range, c: f64| Range {
+            lo: c + (r.lo - c) * factor,
+            hi: c + (r.hi - c) * factor,
+        };
+        Axes {
+            x: z(self.x, at[0]),
+            y: z(self.y, at[1]),
+        }
+    }
+
+    /// The axes moved by (dx, dy) data units.
+    pub fn shifted(self, dx: f64, dy: f64) -> Axes {
+        Axes {
+            x: Range {
+                lo: self.x.lo + dx,
+                hi: self.x.hi + dx,
+            },
+            y: Range {
+                lo: self.y.lo + dy,
+                hi: self.y.hi + dy,
+            },
+        }
+    }
+
     /// Same scale on both axes (metres in a landing map): widens the narrower range
     /// about its centre so that one data unit spans the same pixels in x and y.
     pub fn equal_aspect(self, width_px: f64, height_px: f64) -> Axes {
@@ -181,5 +208,21 @@ mod tests {
         let sy = (a.y.hi - a.y.lo) / 300.0;
         assert!((sx - sy).abs() < 1e-12);
         assert!(a.x.lo <= 0.0 && a.x.hi >= 2.0 && a.y.lo <= 0.0 && a.y.hi >= 0.5);
+    }
+
+    #[test]
+    fn zoom_keeps_the_point_under_the_cursor_and_shift_moves() {
+        let a = Axes {
+            x: Range { lo: 0.0, hi: 4.0 },
+            y: Range { lo: -1.0, hi: 1.0 },
+        };
+        let at = [1.0, 0.5];
+        let z = a.zoomed(at, 0.5);
+        assert_eq!(z.ndc(at[0], at[1]), a.ndc(at[0], at[1]));
+        assert!(((z.x.hi - z.x.lo) - 2.0).abs() < 1e-12);
+        assert_eq!(z.zoomed(at, 2.0), a);
+        let s = a.shifted(1.0, -0.5);
+        assert_eq!(s.x, Range { lo: 1.0, hi: 5.0 });
+        assert_eq!(s.y, Range { lo: -1.5, hi: 0.5 });
     }
 }

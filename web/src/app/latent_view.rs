@@ -87,6 +87,10 @@ pub struct LatentView {
     decor: Layer,
     laid_out: (u32, u32),
     panel: Option<Panel>,
+    /// The data window shown after zooming or panning (None: every point).
+    zoom: Option<crate::plot::Axes>,
+    /// A drag in progress: last cursor position (CSS px) and the distance moved.
+    drag: Option<(f64, f64, f64)>,
 }
 
 impl LatentView {
@@ -102,7 +106,7 @@ impl LatentView {
         let size = (vp[2] as u32, vp[3] as u32);
         if self.laid_out != size || self.panel.is_none() {
             let panel = Panel {
-                axes: idx.axes,
+                axes: self.zoom.unwrap_or(idx.axes),
                 rect_ndc: inset(vp[2] as f64, vp[3] as f64, MARGINS),
             };
             let mut m = Mesh::default();
@@ -121,11 +125,25 @@ impl LatentView {
                 dom::set_html(id, &labels.iter().map(Label::html).collect::<String>());
             }
         }
-        let m = self.panel.as_ref().expect("laid out").clip_from_data();
+        // The points are drawn in the panel's own viewport, so that a zoomed view
+        // clips them at the frame.
+        let panel = self.panel.as_ref().expect("laid out");
+        let [x0, y0, x1, y1] = panel.rect_ndc;
+        let inner_vp = [
+            vp[0] + ((x0 + 1.0) / 2.0) as f32 * vp[2],
+            vp[1] + ((1.0 - y1) / 2.0) as f32 * vp[3],
+            ((x1 - x0) / 2.0) as f32 * vp[2],
+            ((y1 - y0) / 2.0) as f32 * vp[3],
+        ];
+        let m = Panel {
+            axes: panel.axes,
+            rect_ndc: [-1.0, -1.0, 1.0, 1.0],
+        }
+        .clip_from_data();
         let d = |layer, px| Draw {
             layer,
             clip_from_world: m,
-            viewport: vp,
+            viewport: inner_vp,
             point_px: px,
         };
         let identity = super::identity();
@@ -142,7 +160,7 @@ impl LatentView {
             d(&self.sample_outline, 9.0),
             d(&self.samples, 6.0),
         ];
-        draws.extend(self.highlight.draws(m, vp, px.max(5.0)));
+        draws.extend(self.highlight.draws(m, inner_vp, px.max(5.0)));
         draws
     }
 
@@ -202,6 +220,7 @@ impl LatentView {
         self.trials = None;
         self.r_range = Range::of(data.r.iter().copied());
         self.panel = None;
+        self.zoom = None;
         let text = format!("{} points", data.count);
         self.data = Some(data);
         self.upload(gpu);
@@ -455,6 +474,23 @@ fn samples_text(s: &Samples, radius_m: f64) -> String {
     )
 }
 
+/// The data point under the cursor, when it is over the latent view's panel.
+fn data_at(e: &web_sys::MouseEvent) -> Option<[f64; 2]> {
+    let rect = dom::by_id("gl").get_bounding_client_rect();
+    let ndc = [
+        2.0 * (e.client_x() as f64 - rect.left()) / rect.width() - 1.0,
+        1.0 - 2.0 * (e.client_y() as f64 - rect.top()) / rect.height(),
+    ];
+    with(|a| {
+        if a.route.view() != "latent" || a.bench {
+            return None;
+        }
+        let panel = a.latent.panel.as_ref()?;
+        panel.contains(ndc).then(|| panel.from_ndc(ndc))
+    })
+    .flatten()
+}
+
 /// The dataset throw under the cursor, as (dataset, index, r).
 fn hovered(e: &web_sys::MouseEvent) -> Option<(String, i64, f64)> {
     let c = dom::by_id("gl");
@@ -521,7 +557,63 @@ pub fn install() {
             );
         }
     });
+    dom::on(&canvas, "wheel", |e: web_sys::WheelEvent| {
+        let Some(at) = data_at(&e) else { return };
+        e.prevent_default();
+        let factor = if e.delta_y() > 0.0 { 1.25 } else { 0.8 };
+        with(|a| {
+            let v = &mut a.latent;
+            if let Some(idx) = &v.index {
+                v.zoom = Some(v.zoom.unwrap_or(idx.axes).zoomed(at, factor));
+                v.panel = None;
+            }
+        });
+    });
+    dom::on(&canvas, "dblclick", |_: web_sys::MouseEvent| {
+        with(|a| {
+            if a.route.view() == "latent" {
+                a.latent.zoom = None;
+                a.latent.panel = None;
+            }
+        });
+    });
+    dom::on(&canvas, "mousedown", |e: web_sys::MouseEvent| {
+        if e.button() == 0 && data_at(&e).is_some() {
+            let (x, y) = (e.client_x() as f64, e.client_y() as f64);
+            with(|a| a.latent.drag = Some((x, y, 0.0)));
+        }
+    });
+    dom::on(&dom::window(), "mousemove", |e: web_sys::MouseEvent| {
+        let rect = dom::by_id("gl").get_bounding_client_rect();
+        with(|a| {
+            let v = &mut a.latent;
+            let (Some((x, y, moved)), Some(panel)) = (v.drag, v.panel) else {
+                return;
+            };
+            let (nx, ny) = (e.client_x() as f64, e.client_y() as f64);
+            let [x0, y0, x1, y1] = panel.rect_ndc;
+            let units_x = (panel.axes.x.hi - panel.axes.x.lo) / ((x1 - x0) / 2.0 * rect.width());
+            let units_y = (panel.axes.y.hi - panel.axes.y.lo) / ((y1 - y0) / 2.0 * rect.height());
+            let moved = moved + (nx - x).abs() + (ny - y).abs();
+            v.drag = Some((nx, ny, moved));
+            if moved >= 4.0 {
+                v.zoom = Some(panel.axes.shifted(-(nx - x) * units_x, (ny - y) * units_y));
+                v.panel = None;
+            }
+        });
+    });
+    dom::on(&dom::window(), "mouseup", |_: web_sys::MouseEvent| {
+        // A drag that moved ends here; the click that follows it selects nothing.
+        with(|a| {
+            if a.latent.drag.is_some_and(|d| d.2 < 4.0) {
+                a.latent.drag = None;
+            }
+        });
+    });
     dom::on(&canvas, "click", |e: web_sys::MouseEvent| {
+        if with(|a| a.latent.drag.take().is_some()).unwrap_or(false) {
+            return;
+        }
         if let Some((dataset, index, r)) = hovered(&e) {
             dom::set_html(
                 "latent-selected",
