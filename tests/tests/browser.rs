@@ -447,8 +447,11 @@ async fn web_workbench_in_headless_chromium() {
     // The server's own check (n must be at least 1) comes back beside the field too.
     submit_form(&c, &json!({"dataset": "browser", "n": 0})).await;
     let server_msg = wait_for(&c, "document.getElementById('job-error').textContent", 10).await;
+    // The page's own check lets 0 through (the schema's minimum is 0); the server's
+    // 400 names the field.
     assert!(
-        server_msg.as_str().unwrap().contains("not started"),
+        server_msg.as_str().unwrap().contains("not started")
+            && server_msg.as_str().unwrap().contains("(400)"),
         "server refusal {server_msg}"
     );
     tokio::time::sleep(Duration::from_millis(500)).await;

@@ -213,6 +213,15 @@ impl Panel {
         labels
     }
 
+    /// Data units per CSS pixel along x and y on a `width` x `height` canvas.
+    pub fn units_per_px(&self, width: f64, height: f64) -> (f64, f64) {
+        let [x0, y0, x1, y1] = self.rect_ndc;
+        (
+            (self.axes.x.hi - self.axes.x.lo) / ((x1 - x0) / 2.0 * width),
+            (self.axes.y.hi - self.axes.y.lo) / ((y1 - y0) / 2.0 * height),
+        )
+    }
+
     /// A label in the panel's top-left corner.
     pub fn title(&self, text: impl Into<String>) -> Label {
         let (l, t) = pct([self.rect_ndc[0], self.rect_ndc[3]]);
@@ -222,6 +231,17 @@ impl Panel {
             text: text.into(),
             anchor: Anchor::Corner,
         }
+    }
+}
+
+/// The x axis's title, centred under the tick labels at the bottom of a canvas
+/// `height_px` tall.
+pub fn x_title(text: impl Into<String>, height_px: f64) -> Label {
+    Label {
+        left_pct: 50.0,
+        top_pct: 100.0 - 100.0 * 14.0 / height_px.max(1.0),
+        text: text.into(),
+        anchor: Anchor::Below,
     }
 }
 
@@ -294,6 +314,9 @@ mod tests {
         );
         assert!((cx - n[0]).abs() < 1e-6 && (cy - n[1]).abs() < 1e-6);
         assert!(p.contains(n) && !p.contains([0.9, 0.5]));
+        // The panel spans 1.0 x 0.8 NDC: 500 x 200 pixels of a 1000 x 500 canvas.
+        let (ux, uy) = p.units_per_px(1000.0, 500.0);
+        assert!((ux - 2.0 / 500.0).abs() < 1e-12 && (uy - 2.0 / 200.0).abs() < 1e-12);
     }
 
     #[test]

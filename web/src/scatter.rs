@@ -96,6 +96,25 @@ impl Scale {
     }
 }
 
+/// The colour a point of colour value `unit` gets from `table` (as the shader reads
+/// it), as RGBA in [0, 1].
+pub fn rgba(table: &[[u8; 4]], unit: f64) -> [f32; 4] {
+    let c = table
+        .get(Scale::entry(unit))
+        .or(table.last())
+        .copied()
+        .unwrap_or([255; 4]);
+    c.map(|b| b as f32 / 255.0)
+}
+
+/// A two-colour table for yes/no values: entry 0 `no`, every other `yes` (colour
+/// value 0 and `Scale::Categories.unit(1.0)`).
+pub fn yes_no_table(no: [u8; 4], yes: [u8; 4]) -> Vec<[u8; 4]> {
+    (0..LUT_SIZE)
+        .map(|k| if k == 0 { no } else { yes })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,5 +165,17 @@ mod tests {
         let c = colormap::category(3);
         assert_eq!(t[3][0], (c[0] * 255.0).round() as u8);
         assert_eq!(Scale::Ramp { lo: 1.0, hi: 1.0 }.unit(1.0), 0.5);
+    }
+
+    #[test]
+    fn rgba_reads_the_entry_the_shader_reads() {
+        let t = yes_no_table([255, 0, 0, 255], [0, 255, 0, 255]);
+        let cat = Scale::Categories;
+        assert_eq!(rgba(&t, cat.unit(0.0)), [1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(rgba(&t, cat.unit(1.0)), [0.0, 1.0, 0.0, 1.0]);
+        let ramp = Scale::Ramp { lo: 0.0, hi: 1.0 };
+        let table = ramp.table();
+        let c = rgba(&table, 1.0);
+        assert_eq!(c[0], table[255][0] as f32 / 255.0);
     }
 }

@@ -123,3 +123,40 @@ pub fn status(msg: &str, error: bool) {
         web_sys::console::warn_1(&JsValue::from_str(msg));
     }
 }
+
+/// Runs `f` on every element matching `selector`.
+pub fn each(selector: &str, mut f: impl FnMut(Element)) {
+    let list = document()
+        .query_selector_all(selector)
+        .expect("a valid selector");
+    for i in 0..list.length() {
+        if let Some(e) = list.item(i).and_then(|n| n.dyn_into::<Element>().ok()) {
+            f(e);
+        }
+    }
+}
+
+/// The canvas's size in CSS pixels.
+pub fn canvas_size() -> (f64, f64) {
+    let r = by_id("gl").get_bounding_client_rect();
+    (r.width(), r.height())
+}
+
+/// Normalised device coordinates on the canvas of a mouse event (y up).
+pub fn canvas_ndc(e: &web_sys::MouseEvent) -> [f64; 2] {
+    let r = by_id("gl").get_bounding_client_rect();
+    [
+        2.0 * (e.client_x() as f64 - r.left()) / r.width() - 1.0,
+        1.0 - 2.0 * (e.client_y() as f64 - r.top()) / r.height(),
+    ]
+}
+
+/// Client (CSS pixel) position of a point in the canvas's normalised device
+/// coordinates (the inverse of `canvas_ndc`).
+pub fn client_of_ndc(ndc: [f64; 2]) -> [f64; 2] {
+    let r = by_id("gl").get_bounding_client_rect();
+    [
+        r.left() + (ndc[0] + 1.0) / 2.0 * r.width(),
+        r.top() + (1.0 - ndc[1]) / 2.0 * r.height(),
+    ]
+}

@@ -12,7 +12,7 @@ use wasm_bindgen::JsCast;
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, identity, with};
 use crate::api::{duration_text, Job, JobList};
-use crate::chart::{inset, Label, Panel, TickStyle};
+use crate::chart::{inset, x_title, Label, Panel, TickStyle};
 use crate::job_form::{field_named_in, forms, params, FieldKind, JobForm};
 use crate::markdown::escape;
 use crate::mesh::Mesh;
@@ -103,15 +103,7 @@ impl JobsView {
             self.labelled = Some(key);
             let mut html: String = labels.iter().map(Label::html).collect();
             html.push_str(&panel.title("loss (log scale)").html());
-            html.push_str(
-                &Label {
-                    left_pct: 50.0,
-                    top_pct: 100.0 - 100.0 * 14.0 / vp[3].max(1.0) as f64,
-                    text: "epoch".into(),
-                    anchor: crate::chart::Anchor::Below,
-                }
-                .html(),
-            );
+            html.push_str(&x_title("epoch", vp[3] as f64).html());
             dom::set_html("job-labels", &html);
         }
         Vec::new()
@@ -338,25 +330,15 @@ fn render_form() {
     dom::set_text("job-error", "");
 }
 
-/// Shows `message` beside field `name` (all field messages cleared first when `name`
-/// is None).
+/// Shows `message` beside field `name`; with None, clears every field's message.
 fn field_message(name: Option<&str>, message: &str) {
-    let list = dom::document()
-        .query_selector_all("#job-form .field-error")
-        .expect("selector");
-    for i in 0..list.length() {
-        if let Some(e) = list
-            .item(i)
-            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
-        {
-            let this = e.get_attribute("data-for");
-            if name.is_none() {
-                e.set_text_content(Some(""));
-            } else if this.as_deref() == name {
-                e.set_text_content(Some(message));
-            }
+    dom::each("#job-form .field-error", |e| match name {
+        None => e.set_text_content(Some("")),
+        Some(n) if e.get_attribute("data-for").as_deref() == Some(n) => {
+            e.set_text_content(Some(message))
         }
-    }
+        Some(_) => {}
+    });
 }
 
 fn start() {

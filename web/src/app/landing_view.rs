@@ -7,14 +7,14 @@
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, with};
 use crate::api::{TrialPage, TrialSummary as Trial};
-use crate::chart::{inset, Label, Panel, TickStyle};
+use crate::chart::{inset, x_title, Label, Panel, TickStyle};
 use crate::colormap;
 use crate::landing::{group_of, group_stats, offset, GroupStats, LandingFilter};
 use crate::latent::PointIndex;
 use crate::mesh::Mesh;
 use crate::plot::{Axes, Range};
 use crate::route::Selection;
-use crate::scatter::{pack, Scale};
+use crate::scatter::{pack, rgba, yes_no_table, Scale};
 
 const MARGINS: [f64; 4] = [52.0, 14.0, 12.0, 30.0];
 const POINT_PX: f32 = 7.0;
@@ -109,12 +109,7 @@ impl LandingView {
             panel.point(0.0, axes.y.hi),
             [0.35, 0.38, 0.44, 1.0],
         );
-        labels.push(Label {
-            left_pct: 50.0,
-            top_pct: 100.0 - 100.0 * 14.0 / h.max(1.0),
-            text: "landing − target, x [cm]".into(),
-            anchor: crate::chart::Anchor::Below,
-        });
+        labels.push(x_title("landing − target, x [cm]", h));
         labels.push(panel.title("y [cm]"));
         self.decor = Layer::new(gpu, &m, &[]);
         self.panel = Some(panel);
@@ -187,19 +182,14 @@ fn rebuild() {
             ColourBy::Group => Scale::Categories.table(),
             ColourBy::Success => {
                 let byte = |c: [f32; 4]| c.map(|v| (v * 255.0).round() as u8);
-                (0..crate::scatter::LUT_SIZE)
-                    .map(|k| if k == 0 { byte(MISS) } else { byte(SUCCESS) })
-                    .collect()
+                yes_no_table(byte(MISS), byte(SUCCESS))
             }
         };
         let scale = Scale::Categories;
         let packed = pack(ids.len(), |i| ([xs[i], ys[i]], scale.unit(values[i]), 1.0));
         let colours: Vec<[f32; 4]> = values
             .iter()
-            .map(|v| {
-                let c = table[Scale::entry(scale.unit(*v))];
-                [c[0], c[1], c[2], c[3]].map(|b| b as f32 / 255.0)
-            })
+            .map(|v| rgba(&table, scale.unit(*v)))
             .collect();
         let view = &mut a.landings;
         view.cloud = Layer::cloud(&a.gpu, &packed, &table);
@@ -262,27 +252,22 @@ pub fn refresh() {
     });
 }
 
-/// The trial whose landing is under the cursor.
+/// The trial whose landing is under the cursor (within 8 px).
 fn hovered(e: &web_sys::MouseEvent) -> Option<i64> {
-    let rect = dom::by_id("gl").get_bounding_client_rect();
-    let (x, y) = (
-        e.client_x() as f64 - rect.left(),
-        e.client_y() as f64 - rect.top(),
-    );
-    let (w, h) = (rect.width(), rect.height());
+    let ndc = dom::canvas_ndc(e);
+    let (w, h) = dom::canvas_size();
     with(|a| {
         if a.route.view() != "landings" {
             return None;
         }
         let v = &a.landings;
         let (idx, panel) = (v.index.as_ref()?, v.panel.as_ref()?);
-        let ndc = [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h];
         if !panel.contains(ndc) {
             return None;
         }
         let p = panel.from_ndc(ndc);
-        let cm_per_px = (panel.axes.y.hi - panel.axes.y.lo)
-            / ((panel.rect_ndc[3] - panel.rect_ndc[1]) / 2.0 * h);
+        // Equal scale: a centimetre spans the same pixels on both axes.
+        let (_, cm_per_px) = panel.units_per_px(w, h);
         let i = idx.nearest(p[0], p[1], 8.0 * cm_per_px, 1.0)?;
         v.shown.get(i).copied()
     })
@@ -291,18 +276,14 @@ fn hovered(e: &web_sys::MouseEvent) -> Option<i64> {
 
 /// Canvas (CSS pixel) position of trial `id`'s landing.
 pub fn point_on_screen(id: i64) -> Option<[f64; 2]> {
-    let r = dom::by_id("gl").get_bounding_client_rect();
-    with(|a| {
+    let n = with(|a| {
         let v = &a.landings;
         let (idx, panel) = (v.index.as_ref()?, v.panel.as_ref()?);
         let i = v.shown.iter().position(|t| *t == id)?;
-        let n = panel.to_ndc(idx.x[i], idx.y[i]);
-        Some([
-            r.left() + (n[0] + 1.0) / 2.0 * r.width(),
-            r.top() + (1.0 - n[1]) / 2.0 * r.height(),
-        ])
+        Some(panel.to_ndc(idx.x[i], idx.y[i]))
     })
-    .flatten()
+    .flatten()?;
+    Some(dom::client_of_ndc(n))
 }
 
 fn describe(id: i64) -> String {

@@ -8,28 +8,18 @@
 use super::gpu::{Draw, Gpu, Layer};
 use super::{dom, http, with};
 use crate::api::{Latents, ModelList, Samples};
-use crate::chart::{inset, Label, Panel, TickStyle};
+use crate::chart::{inset, x_title, Label, Panel, TickStyle};
 use crate::colormap;
 use crate::latent::PointIndex;
 use crate::mesh::{Mesh, Vertex};
 use crate::plot::Range;
 use crate::route::{encode, Route, Selection, View};
-use crate::scatter::{pack, Scale};
+use crate::scatter::{pack, rgba, yes_no_table, Scale};
 
 const SAMPLE: [f32; 4] = [1.0, 0.2, 0.3, 1.0];
 const DATASET_GREY: [u8; 4] = [110, 116, 128, 255];
-/// Colour table of the trials: entry 0 a miss, every other a hit.
-fn success_table() -> Vec<[u8; 4]> {
-    (0..crate::scatter::LUT_SIZE)
-        .map(|k| {
-            if k == 0 {
-                [240, 80, 80, 255]
-            } else {
-                [80, 230, 110, 255]
-            }
-        })
-        .collect()
-}
+const HIT: [u8; 4] = [80, 230, 110, 255];
+const MISS: [u8; 4] = [240, 80, 80, 255];
 
 fn trials_legend(t: &Option<Latents>) -> String {
     match t {
@@ -73,6 +63,8 @@ pub struct LatentView {
     index: Option<PointIndex>,
     colour_by: ColourBy,
     cloud: Layer,
+    /// Each point's colour value and the colour table of the cloud as uploaded.
+    colours: (Vec<f64>, Vec<[u8; 4]>),
     /// The flow's collected trials on the same axes: codes and the cloud (green hit,
     /// red miss).
     trials: Option<Latents>,
@@ -111,12 +103,7 @@ impl LatentView {
             };
             let mut m = Mesh::default();
             let mut labels = panel.decorate(&mut m, &TickStyle::default());
-            labels.push(Label {
-                left_pct: 50.0,
-                top_pct: 100.0 - 100.0 * 14.0 / vp[3].max(1.0) as f64,
-                text: "latent PC 1".into(),
-                anchor: crate::chart::Anchor::Below,
-            });
+            labels.push(x_title("latent PC 1", vp[3] as f64));
             labels.push(panel.title("latent PC 2"));
             self.decor = Layer::new(gpu, &m, &[]);
             self.panel = Some(panel);
@@ -169,7 +156,7 @@ impl LatentView {
         let n = data.x.len().min(data.y.len());
         let (values, scale): (Vec<f64>, Scale) = match self.colour_by {
             ColourBy::TargetDistance => {
-                let r = Range::of(data.r.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+                let r = self.r_range.unwrap_or(Range { lo: 0.0, hi: 1.0 });
                 (data.r.clone(), Scale::Ramp { lo: r.lo, hi: r.hi })
             }
             ColourBy::Steps => {
@@ -184,10 +171,10 @@ impl LatentView {
                 },
             ),
         };
-        let packed = pack(n, |i| {
-            let v = values.get(i).copied().unwrap_or(f64::NAN);
-            ([data.x[i], data.y[i]], scale.unit(v), 1.0)
-        });
+        let units: Vec<f64> = (0..n)
+            .map(|i| scale.unit(values.get(i).copied().unwrap_or(f64::NAN)))
+            .collect();
+        let packed = pack(n, |i| ([data.x[i], data.y[i]], units[i], 1.0));
         let table = if self.colour_by == ColourBy::Source {
             vec![DATASET_GREY; crate::scatter::LUT_SIZE]
         } else {
@@ -210,6 +197,7 @@ impl LatentView {
             _ => String::new(),
         };
         dom::set_html("latent-legend", &legend);
+        self.colours = (units, table);
     }
 
     fn set(&mut self, gpu: &Gpu, data: Latents) {
@@ -240,7 +228,7 @@ impl LatentView {
                         1.0,
                     )
                 });
-                Layer::cloud(gpu, &packed, &success_table())
+                Layer::cloud(gpu, &packed, &yes_no_table(MISS, HIT))
             }
             None => Layer::default(),
         };
@@ -250,25 +238,8 @@ impl LatentView {
 
     /// The colour point `i` has in the cloud.
     fn colour_of(&self, i: usize) -> [f32; 4] {
-        let Some(d) = &self.data else {
-            return [1.0; 4];
-        };
-        let c = match self.colour_by {
-            ColourBy::TargetDistance => {
-                let r = self.r_range.unwrap_or(Range { lo: 0.0, hi: 1.0 });
-                colormap::ramp_in(d.r.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
-            }
-            ColourBy::Steps => {
-                let r = Range::of(d.steps.iter().copied()).unwrap_or(Range { lo: 0.0, hi: 1.0 });
-                colormap::ramp_in(d.steps.get(i).copied().unwrap_or(r.lo), r.lo, r.hi)
-            }
-            ColourBy::Index => colormap::ramp(i as f64 / d.x.len().saturating_sub(1).max(1) as f64),
-            ColourBy::Source => {
-                let g = DATASET_GREY.map(|b| b as f32 / 255.0);
-                [g[0], g[1], g[2]]
-            }
-        };
-        [c[0], c[1], c[2], 1.0]
+        let (units, table) = &self.colours;
+        rgba(table, units.get(i).copied().unwrap_or(0.0))
     }
 
     /// The point of the selected throw, marked if it belongs to the shown dataset.
@@ -474,53 +445,31 @@ fn samples_text(s: &Samples, radius_m: f64) -> String {
     )
 }
 
+/// The shown panel, when the latent view is on screen (not in bench mode).
+fn live_panel(a: &super::App) -> Option<Panel> {
+    (a.route.view() == "latent" && !a.bench)
+        .then_some(a.latent.panel)
+        .flatten()
+}
+
 /// The data point under the cursor, when it is over the latent view's panel.
 fn data_at(e: &web_sys::MouseEvent) -> Option<[f64; 2]> {
-    let rect = dom::by_id("gl").get_bounding_client_rect();
-    let ndc = [
-        2.0 * (e.client_x() as f64 - rect.left()) / rect.width() - 1.0,
-        1.0 - 2.0 * (e.client_y() as f64 - rect.top()) / rect.height(),
-    ];
+    let ndc = dom::canvas_ndc(e);
     with(|a| {
-        if a.route.view() != "latent" || a.bench {
-            return None;
-        }
-        let panel = a.latent.panel.as_ref()?;
+        let panel = live_panel(a)?;
         panel.contains(ndc).then(|| panel.from_ndc(ndc))
     })
     .flatten()
 }
 
-/// The dataset throw under the cursor, as (dataset, index, r).
+/// The dataset throw under the cursor (within 6 px), as (dataset, index, r).
 fn hovered(e: &web_sys::MouseEvent) -> Option<(String, i64, f64)> {
-    let c = dom::by_id("gl");
-    let rect = c.get_bounding_client_rect();
-    let (x, y) = (
-        e.client_x() as f64 - rect.left(),
-        e.client_y() as f64 - rect.top(),
-    );
-    let (w, h) = (rect.width(), rect.height());
+    let p = data_at(e)?;
+    let (w, h) = dom::canvas_size();
     with(|a| {
-        if a.route.view() != "latent" || a.bench {
-            return None;
-        }
-        let idx = a.latent.index.as_ref()?;
-        let d = a.latent.data.as_ref()?;
-        let panel = a.latent.panel.as_ref()?;
-        let ndc = [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h];
-        if !panel.contains(ndc) {
-            return None;
-        }
-        let p = panel.from_ndc(ndc);
-        let [x0, y0, x1, y1] = panel.rect_ndc;
-        let units_per_px_y = (idx.axes.y.hi - idx.axes.y.lo) / ((y1 - y0) / 2.0 * h);
-        let units_per_px_x = (idx.axes.x.hi - idx.axes.x.lo) / ((x1 - x0) / 2.0 * w);
-        let i = idx.nearest(
-            p[0],
-            p[1],
-            6.0 * units_per_px_y,
-            units_per_px_y / units_per_px_x,
-        )?;
+        let (ux, uy) = live_panel(a)?.units_per_px(w, h);
+        let (idx, d) = (a.latent.index.as_ref()?, a.latent.data.as_ref()?);
+        let i = idx.nearest(p[0], p[1], 6.0 * uy, uy / ux)?;
         Some((
             d.dataset.clone(),
             d.index.get(i).copied().unwrap_or(i as i64),
@@ -533,18 +482,13 @@ fn hovered(e: &web_sys::MouseEvent) -> Option<(String, i64, f64)> {
 /// Canvas (CSS pixel) position of dataset throw `index` in the latent view, for tests
 /// that click a point.
 pub fn point_on_screen(index: i64) -> Option<[f64; 2]> {
-    let r = dom::by_id("gl").get_bounding_client_rect();
-    with(|a| {
-        let d = a.latent.data.as_ref()?;
-        let panel = a.latent.panel.as_ref()?;
+    let n = with(|a| {
+        let (d, panel) = (a.latent.data.as_ref()?, a.latent.panel.as_ref()?);
         let i = d.index.iter().position(|k| *k == index)?;
-        let n = panel.to_ndc(d.x[i], d.y[i]);
-        Some([
-            r.left() + (n[0] + 1.0) / 2.0 * r.width(),
-            r.top() + (1.0 - n[1]) / 2.0 * r.height(),
-        ])
+        Some(panel.to_ndc(d.x[i], d.y[i]))
     })
-    .flatten()
+    .flatten()?;
+    Some(dom::client_of_ndc(n))
 }
 
 pub fn install() {
@@ -584,16 +528,14 @@ pub fn install() {
         }
     });
     dom::on(&dom::window(), "mousemove", |e: web_sys::MouseEvent| {
-        let rect = dom::by_id("gl").get_bounding_client_rect();
+        let (w, h) = dom::canvas_size();
         with(|a| {
             let v = &mut a.latent;
             let (Some((x, y, moved)), Some(panel)) = (v.drag, v.panel) else {
                 return;
             };
             let (nx, ny) = (e.client_x() as f64, e.client_y() as f64);
-            let [x0, y0, x1, y1] = panel.rect_ndc;
-            let units_x = (panel.axes.x.hi - panel.axes.x.lo) / ((x1 - x0) / 2.0 * rect.width());
-            let units_y = (panel.axes.y.hi - panel.axes.y.lo) / ((y1 - y0) / 2.0 * rect.height());
+            let (units_x, units_y) = panel.units_per_px(w, h);
             let moved = moved + (nx - x).abs() + (ny - y).abs();
             v.drag = Some((nx, ny, moved));
             if moved >= 4.0 {

@@ -179,34 +179,18 @@ fn navigate() {
     let hash = dom::window().location().hash().unwrap_or_default();
     let route = Route::parse(&hash);
     let view = route.view();
-    let sections = dom::document()
-        .query_selector_all("section.view")
-        .expect("selector");
-    for i in 0..sections.length() {
-        if let Some(s) = sections
-            .item(i)
-            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
-        {
-            dom::toggle_class(&s, "active", s.id() == format!("view-{view}"));
+    dom::each("section.view", |s| {
+        dom::toggle_class(&s, "active", s.id() == format!("view-{view}"));
+    });
+    dom::each("nav a", |a| {
+        let name = a.get_attribute("data-view").unwrap_or_default();
+        dom::toggle_class(&a, "active", name == view);
+        // Every link keeps the selection.
+        if let Some(v) = View::named(&name) {
+            a.set_attribute("href", &Route::new(v, route.selection.clone()).hash())
+                .ok();
         }
-    }
-    let links = dom::document()
-        .query_selector_all("nav a")
-        .expect("selector");
-    for i in 0..links.length() {
-        if let Some(a) = links
-            .item(i)
-            .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
-        {
-            let name = a.get_attribute("data-view").unwrap_or_default();
-            dom::toggle_class(&a, "active", name == view);
-            // Every link keeps the selection.
-            if let Some(v) = View::named(&name) {
-                a.set_attribute("href", &Route::new(v, route.selection.clone()).hash())
-                    .ok();
-            }
-        }
-    }
+    });
     if let Ok(Some(host)) = dom::document().query_selector(&format!("#view-{view} .canvas-host")) {
         host.append_child(&dom::by_id("gl")).ok();
     }
@@ -441,18 +425,11 @@ pub fn ready() -> bool {
 /// that click the floor.
 #[wasm_bindgen]
 pub fn floor_point_on_screen(x_m: f64, y_m: f64) -> Vec<f64> {
-    let r = dom::by_id("gl").get_bounding_client_rect();
+    let (w, h) = dom::canvas_size();
     with(|a| {
-        let c = a
-            .scene
-            .camera
-            .clip_from_world(r.width() / r.height().max(1.0))
+        let c = a.scene.camera.clip_from_world(w / h.max(1.0))
             * nalgebra::Vector4::new(x_m, y_m, 0.0, 1.0);
-        let (u, v) = (c.x / c.w, c.y / c.w);
-        vec![
-            r.left() + (u + 1.0) / 2.0 * r.width(),
-            r.top() + (1.0 - v) / 2.0 * r.height(),
-        ]
+        dom::client_of_ndc([c.x / c.w, c.y / c.w]).to_vec()
     })
     .unwrap_or_default()
 }

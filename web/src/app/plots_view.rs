@@ -108,11 +108,7 @@ pub fn plot_current() {
 
 /// The time (s) under a mouse event, if it is over a panel.
 fn time_at(e: &web_sys::MouseEvent) -> Option<f64> {
-    let rect = dom::by_id("gl").get_bounding_client_rect();
-    let ndc = [
-        2.0 * (e.client_x() as f64 - rect.left()) / rect.width() - 1.0,
-        1.0 - 2.0 * (e.client_y() as f64 - rect.top()) / rect.height(),
-    ];
+    let ndc = dom::canvas_ndc(e);
     with(|a| {
         if a.route.view() != "plots" {
             return None;
