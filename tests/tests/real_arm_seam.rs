@@ -101,6 +101,32 @@ fn export_execute_and_import_a_measured_landing() {
     assert!(run["error_m"].as_f64().unwrap() < 0.01, "{run}");
     assert_eq!(run["target"], v["target"]);
 
+    // A trajectory inside every joint limit whose arm lies folded into the table (upper
+    // arm up, forearm bent down onto the table top) is refused before any backend runs
+    // it: the collision check, not only the limits.
+    let mut folded = v.clone();
+    let rows_q = folded["positions"].as_array().unwrap().len();
+    folded["positions"] = serde_json::json!(vec![[0.0, 1.2, 0.0, 0.0, 0.0, 0.0]; rows_q]);
+    folded["velocities"] = serde_json::json!(vec![[0.0; 6]; rows_q]);
+    let folded_path = dir.path().join("folded.json");
+    std::fs::write(&folded_path, folded.to_string()).unwrap();
+    for backend in ["kinematic", "sim"] {
+        let (code, err) = json(&[
+            "execute",
+            "--trajectory",
+            folded_path.to_str().unwrap(),
+            "--backend",
+            backend,
+            "--seed",
+            "0",
+            "--json",
+        ]);
+        assert_ne!(code, 0, "{err}");
+        assert_eq!(err["error"]["kind"], "unsafe_trajectory", "{err}");
+        let message = err["error"]["message"].as_str().unwrap();
+        assert!(message.contains("table"), "{message}");
+    }
+
     // The camera's landing comes back as a hardware trial.
     let landing = format!("{},{}", v["target"][0].as_f64().unwrap() - 0.03, 0.02);
     let (code, imported) = json(&[

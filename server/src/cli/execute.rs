@@ -59,8 +59,12 @@ pub fn execute(
     let setup = Setup::load_default()?;
     let throw = read_throw(&setup, trajectory)?;
     let backend = build_backend(&setup, which)?;
+    // The reader checked the limits; the full safety check (collisions included, the
+    // one every backend's motion passes) runs before anything moves.
+    let request = throw.to_request();
+    crate::app::PlannerParts::new(setup)?.check(&request)?;
     let e = backend
-        .execute(&throw.to_request(), seed, drag)
+        .execute(&request, seed, drag)
         .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
     let json = json!({
         "landing": e.landing.xy,
