@@ -61,6 +61,7 @@ pub const PAPER_REAL: Baselines = Baselines {
     planning: 0.133,
     planning2: 0.233,
     residual: 0.067,
+    successes: [4, 7, 2],
     targets: 30,
     no_plan: 0,
 };
@@ -119,9 +120,19 @@ pub struct Baselines {
     pub planning: f64,
     pub planning2: f64,
     pub residual: f64,
+    /// Targets hit by `planning`, `planning2` and `residual`, of `targets`.
+    pub successes: [usize; 3],
     pub targets: usize,
     /// Attempts for which the planner found no plan (each a miss).
     pub no_plan: usize,
+}
+
+impl Baselines {
+    /// `planning`, `planning2` and `residual` as counts with their 95 % intervals.
+    pub fn rates(&self) -> [dammp_shared::stats::Rate; 3] {
+        self.successes
+            .map(|k| dammp_shared::stats::Rate::new(k, self.targets))
+    }
 }
 
 /// A planned throw (the planning baseline's) for `aim`, judged at `target`.
@@ -251,6 +262,7 @@ pub fn baselines(
         planning: one as f64 / total,
         planning2: two as f64 / total,
         residual: res as f64 / total,
+        successes: [one, two, res],
         targets: seeds.len() * n,
         no_plan,
     })

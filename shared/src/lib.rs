@@ -12,6 +12,7 @@ pub mod jobs;
 pub mod metrics;
 pub mod robot;
 pub mod scene;
+pub mod stats;
 pub mod task;
 pub mod trajectory;
 pub mod vmp;

@@ -1,7 +1,8 @@
 //! The landing scatter: each trial's landing relative to its target, grouped by method
-//! and backend, with success rates per group.
+//! and backend, with success rates per group (each with its count and 95 % interval).
 
 use crate::api::TrialSummary as Trial;
+use dammp_shared::stats::{self, Estimate, Rate};
 
 /// Which trials the scatter shows ("" matches every value).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -24,17 +25,32 @@ pub struct GroupStats {
     pub backend: String,
     pub trials: usize,
     pub successes: usize,
-    /// Mean horizontal landing error, metres.
-    pub mean_error_m: f64,
+    /// Horizontal landing error of every trial of the group, metres.
+    pub errors_m: Vec<f64>,
 }
 
 impl GroupStats {
     pub fn success_rate(&self) -> f64 {
-        if self.trials == 0 {
+        self.rate().rate
+    }
+
+    /// Successes of trials with the 95 % Wilson interval.
+    pub fn rate(&self) -> Rate {
+        Rate::new(self.successes, self.trials)
+    }
+
+    /// Mean horizontal landing error, metres (0 for an empty group).
+    pub fn mean_error_m(&self) -> f64 {
+        if self.errors_m.is_empty() {
             0.0
         } else {
-            self.successes as f64 / self.trials as f64
+            stats::mean(&self.errors_m)
         }
+    }
+
+    /// The mean error with its bootstrap 95 % interval over the group's trials.
+    pub fn mean_error(&self) -> Option<Estimate> {
+        stats::bootstrap(&self.errors_m, stats::mean, 1)
     }
 }
 
@@ -68,12 +84,12 @@ pub fn group_stats(
                     backend: t.backend.clone(),
                     trials: 0,
                     successes: 0,
-                    mean_error_m: 0.0,
+                    errors_m: Vec::new(),
                 });
                 groups.last_mut().expect("just pushed")
             }
         };
-        g.mean_error_m = (g.mean_error_m * g.trials as f64 + e) / (g.trials + 1) as f64;
+        g.errors_m.push(e);
         g.trials += 1;
         g.successes += usize::from(e <= success_radius_m);
     }
@@ -121,8 +137,17 @@ mod tests {
         assert_eq!(g[0].successes, 1);
         let ds = &g[1];
         assert_eq!((ds.trials, ds.successes), (2, 1));
-        assert!((ds.mean_error_m - 0.075).abs() < 1e-9);
+        assert!((ds.mean_error_m() - 0.075).abs() < 1e-9);
         assert_eq!(ds.success_rate(), 0.5);
+        assert_eq!(
+            ds.rate().ci95,
+            dammp_shared::stats::wilson(1, 2, stats::Z95)
+        );
+        let e = ds.mean_error().unwrap();
+        assert!(
+            e.ci95[0] >= 0.05 - 1e-12 && e.ci95[1] <= 0.10 + 1e-12,
+            "{e:?}"
+        );
         assert_eq!(g[2].trials, 1);
         let only = group_stats(
             &ts,

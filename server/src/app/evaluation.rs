@@ -30,6 +30,7 @@ use super::request::check_name;
 use super::{AppError, ErrorKind, MotionSource, Progress, ThrowService};
 use crate::protocol::{attempt_rng, execution_seed, residual_aim};
 use crate::store::{Store, StoredTrial};
+use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method, EVALUATION_RANGE_M};
 
 #[derive(Debug, Args)]
@@ -82,6 +83,11 @@ pub struct SeedResult {
     pub executed: usize,
     pub second_attempts: usize,
     pub success_rate: f64,
+    /// 95 % Wilson interval of `success_rate` (see [`dammp_shared::stats`]).
+    pub ci95: [f64; 2],
+    /// Per target (index order), whether any attempt hit: the outcomes a paired
+    /// comparison of two methods on the same targets reads.
+    pub target_hits: Vec<bool>,
     /// Mean landing error of each target's last executed attempt (None: none executed).
     pub mean_error_m: Option<f64>,
     /// Median of the same errors.
@@ -103,6 +109,8 @@ pub struct SeedResult {
     pub no_throw: Vec<Value>,
     /// Landing error of every target's last executed attempt, m.
     pub last_errors_m: Vec<f64>,
+    /// Mean, median and RMS of `last_errors_m` with bootstrap intervals over the targets.
+    pub landing_errors: Option<ErrorSummary>,
     /// The same split into (signed distance, sideways) errors, m.
     pub last_polar_errors_m: Vec<[f64; 2]>,
 }
@@ -435,6 +443,7 @@ fn seed_result(
             }
         })
     };
+    let rate = Rate::new(hits, n);
     SeedResult {
         method,
         seed,
@@ -443,7 +452,9 @@ fn seed_result(
         successes: hits,
         executed: trials.len(),
         second_attempts: trials.iter().filter(|t| t.index >= n).count(),
-        success_rate: hits as f64 / n as f64,
+        success_rate: rate.rate,
+        ci95: rate.ci95,
+        target_hits: outcomes.iter().map(|o| o.is_some_and(|o| o.0)).collect(),
         mean_error_m: mean(&errors),
         median_error_m: median(&errors),
         radial_error_mean_m: mean(&radial),
@@ -454,6 +465,7 @@ fn seed_result(
         inside_range: split(true),
         outside_range: split(false),
         no_throw,
+        landing_errors: ErrorSummary::of(&errors),
         last_errors_m: errors,
         last_polar_errors_m: polar.iter().map(|p| [p.0, p.1]).collect(),
     }
@@ -604,6 +616,12 @@ mod tests {
             vec![],
         );
         assert_eq!(r.successes, 2);
+        assert_eq!(r.target_hits, vec![true, true]);
+        assert_eq!(
+            r.ci95,
+            dammp_shared::stats::wilson(2, 2, dammp_shared::stats::Z95)
+        );
+        assert_eq!(r.landing_errors.unwrap().n, 2);
         assert_eq!(r.last_errors_m, vec![0.01, 0.02]);
         let radial = r.radial_error_mean_m.unwrap();
         assert!((radial - 0.01).abs() < 1e-12, "{radial}");

@@ -42,6 +42,10 @@ pub struct Reconstruction {
     /// Mean MSSD of the reconstructed and of the stored paths (None: some L invalid).
     pub mssd_reconstructed: Option<f64>,
     pub mssd_dataset: Option<f64>,
+    /// MSSD of each reconstructed path, in the dataset's order (empty when some L is
+    /// invalid): what a paired comparison of two parameterizations on the same throws
+    /// reads.
+    pub mssd_reconstructed_per_throw: Vec<f64>,
     pub includes_training_rows: bool,
     pub parameterization: &'static str,
 }
@@ -61,14 +65,19 @@ pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppE
     }
     let metrics = ReconstructionMetrics::measure(&ae, &norm, &rows).map_err(learn_err)?;
     let rec = reconstruct_rows(&ae, &norm, &rows).map_err(learn_err)?;
-    let mean_mssd = |set: &[Vec<f64>]| -> Option<f64> {
+    let each_mssd = |set: &[Vec<f64>]| -> Option<Vec<f64>> {
         let values: Vec<f64> = set
             .iter()
             .filter_map(|p| layout.mssd(p, rate_hz).ok())
             .collect();
-        (values.len() == set.len()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+        (values.len() == set.len()).then_some(values)
     };
-    let (mssd_rec, mssd_data) = (mean_mssd(&rec), mean_mssd(&rows));
+    let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
+    let rec_each = each_mssd(&rec);
+    let (mssd_rec, mssd_data) = (
+        rec_each.as_ref().map(mean),
+        each_mssd(&rows).as_ref().map(mean),
+    );
     Ok(Reconstruction {
         model: args.model.clone(),
         trained_on: record.dataset.clone(),
@@ -79,6 +88,7 @@ pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppE
         max_length_error_steps: metrics.max_length_error_steps,
         mssd_reconstructed: mssd_rec,
         mssd_dataset: mssd_data,
+        mssd_reconstructed_per_throw: rec_each.unwrap_or_default(),
         includes_training_rows: record.dataset == args.dataset,
         parameterization: layout.name(),
     })

@@ -304,7 +304,8 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, AppError> {
             percentile(&d.latencies_ms, 95.0),
         );
         let median_err = percentile(&errs, 50.0);
-        dammp = json!({"targets": n, "hits": d.hits, "hit_rate": d.hits as f64 / n as f64,
+        let rate = dammp_shared::stats::Rate::new(d.hits, n);
+        dammp = json!({"targets": n, "hits": d.hits, "hit_rate": rate.rate, "ci95": rate.ci95,
             "median_error_m": median_err, "failures": d.failures,
             "click_to_landing_p50_ms": p50, "click_to_landing_p95_ms": p95,
             "bootstrap_seconds": bootstrap_s});
@@ -312,11 +313,10 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, AppError> {
             print_line(json!({"event": "dammp", "dammp": dammp}));
         }
         dammp_text = format!(
-            "DA-MMP after the bootstrap pipeline ({bootstrap_s:.0} s): {}/{n} hits ({:.0} %), \
+            "DA-MMP after the bootstrap pipeline ({bootstrap_s:.0} s): {} hits, \
              median landing error {:.1} cm, {} failed requests; click-to-landing p50 {p50:.0} ms, \
              p95 {p95:.0} ms\n",
-            d.hits,
-            100.0 * d.hits as f64 / n as f64,
+            rate.label(),
             100.0 * median_err,
             d.failures
         );

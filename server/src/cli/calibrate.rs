@@ -125,18 +125,18 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     );
     if let Some(b) = &baselines {
         text += &format!(
-            "Table I baselines on reality ({} targets; paper's real arm in brackets):\n  \
-             planning (1 attempt)   {:>5.1} %  [{:.1} %]\n  \
-             planning (2 attempts)  {:>5.1} %  [{:.1} %]\n  \
-             residual correction    {:>5.1} %  [{:.1} %]\n",
-            b.targets,
-            b.planning * 100.0,
-            PAPER_REAL.planning * 100.0,
-            b.planning2 * 100.0,
-            PAPER_REAL.planning2 * 100.0,
-            b.residual * 100.0,
-            PAPER_REAL.residual * 100.0,
+            "Table I baselines on reality ({} targets; 95 % Wilson intervals; paper's real arm \
+             in brackets):\n",
+            b.targets
         );
+        let names = [
+            "planning (1 attempt)",
+            "planning (2 attempts)",
+            "residual correction",
+        ];
+        for ((name, ours), paper) in names.iter().zip(b.rates()).zip(PAPER_REAL.rates()) {
+            text += &format!("  {name:<22} {}  [{}]\n", ours.label(), paper.label());
+        }
     }
     Ok(Report {
         json: json!({
@@ -145,6 +145,10 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
             "ranges": RANGES,
             "in_range": spreads.in_range(),
             "baselines": baselines,
+            "baseline_rates": baselines.as_ref().map(|b| {
+                let [planning, planning2, residual] = b.rates();
+                json!({"planning": planning, "planning2": planning2, "residual": residual})
+            }),
             "baseline_seeds": seeds,
             "paper_real": PAPER_REAL,
         }),

@@ -18,7 +18,8 @@ pub fn run(data: &Path, as_json: bool, args: CollectRequest) -> Result<Report, A
         text: format!(
             "trial set {}: {} trials on {} (drag {}), {} added; {} successes, mean landing error {:.3} m; \
              landings {:.3}-{:.3} m cover {:.0} % of {}-{} m (largest gap {:.3} m)",
-            s.trials, s.stored, s.backend, args.drag.name(), s.added, s.successes, s.mean_error_m,
+            s.trials, s.stored, s.backend, args.drag.name(), s.added,
+            dammp_shared::stats::Rate::new(s.successes, s.stored).label(), s.mean_error_m,
             c.landing_min_m, c.landing_max_m, 100.0 * c.covered_fraction, args.r_min, args.r_max,
             c.largest_gap_m
         ),

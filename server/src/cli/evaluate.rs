@@ -7,6 +7,7 @@ use serde_json::json;
 use super::output::{AppError, Report};
 use crate::app::evaluation::{evaluate, EvaluateRequest, SeedResult};
 use crate::app::Progress;
+use dammp_shared::stats::{Estimate, Paired, Rate};
 use dammp_shared::vocab::Method;
 
 /// `dammp evaluate`.
@@ -14,22 +15,34 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, 
     let results = evaluate(data, Progress::for_json(as_json), &args)?;
     let mut rows = Vec::new();
     let mut text = String::new();
+    let mut hits: Vec<(Method, Vec<bool>)> = Vec::new();
     let mut methods: Vec<Method> = results.iter().map(|r| r.method).collect();
     methods.dedup();
     for method in methods {
         let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
         for r in &of {
             let cm = |v: Option<f64>| v.map_or("-".into(), |e| format!("{:.1}", 100.0 * e));
+            let ci = |e: Option<Estimate>| {
+                e.map_or("-".into(), |e| {
+                    format!(
+                        "{:.1} [{:.1}-{:.1}]",
+                        100.0 * e.value,
+                        100.0 * e.ci95[0],
+                        100.0 * e.ci95[1]
+                    )
+                })
+            };
+            let errors = r.landing_errors;
             text += &format!(
-                "{:<9} seed {}: {}/{} successes ({:.1} %), landing error mean {} / median {} cm, \
-                 radial mean {} / rms {} cm, lateral rms {} cm, {} throws executed{}{}{}\n",
+                "{:<9} seed {}: {} successes, landing error mean {} / median {} / rms {} cm \
+                 (bootstrap 95 % intervals), radial mean {} / rms {} cm, lateral rms {} cm, \
+                 {} throws executed{}{}{}\n",
                 method.name(),
                 r.seed,
-                r.successes,
-                r.targets,
-                100.0 * r.success_rate,
-                cm(r.mean_error_m),
-                cm(r.median_error_m),
+                Rate::new(r.successes, r.targets).label(),
+                ci(errors.map(|e| e.mean_m)),
+                ci(errors.map(|e| e.median_m)),
+                ci(errors.map(|e| e.rms_m)),
                 cm(r.radial_error_mean_m),
                 cm(r.radial_error_rms_m),
                 cm(r.lateral_error_rms_m),
@@ -58,18 +71,47 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, 
             rows.push(serde_json::to_value(r).expect("plain data"));
         }
         let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len() as f64;
+        let pooled = Rate::pooled(of.iter().map(|r| Rate::new(r.successes, r.targets)));
         text += &format!(
-            "{:<9} mean success {:.1} % over {} seeds\n",
+            "{:<9} {} over {} seeds (mean {:.1} %; interval: Wilson on the pooled count)\n",
             method.name(),
-            100.0 * mean,
-            of.len()
+            pooled.label(),
+            of.len(),
+            100.0 * mean
         );
-        rows.push(json!({"method": method.name(), "mean_success_rate": mean,
-                         "seeds": of.iter().map(|r| r.seed).collect::<Vec<_>>()}));
+        rows.push(
+            json!({"method": method.name(), "backend": args.backend.name(),
+                         "successes": pooled.successes, "targets": pooled.targets,
+                         "success_rate": pooled.rate, "ci95": pooled.ci95,
+                         "mean_success_rate": mean,
+                         "seeds": of.iter().map(|r| r.seed).collect::<Vec<_>>()}),
+        );
+        hits.push((
+            method,
+            of.iter().flat_map(|r| r.target_hits.clone()).collect(),
+        ));
+    }
+    // Every pair of methods on the same targets: the exact McNemar test.
+    let mut comparisons = Vec::new();
+    for (i, (a, ha)) in hits.iter().enumerate() {
+        for (b, hb) in &hits[i + 1..] {
+            let p = Paired::of(ha, hb);
+            text += &format!(
+                "{} vs {}: {} of {} targets hit only by the first, {} only by the second \
+                 (exact McNemar p = {:.3})\n",
+                a.name(),
+                b.name(),
+                p.first_only,
+                p.targets(),
+                p.second_only,
+                p.p_value
+            );
+            comparisons.push(json!({"first": a.name(), "second": b.name(), "paired": p}));
+        }
     }
     Ok(Report {
         json: json!({"model": args.model, "backend": args.backend.name(),
-                     "drag": args.drag.name(), "results": rows}),
+                     "drag": args.drag.name(), "results": rows, "comparisons": comparisons}),
         text: text.trim_end().to_string(),
     })
 }

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Subcommand;
+use dammp_shared::stats::Rate;
 use dammp_shared::vocab::Backend;
 use serde_json::json;
 
@@ -209,6 +210,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     }
     let flight_ms = t0.elapsed().as_secs_f64() * 1e3 / built.len().max(1) as f64;
     let n = requests.len() as f64;
+    let rate = Rate::new(successes, requests.len());
     let json = json!({
         "throws": requests.len(),
         "throws_per_s": n / total_s,
@@ -220,10 +222,12 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
         "max_tracking_error_rad": tracking.iter().copied().fold(0.0, f64::max),
         "median_tracking_error_rad": median(tracking.clone()),
         "success_rate_no_drag": successes as f64 / n,
+        "successes_no_drag": rate.successes,
+        "success_ci95_no_drag": rate.ci95,
         "solver": {"substeps": config.solver.substeps, "pgs_iterations": config.solver.pgs_iterations},
     });
     let text = format!(
-        "sim: {} throws, {:.1} throws/s, {:.0} steps/s, {:.2} ms/throw median ({:.0} steps/throw), ring-only flight {:.2} ms\ntracking error max {:.5} rad, median {:.5} rad; {}/{} land within the success radius (no drag)",
+        "sim: {} throws, {:.1} throws/s, {:.0} steps/s, {:.2} ms/throw median ({:.0} steps/throw), ring-only flight {:.2} ms\ntracking error max {:.5} rad, median {:.5} rad; {} land within the success radius (no drag)",
         requests.len(),
         n / total_s,
         steps as f64 / total_s,
@@ -232,8 +236,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
         flight_ms,
         tracking.iter().copied().fold(0.0, f64::max),
         median(tracking),
-        successes,
-        requests.len()
+        rate.label()
     );
     Ok(Report { json, text })
 }

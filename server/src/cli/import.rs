@@ -135,7 +135,10 @@ pub fn list_trials(data: &Path, name: &str) -> Result<Report, AppError> {
             t.error_m
         );
     }
-    text += &format!("{successes} of {} successful\n", trials.len());
+    text += &format!(
+        "{} successful\n",
+        dammp_shared::stats::Rate::new(successes, trials.len()).label()
+    );
     let rows: Vec<_> = trials
         .iter()
         .map(|t| {
@@ -145,7 +148,9 @@ pub fn list_trials(data: &Path, name: &str) -> Result<Report, AppError> {
         })
         .collect();
     Ok(Report {
-        json: json!({"trials": name, "count": trials.len(), "successes": successes, "rows": rows}),
+        json: json!({"trials": name, "count": trials.len(), "successes": successes,
+            "ci95": dammp_shared::stats::wilson(successes, trials.len(), dammp_shared::stats::Z95),
+            "rows": rows}),
         text,
     })
 }

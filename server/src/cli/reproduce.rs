@@ -77,13 +77,14 @@ pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, Ap
             let rates: Vec<String> = ["planning", "planning2", "residual", "dammp"]
                 .iter()
                 .map(|m| {
-                    format!(
-                        "{m} {:.1} %",
-                        100.0
-                            * v["methods"][m]["mean_success_rate"]
-                                .as_f64()
-                                .unwrap_or(f64::NAN)
-                    )
+                    let e = &v["methods"][m];
+                    match (e["successes"].as_u64(), e["targets"].as_u64()) {
+                        (Some(k), Some(n)) => format!(
+                            "{m} {}",
+                            dammp_shared::stats::Rate::new(k as usize, n as usize).label()
+                        ),
+                        _ => format!("{m} –"),
+                    }
                 })
                 .collect();
             text += &format!("\nTable I {backend}: {}", rates.join(", "));

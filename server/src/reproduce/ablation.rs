@@ -53,6 +53,8 @@ pub struct SampleScore {
     /// Motions that pass the safety check.
     pub safe: usize,
     pub safe_fraction: f64,
+    /// `safe` of `samples` with its 95 % Wilson interval.
+    pub safe_rate: dammp_shared::stats::Rate,
     /// Mean MSSD over the valid samples.
     pub mssd_mean: Option<f64>,
     /// The first refusal reasons (at most 5).
@@ -243,6 +245,7 @@ pub fn score(
             valid,
             safe,
             safe_fraction: safe as f64 / n.max(1) as f64,
+            safe_rate: dammp_shared::stats::Rate::new(safe, n),
             mssd_mean: (valid > 0).then(|| mssd_sum / valid as f64),
             refusals,
         },

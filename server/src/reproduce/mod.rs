@@ -28,6 +28,7 @@ use crate::app::evaluation::{self as evaluate, SeedResult};
 use crate::app::AppError;
 use crate::app::ErrorKind;
 use crate::learning::Parameterization;
+use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{Backend, Method};
 
 /// A part of the reproduction.
@@ -117,10 +118,15 @@ pub const PAPER_GENERATOR_TAG: &str = "paper-generator";
 pub const DAMMP_PAPER_KEY: &str = "dammp_paper";
 
 /// Summary of (method, seed) results: per seed, the mean success, and the landing
-/// errors of every target's last attempt pooled over the seeds.
+/// errors of every target's last attempt pooled over the seeds. The rate over the
+/// seeds is the pooled count with its Wilson interval (every seed has the same number
+/// of targets, so the pooled rate is the seeds' mean rate); `target_hits` lists every
+/// target's outcome, seed after seed, for paired comparisons; `landing_errors` has
+/// bootstrap intervals over the pooled targets.
 fn method_summary(results: &[SeedResult], method: Method) -> Value {
     let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
     let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len().max(1) as f64;
+    let count = Rate::pooled(of.iter().map(|r| Rate::new(r.successes, r.targets)));
     let errs: Vec<f64> = of.iter().filter_map(|r| r.mean_error_m).collect();
     let err = (!errs.is_empty()).then(|| errs.iter().sum::<f64>() / errs.len() as f64);
     let pooled: Vec<f64> = of
@@ -142,6 +148,11 @@ fn method_summary(results: &[SeedResult], method: Method) -> Value {
     };
     json!({
         "mean_success_rate": mean,
+        "successes": count.successes,
+        "targets": count.targets,
+        "ci95": count.ci95,
+        "target_hits": of.iter().flat_map(|r| r.target_hits.iter().copied()).collect::<Vec<_>>(),
+        "landing_errors": ErrorSummary::of(&pooled),
         "mean_error_m": err,
         "median_error_m": evaluate::median(&pooled),
         "radial_error_mean_m": (!polar.is_empty()).then(|| sum(&|p| p[0])),
@@ -153,7 +164,8 @@ fn method_summary(results: &[SeedResult], method: Method) -> Value {
         "outside_range": split(&|r| r.outside_range),
         "per_seed": of.iter().map(|r| json!({
             "seed": r.seed, "trial_set": r.trial_set, "successes": r.successes,
-            "targets": r.targets, "success_rate": r.success_rate, "executed": r.executed,
+            "targets": r.targets, "success_rate": r.success_rate, "ci95": r.ci95,
+            "executed": r.executed,
             "second_attempts": r.second_attempts, "no_throw": r.no_throw.len(),
         })).collect::<Vec<_>>(),
     })
@@ -242,6 +254,7 @@ fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value,
         "latent_dim": spec.as_ref().map(|s| s.latent_dim),
         "rmse_normalized": m["rmse_normalized"], "lre_percent": m["lre_percent"],
         "mssd_reconstructed": m["mssd_reconstructed"], "mssd_dataset": m["mssd_dataset"],
+        "mssd_reconstructed_per_throw": m["mssd_reconstructed_per_throw"],
         "epochs": metrics["epochs"], "best_epoch": metrics["best_epoch"],
         "training_seconds": metrics["seconds_this_run"],
     }))
@@ -260,7 +273,12 @@ fn table2(ctx: &mut Ctx) -> Result<Value, AppError> {
             rows.push(not_run(n));
             continue;
         }
-        rows.push(ae_row(ctx, n, Parameterization::Vmp)?);
+        let mut row = ae_row(ctx, n, Parameterization::Vmp)?;
+        // Table III reads the per-throw figures; Table II does not keep them.
+        if let Some(o) = row.as_object_mut() {
+            o.remove("mssd_reconstructed_per_throw");
+        }
+        rows.push(row);
     }
     Ok(Value::Array(rows))
 }
@@ -280,9 +298,28 @@ fn table3(ctx: &mut Ctx) -> Result<Value, AppError> {
             "rbf_mssd": rbf["mssd_reconstructed"], "waypoint_mssd": wp["mssd_reconstructed"],
             "heldout_rbf_mssd": rbf["mssd_dataset"], "heldout_waypoint_mssd": wp["mssd_dataset"],
             "rbf_rmse_normalized": rbf["rmse_normalized"], "waypoint_rmse_normalized": wp["rmse_normalized"],
+            "rbf_smoother_throws": smoother_throws(&rbf, &wp),
         }));
     }
     Ok(Value::Array(rows))
+}
+
+/// Held-out throws whose RBF reconstruction is smoother than the waypoint one, of
+/// those both layouts measured: `{"smoother": k, "throws": n}` (null without per-throw
+/// figures).
+fn smoother_throws(rbf: &Value, wp: &Value) -> Value {
+    let each = |v: &Value| -> Vec<f64> {
+        v["mssd_reconstructed_per_throw"]
+            .as_array()
+            .map(|a| a.iter().filter_map(Value::as_f64).collect())
+            .unwrap_or_default()
+    };
+    let (a, b) = (each(rbf), each(wp));
+    if a.is_empty() || a.len() != b.len() {
+        return Value::Null;
+    }
+    let k = a.iter().zip(&b).filter(|(x, y)| x < y).count();
+    json!({"smoother": k, "throws": a.len()})
 }
 
 fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
@@ -326,6 +363,7 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
             "trial_set": set, "landings": pts, "mean": mean,
             "bias_m": mean[0].hypot(mean[1]) - 1.8, "spread_m": spread,
             "successes": trials.iter().filter(|t| t.success).count(),
+            "success": Rate::new(trials.iter().filter(|t| t.success).count(), trials.len()),
         });
     }
     Ok(out)
@@ -378,6 +416,16 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
          samples with the paper's step and executes the first safe sample."
             .to_string(),
     ];
+    if p.name == "quick" {
+        n.push(format!(
+            "The quick preset is a smoke run: it checks that every part runs end to end in about \
+             a minute, with {} targets on {} seed(s) per method and backend. Its rates carry \
+             intervals tens of points wide and a claim reads \"not decided\" unless its test \
+             decides at this size; the `paper` preset is the one whose figures say something.",
+            p.targets,
+            p.seeds.len()
+        ));
+    }
     if p.name == "paper" {
         n.push(
             "Autoencoders train with the `quick` schedule (Adam 1e-3, at most 400 epochs, \

@@ -93,6 +93,44 @@ pub fn bar_chart(
     values: &[Vec<f64>],
     y_max: f64,
 ) -> Result<Vec<PathBuf>, PlotError> {
+    bar_chart_with_intervals(
+        stem,
+        title,
+        y_label,
+        categories,
+        series_names,
+        values,
+        &[],
+        y_max,
+    )
+}
+
+/// [`bar_chart`] with an error bar on each bar: `intervals[s][c]` is the (low, high)
+/// interval of `values[s][c]` (e.g. a 95 % confidence interval), drawn as a black
+/// whisker with caps; `None` (or an empty `intervals`, or a non-finite end) draws none.
+/// When given, `intervals` must have the shape of `values`. The value label sits above
+/// the whisker.
+pub fn bar_chart_with_intervals(
+    stem: &Path,
+    title: &str,
+    y_label: &str,
+    categories: &[String],
+    series_names: &[String],
+    values: &[Vec<f64>],
+    intervals: &[Vec<Option<[f64; 2]>>],
+    y_max: f64,
+) -> Result<Vec<PathBuf>, PlotError> {
+    if !intervals.is_empty()
+        && (intervals.len() != values.len()
+            || intervals
+                .iter()
+                .zip(values)
+                .any(|(i, v)| i.len() != v.len()))
+    {
+        return Err(PlotError(format!(
+            "bar chart {title:?}: the intervals do not have the shape of the values"
+        )));
+    }
     if values.len() != series_names.len() {
         return Err(PlotError(format!(
             "bar chart {title:?}: {} series names but {} value rows",
@@ -117,6 +155,7 @@ pub fn bar_chart(
         categories,
         series_names,
         values,
+        intervals,
         y_max,
     };
     render(stem, FIGURE_PX, &figure)
@@ -249,7 +288,18 @@ struct BarFigure<'a> {
     categories: &'a [String],
     series_names: &'a [String],
     values: &'a [Vec<f64>],
+    intervals: &'a [Vec<Option<[f64; 2]>>],
     y_max: f64,
+}
+
+impl BarFigure<'_> {
+    /// The finite interval of bar (s, c), if any.
+    fn interval(&self, s: usize, c: usize) -> Option<[f64; 2]> {
+        self.intervals
+            .get(s)
+            .and_then(|row| row.get(c).copied().flatten())
+            .filter(|i| i.iter().all(|v| v.is_finite()))
+    }
 }
 
 impl Figure for BarFigure<'_> {
@@ -267,6 +317,7 @@ impl Figure for BarFigure<'_> {
             .iter()
             .flatten()
             .copied()
+            .chain(self.intervals.iter().flatten().flatten().map(|i| i[1]))
             .filter(|v| v.is_finite());
         let top = largest.fold(self.y_max, f64::max);
         let top = if top.is_finite() && top > 0.0 {
@@ -314,8 +365,22 @@ impl Figure for BarFigure<'_> {
                     colour.filled(),
                 )
             }))?;
+            for (c, _) in bars.clone() {
+                let Some([lo, hi]) = self.interval(s, c) else {
+                    continue;
+                };
+                let mid = x0_of(c) + bar_width / 2;
+                let cap = bar_width / 4;
+                let style = BLACK.stroke_width(1);
+                chart.draw_series([
+                    PathElement::new(vec![(mid, lo), (mid, hi)], style),
+                    PathElement::new(vec![(mid - cap, lo), (mid + cap, lo)], style),
+                    PathElement::new(vec![(mid - cap, hi), (mid + cap, hi)], style),
+                ])?;
+            }
             chart.draw_series(bars.map(|(c, &v)| {
-                let at = (x0_of(c) + bar_width / 2, v);
+                let top = self.interval(s, c).map_or(v, |i| i[1].max(v));
+                let at = (x0_of(c) + bar_width / 2, top);
                 Text::new(format_value(v), at, label_style.clone())
             }))?;
         }
@@ -671,6 +736,34 @@ mod tests {
         assert!(short_row.is_err());
         let missing_row = bar_chart(&stem, "t", "y", &cats, &series, &[], 1.0);
         assert!(missing_row.is_err());
+    }
+
+    #[test]
+    fn bar_chart_draws_intervals_and_checks_their_shape() {
+        let dir = tempfile::tempdir().unwrap();
+        let (cats, series) = (names(&["a", "b"]), names(&["s"]));
+        let values = [vec![0.5, 0.2]];
+        let plain = dir.path().join("plain");
+        let whiskers = dir.path().join("whiskers");
+        bar_chart(&plain, "t", "y", &cats, &series, &values, 1.0).unwrap();
+        let intervals = [vec![Some([0.3, 0.7]), None]];
+        let paths = bar_chart_with_intervals(
+            &whiskers, "t", "y", &cats, &series, &values, &intervals, 1.0,
+        )
+        .unwrap();
+        assert_figure(&paths, &whiskers, FIGURE_PX, "t");
+        let png = |stem: &Path| std::fs::read(stem.with_extension("png")).unwrap();
+        assert_ne!(
+            png(&plain),
+            png(&whiskers),
+            "the whisker changes the picture"
+        );
+        let wrong = [vec![Some([0.3, 0.7])]];
+        let stem = dir.path().join("bad");
+        assert!(
+            bar_chart_with_intervals(&stem, "t", "y", &cats, &series, &values, &wrong, 1.0)
+                .is_err()
+        );
     }
 
     #[test]

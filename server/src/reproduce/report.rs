@@ -10,6 +10,7 @@ use serde_json::Value;
 use super::plots::{self, Panel, Series};
 use crate::app::AppError;
 use crate::app::ErrorKind;
+use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
 
 /// The paper's Table I (success rates, %), by backend and method.
 pub const PAPER_TABLE1: [(&str, [(&str, f64); 4]); 2] = [
@@ -98,6 +99,60 @@ fn t1_mean(results: &Value, backend: &str, method: &str) -> Option<f64> {
     results["table1"][backend]["methods"][method]["mean_success_rate"].as_f64()
 }
 
+/// A method summary's pooled count over its seeds (from `successes`/`targets`, or
+/// summed over `per_seed` in a results file written before those keys existed).
+fn rate_of(summary: &Value) -> Option<Rate> {
+    if let (Some(k), Some(n)) = (summary["successes"].as_u64(), summary["targets"].as_u64()) {
+        return Some(Rate::new(k as usize, n as usize));
+    }
+    let seeds = summary["per_seed"].as_array()?;
+    let count = |k: &str| seeds.iter().filter_map(|s| s[k].as_u64()).sum::<u64>() as usize;
+    (!seeds.is_empty()).then(|| Rate::new(count("successes"), count("targets")))
+}
+
+/// A method's rate over the seeds, with its count and interval: "30.0 % (9/30, 95 % CI
+/// 16.7-47.9 %)".
+fn rate_cell(summary: &Value) -> String {
+    rate_of(summary).map_or("–".into(), |r| {
+        format!(
+            "{:.1} % ({}/{}, 95 % CI {:.1}-{:.1} %)",
+            100.0 * r.rate,
+            r.successes,
+            r.targets,
+            100.0 * r.ci95[0],
+            100.0 * r.ci95[1]
+        )
+    })
+}
+
+/// Per-target outcomes of a method (every seed's targets in order), if recorded.
+fn hits_of(summary: &Value) -> Option<Vec<bool>> {
+    summary["target_hits"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_bool).collect())
+}
+
+/// A comparison that cannot be tested because the results lack what it reads.
+fn untested(what: &str) -> Decision {
+    Decision {
+        verdict: Verdict::NotDecided,
+        n: 0,
+        test: format!("no test: {what} not in the results"),
+    }
+}
+
+/// A landing-error estimate in cm with its interval: "1.6 [1.2-2.1]".
+fn cm_ci(e: &Value) -> String {
+    serde_json::from_value::<Estimate>(e.clone()).map_or("–".into(), |e| {
+        format!(
+            "{:.1} [{:.1}-{:.1}]",
+            100.0 * e.value,
+            100.0 * e.ci95[0],
+            100.0 * e.ci95[1]
+        )
+    })
+}
+
 /// Writes `report.md` and the figures into `out` from the results object.
 pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
     let fig = out.join("figures");
@@ -130,7 +185,7 @@ pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
         md.push('\n');
     }
     settings(&mut md, &results["settings"]);
-    let mut claims: Vec<(String, bool)> = Vec::new();
+    let mut claims: Vec<(String, Decision)> = Vec::new();
 
     if results["table1"].is_object() {
         table1(&mut md, results, &fig, &mut claims)?;
@@ -153,17 +208,21 @@ pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
     if !claims.is_empty() {
         let _ = writeln!(
             md,
-            "## The paper's qualitative claims\n\n| claim | here |\n|---|---|"
+            "## The paper's qualitative claims\n\nEach claim is decided by the stated test at \
+             the {:.0} % level: it holds or does not hold only when the test decides, and is \
+             otherwise not decided at this size. Rates carry 95 % Wilson intervals; two methods \
+             on the same targets are compared target by target (exact McNemar test), two \
+             independent samples with Fisher's exact test.\n\n| claim | here | test |\n|---|---|---|",
+            100.0 * stats::ALPHA
         );
-        for (c, ok) in &claims {
-            let _ = writeln!(
-                md,
-                "| {c} | {} |",
-                if *ok { "holds" } else { "does not hold" }
-            );
+        for (c, d) in &claims {
+            let _ = writeln!(md, "| {c} | {} | {} |", d.reads(), d.test);
         }
         md.push('\n');
-        for (c, _) in claims.iter().filter(|c| !c.1) {
+        for (c, _) in claims
+            .iter()
+            .filter(|c| c.1.verdict == Verdict::DoesNotHold)
+        {
             if let Some(w) = why_not(c) {
                 let _ = writeln!(md, "**Why not here:** {w}\n");
             }
@@ -272,7 +331,7 @@ fn table1(
     md: &mut String,
     r: &Value,
     fig: &Path,
-    claims: &mut Vec<(String, bool)>,
+    claims: &mut Vec<(String, Decision)>,
 ) -> Result<(), AppError> {
     let backends: Vec<&str> = ["sim", "reality"]
         .into_iter()
@@ -303,7 +362,7 @@ fn table1(
             let e = &r["table1"][*b]["methods"][m];
             row += &format!(
                 " {} | {} | {:.1} % |",
-                pct(e["mean_success_rate"].as_f64()),
+                rate_cell(e),
                 per_seed(e),
                 paper_t1(b, m).unwrap_or(f64::NAN)
             );
@@ -336,14 +395,30 @@ fn table1(
             cm(&c["repeat_spread_m"])
         );
     }
+    let _ = writeln!(
+        md,
+        "\nRates over the seeds are pooled counts (each seed has the same number of targets, so \
+         the pooled rate is the seeds' mean) with the 95 % Wilson interval of the pooled count; \
+         the figure draws those intervals as error bars."
+    );
     let mut names = Vec::new();
     let mut values = Vec::new();
+    let mut intervals = Vec::new();
     for b in &backends {
         names.push(format!("{b} (ours)"));
         values.push(
             METHOD_LABELS
                 .iter()
                 .map(|(m, _)| 100.0 * t1_mean(r, b, m).unwrap_or(f64::NAN))
+                .collect(),
+        );
+        intervals.push(
+            METHOD_LABELS
+                .iter()
+                .map(|(m, _)| {
+                    rate_of(&r["table1"][*b]["methods"][*m])
+                        .map(|x| [100.0 * x.ci95[0], 100.0 * x.ci95[1]])
+                })
                 .collect(),
         );
         names.push(format!("{b} (paper)"));
@@ -353,6 +428,7 @@ fn table1(
                 .map(|(m, _)| paper_t1(b, m).unwrap_or(f64::NAN))
                 .collect(),
         );
+        intervals.push(vec![None; METHOD_LABELS.len()]);
     }
     let cats: Vec<String> = [
         "planning ×1",
@@ -364,51 +440,81 @@ fn table1(
     .iter()
     .map(|s| s.to_string())
     .collect();
-    plots::bar_chart(
+    plots::bar_chart_with_intervals(
         &fig.join("table1"),
-        "Table I: success rate",
+        "Table I: success rate (ours with 95 % intervals)",
         "success %",
         &cats,
         &names,
         &values,
+        &intervals,
         100.0,
     )
     .map_err(plot_err)?;
     let _ = writeln!(md, "\n![Table I](figures/table1.png)\n");
     landing_errors(md, r, &backends);
-    let get = |b: &str, m: &str| t1_mean(r, b, m);
-    if let (Some(res), Some(pl)) = (get("sim", "residual"), get("sim", "planning")) {
+    let summary = |b: &str, m: &str| &r["table1"][b]["methods"][m];
+    let rate = |b: &str, m: &str| rate_of(summary(b, m));
+    if let (Some(res), Some(pl)) = (rate("sim", "residual"), rate("sim", "planning")) {
         claims.push((
             format!(
-                "sim: residual correction high, motion planning near zero ({} vs {})",
-                pct(Some(res)),
-                pct(Some(pl))
+                "sim: residual correction high (>= 50 %), motion planning near zero (<= 20 %) \
+                 ({} vs {})",
+                pct(Some(res.rate)),
+                pct(Some(pl.rate))
             ),
-            res >= 0.5 && pl <= 0.2,
+            Decision::all(vec![
+                stats::rate_at_least("residual", res, 0.5),
+                stats::rate_at_most("planning", pl, 0.2),
+            ]),
         ));
     }
-    if let Some(d) = get("reality", "dammp") {
-        let best_other = ["planning", "planning2", "residual"]
+    if let Some(d) = rate("reality", "dammp") {
+        let baselines: Vec<&str> = ["planning", "planning2", "residual"]
+            .into_iter()
+            .filter(|m| summary("reality", m).is_object())
+            .collect();
+        let best_other = baselines
             .iter()
-            .filter_map(|m| get("reality", m))
+            .filter_map(|m| rate("reality", m))
+            .map(|x| x.rate)
             .fold(0.0f64, f64::max);
+        let dammp_hits = hits_of(summary("reality", "dammp"));
+        let tests = baselines
+            .iter()
+            .map(|m| match (&dammp_hits, hits_of(summary("reality", m))) {
+                (Some(a), Some(b)) if a.len() == b.len() => {
+                    stats::paired_better(("DA-MMP", a), (m, &b))
+                }
+                _ => untested("per-target outcomes"),
+            })
+            .collect();
         claims.push((
             format!(
                 "reality: DA-MMP clearly best ({} vs best baseline {})",
-                pct(Some(d)),
+                pct(Some(d.rate)),
                 pct(Some(best_other))
             ),
-            d > best_other,
+            Decision::all(tests),
         ));
     }
-    if let (Some(res), Some(p2)) = (get("reality", "residual"), get("reality", "planning2")) {
+    if let (Some(res), Some(p2)) = (rate("reality", "residual"), rate("reality", "planning2")) {
+        let test = match (
+            hits_of(summary("reality", "residual")),
+            hits_of(summary("reality", "planning2")),
+        ) {
+            (Some(a), Some(b)) if a.len() == b.len() => {
+                stats::paired_no_better(("residual", &a), ("planning2", &b))
+            }
+            _ => untested("per-target outcomes"),
+        };
         claims.push((
             format!(
                 "reality: residual correction no better than two plain attempts ({} vs {})",
-                pct(Some(res)),
-                pct(Some(p2))
+                pct(Some(res.rate)),
+                pct(Some(p2.rate))
             ),
-            res <= p2,
+            test,
         ));
     }
     Ok(())
@@ -426,8 +532,8 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
         md,
         "Landing errors of Table I (each target's last attempt, all seeds pooled; radial: \
          signed distance error, positive long; lateral: sideways):\n\n\
-         | backend | method | mean error (cm) | median (cm) | radial mean / RMS (cm) | lateral RMS (cm) | DA-MMP candidates drawn / refused | hits inside / outside the trials' landing range |\n\
-         |---|---|---|---|---|---|---|---|"
+         | backend | method | mean error (cm) | median (cm) | RMS (cm) | radial mean / RMS (cm) | lateral RMS (cm) | DA-MMP candidates drawn / refused | hits inside / outside the trials' landing range |\n\
+         |---|---|---|---|---|---|---|---|---|"
     );
     for b in backends {
         for (m, label) in METHOD_LABELS {
@@ -448,11 +554,19 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
             } else {
                 "–".into()
             };
+            let errors = &e["landing_errors"];
+            let (mean, median, rms) = if errors.is_object() {
+                (
+                    cm_ci(&errors["mean_m"]),
+                    cm_ci(&errors["median_m"]),
+                    cm_ci(&errors["rms_m"]),
+                )
+            } else {
+                (cm(&e["mean_error_m"]), cm(&e["median_error_m"]), "–".into())
+            };
             let _ = writeln!(
                 md,
-                "| {b} | {label} | {} | {} | {} / {} | {} | {cands} | {} / {} |",
-                cm(&e["mean_error_m"]),
-                cm(&e["median_error_m"]),
+                "| {b} | {label} | {mean} | {median} | {rms} | {} / {} | {} | {cands} | {} / {} |",
                 cm(&e["radial_error_mean_m"]),
                 cm(&e["radial_error_rms_m"]),
                 cm(&e["lateral_error_rms_m"]),
@@ -462,7 +576,8 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
         }
     }
     md.push_str(
-        "\nDA-MMP's generator (`dammp throw --aim release --selection predicted`, the default) \
+        "\nBrackets: 95 % percentile-bootstrap intervals over the targets (2000 resamples).\n\
+         \nDA-MMP's generator (`dammp throw --aim release --selection predicted`, the default) \
          turns joint 1 per candidate onto its predicted landing azimuth and executes the safe \
          candidate whose predicted landing (a forward model fitted on the flow's executed \
          trials) is closest to the target, drawing batches of 16 until one is predicted within \
@@ -552,7 +667,7 @@ fn table3(
     md: &mut String,
     r: &Value,
     fig: &Path,
-    claims: &mut Vec<(String, bool)>,
+    claims: &mut Vec<(String, Decision)>,
 ) -> Result<(), AppError> {
     let rows = r["table3"].as_array().expect("checked");
     let _ = writeln!(
@@ -562,7 +677,7 @@ fn table3(
     );
     let mut cats = Vec::new();
     let (mut rbf, mut wp) = (Vec::new(), Vec::new());
-    let mut smoother = true;
+    let mut smoother = Vec::new();
     for t in rows {
         let n = t["rows"].as_u64().unwrap_or(0) as usize;
         let paper = PAPER_TABLE3.iter().find(|p| p.0 == n);
@@ -583,7 +698,7 @@ fn table3(
         let (a, b) = (t["rbf_mssd"].as_f64(), t["waypoint_mssd"].as_f64());
         rbf.push(a.unwrap_or(f64::NAN));
         wp.push(b.unwrap_or(f64::NAN));
-        smoother &= t["status"].is_string() || matches!((a, b), (Some(a), Some(b)) if a < b);
+        smoother.push(smoother_decision(n, &t["rbf_smoother_throws"]));
     }
     let _ = writeln!(
         md,
@@ -602,12 +717,39 @@ fn table3(
     let _ = writeln!(md, "\n![Table III](figures/table3.png)\n");
     claims.push((
         "RBF reconstructions smoother than waypoint ones (every size)".into(),
-        smoother,
+        Decision::all(smoother),
     ));
     Ok(())
 }
 
-fn ablation(md: &mut String, r: &Value, claims: &mut Vec<(String, bool)>) {
+/// "RBF is smoother than waypoints" at one size: a sign test over the held-out throws
+/// (each reconstructed in both layouts) on which of the two has the lower MSSD.
+fn smoother_decision(rows: usize, counts: &Value) -> Decision {
+    let (Some(k), Some(n)) = (counts["smoother"].as_u64(), counts["throws"].as_u64()) else {
+        return untested(&format!("per-throw MSSD at {rows} throws"));
+    };
+    let (k, n) = (k as usize, n as usize);
+    let p = stats::sign_test(k, n);
+    let verdict = match (p < stats::ALPHA, 2 * k > n) {
+        (false, _) => Verdict::NotDecided,
+        (true, true) => Verdict::Holds,
+        (true, false) => Verdict::DoesNotHold,
+    };
+    Decision {
+        verdict,
+        n,
+        test: format!(
+            "{rows} training throws: RBF smoother on {k} of {n} held-out throws, sign test p = {}",
+            if p < 0.001 {
+                format!("{p:.1e}")
+            } else {
+                format!("{p:.3}")
+            }
+        ),
+    }
+}
+
+fn ablation(md: &mut String, r: &Value, claims: &mut Vec<(String, Decision)>) {
     let a = &r["ablation"];
     let _ = writeln!(
         md,
@@ -621,11 +763,10 @@ fn ablation(md: &mut String, r: &Value, claims: &mut Vec<(String, bool)>) {
         let s = &a[k];
         let _ = writeln!(
             md,
-            "| {label} | {} | {} | {} ({}) | {} |",
+            "| {label} | {} | {} | {} | {} |",
             s["samples"],
             s["valid"],
-            s["safe"],
-            pct(s["safe_fraction"].as_f64()),
+            sample_rate(s).map_or("–".into(), |x| x.label()),
             num(&s["mssd_mean"], 1)
         );
     }
@@ -644,19 +785,24 @@ fn ablation(md: &mut String, r: &Value, claims: &mut Vec<(String, bool)>) {
             .filter(|s| !s.is_empty())
             .unwrap_or_else(|| "none".into())
     );
-    if let (Some(l), Some(w)) = (
-        a["latent"]["safe_fraction"].as_f64(),
-        a["raw"]["safe_fraction"].as_f64(),
-    ) {
+    if let (Some(l), Some(w)) = (sample_rate(&a["latent"]), sample_rate(&a["raw"])) {
         claims.push((
             format!(
                 "the latent space is needed for executable samples ({} vs {} pass)",
-                pct(Some(l)),
-                pct(Some(w))
+                pct(Some(l.rate)),
+                pct(Some(w.rate))
             ),
-            l > w,
+            stats::independent_better(("latent", l), ("raw", w)),
         ));
     }
+}
+
+/// Samples of one ablation flow that pass the safety check, as a rate.
+fn sample_rate(s: &Value) -> Option<Rate> {
+    Some(Rate::new(
+        s["safe"].as_u64()? as usize,
+        s["samples"].as_u64()? as usize,
+    ))
 }
 
 /// Draws Fig. 7 from sampled paths: rows raw / latent, columns q and q̇ of two joints.
@@ -736,6 +882,8 @@ fn scatter(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
             num(&e["bias_m"], 3),
             num(&e["spread_m"], 3),
             e["successes"]
+                .as_u64()
+                .map_or("–".into(), |k| Rate::new(k as usize, pts.len()).label())
         );
         groups.push((b.to_string(), pts));
     }
@@ -756,7 +904,7 @@ fn generalization(md: &mut String, r: &Value) {
     let g = &r["generalization"];
     let _ = writeln!(
         md,
-        "## Generalization: DA-MMP throws to r = 1.2 m (the flow saw 1.5-2.0 m)\n\n| backend | success (mean) | per seed | mean landing error | targets without a safe sample |\n|---|---|---|---|---|"
+        "## Generalization: DA-MMP throws to r = 1.2 m (the flow saw 1.5-2.0 m)\n\n| backend | success (pooled over seeds) | per seed | mean landing error | targets without a safe sample |\n|---|---|---|---|---|"
     );
     for b in ["sim", "reality"] {
         let e = &g[b];
@@ -770,10 +918,127 @@ fn generalization(md: &mut String, r: &Value) {
         let _ = writeln!(
             md,
             "| {b} | {} | {} | {} m | {gaps} |",
-            pct(e["mean_success_rate"].as_f64()),
+            rate_cell(e),
             per_seed(e),
             num(&e["mean_error_m"], 3)
         );
     }
     md.push('\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    use super::*;
+
+    /// A Table I method summary as `reproduce` writes it: pooled count and per-target
+    /// outcomes over one seed.
+    fn method(hits: &[bool]) -> Value {
+        let k = hits.iter().filter(|h| **h).count();
+        json!({"mean_success_rate": k as f64 / hits.len() as f64, "successes": k,
+               "targets": hits.len(), "target_hits": hits,
+               "per_seed": [{"seed": 1, "successes": k, "targets": hits.len()}]})
+    }
+
+    fn results(sim: [&[bool]; 4], reality: [&[bool]; 4]) -> Value {
+        let methods = |m: [&[bool]; 4]| {
+            json!({"planning": method(m[0]), "planning2": method(m[1]),
+                   "residual": method(m[2]), "dammp": method(m[3])})
+        };
+        json!({"preset": "test", "settings": {},
+               "table1": {
+                   "sim": {"model": "m", "trials": "t", "targets_per_seed": sim[0].len(),
+                           "seeds": [1], "methods": methods(sim)},
+                   "reality": {"model": "m", "trials": "t", "targets_per_seed": reality[0].len(),
+                               "seeds": [1], "methods": methods(reality)}}})
+    }
+
+    fn claim_rows(r: &Value) -> Vec<String> {
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), r).unwrap();
+        let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+        md.lines()
+            .skip_while(|l| !l.starts_with("## The paper's qualitative claims"))
+            .filter(|l| l.starts_with("| sim:") || l.starts_with("| reality:"))
+            .map(String::from)
+            .collect()
+    }
+
+    #[test]
+    fn three_targets_decide_no_claim() {
+        // The quick preset's size: 3 targets, DA-MMP 1/3 against a baseline's 2/3.
+        let (one, two, all, none) = (
+            &[true, false, false][..],
+            &[true, true, false][..],
+            &[true; 3][..],
+            &[false; 3][..],
+        );
+        let rows = claim_rows(&results([none, none, all, all], [one, two, two, one]));
+        assert_eq!(rows.len(), 3, "{rows:?}");
+        for row in &rows {
+            assert!(row.contains("not decided at this size (n = 3)"), "{row}");
+        }
+    }
+
+    #[test]
+    fn thirty_targets_decide_clear_differences() {
+        let all = [true; 30];
+        let none = [false; 30];
+        let mut third = [false; 30];
+        third[..10].fill(true);
+        // sim: residual 30/30, planning 0/30; reality: DA-MMP 30/30 against baselines of
+        // 0 and 10 of 30; residual 0/30 against planning2's 10/30.
+        let rows = claim_rows(&results(
+            [&none, &none, &all, &all],
+            [&none, &third, &none, &all],
+        ));
+        assert_eq!(rows.len(), 3, "{rows:?}");
+        assert!(
+            rows[0].starts_with("| sim:") && rows[0].contains("| holds |"),
+            "{}",
+            rows[0]
+        );
+        assert!(rows[1].contains("DA-MMP clearly best") && rows[1].contains("| holds |"));
+        assert!(
+            rows[1].contains("exact McNemar on 30 paired targets"),
+            "{}",
+            rows[1]
+        );
+        assert!(rows[2].contains("no better than") && rows[2].contains("| holds |"));
+        // The other way round, the same tests decide against the claims.
+        let rows = claim_rows(&results(
+            [&all, &all, &none, &none],
+            [&all, &none, &all, &none],
+        ));
+        assert!(
+            rows.iter().all(|r| r.contains("| does not hold |")),
+            "{rows:?}"
+        );
+    }
+
+    #[test]
+    fn rates_are_printed_with_count_and_interval() {
+        let mut half = [false; 30];
+        half[..15].fill(true);
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), &results([&half; 4], [&half; 4])).unwrap();
+        let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+        let row = md
+            .lines()
+            .find(|l| l.starts_with("| DA-MMP |"))
+            .expect("DA-MMP row");
+        let [lo, hi] = stats::wilson(15, 30, stats::Z95);
+        let cell = format!(
+            "50.0 % (15/30, 95 % CI {:.1}-{:.1} %)",
+            100.0 * lo,
+            100.0 * hi
+        );
+        assert!(row.contains(&cell), "{row} lacks {cell}");
+        // A results file from before the counts were kept: pooled from the seeds.
+        let old = json!({"mean_success_rate": 0.5,
+                         "per_seed": [{"successes": 5, "targets": 10}, {"successes": 10, "targets": 20}]});
+        assert_eq!(rate_of(&old), Some(Rate::new(15, 30)));
+        assert_eq!(hits_of(&old), None);
+    }
 }

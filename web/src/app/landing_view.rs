@@ -133,17 +133,28 @@ impl LandingView {
 }
 
 fn summary_html(groups: &[GroupStats]) -> String {
-    let mut html = String::from("<table class=\"groups\"><thead><tr><th></th><th>method</th><th>backend</th><th>n</th><th>success</th><th>mean error</th></tr></thead><tbody>");
+    let mut html = String::from("<table class=\"groups\"><thead><tr><th></th><th>method</th><th>backend</th><th>n</th><th>success (95 % CI)</th><th>mean error (95 % CI)</th></tr></thead><tbody>");
     for (i, g) in groups.iter().enumerate() {
+        let r = g.rate();
+        let error = g.mean_error().map_or("–".into(), |e| {
+            format!(
+                "{:.1} cm ({:.1}-{:.1})",
+                100.0 * e.value,
+                100.0 * e.ci95[0],
+                100.0 * e.ci95[1]
+            )
+        });
         html.push_str(&format!(
-            "<tr><td style=\"color:{}\">●</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0}% ({})</td><td>{:.1} cm</td></tr>",
+            "<tr><td style=\"color:{}\">●</td><td>{}</td><td>{}</td><td>{}</td><td>{}/{} · {:.0}% ({:.0}-{:.0}%)</td><td>{error}</td></tr>",
             colormap::css(colormap::category(i)),
             crate::markdown::escape(&g.method),
             crate::markdown::escape(&g.backend),
             g.trials,
-            100.0 * g.success_rate(),
-            g.successes,
-            100.0 * g.mean_error_m
+            r.successes,
+            r.targets,
+            100.0 * r.rate,
+            100.0 * r.ci95[0],
+            100.0 * r.ci95[1],
         ));
     }
     html.push_str("</tbody></table>");

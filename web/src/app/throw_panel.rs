@@ -163,7 +163,10 @@ pub fn batch() {
         dom::by_id("batch-cancel").set_hidden(true);
         dom::set_text(
             "batch-text",
-            &format!("batch: {done} of {n} thrown, {hits} successes"),
+            &format!(
+                "batch: {done} of {n} thrown, successes {}",
+                dammp_shared::stats::Rate::new(hits, done).label()
+            ),
         );
     });
 }
