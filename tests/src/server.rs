@@ -187,31 +187,43 @@ impl Server {
         }
         let _ = s.shutdown(std::net::Shutdown::Both);
         let _ = writer.join();
-        let text = String::from_utf8_lossy(&raw).into_owned();
-        let (head, rest) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
-        let status = head
-            .split_whitespace()
-            .nth(1)
-            .and_then(|c| c.parse().ok())
-            .unwrap_or_else(|| panic!("no HTTP answer to the oversized body: {text:?}"));
-        let content_type = head
-            .lines()
-            .find_map(|l| {
-                let (k, v) = l.split_once(':')?;
-                k.eq_ignore_ascii_case("content-type")
-                    .then(|| v.trim().to_string())
-            })
-            .unwrap_or_default();
-        // A chunked body: take the JSON object between the first '{' and the last '}'.
-        let body = match (rest.find('{'), rest.rfind('}')) {
-            (Some(a), Some(b)) if b > a => rest.as_bytes()[a..=b].to_vec(),
-            _ => rest.as_bytes().to_vec(),
-        };
-        Answer {
-            status,
-            content_type,
-            body,
+        parse_raw_answer(&raw, "the oversized body")
+    }
+
+    /// Sends one request over a plain socket with exactly the given head lines after
+    /// the request line (`Host` included, so a test can name any host), the server's
+    /// token on a POST when it has one, and `body`.
+    pub fn raw_request(
+        &self,
+        method: &str,
+        path: &str,
+        head_lines: &[String],
+        body: &[u8],
+    ) -> Answer {
+        use std::io::{Read, Write};
+        let addr = self.url.trim_start_matches("http://").to_string();
+        let mut s = std::net::TcpStream::connect(&addr).expect("connect");
+        s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+        let mut head = format!("{method} {path} HTTP/1.1\r\n");
+        for l in head_lines {
+            head.push_str(l);
+            head.push_str("\r\n");
         }
+        if method == "POST" {
+            head.push_str("Content-Type: application/json\r\n");
+            if let Some(t) = &self.token {
+                head.push_str(&format!("Authorization: Bearer {t}\r\n"));
+            }
+        }
+        head.push_str(&format!(
+            "Content-Length: {}\r\nConnection: close\r\n\r\n",
+            body.len()
+        ));
+        s.write_all(head.as_bytes()).expect("request head");
+        s.write_all(body).expect("request body");
+        let mut raw = Vec::new();
+        let _ = s.read_to_end(&mut raw);
+        parse_raw_answer(&raw, &format!("{method} {path}"))
     }
 
     /// POSTs raw bytes with `authorization` set to exactly `header`.
@@ -322,4 +334,33 @@ pub fn database_digest(path: &Path) -> String {
         }
     }
     out
+}
+
+/// Status, content type and JSON body of a raw HTTP/1.1 answer.
+fn parse_raw_answer(raw: &[u8], what: &str) -> Answer {
+    let text = String::from_utf8_lossy(raw).into_owned();
+    let (head, rest) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+    let status = head
+        .split_whitespace()
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or_else(|| panic!("no HTTP answer to {what}: {text:?}"));
+    let content_type = head
+        .lines()
+        .find_map(|l| {
+            let (k, v) = l.split_once(':')?;
+            k.eq_ignore_ascii_case("content-type")
+                .then(|| v.trim().to_string())
+        })
+        .unwrap_or_default();
+    // A chunked body: take the JSON object between the first '{' and the last '}'.
+    let body = match (rest.find('{'), rest.rfind('}')) {
+        (Some(a), Some(b)) if b > a => rest.as_bytes()[a..=b].to_vec(),
+        _ => rest.as_bytes().to_vec(),
+    };
+    Answer {
+        status,
+        content_type,
+        body,
+    }
 }

@@ -135,3 +135,32 @@ fn serve_listens_on_loopback_unless_told_otherwise() {
     };
     assert!(shown.contains("127.0.0.1:8080"), "{line}");
 }
+
+#[test]
+fn serve_refuses_an_allowed_host_that_is_no_host_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    for bad in ["http://lab.example", "a b", "lab.example/x"] {
+        let (code, v) = json(&[
+            "--json",
+            "serve",
+            "--bootstrap",
+            "off",
+            "--data",
+            d,
+            "--allowed-host",
+            bad,
+        ]);
+        assert_eq!(code, 2, "--allowed-host {bad:?}: {v}");
+        assert_eq!(v["error"]["kind"], "invalid_input", "{v}");
+        assert!(
+            v["error"]["message"]
+                .as_str()
+                .unwrap()
+                .contains("--allowed-host"),
+            "{v}"
+        );
+    }
+    // Nothing was created in the data directory.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

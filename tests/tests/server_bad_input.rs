@@ -36,7 +36,10 @@ fn assert_error_shape(what: &str, a: &Answer, status: u16, kind: &str) {
 #[test]
 fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let s = Server::start(dir.path(), &["--token", TOKEN]);
+    let s = Server::start(
+        dir.path(),
+        &["--token", TOKEN, "--allowed-host", "lab.example"],
+    );
 
     // Something to refer to: a tiny planned dataset and one planning trial.
     let job = s.post(
@@ -388,6 +391,91 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
         posts >= 5,
         "only {posts} POST routes in the OpenAPI document"
     );
+
+    // DNS rebinding and cross-site requests: a foreign Host is refused on every route
+    // the OpenAPI document lists (and on the page), a foreign or null Origin on every
+    // POST, even with the right token.
+    let port = s.url.rsplit(':').next().unwrap().to_string();
+    let mut routes = vec![("GET".to_string(), "/".to_string())];
+    for (path, item) in doc["paths"].as_object().unwrap() {
+        for method in item.as_object().unwrap().keys() {
+            let path = path
+                .replace("{id}", "1")
+                .replace("{name}", "d")
+                .replace("{index}", "0");
+            routes.push((method.to_uppercase(), path));
+        }
+    }
+    let body = br#"{"kind": "plan", "params": {"dataset": "x", "n": 3}}"#;
+    for (method, path) in &routes {
+        for host in [
+            format!("evil.example:{port}"),
+            "evil.example".to_string(),
+            format!("127.0.0.1.evil.example:{port}"),
+            format!("localhost.evil.example:{port}"),
+            format!("10.1.2.3:{port}"),
+        ] {
+            let a = s.raw_request(method, path, &[format!("Host: {host}")], body);
+            assert_error_shape(
+                &format!("{method} {path}, Host {host}"),
+                &a,
+                403,
+                "forbidden_host",
+            );
+        }
+        if method == "POST" {
+            for origin in [
+                "http://evil.example",
+                "null",
+                "http://lab.example.evil.example",
+            ] {
+                let a = s.raw_request(
+                    method,
+                    path,
+                    &[
+                        format!("Host: 127.0.0.1:{port}"),
+                        format!("Origin: {origin}"),
+                    ],
+                    body,
+                );
+                assert_error_shape(
+                    &format!("{method} {path}, Origin {origin}"),
+                    &a,
+                    403,
+                    "forbidden_host",
+                );
+            }
+        }
+    }
+    // Loopback names, the allowed host and the page's own origin pass the guard (a bad
+    // body then gets the ordinary 400).
+    for host in [
+        format!("127.0.0.1:{port}"),
+        format!("localhost:{port}"),
+        format!("[::1]:{port}"),
+        format!("lab.example:{port}"),
+        "LAB.example.".to_string(),
+    ] {
+        let a = s.raw_request("GET", "/api/health", &[format!("Host: {host}")], b"");
+        assert_eq!(
+            a.status,
+            200,
+            "GET /api/health with Host {host}: {}",
+            a.text()
+        );
+        let a = s.raw_request(
+            "POST",
+            "/api/throws",
+            &[format!("Host: {host}"), format!("Origin: http://{host}")],
+            b"{not json",
+        );
+        assert_error_shape(
+            &format!("POST /api/throws from {host}"),
+            &a,
+            400,
+            "invalid_input",
+        );
+    }
 
     assert!(
         s.database_digest() == before,

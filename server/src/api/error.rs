@@ -23,7 +23,7 @@ pub struct ErrorBody {
 
 #[derive(Debug, Serialize, ToSchema)]
 pub struct ErrorDetail {
-    /// Machine-readable kind: invalid_input, unauthorized, not_found, method_not_allowed,
+    /// Machine-readable kind: invalid_input, unauthorized, forbidden_host, not_found, method_not_allowed,
     /// conflict, payload_too_large, unsafe_trajectory, planning, unavailable, timeout,
     /// storage_full, storage_busy, storage_read_only, storage_damaged, model_damaged,
     /// internal.

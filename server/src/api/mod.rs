@@ -5,11 +5,13 @@
 //! (a store connection per request: SQLite in WAL mode serves concurrent readers).
 //! Long work goes through [`crate::jobs`]. Errors answer `{"error": {"kind",
 //! "message"}}` ([`error`]). When a token is configured every POST needs
-//! `Authorization: Bearer <token>`.
+//! `Authorization: Bearer <token>`. Every request must name a loopback host or an
+//! `--allowed-host` one, and a POST's `Origin` must too ([`host`]).
 
 mod auth;
 mod datasets;
 pub mod error;
+pub mod host;
 mod jobs;
 mod latents;
 mod meta;
@@ -53,6 +55,8 @@ pub struct AppState {
     pub thrower: Arc<ThrowService>,
     pub jobs: Arc<JobManager>,
     pub token: Option<String>,
+    /// The host names answered besides loopback ([`host`]).
+    pub hosts: host::HostPolicy,
     /// The web bundle directory served at `/`.
     pub web_dir: PathBuf,
     /// Bounds concurrent throws (CPU work) to the core count.
@@ -167,6 +171,10 @@ pub fn app(state: SharedState) -> Router {
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
             auth::require_token,
+        ))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            host::check_host,
         ))
         .layer(axum::middleware::from_fn(error::json_errors))
         .layer(DefaultBodyLimit::max(BODY_LIMIT_BYTES))

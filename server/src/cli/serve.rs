@@ -35,6 +35,11 @@ pub struct ServeArgs {
     /// Bearer token required for every POST (also from DAMMP_TOKEN).
     #[arg(long, env = "DAMMP_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
+    /// A host name (or address) the server answers to besides loopback, as browsers
+    /// send it in `Host` (repeatable; `*` answers to any host, for a proxy that checks
+    /// it). Requests naming any other host are refused (DNS-rebinding guard).
+    #[arg(long = "allowed-host", value_name = "NAME")]
+    pub allowed_hosts: Vec<String>,
     /// Queue the quick pipeline on a fresh data directory.
     #[arg(long, value_enum, default_value = "on")]
     pub bootstrap: Switch,
@@ -74,6 +79,9 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
     if args.token.as_deref().is_some_and(|t| t.len() < 8) {
         return Err(AppError::invalid("--token must be at least 8 characters"));
     }
+    let hosts = crate::api::host::HostPolicy::new(&args.allowed_hosts)
+        .map_err(AppError::invalid)?
+        .with_listen_address(args.addr.ip());
     let _ = tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -119,6 +127,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             thrower,
             jobs,
             token: args.token,
+            hosts,
             web_dir,
             throw_permits: Arc::new(tokio::sync::Semaphore::new(cores)),
         });
