@@ -21,6 +21,10 @@
 //!   batch is drawn (at most `max_batches`), and the best safe candidate of all is
 //!   executed. Many candidates of a batch can fail the safety check, so one batch may
 //!   hold no safe candidate near the target even when the flow can produce one.
+//!   `search`: `predicted`, and when no safe candidate is predicted within the
+//!   tolerance, a latent search seeded with the flow's samples and the codes of
+//!   planned throws near the target's distance ([`search`]): the flow only knows its
+//!   trials' band, the latent space the whole planned range.
 //!
 //! Nothing here reads the execution backend: the landing model is fitted on the
 //! trials' stored parameters and measured landings only.
@@ -34,6 +38,9 @@ use crate::landing_model::{ballistic, wrap_angle, LandingModel};
 use crate::learning::{LatentPolicy, LearningError};
 use crate::planning::{with_tail, CollisionModel};
 use crate::simulation::ThrowRequest;
+
+pub mod search;
+pub use search::{LatentBank, SearchConfig};
 
 /// How joint 1 is turned onto the target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -53,6 +60,9 @@ pub enum Selection {
     First,
     /// The safe sample whose predicted landing is closest to the target.
     Predicted,
+    /// `predicted`, then a latent search from the flow's samples and planned throws'
+    /// codes while no safe candidate is predicted within the tolerance.
+    Search,
 }
 
 /// The generator's choices.
@@ -72,11 +82,12 @@ pub struct GeneratorConfig {
 impl Default for GeneratorConfig {
     /// The improved generator: per-candidate aim, predicted-landing selection among
     /// batches of 16 until a safe candidate is predicted within 2 cm (at most 4 batches;
-    /// the landing model's own error is about 1 cm, the success radius 7 cm).
+    /// the landing model's own error is about 1 cm, the success radius 7 cm), then the
+    /// latent search while none is.
     fn default() -> Self {
         Self {
             aim: Aim::Release,
-            selection: Selection::Predicted,
+            selection: Selection::Search,
             candidates: 16,
             max_batches: 4,
             tolerance_m: 0.02,
@@ -98,7 +109,7 @@ impl GeneratorConfig {
 
     /// Whether the configuration needs a landing model.
     pub fn needs_landing_model(&self) -> bool {
-        self.aim == Aim::Release || self.selection == Selection::Predicted
+        self.aim == Aim::Release || self.selection != Selection::First
     }
 }
 
@@ -136,6 +147,17 @@ pub struct Generator {
     pub policy: LatentPolicy,
     pub landing: Result<LandingModel, String>,
     pub config: GeneratorConfig,
+    /// Codes of the autoencoder's planned throws (`search`); `None` leaves the search
+    /// to the flow's samples.
+    pub bank: Option<LatentBank>,
+    pub search: SearchConfig,
+}
+
+/// What a latent search found.
+struct SearchResult {
+    best: Option<(Candidate, ThrowRequest)>,
+    drawn: usize,
+    refused: usize,
 }
 
 struct Candidate {
@@ -184,17 +206,20 @@ impl Generator {
                     }
                 }
             }
-            Selection::Predicted => {
+            Selection::Predicted | Selection::Search => {
                 let mut best: Option<(Candidate, ThrowRequest)> = None;
+                let mut seeds: Vec<Vec<f64>> = Vec::new();
                 for _ in 0..self.config.max_batches.max(1) {
                     let mut ranked = Vec::new();
-                    for p in self.policy.sample_params(cond, n, rng)? {
+                    let z = self.policy.sample_latents(cond, n, rng)?;
+                    for p in self.policy.decode(&z)? {
                         drawn += 1;
                         match self.candidate(setup, landing, &p, target) {
                             Ok(c) => ranked.push(c),
                             Err(why) => refusals.push(why),
                         }
                     }
+                    seeds.extend(z);
                     ranked.sort_by(|a, b| a.score.total_cmp(&b.score));
                     for c in ranked {
                         if best.as_ref().is_some_and(|b| b.0.score <= c.score) {
@@ -215,8 +240,39 @@ impl Generator {
                         break;
                     }
                 }
+                let settled = best
+                    .as_ref()
+                    .is_some_and(|b| b.0.score <= self.config.tolerance_m);
+                let mut searched = 0;
+                if self.config.selection == Selection::Search && !settled {
+                    if let Some(landing) = landing {
+                        let found = self.latent_search(
+                            setup,
+                            collision,
+                            landing,
+                            target,
+                            seeds,
+                            best.as_ref().map_or(f64::INFINITY, |b| b.0.score),
+                            rng,
+                        )?;
+                        drawn += found.drawn;
+                        searched = found.refused;
+                        if let Some(b) = found.best {
+                            best = Some(b);
+                        }
+                    }
+                }
                 if let Some((c, request)) = best {
-                    return Ok(accepted(c, request, drawn, refusals));
+                    let mut g = accepted(c, request, drawn, refusals);
+                    g.refused += searched;
+                    if searched > 0 {
+                        g.refusals
+                            .push(format!("latent search: {searched} candidates refused"));
+                    }
+                    return Ok(g);
+                }
+                if searched > 0 {
+                    refusals.push(format!("latent search: {searched} candidates refused"));
                 }
             }
         }
@@ -224,6 +280,106 @@ impl Generator {
             drawn,
             last: refusals.last().cloned().unwrap_or_default(),
         })
+    }
+
+    /// The cross-entropy search over raw latents ([`search`]): the first generation
+    /// is the flow's samples `seeds` and the bank's codes nearest the target's
+    /// distance; it returns the best safe candidate predicted closer than `beat`.
+    #[allow(clippy::too_many_arguments)]
+    fn latent_search(
+        &self,
+        setup: &Setup,
+        collision: &CollisionModel,
+        landing: &LandingModel,
+        target: [f64; 2],
+        mut seeds: Vec<Vec<f64>>,
+        beat: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<SearchResult, GeneratorError> {
+        use search::{sample_generation, spread_floor, Fitness};
+        let cfg = self.search;
+        let r = target[0].hypot(target[1]);
+        let width = self.policy.latent_dim();
+        let floor = match &self.bank {
+            Some(bank) if !bank.is_empty() => {
+                seeds.extend(bank.nearest(r, cfg.bank_seeds));
+                spread_floor(bank, cfg.min_std_fraction, width)
+            }
+            _ => self
+                .policy
+                .z_norm
+                .std
+                .iter()
+                .map(|s| cfg.min_std_fraction * s)
+                .collect(),
+        };
+        let mut out = SearchResult {
+            best: None,
+            drawn: 0,
+            refused: 0,
+        };
+        let mut best_score = beat;
+        let mut pool: Vec<(Vec<f64>, Fitness)> = Vec::new();
+        let mut generation = seeds;
+        for g in 0..=cfg.generations {
+            if g > 0 {
+                pool.sort_by(|a, b| a.1.rank(&b.1));
+                pool.truncate(cfg.elites.max(1));
+                let elites: Vec<Vec<f64>> = pool.iter().map(|p| p.0.clone()).collect();
+                generation = sample_generation(&elites, &floor, cfg.population, rng);
+            }
+            out.drawn += generation.len();
+            let params = self.policy.decode(&generation)?;
+            let mut scored: Vec<(usize, Option<Candidate>, f64)> = params
+                .iter()
+                .enumerate()
+                .map(
+                    |(i, p)| match self.candidate(setup, Some(landing), p, target) {
+                        Ok(c) => {
+                            let e = c.score;
+                            (i, Some(c), e)
+                        }
+                        Err(_) => (i, None, f64::INFINITY),
+                    },
+                )
+                .collect();
+            scored.sort_by(|a, b| a.2.total_cmp(&b.2));
+            // Safety is checked in order of predicted error until enough safe
+            // candidates are known to choose the elites; the rest cannot rank higher.
+            let mut safe_found = 0;
+            for (i, c, e) in scored {
+                let z = generation[i].clone();
+                let Some(c) = c else {
+                    out.refused += 1;
+                    pool.push((z, Fitness::Unsafe(f64::INFINITY)));
+                    continue;
+                };
+                if safe_found >= cfg.elites {
+                    // Not checked: it ranks behind the safe ones found, as it could
+                    // not be chosen among the elites anyway.
+                    pool.push((z, Fitness::Unsafe(e)));
+                    continue;
+                }
+                match self.check(setup, collision, &c, target) {
+                    Ok(request) => {
+                        safe_found += 1;
+                        pool.push((z, Fitness::Safe(e)));
+                        if e < best_score {
+                            best_score = e;
+                            out.best = Some((c, request));
+                        }
+                    }
+                    Err(_) => {
+                        out.refused += 1;
+                        pool.push((z, Fitness::Unsafe(e)));
+                    }
+                }
+            }
+            if best_score <= self.config.tolerance_m {
+                break;
+            }
+        }
+        Ok(out)
     }
 
     /// Decodes one sample, turns it and predicts its landing.

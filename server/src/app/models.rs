@@ -176,11 +176,59 @@ pub fn load_generator(
         }
         None => Err("no flow".to_string()),
     };
+    let bank = match (&landing, config.selection) {
+        (Ok(lm), Selection::Search) => latent_bank(data, store, setup, model, lm)?,
+        _ => None,
+    };
     Ok(Generator {
         policy,
         landing,
         config,
+        bank,
+        search: crate::generator::SearchConfig::default(),
     })
+}
+
+/// Largest number of planned throws a latent bank keeps (evenly spaced).
+pub const MAX_BANK_ROWS: usize = 20_000;
+
+/// The codes of the planned throws the model's autoencoder learned, with the landing
+/// model's predicted distance of each (the latent search's seeds). `None` when the
+/// dataset is gone.
+pub fn latent_bank(
+    data: &Path,
+    store: &Store,
+    setup: &Setup,
+    model: &str,
+    landing: &LandingModel,
+) -> Result<Option<crate::generator::LatentBank>, AppError> {
+    let (rec, ae, p_norm) = load_autoencoder(data, store, model)?;
+    let rows = rec.config["rows"].as_u64().map(|r| r as usize);
+    let Ok(params) = dataset_rows(
+        store,
+        &rec.dataset,
+        rows,
+        Parameterization::Vmp,
+        setup.scene.control.rate_hz,
+    ) else {
+        return Ok(None);
+    };
+    let step = params.len().div_ceil(MAX_BANK_ROWS).max(1);
+    let params: Vec<Vec<f64>> = params.into_iter().step_by(step).collect();
+    if params.is_empty() {
+        return Ok(None);
+    }
+    let z = crate::learning::encode_latents(&ae, &p_norm, &params).map_err(learn_err)?;
+    let r_m = params
+        .iter()
+        .map(|p| {
+            dammp_shared::vmp::VmpParams::from_slice(p)
+                .ok()
+                .and_then(|vp| crate::landing_model::ballistic(setup, &vp))
+                .map_or(f64::NAN, |b| landing.predict(&b).r_m)
+        })
+        .collect();
+    Ok(Some(crate::generator::LatentBank::new(z, r_m)))
 }
 
 /// The generator's choices and sampler overrides of a throw or an evaluation
@@ -192,8 +240,10 @@ pub struct GeneratorOptions {
     #[arg(long, value_enum, default_value = "release")]
     pub aim: Aim,
     /// Which candidate is executed: the one whose predicted landing is closest to the
-    /// target (`predicted`), or the first safe sample (`first`, the paper).
-    #[arg(long, value_enum, default_value = "predicted")]
+    /// target (`predicted`), that plus a latent search from the flow's samples and the
+    /// planned throws' codes when none is predicted within `--tolerance` (`search`), or
+    /// the first safe sample (`first`, the paper).
+    #[arg(long, value_enum, default_value = "search")]
     pub selection: Selection,
     /// With `--selection predicted`: batches of candidates drawn at most while no safe
     /// candidate is predicted within `--tolerance` of the target.

@@ -231,21 +231,63 @@ impl LatentPolicy {
         config: SamplerConfig,
         rng: &mut ChaCha8Rng,
     ) -> Result<Vec<Vec<f64>>, LearningError> {
+        let z = self.draw_latents(cond, config, rng)?;
+        self.decode(&z)
+    }
+
+    /// `count` raw (de-standardised) latents for a landing at `target`, as
+    /// [`Self::sample_params`] draws them before decoding.
+    pub fn sample_latents(
+        &self,
+        target: [f64; 2],
+        count: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Vec<Vec<f64>>, LearningError> {
+        let c = self.c_norm.normalize(&target)?;
+        self.draw_latents(&vec![[c[0], c[1]]; count], self.sampler, rng)
+    }
+
+    fn draw_latents(
+        &self,
+        cond: &[[f32; 2]],
+        config: SamplerConfig,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Vec<Vec<f64>>, LearningError> {
         let sampler = GuidedSampler {
             net: &self.velocity,
             latent_dim: self.latent_dim,
             config,
         };
         let z: Vec<Vec<f32>> = sampler.sample(cond, rng)?.to_vec2()?;
-        let mut z_raw = Vec::with_capacity(cond.len() * self.latent_dim);
-        for row in &z {
-            z_raw.extend(self.z_norm.denormalize(row)?.into_iter().map(|v| v as f32));
+        z.iter().map(|row| self.z_norm.denormalize(row)).collect()
+    }
+
+    /// Decodes raw latents to raw parameter vectors.
+    pub fn decode(&self, z: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, LearningError> {
+        if z.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut z_raw = Vec::with_capacity(z.len() * self.latent_dim);
+        for row in z {
+            if row.len() != self.latent_dim {
+                return Err(LearningError::Architecture(format!(
+                    "a latent of width {} for a {}-wide latent space",
+                    row.len(),
+                    self.latent_dim
+                )));
+            }
+            z_raw.extend(row.iter().map(|&v| v as f32));
         }
         let p = self
             .decoder
             .forward(&rows_tensor(z_raw, self.latent_dim)?)?;
         let p: Vec<Vec<f32>> = p.to_vec2()?;
         p.iter().map(|r| self.p_norm.denormalize(r)).collect()
+    }
+
+    /// Width of the latent space.
+    pub fn latent_dim(&self) -> usize {
+        self.latent_dim
     }
 }
 

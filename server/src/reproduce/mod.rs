@@ -116,6 +116,12 @@ fn hardware() -> Value {
 pub const PAPER_GENERATOR_TAG: &str = "paper-generator";
 /// Key of that method in Table I's results.
 pub const DAMMP_PAPER_KEY: &str = "dammp_paper";
+/// Tag of the evaluations of DA-MMP with the default generator (`--selection search`),
+/// so that trial sets stored by an earlier default are not reused.
+pub const DAMMP_TAG: &str = "search";
+/// Distances of the generalization study (m): inside the planned range, outside the
+/// flow's trials' band on either side.
+pub const GENERALIZATION_R: [f64; 2] = [1.2, 2.3];
 
 /// Summary of (method, seed) results: per seed, the mean success, and the landing
 /// errors of every target's last attempt pooled over the seeds. The rate over the
@@ -176,12 +182,12 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
     let mut out = json!({});
     for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
-        let results = stages::evaluate(
+        let mut results = stages::evaluate(
             ctx,
             &Evaluation {
                 model: &model,
                 backend,
-                methods: Method::ALL,
+                methods: &[Method::Planning, Method::Planning2, Method::Residual],
                 targets: p.targets,
                 seeds: &p.seeds,
                 r: (1.5, 2.0),
@@ -189,6 +195,19 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
                 paper_generator: false,
             },
         )?;
+        results.extend(stages::evaluate(
+            ctx,
+            &Evaluation {
+                model: &model,
+                backend,
+                methods: &[Method::Dammp],
+                targets: p.targets,
+                seeds: &p.seeds,
+                r: (1.5, 2.0),
+                tag: Some(DAMMP_TAG),
+                paper_generator: false,
+            },
+        )?);
         let paper = stages::evaluate(
             ctx,
             &Evaluation {
@@ -371,26 +390,34 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
 
 fn generalization(ctx: &mut Ctx) -> Result<Value, AppError> {
     let p = ctx.preset;
-    let mut out = json!({"r": 1.2});
-    for backend in [Backend::Sim, Backend::Reality] {
-        let model = stages::policy(ctx, backend)?;
-        let results = stages::evaluate(
-            ctx,
-            &Evaluation {
-                model: &model,
-                backend,
-                methods: &[Method::Dammp],
-                targets: p.generalization_targets,
-                seeds: &p.seeds,
-                r: (1.2, 1.2),
-                tag: Some("r1.2"),
-                paper_generator: false,
-            },
-        )?;
-        let mut s = method_summary(&results, Method::Dammp);
-        s["model"] = json!(model);
-        out[backend.name()] = s;
+    let mut distances = Vec::new();
+    for r in GENERALIZATION_R {
+        let mut at = json!({"r": r});
+        let tag = format!("r{r}.{DAMMP_TAG}");
+        for backend in [Backend::Sim, Backend::Reality] {
+            let model = stages::policy(ctx, backend)?;
+            let results = stages::evaluate(
+                ctx,
+                &Evaluation {
+                    model: &model,
+                    backend,
+                    methods: &[Method::Dammp],
+                    targets: p.generalization_targets,
+                    seeds: &p.seeds,
+                    r: (r, r),
+                    tag: Some(&tag),
+                    paper_generator: false,
+                },
+            )?;
+            let mut s = method_summary(&results, Method::Dammp);
+            s["model"] = json!(model);
+            at[backend.name()] = s;
+        }
+        distances.push(at);
     }
+    // The first distance also at the top level, where earlier results kept it.
+    let mut out = distances[0].clone();
+    out["distances"] = json!(distances);
     Ok(out)
 }
 

@@ -577,12 +577,15 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
     }
     md.push_str(
         "\nBrackets: 95 % percentile-bootstrap intervals over the targets (2000 resamples).\n\
-         \nDA-MMP's generator (`dammp throw --aim release --selection predicted`, the default) \
+         \nDA-MMP's generator (`dammp throw --aim release --selection search`, the default) \
          turns joint 1 per candidate onto its predicted landing azimuth and executes the safe \
          candidate whose predicted landing (a forward model fitted on the flow's executed \
          trials) is closest to the target, drawing batches of 16 until one is predicted within \
-         2 cm (at most 4 batches); the paper's generator (`--aim condition --selection first`) \
-         executes the first safe sample, turned by the target's angle.\n\n",
+         2 cm (at most 4 batches); while none is, it searches the latent space (cross-entropy \
+         method, 8 generations of 64) from the flow's samples and the codes of the planned \
+         throws whose predicted landing is nearest the target's distance. The paper's \
+         generator (`--aim condition --selection first`) executes the first safe sample, \
+         turned by the target's angle.\n\n",
     );
 }
 
@@ -902,26 +905,38 @@ fn scatter(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
 
 fn generalization(md: &mut String, r: &Value) {
     let g = &r["generalization"];
+    let distances: Vec<&Value> = match g["distances"].as_array() {
+        Some(d) => d.iter().collect(),
+        None => vec![g],
+    };
+    let rs: Vec<String> = distances
+        .iter()
+        .map(|d| format!("{} m", num(&d["r"], 1)))
+        .collect();
     let _ = writeln!(
         md,
-        "## Generalization: DA-MMP throws to r = 1.2 m (the flow saw 1.5-2.0 m)\n\n| backend | success (pooled over seeds) | per seed | mean landing error | targets without a safe sample |\n|---|---|---|---|---|"
+        "## Generalization: DA-MMP throws to r = {} (the flow saw 1.5-2.0 m)\n\n| r | backend | success (pooled over seeds) | per seed | mean landing error | targets without a safe sample |\n|---|---|---|---|---|---|",
+        rs.join(" and ")
     );
-    for b in ["sim", "reality"] {
-        let e = &g[b];
-        if !e.is_object() {
-            continue;
+    for d in distances {
+        for b in ["sim", "reality"] {
+            let e = &d[b];
+            if !e.is_object() {
+                continue;
+            }
+            let gaps: u64 = e["per_seed"]
+                .as_array()
+                .map(|a| a.iter().filter_map(|s| s["no_throw"].as_u64()).sum())
+                .unwrap_or(0);
+            let _ = writeln!(
+                md,
+                "| {} m | {b} | {} | {} | {} m | {gaps} |",
+                num(&d["r"], 1),
+                rate_cell(e),
+                per_seed(e),
+                num(&e["mean_error_m"], 3)
+            );
         }
-        let gaps: u64 = e["per_seed"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|s| s["no_throw"].as_u64()).sum())
-            .unwrap_or(0);
-        let _ = writeln!(
-            md,
-            "| {b} | {} | {} | {} m | {gaps} |",
-            rate_cell(e),
-            per_seed(e),
-            num(&e["mean_error_m"], 3)
-        );
     }
     md.push('\n');
 }

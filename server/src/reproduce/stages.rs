@@ -317,7 +317,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
                 selection: if e.paper_generator {
                     crate::generator::Selection::First
                 } else {
-                    crate::generator::Selection::Predicted
+                    crate::generator::Selection::Search
                 },
                 guidance: None,
                 batches: crate::generator::GeneratorConfig::default().max_batches,
