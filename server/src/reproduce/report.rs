@@ -543,10 +543,17 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
             }
             let range = |k: &str| {
                 let v = &e[k];
-                if v.is_object() {
-                    format!("{}/{}", v["successes"], v["targets"])
-                } else {
-                    "–".into()
+                match (v["successes"].as_u64(), v["targets"].as_u64()) {
+                    (Some(k), Some(n)) if n > 0 => {
+                        let r = Rate::new(k as usize, n as usize);
+                        format!(
+                            "{k}/{n} [{:.0}-{:.0} %]",
+                            100.0 * r.ci95[0],
+                            100.0 * r.ci95[1]
+                        )
+                    }
+                    (Some(_), Some(_)) => "0/0".into(),
+                    _ => "–".into(),
                 }
             };
             let cands = if m.starts_with("dammp") {
@@ -576,7 +583,8 @@ fn landing_errors(md: &mut String, r: &Value, backends: &[&str]) {
         }
     }
     md.push_str(
-        "\nBrackets: 95 % percentile-bootstrap intervals over the targets (2000 resamples).\n\
+        "\nBrackets: 95 % percentile-bootstrap intervals over the targets (2000 resamples); \
+         on the hits inside and outside the trials' landing range, the 95 % Wilson interval.\n\
          \nDA-MMP's generator (`dammp throw --aim release --selection search`, the default) \
          turns joint 1 per candidate onto its predicted landing azimuth and executes the safe \
          candidate whose predicted landing (a forward model fitted on the flow's executed \
