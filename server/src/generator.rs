@@ -271,9 +271,8 @@ impl Generator {
                     }
                     return Ok(g);
                 }
-                if searched > 0 {
-                    refusals.push(format!("latent search: {searched} candidates refused"));
-                }
+                // No safe candidate at all: the error names the flow's last refusal,
+                // and its count includes the search's candidates.
             }
         }
         Err(GeneratorError::Unsafe {

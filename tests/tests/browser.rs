@@ -534,6 +534,19 @@ async fn web_workbench_in_headless_chromium() {
     .await;
     goto_view(&c, "#/landings").await;
     wait_for(&c, &landing_count_expr(before + 4), 30).await;
+    // Success by target distance: every row names a half-metre band and a k/n count,
+    // and the counts add up to the landings shown.
+    wait_for(
+        &c,
+        &format!(
+            "(() => {{ const rows = Array.from(document.querySelectorAll('#landing-bands tbody tr')); \
+             return rows.length > 0 && rows.every(r => /^\\d\\.\\d-\\d\\.\\d m$/.test(r.cells[0].textContent)) && \
+             rows.map(r => parseInt(r.cells[2].textContent.split('/')[1])).reduce((a, b) => a + b, 0) === {}; }})()",
+            before + 4
+        ),
+        30,
+    )
+    .await;
 
     // Clicking a landing selects its trial; the 3D view plays it.
     let (_, page) = http_get(port, "/api/trials?limit=10").unwrap();

@@ -97,6 +97,59 @@ pub fn group_stats(
     groups
 }
 
+/// Target-distance bands (m) of the success-by-distance table: half-metre steps over
+/// the throwable range; the last band includes its upper end.
+pub const BANDS_M: [(f64, f64); 5] = [(0.5, 1.0), (1.0, 1.5), (1.5, 2.0), (2.0, 2.5), (2.5, 3.0)];
+
+/// Success of one method's trials whose target lies in one distance band.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandStats {
+    pub band_m: (f64, f64),
+    pub method: String,
+    pub rate: Rate,
+}
+
+/// The band of a target distance, if it lies in the throwable range.
+pub fn band_of(r: f64) -> Option<usize> {
+    let last = BANDS_M.len() - 1;
+    BANDS_M
+        .iter()
+        .position(|&(lo, hi)| r >= lo && r < hi)
+        .or_else(|| (r == BANDS_M[last].1).then_some(last))
+}
+
+/// Success per (target-distance band, method) of the accepted trials with a landing,
+/// sorted by band then method; empty cells are left out.
+pub fn band_stats(
+    trials: &[Trial],
+    filter: &LandingFilter,
+    success_radius_m: f64,
+) -> Vec<BandStats> {
+    let mut cells: Vec<(usize, String, usize, usize)> = Vec::new();
+    for t in trials.iter().filter(|t| filter.accepts(t)) {
+        let (Some(o), Some(b)) = (offset(t), band_of(t.target[0].hypot(t.target[1]))) else {
+            continue;
+        };
+        let hit = usize::from(o[0].hypot(o[1]) <= success_radius_m);
+        match cells.iter_mut().find(|c| c.0 == b && c.1 == t.method) {
+            Some(c) => {
+                c.2 += hit;
+                c.3 += 1;
+            }
+            None => cells.push((b, t.method.clone(), hit, 1)),
+        }
+    }
+    cells.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
+    cells
+        .into_iter()
+        .map(|(b, method, k, n)| BandStats {
+            band_m: BANDS_M[b],
+            method,
+            rate: Rate::new(k, n),
+        })
+        .collect()
+}
+
 /// Index of a trial's group in `groups` (its colour in the scatter).
 pub fn group_of(groups: &[GroupStats], t: &Trial) -> Option<usize> {
     groups
@@ -167,5 +220,54 @@ mod tests {
         t.measured_landing = Some([1.01, 0.0]);
         let o = offset(&t).unwrap();
         assert!((o[0] - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn success_is_counted_per_target_distance_band_and_method() {
+        let ts = vec![
+            trial("dammp", "sim", [1.2, 0.0], Some([1.21, 0.0])), // 1.0-1.5: hit
+            trial("dammp", "sim", [0.0, 1.4], Some([0.0, 1.6])),  // 1.0-1.5: miss
+            trial("dammp", "reality", [1.8, 0.0], Some([1.8, 0.0])), // 1.5-2.0: hit
+            trial("planning", "sim", [1.1, 0.0], Some([1.0, 0.0])), // 1.0-1.5: miss
+            trial("dammp", "sim", [3.0, 0.0], Some([3.0, 0.0])),  // the last band's end
+            trial("dammp", "sim", [0.3, 0.0], Some([0.3, 0.0])),  // outside the range
+            trial("dammp", "sim", [1.6, 0.0], None),              // no landing
+        ];
+        let b = band_stats(&ts, &LandingFilter::default(), 0.07);
+        let cells: Vec<_> = b
+            .iter()
+            .map(|c| {
+                (
+                    c.band_m,
+                    c.method.as_str(),
+                    c.rate.successes,
+                    c.rate.targets,
+                )
+            })
+            .collect();
+        assert_eq!(
+            cells,
+            vec![
+                ((1.0, 1.5), "dammp", 1, 2),
+                ((1.0, 1.5), "planning", 0, 1),
+                ((1.5, 2.0), "dammp", 1, 1),
+                ((2.5, 3.0), "dammp", 1, 1),
+            ]
+        );
+        assert_eq!(
+            b[0].rate.ci95,
+            dammp_shared::stats::wilson(1, 2, stats::Z95)
+        );
+        // The filter applies as in the scatter.
+        let only_reality = LandingFilter {
+            backend: "reality".into(),
+            ..Default::default()
+        };
+        assert_eq!(band_stats(&ts, &only_reality, 0.07).len(), 1);
+        assert_eq!(band_of(0.5), Some(0));
+        assert_eq!(band_of(2.9999), Some(4));
+        assert_eq!(band_of(3.0), Some(4));
+        assert_eq!(band_of(3.01), None);
+        assert_eq!(band_of(f64::NAN), None);
     }
 }

@@ -9,7 +9,9 @@ use super::{dom, http, with};
 use crate::api::{TrialPage, TrialSummary as Trial};
 use crate::chart::{inset, x_title, Label, Panel, TickStyle};
 use crate::colormap;
-use crate::landing::{group_of, group_stats, offset, GroupStats, LandingFilter};
+use crate::landing::{
+    band_stats, group_of, group_stats, offset, BandStats, GroupStats, LandingFilter,
+};
 use crate::latent::PointIndex;
 use crate::mesh::Mesh;
 use crate::plot::{Axes, Range};
@@ -161,6 +163,30 @@ fn summary_html(groups: &[GroupStats]) -> String {
     html
 }
 
+/// Success by target distance: one row per half-metre band and method.
+fn bands_html(bands: &[BandStats]) -> String {
+    if bands.is_empty() {
+        return String::new();
+    }
+    let mut html = String::from("<table class=\"groups\" id=\"landing-bands\"><thead><tr><th>target distance</th><th>method</th><th>success (95 % CI)</th></tr></thead><tbody>");
+    for b in bands {
+        let r = b.rate;
+        html.push_str(&format!(
+            "<tr><td>{:.1}-{:.1} m</td><td>{}</td><td>{}/{} · {:.0}% ({:.0}-{:.0}%)</td></tr>",
+            b.band_m.0,
+            b.band_m.1,
+            crate::markdown::escape(&b.method),
+            r.successes,
+            r.targets,
+            100.0 * r.rate,
+            100.0 * r.ci95[0],
+            100.0 * r.ci95[1],
+        ));
+    }
+    html.push_str("</tbody></table>");
+    html
+}
+
 fn rebuild() {
     let filter = LandingFilter {
         method: dom::value("land-method"),
@@ -173,6 +199,7 @@ fn rebuild() {
     let out = with(|a| {
         let radius = a.scene_config.success_radius_m();
         let groups = group_stats(&a.landings.trials, &filter, radius);
+        let bands = band_stats(&a.landings.trials, &filter, radius);
         let (mut xs, mut ys, mut values, mut ids) = (vec![], vec![], vec![], vec![]);
         let mut extent: f64 = 2.0 * radius;
         for t in a.landings.trials.iter().filter(|t| filter.accepts(t)) {
@@ -212,7 +239,10 @@ fn rebuild() {
         view.panel = None;
         let sel = a.route.selection.clone();
         view.rehighlight(&a.gpu, &sel);
-        (summary_html(&groups), view.shown.len())
+        (
+            summary_html(&groups) + &bands_html(&bands),
+            view.shown.len(),
+        )
     });
     if let Some((html, n)) = out {
         dom::set_html("landing-summary", &html);
