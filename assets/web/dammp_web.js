@@ -2655,31 +2655,31 @@ function __wbg_get_imports() {
         const ret = false;
         return ret;
     };
-    imports.wbg.__wbindgen_closure_wrapper1662 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1663 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 18, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper1664 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1665 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 18, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper1666 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1667 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 18, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper1668 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1669 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 18, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper1670 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1671 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 18, __wbg_adapter_30);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper1672 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper1673 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 20, __wbg_adapter_41);
         return addHeapObject(ret);
     };
-    imports.wbg.__wbindgen_closure_wrapper3923 = function(arg0, arg1, arg2) {
+    imports.wbg.__wbindgen_closure_wrapper3924 = function(arg0, arg1, arg2) {
         const ret = makeMutClosure(arg0, arg1, 581, __wbg_adapter_44);
         return addHeapObject(ret);
     };

@@ -295,14 +295,13 @@ impl Generator {
         beat: f64,
         rng: &mut ChaCha8Rng,
     ) -> Result<SearchResult, GeneratorError> {
-        use search::{sample_generation, spread_floor, Fitness};
+        use search::{sample_generation, Fitness};
         let cfg = self.search;
         let r = target[0].hypot(target[1]);
-        let width = self.policy.latent_dim();
         let floor = match &self.bank {
             Some(bank) if !bank.is_empty() => {
                 seeds.extend(bank.nearest(r, cfg.bank_seeds));
-                spread_floor(bank, cfg.min_std_fraction, width)
+                bank.floor(cfg.min_std_fraction)
             }
             _ => self
                 .policy

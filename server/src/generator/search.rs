@@ -19,18 +19,27 @@ use rand_distr::StandardNormal;
 pub struct LatentBank {
     z: Vec<Vec<f64>>,
     r_m: Vec<f64>,
+    /// Per-dimension standard deviation of the codes (at least 1e-6), computed once.
+    std: Vec<f64>,
 }
 
 impl LatentBank {
     /// A bank from raw latents and their predicted landing distances (m); rows whose
     /// distance is not finite are left out.
     pub fn new(z: Vec<Vec<f64>>, r_m: Vec<f64>) -> Self {
-        let (z, r_m) = z
+        let (z, r_m): (Vec<Vec<f64>>, Vec<f64>) = z
             .into_iter()
             .zip(r_m)
             .filter(|(_, r)| r.is_finite())
             .unzip();
-        Self { z, r_m }
+        let std = spread(&z);
+        Self { z, r_m, std }
+    }
+
+    /// The floor of the search's deviation per dimension: `fraction` of the codes'
+    /// spread.
+    pub fn floor(&self, fraction: f64) -> Vec<f64> {
+        self.std.iter().map(|s| fraction * s).collect()
     }
 
     pub fn len(&self) -> usize {
@@ -132,14 +141,17 @@ pub fn sample_generation(
         .collect()
 }
 
-/// Per-dimension standard deviation of the bank's codes times `fraction`.
-pub fn spread_floor(bank: &LatentBank, fraction: f64, width: usize) -> Vec<f64> {
-    let n = bank.z.len().max(1) as f64;
+/// Per-dimension standard deviation of `z` (at least 1e-6; empty for no rows).
+fn spread(z: &[Vec<f64>]) -> Vec<f64> {
+    let Some(width) = z.first().map(Vec::len) else {
+        return Vec::new();
+    };
+    let n = z.len() as f64;
     (0..width)
         .map(|j| {
-            let m = bank.z.iter().map(|z| z[j]).sum::<f64>() / n;
-            let v = bank.z.iter().map(|z| (z[j] - m).powi(2)).sum::<f64>() / n;
-            fraction * v.sqrt().max(1e-6)
+            let m = z.iter().map(|r| r[j]).sum::<f64>() / n;
+            let v = z.iter().map(|r| (r[j] - m).powi(2)).sum::<f64>() / n;
+            v.sqrt().max(1e-6)
         })
         .collect()
 }
@@ -158,6 +170,9 @@ mod tests {
         assert_eq!(bank.len(), 3);
         assert_eq!(bank.nearest(1.25, 2), vec![vec![3.0], vec![0.0]]);
         assert_eq!(bank.nearest(2.5, 1), vec![vec![1.0]]);
+        // The floor: a fraction of the kept codes' spread (0, 1, 3: std sqrt(14/9)).
+        let f = bank.floor(0.5);
+        assert!((f[0] - 0.5 * (14.0f64 / 9.0).sqrt()).abs() < 1e-12, "{f:?}");
     }
 
     #[test]

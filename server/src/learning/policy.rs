@@ -207,8 +207,8 @@ impl LatentPolicy {
         count: usize,
         rng: &mut ChaCha8Rng,
     ) -> Result<Vec<Vec<f64>>, LearningError> {
-        let c = self.c_norm.normalize(&target)?;
-        self.draw(&vec![[c[0], c[1]]; count], self.sampler, rng)
+        let z = self.sample_latents(target, count, rng)?;
+        self.decode(&z)
     }
 
     /// `count` parameter vectors drawn without a condition: guidance weight 0 leaves
@@ -222,16 +222,7 @@ impl LatentPolicy {
             guidance_weight: 0.0,
             ..self.sampler
         };
-        self.draw(&vec![[0.0, 0.0]; count], config, rng)
-    }
-
-    fn draw(
-        &self,
-        cond: &[[f32; 2]],
-        config: SamplerConfig,
-        rng: &mut ChaCha8Rng,
-    ) -> Result<Vec<Vec<f64>>, LearningError> {
-        let z = self.draw_latents(cond, config, rng)?;
+        let z = self.draw_latents(&vec![[0.0, 0.0]; count], config, rng)?;
         self.decode(&z)
     }
 

@@ -182,45 +182,30 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
     let mut out = json!({});
     for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
-        let mut results = stages::evaluate(
+        // Every evaluation of Table I: the same seeds, targets and range.
+        let run = |ctx: &mut Ctx, methods: &[Method], tag: Option<&str>, paper_generator| {
+            stages::evaluate(
+                ctx,
+                &Evaluation {
+                    model: &model,
+                    backend,
+                    methods,
+                    targets: p.targets,
+                    seeds: &p.seeds,
+                    r: (1.5, 2.0),
+                    tag,
+                    paper_generator,
+                },
+            )
+        };
+        let mut results = run(
             ctx,
-            &Evaluation {
-                model: &model,
-                backend,
-                methods: &[Method::Planning, Method::Planning2, Method::Residual],
-                targets: p.targets,
-                seeds: &p.seeds,
-                r: (1.5, 2.0),
-                tag: None,
-                paper_generator: false,
-            },
+            &[Method::Planning, Method::Planning2, Method::Residual],
+            None,
+            false,
         )?;
-        results.extend(stages::evaluate(
-            ctx,
-            &Evaluation {
-                model: &model,
-                backend,
-                methods: &[Method::Dammp],
-                targets: p.targets,
-                seeds: &p.seeds,
-                r: (1.5, 2.0),
-                tag: Some(DAMMP_TAG),
-                paper_generator: false,
-            },
-        )?);
-        let paper = stages::evaluate(
-            ctx,
-            &Evaluation {
-                model: &model,
-                backend,
-                methods: &[Method::Dammp],
-                targets: p.targets,
-                seeds: &p.seeds,
-                r: (1.5, 2.0),
-                tag: Some(PAPER_GENERATOR_TAG),
-                paper_generator: true,
-            },
-        )?;
+        results.extend(run(ctx, &[Method::Dammp], Some(DAMMP_TAG), false)?);
+        let paper = run(ctx, &[Method::Dammp], Some(PAPER_GENERATOR_TAG), true)?;
         let mut methods = json!({});
         for &m in Method::ALL {
             methods[m.name()] = method_summary(&results, m);

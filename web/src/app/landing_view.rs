@@ -147,20 +147,28 @@ fn summary_html(groups: &[GroupStats]) -> String {
             )
         });
         html.push_str(&format!(
-            "<tr><td style=\"color:{}\">●</td><td>{}</td><td>{}</td><td>{}</td><td>{}/{} · {:.0}% ({:.0}-{:.0}%)</td><td>{error}</td></tr>",
+            "<tr><td style=\"color:{}\">●</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{error}</td></tr>",
             colormap::css(colormap::category(i)),
             crate::markdown::escape(&g.method),
             crate::markdown::escape(&g.backend),
             g.trials,
-            r.successes,
-            r.targets,
-            100.0 * r.rate,
-            100.0 * r.ci95[0],
-            100.0 * r.ci95[1],
+            rate_cell(&r),
         ));
     }
     html.push_str("</tbody></table>");
     html
+}
+
+/// "k/n · r% (lo-hi%)": a rate with its count and 95 % interval, for a table cell.
+fn rate_cell(r: &dammp_shared::stats::Rate) -> String {
+    format!(
+        "{}/{} · {:.0}% ({:.0}-{:.0}%)",
+        r.successes,
+        r.targets,
+        100.0 * r.rate,
+        100.0 * r.ci95[0],
+        100.0 * r.ci95[1]
+    )
 }
 
 /// Success by target distance: one row per half-metre band and method.
@@ -170,17 +178,12 @@ fn bands_html(bands: &[BandStats]) -> String {
     }
     let mut html = String::from("<table class=\"groups\" id=\"landing-bands\"><thead><tr><th>target distance</th><th>method</th><th>success (95 % CI)</th></tr></thead><tbody>");
     for b in bands {
-        let r = b.rate;
         html.push_str(&format!(
-            "<tr><td>{:.1}-{:.1} m</td><td>{}</td><td>{}/{} · {:.0}% ({:.0}-{:.0}%)</td></tr>",
+            "<tr><td>{:.1}-{:.1} m</td><td>{}</td><td>{}</td></tr>",
             b.band_m.0,
             b.band_m.1,
             crate::markdown::escape(&b.method),
-            r.successes,
-            r.targets,
-            100.0 * r.rate,
-            100.0 * r.ci95[0],
-            100.0 * r.ci95[1],
+            rate_cell(&b.rate),
         ));
     }
     html.push_str("</tbody></table>");
