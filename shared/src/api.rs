@@ -32,6 +32,20 @@ pub struct Health {
     pub success_radius_m: f64,
 }
 
+/// `GET /api/session`: how the server knows its callers, and who this caller is.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(default)]
+pub struct Session {
+    pub auth: crate::vocab::AuthMode,
+    /// The caller's user name, when its token is known (or when the server has no token).
+    pub user: Option<String>,
+    pub role: Option<crate::vocab::Role>,
+    /// Whether the page must ask for a token before it can read (`users` without a
+    /// known token).
+    pub token_needed: bool,
+}
+
 /// A rigid pose: translation (m) and unit quaternion (x, y, z, w).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -416,6 +430,13 @@ pub struct Job {
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
+    /// Who started it: a user of the token file, `admin` for the server's one token,
+    /// `local` on a server without tokens, `server` for its own bootstrap job.
+    #[serde(default)]
+    pub owner: Option<String>,
+    /// Whether it counts as heavy for the quotas (the paper's preset, large sizes).
+    #[serde(default)]
+    pub heavy: bool,
 }
 
 /// `GET /api/jobs`, newest first.
@@ -453,6 +474,9 @@ pub struct TrialSummary {
     pub attempts: Value,
     /// A landing measured outside the program (camera), when one was imported.
     pub measured_landing: Option<[f64; 2]>,
+    /// Who threw it (the caller's user name; `local` without tokens).
+    #[serde(default)]
+    pub made_by: Option<String>,
 }
 
 /// The detail of a trial the server stores beside its summary.

@@ -28,6 +28,35 @@ pub enum JobSpec {
     Evaluate(EvaluateParams),
 }
 
+/// Throws or epochs above which a job counts as heavy ([`JobSpec::is_heavy`]).
+pub const HEAVY_PLAN_THROWS: usize = 20_000;
+pub const HEAVY_EXECUTED_THROWS: usize = 2_000;
+
+impl JobSpec {
+    /// Whether the job holds the machine for a long time: anything at the paper's
+    /// preset, planning more than [`HEAVY_PLAN_THROWS`] throws, or executing more than
+    /// [`HEAVY_EXECUTED_THROWS`] (collection, or an evaluation's targets x seeds x
+    /// attempts). A shared server runs few of them at once.
+    pub fn is_heavy(&self) -> bool {
+        match self {
+            JobSpec::Plan(p) => p.n > HEAVY_PLAN_THROWS,
+            JobSpec::TrainAe(p) => p.preset == Preset::Paper,
+            JobSpec::TrainFm(p) => p.preset == Preset::Paper,
+            JobSpec::Collect(p) => p.n > HEAVY_EXECUTED_THROWS,
+            JobSpec::Pipeline(p) => {
+                p.preset == Preset::Paper
+                    || p.n > HEAVY_PLAN_THROWS
+                    || p.collect_n > HEAVY_EXECUTED_THROWS
+            }
+            JobSpec::Reproduce(p) => p.preset == Preset::Paper,
+            JobSpec::Evaluate(p) => {
+                let attempts: usize = p.methods.iter().map(|m| m.attempts()).sum();
+                p.n * p.seeds.len() * attempts > HEAVY_EXECUTED_THROWS
+            }
+        }
+    }
+}
+
 /// What `dammp evaluate` runs; trials go to `MODEL.eval[.TAG].METHOD.sS`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -238,5 +267,39 @@ impl JobSpec {
     pub fn from_stored(kind: &str, params: &Value) -> Result<Self, String> {
         serde_json::from_value(serde_json::json!({"kind": kind, "params": params}))
             .map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(v: serde_json::Value) -> JobSpec {
+        serde_json::from_value(v).unwrap()
+    }
+
+    #[test]
+    fn heavy_jobs_are_the_paper_preset_and_large_sizes() {
+        use serde_json::json;
+        let heavy = [
+            json!({"kind": "reproduce", "params": {"preset": "paper"}}),
+            json!({"kind": "train-ae", "params": {"dataset": "d", "model": "m", "preset": "paper"}}),
+            json!({"kind": "plan", "params": {"dataset": "d", "n": 20001}}),
+            json!({"kind": "collect", "params": {"trials": "t", "backend": "sim", "n": 2001}}),
+            json!({"kind": "evaluate", "params": {"model": "m", "backend": "sim", "n": 400,
+                "seeds": [1, 2], "methods": ["dammp", "residual"]}}),
+        ];
+        let light = [
+            json!({"kind": "reproduce", "params": {"preset": "quick"}}),
+            json!({"kind": "plan", "params": {"dataset": "d", "n": 20000}}),
+            json!({"kind": "pipeline", "params": {}}),
+            json!({"kind": "evaluate", "params": {"model": "m", "backend": "sim"}}),
+        ];
+        for v in heavy {
+            assert!(parse(v.clone()).is_heavy(), "{v}");
+        }
+        for v in light {
+            assert!(!parse(v.clone()).is_heavy(), "{v}");
+        }
     }
 }

@@ -6,6 +6,7 @@
 //! This crate builds for native targets and for `wasm32-unknown-unknown`: it uses no
 //! threads, no filesystem and no clock.
 
+pub mod access;
 pub mod api;
 pub mod calendar;
 pub mod jobs;

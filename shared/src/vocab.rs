@@ -159,6 +159,54 @@ vocabulary! {
     }
 }
 
+vocabulary! {
+    /// What a caller of a shared server may do ([`crate::access`]); each role may do
+    /// everything the roles before it may.
+    Role, "role" {
+        /// Reads: datasets, models, trials, jobs, reports.
+        Viewer => "viewer",
+        /// Throws, executes uploaded trajectories, stores measured landings.
+        Operator => "operator",
+        /// Starts jobs (plan, train, collect, evaluate, reproduce) and controls its own.
+        Researcher => "researcher",
+        /// Cancels and resumes anyone's job, deletes stored throws.
+        Admin => "admin",
+    }
+}
+
+// The vocabulary macro derives a fixed set of traits; `Default` is written out.
+#[allow(clippy::derivable_impls)]
+impl Default for AuthMode {
+    fn default() -> Self {
+        AuthMode::None
+    }
+}
+
+impl Role {
+    /// Position in the order viewer < operator < researcher < admin.
+    pub fn rank(self) -> usize {
+        Role::ALL.iter().position(|r| *r == self).unwrap_or(0)
+    }
+
+    /// Whether this role may do what `needed` may.
+    pub fn at_least(self, needed: Role) -> bool {
+        self.rank() >= needed.rank()
+    }
+}
+
+vocabulary! {
+    /// How a server knows its callers.
+    AuthMode, "auth mode" {
+        /// No token: every caller may do everything (a loopback workbench for one user).
+        None => "none",
+        /// One bearer token (`--token`) for every request that changes state; reads are open.
+        Token => "token",
+        /// A token file of users and roles (`--tokens`): every API request but health,
+        /// session and the OpenAPI document names its user.
+        Users => "users",
+    }
+}
+
 impl Method {
     /// Executed attempts per target: two for the methods with a second throw.
     pub fn attempts(self) -> usize {

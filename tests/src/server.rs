@@ -49,17 +49,32 @@ impl Server {
     /// Starts `dammp serve` on `data` with `extra` arguments (no first-run pipeline
     /// unless `extra` asks for it) and waits for its `listening` line.
     pub fn start(data: &Path, extra: &[&str]) -> Server {
+        Self::start_logged(data, extra, None)
+    }
+
+    /// As [`Server::start`], with the server's log (standard error) written to `log`
+    /// when given.
+    pub fn start_logged(data: &Path, extra: &[&str], log: Option<&Path>) -> Server {
+        let stderr = match log {
+            Some(p) => Stdio::from(std::fs::File::create(p).expect("log file")),
+            None => Stdio::inherit(),
+        };
         let mut args = vec!["serve", "--addr", "127.0.0.1:0", "--json"];
         if !extra.contains(&"--bootstrap") {
             args.extend(["--bootstrap", "off"]);
         }
         args.extend(extra);
-        let mut child = Command::new(dammp_bin())
+        let mut cmd = Command::new(dammp_bin());
+        if log.is_some() {
+            // Every request's line, so a test can read what the server logs.
+            cmd.env("RUST_LOG", "debug");
+        }
+        let mut child = cmd
             .args(&args)
             .arg("--data")
             .arg(data)
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(stderr)
             .spawn()
             .expect("dammp serve starts");
         let stdout = child.stdout.take().unwrap();
@@ -138,6 +153,29 @@ impl Server {
             }
             r => Self::answer(r),
         }
+    }
+
+    /// Sends `method` on `path` with a JSON body (or none) and exactly the bearer token
+    /// given (none: no `Authorization` header), whatever the server was started with.
+    pub fn request_as(
+        &self,
+        method: &str,
+        path: &str,
+        body: Option<&[u8]>,
+        token: Option<&str>,
+    ) -> Answer {
+        let url = format!("{}{path}", self.url);
+        let mut req = ureq::http::Request::builder().method(method).uri(&url);
+        if let Some(t) = token {
+            req = req.header("authorization", format!("Bearer {t}"));
+        }
+        if body.is_some() {
+            req = req.header("content-type", "application/json");
+        }
+        let req = req
+            .body(body.unwrap_or_default().to_vec())
+            .expect("request");
+        Self::answer(self.agent.run(req))
     }
 
     /// POSTs raw bytes as JSON, with the server's token when it has one.

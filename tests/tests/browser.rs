@@ -12,7 +12,9 @@
 //! and a key), clicking a latent point selects that throw (the hash keeps it; the
 //! scene and the plots show it), no view scrolls sideways at 1280x720, and the frame
 //! time with 90 000 latent points and a playing trial is measured (printed: a figure,
-//! not a pass/fail timing).
+//! not a pass/fail timing). The server runs with a token file (`dammp add-user`): the
+//! page asks for a token, shows its user and role, and for a viewer hides the throw
+//! and job controls.
 //!
 //! Needs `/usr/bin/chromium` and `/usr/bin/chromedriver` (Debian's `chromium` and
 //! `chromium-driver`); the test fails, not skips, without them. With
@@ -28,6 +30,9 @@ use std::time::{Duration, Instant};
 use dammp_tests::dammp_bin;
 use fantoccini::{Client, ClientBuilder, Locator};
 use serde_json::{json, Value};
+
+/// The admin token the test's own HTTP requests carry (the server has a token file).
+static TOKEN: std::sync::OnceLock<String> = std::sync::OnceLock::new();
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
@@ -59,9 +64,13 @@ fn free_port() -> u16 {
 fn http_get(port: u16, path: &str) -> Option<(u16, String)> {
     let mut s = TcpStream::connect(("127.0.0.1", port)).ok()?;
     s.set_read_timeout(Some(Duration::from_secs(5))).ok()?;
+    let auth = TOKEN
+        .get()
+        .map(|t| format!("Authorization: Bearer {t}\r\n"))
+        .unwrap_or_default();
     write!(
         s,
-        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n{auth}Connection: close\r\n\r\n"
     )
     .ok()?;
     let mut buf = String::new();
@@ -87,11 +96,26 @@ fn wait_port(port: u16, what: &str, child: &mut Child) {
     }
 }
 
-fn start_server(data: &Path) -> (Proc, u16) {
+/// Adds a user to a token file with the real CLI; answers its token.
+fn add_user(file: &Path, name: &str, role: &str) -> String {
+    let out = Command::new(dammp_bin())
+        .args(["--json", "add-user", "--tokens"])
+        .arg(file)
+        .args(["--name", name, "--role", role])
+        .output()
+        .expect("dammp add-user");
+    assert!(out.status.success(), "add-user: {out:?}");
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    v["token"].as_str().unwrap().to_string()
+}
+
+fn start_server(data: &Path, tokens: &Path) -> (Proc, u16) {
     let port = free_port();
     let mut child = Command::new(dammp_bin())
         .args([
             "serve",
+            "--tokens",
+            tokens.to_str().unwrap(),
             "--bootstrap",
             "off",
             "--addr",
@@ -374,10 +398,25 @@ async fn web_workbench_in_headless_chromium() {
     let t_start = Instant::now();
     let data = tempfile::tempdir().unwrap();
     let profile = tempfile::tempdir().unwrap();
-    let (_server, port) = start_server(data.path());
+    let tokens = data.path().join("tokens.toml");
+    let admin = add_user(&tokens, "ada", "admin");
+    let viewer = add_user(&tokens, "vic", "viewer");
+    TOKEN.set(admin.clone()).unwrap();
+    let (_server, port) = start_server(&data.path().join("data"), &tokens);
     let (_driver, c) = start_browser(profile.path()).await;
     let base = format!("http://127.0.0.1:{port}/");
     c.goto(&base).await.unwrap();
+    // The server needs a token: the page asks for one, and keeps it for the tab.
+    wait_for(&c, "!document.getElementById('signin').hidden", 60).await;
+    js(
+        &c,
+        &format!(
+            "document.getElementById('signin-token').value = {}; document.getElementById('signin-btn').click(); return true;",
+            serde_json::to_string(&admin).unwrap()
+        ),
+    )
+    .await;
+    tokio::time::sleep(Duration::from_millis(1500)).await;
     // A 1280x720 viewport (the window's frame comes on top of it).
     let v = js(
         &c,
@@ -401,6 +440,12 @@ async fn web_workbench_in_headless_chromium() {
         Vec::<String>::new(),
         "console errors on load"
     );
+    assert_eq!(
+        text(&c, "session").await,
+        "ada · admin",
+        "the signed-in user"
+    );
+    assert!(js(&c, "return document.getElementById('signin').hidden;").await == json!(true));
     // The page names its icon, and the server has it.
     let icon = js(
         &c,
@@ -857,6 +902,57 @@ async fn web_workbench_in_headless_chromium() {
     );
     assert!(canvas_colours(&c).await >= 8, "bench frame not rendered");
     screenshot(&c, "bench-latent-and-scene").await;
+
+    // A viewer signs in on the same tab: reads work, the throw and job controls are
+    // hidden, no job offers cancel or resume.
+    js(
+        &c,
+        &format!(
+            "sessionStorage.setItem('dammp-token', {}); location.reload(); return true;",
+            serde_json::to_string(&viewer).unwrap()
+        ),
+    )
+    .await;
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    wait_for(
+        &c,
+        "document.getElementById('session').textContent === 'vic · viewer'",
+        60,
+    )
+    .await;
+    let hidden = js(
+        &c,
+        "return [document.querySelector('#view-scene [data-role=operator]').hidden,
+                 document.querySelector('#view-jobs [data-role=researcher]').hidden];",
+    )
+    .await;
+    assert_eq!(
+        hidden,
+        json!([true, true]),
+        "a viewer's page offers throws or jobs"
+    );
+    goto_view(&c, "#/jobs").await;
+    wait_for(
+        &c,
+        "document.querySelectorAll('#job-list .job').length > 0",
+        20,
+    )
+    .await;
+    let controls = js(
+        &c,
+        "return document.querySelectorAll('#job-list button').length;",
+    )
+    .await;
+    assert_eq!(controls, json!(0), "a viewer may cancel or resume jobs");
+    assert!(
+        text(&c, "job-list").await.contains("by ada"),
+        "jobs name who started them"
+    );
+    assert_eq!(
+        errors(&c).await,
+        Vec::<String>::new(),
+        "console errors as a viewer"
+    );
     c.close().await.unwrap();
     println!("browser test took {:.1} s", t_start.elapsed().as_secs_f64());
 }

@@ -261,8 +261,8 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
         "method_not_allowed",
     );
     assert_error_shape(
-        "DELETE trial",
-        &s.delete(&format!("/api/trials/{tid}")),
+        "DELETE a trial's export",
+        &s.delete(&format!("/api/trials/{tid}/export")),
         405,
         "method_not_allowed",
     );
@@ -356,10 +356,10 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
     for (path, item) in doc["paths"].as_object().unwrap() {
         for method in item.as_object().unwrap().keys() {
             assert!(
-                ["get", "post"].contains(&method.as_str()),
+                ["get", "post", "delete"].contains(&method.as_str()),
                 "{method} {path}: a route with another method needs its token check here"
             );
-            if method != "post" {
+            if method == "get" {
                 continue;
             }
             posts += 1;
@@ -374,12 +374,18 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
                 Some(format!("Bearer {TOKEN}x")),
                 Some(format!("Bearer  {TOKEN}")),
             ] {
-                let a = match &header {
-                    None => s.post_anonymous(&path, body),
-                    Some(h) => s.post_with_authorization(&path, h, body),
+                let a = match (method.as_str(), &header) {
+                    ("post", None) => s.post_anonymous(&path, body),
+                    ("post", Some(h)) => s.post_with_authorization(&path, h, body),
+                    (_, h) => {
+                        let mut lines =
+                            vec![format!("Host: {}", s.url.trim_start_matches("http://"))];
+                        lines.extend(h.iter().map(|h| format!("Authorization: {h}")));
+                        s.raw_request("DELETE", &path, &lines, b"")
+                    }
                 };
                 assert_error_shape(
-                    &format!("POST {path} with {header:?}"),
+                    &format!("{} {path} with {header:?}", method.to_uppercase()),
                     &a,
                     401,
                     "unauthorized",
@@ -423,7 +429,7 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
                 "forbidden_host",
             );
         }
-        if method == "POST" {
+        if method == "POST" || method == "DELETE" {
             for origin in [
                 "http://evil.example",
                 "null",

@@ -1,47 +1,189 @@
-//! The optional bearer token: when set, every request that changes state or executes
-//! (every POST) must carry `Authorization: Bearer <token>`.
+//! Who is calling, and whether it may: the bearer token of a request resolved to a user
+//! and role, and the route table of [`dammp_shared::access`] applied before any handler
+//! runs.
+//!
+//! Three modes ([`AuthMode`]): no token (every caller is `local`, an admin), one token
+//! (`--token`: every POST needs it, its holder is `admin`, reads are open) and a token
+//! file of users (`--tokens`: every API request but health, session and the OpenAPI
+//! document names its user). Tokens are compared as SHA-256 digests in constant time
+//! and never logged or answered.
 
 use axum::extract::{Request, State};
-use axum::http::{header, Method, StatusCode};
+use axum::http::{header, StatusCode};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
+use dammp_shared::access::{self, Need};
+use dammp_shared::vocab::{AuthMode, Role};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::Modify;
 
+use super::tokens::{digest, unhex, Quota, TokenFile};
 use super::{ApiError, SharedState};
 
-/// Compares in time independent of where the strings differ.
-fn same(a: &[u8], b: &[u8]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+/// The caller of a request, as handlers see it (a request extension).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Caller {
+    pub name: String,
+    pub role: Role,
 }
 
-pub async fn require_token(State(state): State<SharedState>, req: Request, next: Next) -> Response {
-    let Some(token) = state.token.as_deref() else {
-        return next.run(req).await;
-    };
-    let reads = matches!(*req.method(), Method::GET | Method::HEAD | Method::OPTIONS);
-    if reads {
-        return next.run(req).await;
+struct User {
+    name: String,
+    role: Role,
+    digest: [u8; 32],
+}
+
+/// How the server knows its callers and what they may start.
+pub struct AccessPolicy {
+    mode: AuthMode,
+    users: Vec<User>,
+    file: TokenFile,
+}
+
+/// Compares in time independent of where the bytes differ.
+fn same(a: &[u8; 32], b: &[u8; 32]) -> bool {
+    a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+}
+
+/// A token that is given but matches no user.
+pub struct WrongToken;
+
+impl AccessPolicy {
+    /// No token: a loopback workbench for one user.
+    pub fn open() -> Self {
+        AccessPolicy {
+            mode: AuthMode::None,
+            users: Vec::new(),
+            file: TokenFile::default(),
+        }
     }
-    let given = req
-        .headers()
+
+    /// From `--token` and `--tokens`: the one token is an admin called `admin`; with a
+    /// file, its users too, and reads need a token.
+    pub fn new(token: Option<&str>, file: Option<TokenFile>) -> Result<Self, String> {
+        let mut users = Vec::new();
+        let mode = match (&file, token) {
+            (Some(_), _) => AuthMode::Users,
+            (None, Some(_)) => AuthMode::Token,
+            (None, None) => return Ok(Self::open()),
+        };
+        let file = file.unwrap_or_default();
+        for u in &file.users {
+            users.push(User {
+                name: u.name.clone(),
+                role: u.role,
+                digest: unhex(&u.token_sha256.to_ascii_lowercase())
+                    .ok_or_else(|| format!("user {:?}: bad token_sha256", u.name))?,
+            });
+        }
+        if let Some(t) = token {
+            if users.iter().any(|u| u.name == "admin") {
+                return Err("the token file has a user `admin`, which --token also names".into());
+            }
+            users.push(User {
+                name: "admin".into(),
+                role: Role::Admin,
+                digest: digest(t),
+            });
+        }
+        Ok(AccessPolicy { mode, users, file })
+    }
+
+    pub fn mode(&self) -> AuthMode {
+        self.mode
+    }
+
+    /// The user a bearer token names: None without a token, an error for a token that
+    /// matches nobody. Every user's digest is compared, matched or not.
+    pub fn resolve(&self, bearer: Option<&str>) -> Result<Option<Caller>, WrongToken> {
+        if self.mode == AuthMode::None {
+            return Ok(Some(Caller {
+                name: "local".into(),
+                role: Role::Admin,
+            }));
+        }
+        let Some(given) = bearer else {
+            return Ok(None);
+        };
+        let d = digest(given);
+        let mut found = None;
+        for u in &self.users {
+            if same(&u.digest, &d) {
+                found = Some(Caller {
+                    name: u.name.clone(),
+                    role: u.role,
+                });
+            }
+        }
+        found.map(Some).ok_or(WrongToken)
+    }
+
+    /// Limits on the jobs a caller may start: None without a token file.
+    pub fn limits(&self, role: Role) -> Option<(Quota, usize)> {
+        (self.mode == AuthMode::Users)
+            .then(|| (self.file.quota(role), self.file.heavy_jobs_at_once))
+    }
+}
+
+fn bearer(req: &Request) -> Option<&str> {
+    req.headers()
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.strip_prefix("Bearer "));
-    match given {
-        Some(g) if same(g.as_bytes(), token.as_bytes()) => next.run(req).await,
-        Some(_) => ApiError::new(
-            StatusCode::UNAUTHORIZED,
-            "unauthorized",
-            "wrong bearer token",
-        )
-        .into_response(),
-        None => ApiError::new(
-            StatusCode::UNAUTHORIZED,
-            "unauthorized",
-            "this server requires `Authorization: Bearer <token>` for requests that change state",
-        )
-        .into_response(),
+        .and_then(|v| v.strip_prefix("Bearer "))
+}
+
+fn unauthorized(message: &str) -> Response {
+    ApiError::new(StatusCode::UNAUTHORIZED, "unauthorized", message).into_response()
+}
+
+/// The access check of every request: resolves the caller, answers 401 without a
+/// valid token where one is needed and 403 where the role is too low, and hands the
+/// caller to the handler.
+pub async fn authorize(State(state): State<SharedState>, mut req: Request, next: Next) -> Response {
+    let policy = &state.access;
+    let need = access::need(policy.mode(), req.method().as_str(), req.uri().path());
+    let caller = match policy.resolve(bearer(&req)) {
+        Ok(c) => c,
+        Err(WrongToken) => return unauthorized("the bearer token matches no user of this server"),
+    };
+    if let Need::Role(needed) = need {
+        match &caller {
+            None => {
+                return unauthorized(match policy.mode() {
+                    AuthMode::Users => {
+                        "this server requires `Authorization: Bearer <token>`; ask its admin for a token"
+                    }
+                    _ => "this server requires `Authorization: Bearer <token>` for requests that change state",
+                })
+            }
+            Some(c) if !c.role.at_least(needed) => {
+                return ApiError::new(
+                    StatusCode::FORBIDDEN,
+                    "forbidden",
+                    format!(
+                        "{} is {} {}; {} {} needs the role {needed} or above",
+                        c.name,
+                        article(c.role),
+                        c.role,
+                        req.method(),
+                        req.uri().path()
+                    ),
+                )
+                .into_response()
+            }
+            Some(_) => {}
+        }
+    }
+    if let Some(c) = caller {
+        req.extensions_mut().insert(c);
+    }
+    next.run(req).await
+}
+
+fn article(role: Role) -> &'static str {
+    match role {
+        Role::Admin | Role::Operator => "an",
+        Role::Viewer | Role::Researcher => "a",
     }
 }
 
@@ -55,5 +197,32 @@ impl Modify for BearerScheme {
             "bearer",
             SecurityScheme::Http(HttpBuilder::new().scheme(HttpAuthScheme::Bearer).build()),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_resolve_to_their_users_and_nothing_else() {
+        let mut file = TokenFile::default();
+        let ann = file.add_user("ann", Role::Operator).unwrap();
+        let policy = AccessPolicy::new(Some("the-admin-token"), Some(file)).unwrap();
+        assert_eq!(policy.mode(), AuthMode::Users);
+        let c = policy.resolve(Some(&ann)).ok().flatten().unwrap();
+        assert_eq!((c.name.as_str(), c.role), ("ann", Role::Operator));
+        let a = policy
+            .resolve(Some("the-admin-token"))
+            .ok()
+            .flatten()
+            .unwrap();
+        assert_eq!((a.name.as_str(), a.role), ("admin", Role::Admin));
+        assert!(policy.resolve(Some("guess")).is_err());
+        assert!(matches!(policy.resolve(None), Ok(None)));
+        let open = AccessPolicy::open();
+        assert_eq!(open.resolve(None).ok().flatten().unwrap().role, Role::Admin);
+        assert!(open.limits(Role::Admin).is_none());
+        assert_eq!(policy.limits(Role::Operator).unwrap().0.jobs, 0);
     }
 }

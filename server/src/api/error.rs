@@ -23,12 +23,17 @@ pub struct ErrorBody {
 
 #[derive(Debug, Serialize, ToSchema)]
 pub struct ErrorDetail {
-    /// Machine-readable kind: invalid_input, unauthorized, forbidden_host, not_found, method_not_allowed,
+    /// Machine-readable kind: invalid_input, unauthorized, forbidden, forbidden_host,
+    /// quota_exceeded, not_found, method_not_allowed,
     /// conflict, payload_too_large, unsafe_trajectory, planning, unavailable, timeout,
     /// storage_full, storage_busy, storage_read_only, storage_damaged, model_damaged,
     /// internal.
     pub kind: String,
     pub message: String,
+    /// `quota_exceeded` only: the queued or running jobs that hold the quota.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Vec<Object>>)]
+    pub running: Option<Vec<serde_json::Value>>,
 }
 
 /// Absolute prefixes no answer shows: the data directory as given and as resolved.
@@ -72,6 +77,8 @@ pub struct ApiError {
     pub status: StatusCode,
     pub kind: &'static str,
     pub message: String,
+    /// The jobs that hold a quota (`quota_exceeded`).
+    pub running: Option<Vec<dammp_shared::api::Job>>,
 }
 
 impl ApiError {
@@ -82,7 +89,14 @@ impl ApiError {
             status,
             kind,
             message: hide_paths(&message.into()),
+            running: None,
         }
+    }
+
+    /// The answer with the jobs that hold a quota.
+    pub fn with_running(mut self, jobs: Vec<dammp_shared::api::Job>) -> Self {
+        self.running = Some(jobs);
+        self
     }
 
     pub fn invalid(message: impl Into<String>) -> Self {
@@ -107,7 +121,10 @@ impl IntoResponse for ApiError {
         if self.status.is_server_error() {
             tracing::error!(kind = self.kind, message = %self.message, "request failed");
         }
-        let body = json!({"error": {"kind": self.kind, "message": self.message}});
+        let mut body = json!({"error": {"kind": self.kind, "message": self.message}});
+        if let Some(running) = self.running {
+            body["error"]["running"] = json!(running);
+        }
         (self.status, Json(body)).into_response()
     }
 }

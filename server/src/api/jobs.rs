@@ -7,10 +7,11 @@ use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
-use axum::Json;
+use axum::{Extension, Json};
 use dammp_shared::api::{Job, JobList};
 use futures_util::stream::{self, Stream, StreamExt};
 
+use super::auth::Caller;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use crate::jobs::{JobError, JobSpec};
@@ -22,6 +23,11 @@ impl From<JobError> for ApiError {
             JobError::Invalid(m) => ApiError::invalid(m),
             JobError::NotFound(_) => ApiError::not_found(e.to_string()),
             JobError::WrongState { .. } => ApiError::conflict(e.to_string()),
+            JobError::Forbidden(m) => ApiError::new(StatusCode::FORBIDDEN, "forbidden", m),
+            JobError::Quota { message, running } => {
+                ApiError::new(StatusCode::TOO_MANY_REQUESTS, "quota_exceeded", message)
+                    .with_running(running.iter().map(job_body).collect())
+            }
             JobError::Store(s) => s.into(),
         }
     }
@@ -41,12 +47,14 @@ fn job_body(j: &JobRecord) -> Job {
     security((), ("bearer" = [])),
     responses((status = 202, description = "The queued job", body = Job),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
-              (status = 413, body = super::error::ErrorBody)))]
+              (status = 403, body = super::error::ErrorBody), (status = 413, body = super::error::ErrorBody),
+              (status = 429, description = "quota_exceeded: the caller's or the server's job quota is used; `running` lists the jobs that hold it", body = super::error::ErrorBody)))]
 pub async fn post_job(
     State(state): State<SharedState>,
+    Extension(caller): Extension<Caller>,
     ApiJson(spec): ApiJson<JobSpec>,
 ) -> Result<(StatusCode, Json<Job>), ApiError> {
-    let job = state.jobs.submit(spec)?;
+    let job = state.jobs.submit(spec, &state.submitter(&caller))?;
     Ok((StatusCode::ACCEPTED, Json(job_body(&job))))
 }
 
@@ -78,24 +86,32 @@ pub async fn get_job(
 #[utoipa::path(post, path = "/api/jobs/{id}/cancel", tag = "jobs",
     params(("id" = i64, Path, description = "Job id")), security((), ("bearer" = [])),
     responses((status = 200, body = Job), (status = 401, body = super::error::ErrorBody),
-              (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
+              (status = 403, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
+              (status = 409, body = super::error::ErrorBody)))]
 pub async fn cancel_job(
     State(state): State<SharedState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<i64>,
 ) -> Result<Json<Job>, ApiError> {
-    Ok(Json(job_body(&state.jobs.cancel(id)?)))
+    Ok(Json(job_body(
+        &state.jobs.cancel(id, &state.submitter(&caller))?,
+    )))
 }
 
 /// Resume an interrupted, cancelled or failed job from what it had stored.
 #[utoipa::path(post, path = "/api/jobs/{id}/resume", tag = "jobs",
     params(("id" = i64, Path, description = "Job id")), security((), ("bearer" = [])),
     responses((status = 200, body = Job), (status = 401, body = super::error::ErrorBody),
-              (status = 404, body = super::error::ErrorBody), (status = 409, body = super::error::ErrorBody)))]
+              (status = 403, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
+              (status = 409, body = super::error::ErrorBody), (status = 429, body = super::error::ErrorBody)))]
 pub async fn resume_job(
     State(state): State<SharedState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<i64>,
 ) -> Result<Json<Job>, ApiError> {
-    Ok(Json(job_body(&state.jobs.resume(id)?)))
+    Ok(Json(job_body(
+        &state.jobs.resume(id, &state.submitter(&caller))?,
+    )))
 }
 
 fn event(job: &JobRecord) -> Result<Event, Infallible> {

@@ -1,9 +1,11 @@
 //! Health, the robot description and the scene.
 
 use axum::extract::State;
-use axum::Json;
-use dammp_shared::api::{Health, JointInfo, Pose, RobotDescription, Scene};
+use axum::{Extension, Json};
+use dammp_shared::api::{Health, JointInfo, Pose, RobotDescription, Scene, Session};
+use dammp_shared::vocab::AuthMode;
 
+use super::auth::Caller;
 use super::SharedState;
 use dammp_shared::vocab::THROW_RANGE_M;
 
@@ -14,9 +16,27 @@ pub async fn health(State(state): State<SharedState>) -> Json<Health> {
     Json(Health {
         status: "ok".into(),
         version: env!("CARGO_PKG_VERSION").into(),
-        token_required: state.token.is_some(),
+        token_required: state.access.mode() != dammp_shared::vocab::AuthMode::None,
         throw_range_m: [THROW_RANGE_M.0, THROW_RANGE_M.1],
         success_radius_m: state.thrower.setup().scene.success_radius_m(),
+    })
+}
+
+/// How the server knows its callers and who this caller is (by its bearer token): the
+/// page asks for a token when `token_needed`, and hides what the role may not do.
+#[utoipa::path(get, path = "/api/session", tag = "meta",
+    responses((status = 200, body = Session), (status = 401, body = super::error::ErrorBody)))]
+pub async fn session(
+    State(state): State<SharedState>,
+    caller: Option<Extension<Caller>>,
+) -> Json<Session> {
+    let mode = state.access.mode();
+    let caller = caller.map(|Extension(c)| c);
+    Json(Session {
+        auth: mode,
+        token_needed: mode == AuthMode::Users && caller.is_none(),
+        user: caller.as_ref().map(|c| c.name.clone()),
+        role: caller.map(|c| c.role),
     })
 }
 

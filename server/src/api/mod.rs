@@ -4,11 +4,12 @@
 //! Handlers validate their input, then do database and CPU work on blocking threads
 //! (a store connection per request: SQLite in WAL mode serves concurrent readers).
 //! Long work goes through [`crate::jobs`]. Errors answer `{"error": {"kind",
-//! "message"}}` ([`error`]). When a token is configured every POST needs
-//! `Authorization: Bearer <token>`. Every request must name a loopback host or an
+//! "message"}}` ([`error`]). Who may call which route is [`auth`]'s: no token, one
+//! token for every POST, or a token file of users with roles and job quotas
+//! ([`tokens`]). Every request must name a loopback host or an
 //! `--allowed-host` one, and a POST's `Origin` must too ([`host`]).
 
-mod auth;
+pub mod auth;
 mod datasets;
 pub mod error;
 pub mod host;
@@ -20,6 +21,7 @@ mod npz;
 mod reports;
 mod statics;
 mod throws;
+pub mod tokens;
 mod trials;
 
 use std::path::PathBuf;
@@ -54,7 +56,8 @@ pub struct AppState {
     pub data_dir: PathBuf,
     pub thrower: Arc<ThrowService>,
     pub jobs: Arc<JobManager>,
-    pub token: Option<String>,
+    /// Who may call what ([`auth`]).
+    pub access: auth::AccessPolicy,
     /// The host names answered besides loopback ([`host`]).
     pub hosts: host::HostPolicy,
     /// The web bundle directory served at `/`.
@@ -66,6 +69,22 @@ pub struct AppState {
 pub type SharedState = Arc<AppState>;
 
 impl AppState {
+    /// A caller as the job manager sees it: name, role and its quota.
+    pub fn submitter(&self, caller: &auth::Caller) -> crate::jobs::Submitter {
+        crate::jobs::Submitter {
+            name: caller.name.clone(),
+            role: caller.role,
+            limits: self
+                .access
+                .limits(caller.role)
+                .map(|(q, heavy_at_once)| crate::jobs::Limits {
+                    jobs: q.jobs,
+                    heavy_jobs: q.heavy_jobs,
+                    heavy_at_once,
+                }),
+        }
+    }
+
     /// Runs CPU-heavy work (a throw, flow sampling) on a blocking thread once one of
     /// the core-count permits is free.
     pub async fn cpu<T, F>(&self, f: F) -> Result<T, ApiError>
@@ -104,7 +123,7 @@ use auth::BearerScheme;
 #[openapi(
     info(
         title = "DA-MMP workbench API",
-        description = "Plan throws, train the motion manifold and its flow, throw rings at targets on an execution backend, and browse the results. Errors answer {\"error\": {\"kind\", \"message\"}}. When the server has a token, every POST needs `Authorization: Bearer <token>`."
+        description = "Plan throws, train the motion manifold and its flow, throw rings at targets on an execution backend, and browse the results. Errors answer {\"error\": {\"kind\", \"message\"}}. When the server has a token, every POST needs `Authorization: Bearer <token>`; with a token file of users, every request but health, session and this document does, and each route needs a role (viewer < operator < researcher < admin)."
     ),
     components(schemas(error::ErrorBody, error::ErrorDetail)),
     modifiers(&BearerScheme)
@@ -128,6 +147,7 @@ impl MakeRequestId for Counter {
 pub fn api_router() -> (Router<SharedState>, utoipa::openapi::OpenApi) {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(meta::health))
+        .routes(routes!(meta::session))
         .routes(routes!(meta::robot))
         .routes(routes!(meta::scene))
         .routes(routes!(datasets::list_datasets))
@@ -142,7 +162,7 @@ pub fn api_router() -> (Router<SharedState>, utoipa::openapi::OpenApi) {
         .routes(routes!(latents::latents))
         .routes(routes!(latents::samples))
         .routes(routes!(trials::list_trials))
-        .routes(routes!(trials::get_trial))
+        .routes(routes!(trials::get_trial, trials::delete_trial))
         .routes(routes!(trials::export_trial))
         .routes(routes!(trials::import_landing))
         .routes(routes!(throws::post_throw))
@@ -170,7 +190,7 @@ pub fn app(state: SharedState) -> Router {
         .fallback(statics::web_bundle)
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
-            auth::require_token,
+            auth::authorize,
         ))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),

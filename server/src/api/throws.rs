@@ -4,9 +4,10 @@
 
 use axum::extract::State;
 use axum::http::StatusCode;
-use axum::Json;
+use axum::{Extension, Json};
 use dammp_shared::api::{ExecuteRequest, ExecutionResult, ThrowRequest, Trial};
 
+use super::auth::Caller;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use crate::app::ThrowSpec;
@@ -64,6 +65,7 @@ pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
         drag: drag_of(body.drag.as_deref())?,
         seed: body.seed,
         model: body.model,
+        made_by: None,
     })
 }
 
@@ -79,14 +81,17 @@ pub fn parse_throw_request(bytes: &[u8]) -> Result<ThrowSpec, String> {
     security((), ("bearer" = [])),
     responses((status = 201, description = "The trial", body = Trial),
               (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
+              (status = 403, body = super::error::ErrorBody),
               (status = 404, body = super::error::ErrorBody), (status = 413, body = super::error::ErrorBody),
               (status = 422, description = "unsafe_trajectory or planning", body = super::error::ErrorBody),
               (status = 409, description = "unavailable: no model with a trained flow yet", body = super::error::ErrorBody)))]
 pub async fn post_throw(
     State(state): State<SharedState>,
+    caller: Option<Extension<Caller>>,
     ApiJson(body): ApiJson<ThrowRequest>,
 ) -> Result<(StatusCode, Json<Trial>), ApiError> {
-    let spec = throw_spec(body)?;
+    let mut spec = throw_spec(body)?;
+    spec.made_by = caller.map(|Extension(c)| c.name);
     let thrower = state.thrower.clone();
     let data = state.data_dir.clone();
     let trial = state

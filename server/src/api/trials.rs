@@ -107,6 +107,27 @@ pub async fn get_trial(
         .await
 }
 
+/// Delete a stored throw (admin only), e.g. one whose landing was measured wrongly.
+#[utoipa::path(delete, path = "/api/trials/{id}", tag = "trials",
+    params(("id" = i64, Path, description = "Trial id")), security(("bearer" = [])),
+    responses((status = 204, description = "Deleted"), (status = 401, body = super::error::ErrorBody),
+              (status = 403, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody)))]
+pub async fn delete_trial(
+    State(state): State<SharedState>,
+    Path(id): Path<i64>,
+) -> Result<axum::http::StatusCode, ApiError> {
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            if Store::open(&data)?.delete_throw_trial(id)? {
+                Ok(axum::http::StatusCode::NO_CONTENT)
+            } else {
+                Err(ApiError::not_found(format!("no trial with id {id}")))
+            }
+        })
+        .await
+}
+
 /// The trial's executed motion as a `dammp.joint_trajectory.v1` document.
 #[utoipa::path(get, path = "/api/trials/{id}/export", tag = "trials",
     params(("id" = i64, Path, description = "Trial id")),

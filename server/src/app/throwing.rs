@@ -38,6 +38,8 @@ pub struct ThrowSpec {
     pub seed: u64,
     /// Model with a trained flow (DA-MMP only; default the newest one).
     pub model: Option<String>,
+    /// Who throws (stored with the trial).
+    pub made_by: Option<String>,
 }
 
 /// A finished throw, stored.
@@ -161,6 +163,7 @@ impl ThrowService {
             resamples,
             attempts: Value::Array(attempts),
             detail: serde_json::to_value(&detail).expect("plain data"),
+            made_by: spec.made_by.clone(),
         })?;
         Ok(ThrowOutcome { id, execution })
     }

@@ -26,6 +26,30 @@ use super::output::{print_line, AppError, Report};
 use crate::app::ErrorKind;
 use crate::protocol::execution_seed;
 
+/// The job `--busy-job` runs beside the throws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BusyJob {
+    TrainAe,
+    Reproduce,
+}
+
+impl BusyJob {
+    fn name(self) -> &'static str {
+        match self {
+            BusyJob::TrainAe => "train-ae",
+            BusyJob::Reproduce => "reproduce",
+        }
+    }
+
+    fn body(self) -> Value {
+        match self {
+            BusyJob::TrainAe => json!({"kind": "train-ae", "params": {"dataset": "quick",
+                "model": "bench-busy", "preset": "paper"}}),
+            BusyJob::Reproduce => json!({"kind": "reproduce", "params": {"preset": "paper"}}),
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct BenchServeArgs {
     /// Client counts to measure, comma separated.
@@ -44,6 +68,17 @@ pub struct BenchServeArgs {
     /// Seconds to wait for the bootstrap pipeline.
     #[arg(long, default_value_t = 3600)]
     pub bootstrap_timeout: u64,
+    /// Measure with a paper-preset job running on the server, started after the
+    /// bootstrap and stopped with the server at the end: `train-ae` (the paper's
+    /// autoencoder schedule on the bootstrap dataset) or `reproduce` (the paper
+    /// preset's reproduction, planning its 90 000 throws on every core). How responsive
+    /// throws stay while a job works.
+    #[arg(long, value_enum)]
+    pub busy_job: Option<BusyJob>,
+    /// The server's `--job-nice` (CPU priority of its jobs; 0 runs them as the
+    /// server's equals).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u8).range(0..=19))]
+    pub job_nice: u8,
 }
 
 /// The server child, killed when dropped; its data directory removed.
@@ -67,7 +102,10 @@ impl Drop for ServerProc {
 }
 
 /// Starts `dammp serve` on a fresh temporary data directory; answers its URL.
-pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), AppError> {
+pub(super) fn start_server(
+    bootstrap: bool,
+    job_nice: u8,
+) -> Result<(ServerProc, String), AppError> {
     let io = |e: std::io::Error| AppError::new(ErrorKind::Io, e.to_string());
     let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(io)?;
@@ -79,6 +117,8 @@ pub(super) fn start_server(bootstrap: bool) -> Result<(ServerProc, String), AppE
             "127.0.0.1:0",
             "--bootstrap",
             if bootstrap { "on" } else { "off" },
+            "--job-nice",
+            &job_nice.to_string(),
             "--json",
             "--data",
         ])
@@ -228,6 +268,47 @@ fn wait_for_pipeline(url: &str, timeout_s: u64, as_json: bool) -> Result<f64, Ap
     }
 }
 
+/// Starts the busy job and waits until it runs and reports progress.
+fn start_busy_job(url: &str, kind: BusyJob) -> Result<i64, AppError> {
+    let agent = agent();
+    let bench = |m: String| AppError::new(ErrorKind::Bench, m);
+    let body = kind.body();
+    let mut r = agent
+        .post(format!("{url}/api/jobs"))
+        .header("content-type", "application/json")
+        .send(body.to_string().as_bytes())
+        .map_err(|e| bench(format!("cannot start the busy job: {e}")))?;
+    let job: Value = r.body_mut().read_json().unwrap_or(Value::Null);
+    let id = job["id"]
+        .as_i64()
+        .ok_or_else(|| bench(format!("the busy job was refused: {job}")))?;
+    let t0 = Instant::now();
+    loop {
+        let job = job_state(&agent, url, id);
+        let progressing = job["losses"].as_array().is_some_and(|l| !l.is_empty())
+            || job["progress"]["done"].as_u64().is_some_and(|d| d > 0);
+        if job["status"] == "running" && progressing {
+            return Ok(id);
+        }
+        if job["status"] != "queued" && job["status"] != "running" {
+            return Err(bench(format!("the busy job ended: {job}")));
+        }
+        if t0.elapsed().as_secs() > 300 {
+            return Err(bench("the busy job reported no progress in 300 s".into()));
+        }
+        std::thread::sleep(Duration::from_millis(500));
+    }
+}
+
+fn job_state(agent: &ureq::Agent, url: &str, id: i64) -> Value {
+    agent
+        .get(format!("{url}/api/jobs/{id}"))
+        .call()
+        .ok()
+        .and_then(|mut r| r.body_mut().read_json().ok())
+        .unwrap_or(Value::Null)
+}
+
 /// What the DA-MMP throws scored.
 struct DammpLevel {
     latencies_ms: Vec<f64>,
@@ -290,12 +371,42 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, AppError> {
     if args.dammp_targets > 1000 {
         return Err(AppError::invalid("--dammp-targets must be in 0..=1000"));
     }
-    let (_server, url) = start_server(args.dammp_targets > 0)?;
+    if args.busy_job.is_some() && args.dammp_targets == 0 {
+        return Err(AppError::invalid(
+            "--busy-job runs beside the DA-MMP throws: give --dammp-targets too",
+        ));
+    }
+    let (_server, url) = start_server(args.dammp_targets > 0, args.job_nice)?;
     let mut dammp = Value::Null;
     let mut dammp_text = String::new();
+    let mut busy = Value::Null;
+    let mut busy_job = None;
     if args.dammp_targets > 0 {
         let bootstrap_s = wait_for_pipeline(&url, args.bootstrap_timeout, as_json)?;
+        if let Some(kind) = args.busy_job {
+            let id = start_busy_job(&url, kind)?;
+            busy_job = Some((id, kind));
+            if !as_json {
+                eprintln!("job #{id} ({}, preset paper) is running", kind.name());
+            }
+        }
         let d = run_dammp(&url, args.dammp_targets, args.seed);
+        if let Some((id, kind)) = busy_job {
+            let job = job_state(&agent(), &url, id);
+            busy = json!({"id": id, "kind": kind.name(), "preset": "paper",
+                "job_nice": args.job_nice,
+                "running_after_dammp": job["status"] == "running",
+                "progress": job["progress"]});
+            if job["status"] != "running" {
+                return Err(AppError::new(
+                    ErrorKind::Bench,
+                    format!(
+                        "the busy job stopped during the measurement: {}",
+                        job["status"]
+                    ),
+                ));
+            }
+        }
         let n = args.dammp_targets;
         let mut errs = d.errors_m.clone();
         errs.sort_by(f64::total_cmp);
@@ -308,14 +419,23 @@ pub fn run(args: BenchServeArgs, as_json: bool) -> Result<Report, AppError> {
         dammp = json!({"targets": n, "hits": d.hits, "hit_rate": rate.rate, "ci95": rate.ci95,
             "median_error_m": median_err, "failures": d.failures,
             "click_to_landing_p50_ms": p50, "click_to_landing_p95_ms": p95,
-            "bootstrap_seconds": bootstrap_s});
+            "bootstrap_seconds": bootstrap_s, "busy_job": busy});
         if as_json {
             print_line(json!({"event": "dammp", "dammp": dammp}));
         }
         dammp_text = format!(
-            "DA-MMP after the bootstrap pipeline ({bootstrap_s:.0} s): {} hits, \
+            "DA-MMP after the bootstrap pipeline ({bootstrap_s:.0} s){}: {} hits, \
              median landing error {:.1} cm, {} failed requests; click-to-landing p50 {p50:.0} ms, \
              p95 {p95:.0} ms\n",
+            if let Some((_, kind)) = busy_job {
+                format!(
+                    ", with a paper-preset {} job running (job nice {})",
+                    kind.name(),
+                    args.job_nice
+                )
+            } else {
+                String::new()
+            },
             rate.label(),
             100.0 * median_err,
             d.failures

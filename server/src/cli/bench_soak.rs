@@ -321,7 +321,7 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
     if !(1..=1000).contains(&args.sse) {
         return Err(AppError::invalid("--sse must be in 1..=1000"));
     }
-    let (server, url) = start_server(false)?;
+    let (server, url) = start_server(false, 10)?;
     let pid = server.pid();
     let a = agent();
     // Something to read: a small planned dataset.

@@ -21,6 +21,7 @@ mod robot;
 mod serve;
 mod steer;
 pub(crate) mod throw;
+mod users;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -46,6 +47,10 @@ pub struct Cli {
     /// stopped server leaves no work behind).
     #[arg(long, global = true, hide = true)]
     pub lifeline: bool,
+    /// Run at a lower CPU priority (`nice` 0-19; the server's jobs run at its
+    /// `--job-nice`).
+    #[arg(long, global = true, value_parser = clap::value_parser!(u8).range(0..=19))]
+    pub nice: Option<u8>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -129,10 +134,17 @@ pub enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
     Serve(serve::ServeArgs),
+    /// Add a user with a role to a token file for `dammp serve --tokens` (or give an
+    /// existing one a new role and token); prints the new token once.
+    AddUser(users::AddUserArgs),
 }
 
 /// Runs a parsed command line and returns the process exit code.
 pub fn run(cli: Cli) -> i32 {
+    // First, before any thread starts: threads inherit the priority.
+    if let Some(n) = cli.nice {
+        lower_priority(n);
+    }
     if cli.lifeline {
         watch_lifeline();
     }
@@ -167,8 +179,25 @@ pub fn run(cli: Cli) -> i32 {
         Command::CalibrateReality(args) => calibrate::run(cli.json, args),
         Command::Reproduce(args) => reproduce::run(&cli.data, cli.json, args),
         Command::Serve(args) => serve::run(&cli.data, cli.json, args),
+        Command::AddUser(args) => users::add_user(args),
     };
     output::emit(result, cli.json)
+}
+
+/// Lowers the CPU priority of this process before it starts any thread (threads
+/// inherit it): by `n` niceness steps from the default.
+fn lower_priority(n: u8) {
+    #[cfg(unix)]
+    {
+        if let Err(e) = rustix::process::setpriority_process(None, i32::from(n)) {
+            let _ = writeln!(
+                std::io::stderr(),
+                "dammp: cannot lower the CPU priority: {e}"
+            );
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = n;
 }
 
 /// Exits the process once standard input reaches its end (the parent went away).

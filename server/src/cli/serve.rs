@@ -17,7 +17,7 @@ use crate::api::{app, AppState};
 use crate::app::ErrorKind;
 use crate::app::ThrowService;
 use crate::jobs::spec::PipelineParams;
-use crate::jobs::{JobManager, JobSpec};
+use crate::jobs::{JobManager, JobSpec, Submitter};
 use crate::store::{StorageFault, Store, DB_FILE};
 
 /// An on/off flag value.
@@ -32,9 +32,19 @@ pub struct ServeArgs {
     /// Address to listen on (loopback by default; port 0 picks a free one).
     #[arg(long, default_value = "127.0.0.1:8080")]
     pub addr: SocketAddr,
-    /// Bearer token required for every POST (also from DAMMP_TOKEN).
+    /// Bearer token required for every POST (also from DAMMP_TOKEN); its holder is the
+    /// user `admin`.
     #[arg(long, env = "DAMMP_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
+    /// Token file of users with roles (viewer, operator, researcher, admin) and job
+    /// quotas (also from DAMMP_TOKENS; `dammp add-user` writes it). Every API request
+    /// but health, session and the OpenAPI document then needs a user's token.
+    #[arg(long, env = "DAMMP_TOKENS")]
+    pub tokens: Option<PathBuf>,
+    /// CPU priority of the jobs' processes (`nice` 0-19; 0 runs them beside the server
+    /// as equals).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u8).range(0..=19))]
+    pub job_nice: u8,
     /// A host name (or address) the server answers to besides loopback, as browsers
     /// send it in `Host` (repeatable; `*` answers to any host, for a proxy that checks
     /// it). Requests naming any other host are refused (DNS-rebinding guard).
@@ -62,7 +72,10 @@ fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
         .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
     if !trained && !ran_before {
         let job = jobs
-            .submit(JobSpec::Pipeline(PipelineParams::default()))
+            .submit(
+                JobSpec::Pipeline(PipelineParams::default()),
+                &Submitter::server(),
+            )
             .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
         tracing::info!(
             job = job.id,
@@ -79,6 +92,14 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
     if args.token.as_deref().is_some_and(|t| t.len() < 8) {
         return Err(AppError::invalid("--token must be at least 8 characters"));
     }
+    let file = args
+        .tokens
+        .as_deref()
+        .map(crate::api::tokens::TokenFile::load)
+        .transpose()
+        .map_err(AppError::invalid)?;
+    let access = crate::api::auth::AccessPolicy::new(args.token.as_deref(), file)
+        .map_err(AppError::invalid)?;
     let hosts = crate::api::host::HostPolicy::new(&args.allowed_hosts)
         .map_err(AppError::invalid)?
         .with_listen_address(args.addr.ip());
@@ -116,7 +137,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         .build()
         .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
     runtime.block_on(async move {
-        let jobs = JobManager::new(data.clone(), exe, args.workers)
+        let jobs = JobManager::new(data.clone(), exe, args.workers, args.job_nice)
             .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
         if args.bootstrap == Switch::On {
             bootstrap(&jobs, &data)?;
@@ -126,7 +147,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             data_dir: data.clone(),
             thrower,
             jobs,
-            token: args.token,
+            access,
             hosts,
             web_dir,
             throw_permits: Arc::new(tokio::sync::Semaphore::new(cores)),

@@ -20,6 +20,8 @@ pub(super) struct RunContext {
     pub updates: watch::Sender<JobRecord>,
     pub cancel: Arc<Notify>,
     pub workers: Arc<Semaphore>,
+    /// CPU priority of the stage processes.
+    pub nice: u8,
 }
 
 /// How a stage ended.
@@ -195,6 +197,8 @@ async fn run_stage(
         .arg(&ctx.data_dir)
         .arg("--json")
         .arg("--lifeline")
+        .arg("--nice")
+        .arg(ctx.nice.to_string())
         .args(&stage.args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())

@@ -16,7 +16,7 @@ fn parse_status(text: &str) -> Result<JobStatus, StoreError> {
 }
 
 const COLUMNS: &str = "id, kind, params_json, status, progress_json, losses_json, error, \
-                       result_json, created_at, started_at, finished_at";
+                       result_json, created_at, started_at, finished_at, owner, heavy";
 
 fn parse_json(text: &str) -> rusqlite::Result<Value> {
     serde_json::from_str(text).map_err(|e| {
@@ -40,6 +40,8 @@ fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
             created_at: r.get(8)?,
             started_at: r.get(9)?,
             finished_at: r.get(10)?,
+            owner: r.get(11)?,
+            heavy: r.get(12)?,
         },
         status,
     ))
@@ -52,15 +54,31 @@ fn finish_row(row: (JobRecord, String)) -> Result<JobRecord, StoreError> {
 }
 
 impl Store {
-    /// Records a new job as queued and returns it.
-    pub fn insert_job(&self, kind: &str, params: &Value) -> Result<JobRecord, StoreError> {
+    /// Records a new job as queued and returns it: its kind, parameters, who started
+    /// it and whether it is heavy.
+    pub fn insert_job(
+        &self,
+        kind: &str,
+        params: &Value,
+        owner: &str,
+        heavy: bool,
+    ) -> Result<JobRecord, StoreError> {
         self.conn().execute(
-            "INSERT INTO jobs (kind, params_json, status) VALUES (?1, ?2, 'queued')",
-            params![kind, params.to_string()],
+            "INSERT INTO jobs (kind, params_json, status, owner, heavy) VALUES (?1, ?2, 'queued', ?3, ?4)",
+            params![kind, params.to_string(), owner, heavy],
         )?;
         let id = self.conn().last_insert_rowid();
         self.job(id)?
             .ok_or_else(|| StoreError::Corrupt(format!("job {id} vanished after insert")))
+    }
+
+    /// Jobs that are queued or running, oldest first.
+    pub fn active_jobs(&self) -> Result<Vec<JobRecord>, StoreError> {
+        let mut stmt = self.conn().prepare(&format!(
+            "SELECT {COLUMNS} FROM jobs WHERE status IN ('queued', 'running') ORDER BY id"
+        ))?;
+        let rows = stmt.query_map([], job_from_row)?;
+        rows.map(|r| finish_row(r?)).collect()
     }
 
     pub fn job(&self, id: i64) -> Result<Option<JobRecord>, StoreError> {
@@ -150,8 +168,13 @@ mod tests {
     fn job_lifecycle_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let job = store.insert_job("plan", &json!({"n": 5})).unwrap();
+        let job = store
+            .insert_job("plan", &json!({"n": 5}), "ann", true)
+            .unwrap();
         assert_eq!(job.status, JobStatus::Queued);
+        assert_eq!(job.owner.as_deref(), Some("ann"));
+        assert!(job.heavy);
+        assert_eq!(store.active_jobs().unwrap().len(), 1);
         assert_eq!(job.params, json!({"n": 5}));
         store
             .set_job_status(job.id, JobStatus::Running, None)
@@ -166,6 +189,7 @@ mod tests {
         assert_eq!(store.interrupt_unfinished_jobs().unwrap(), 1);
         let after = store.job(job.id).unwrap().unwrap();
         assert_eq!(after.status, JobStatus::Interrupted);
+        assert!(store.active_jobs().unwrap().is_empty());
         assert!(after.finished_at.is_some());
         assert!(store.job(job.id + 1).unwrap().is_none());
         assert_eq!(store.jobs(10).unwrap().len(), 1);

@@ -140,6 +140,11 @@ const MIGRATIONS: &[&str] = &[
     ALTER TABLE trials ADD COLUMN refused INTEGER NOT NULL DEFAULT 0;
     ALTER TABLE trials ADD COLUMN predicted_x REAL;
     ALTER TABLE trials ADD COLUMN predicted_y REAL;",
+    // 5: who started a job (and whether it is heavy, for the quotas) and who threw a
+    // server throw.
+    "ALTER TABLE jobs ADD COLUMN owner TEXT;
+    ALTER TABLE jobs ADD COLUMN heavy INTEGER NOT NULL DEFAULT 0;
+    ALTER TABLE throw_trials ADD COLUMN made_by TEXT;",
 ];
 
 /// Brings the schema up to date. Safe when several processes open a new database at

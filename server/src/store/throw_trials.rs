@@ -27,6 +27,8 @@ pub struct NewThrowTrial {
     pub attempts: Value,
     /// Trajectories, flight path and release of the last attempt.
     pub detail: Value,
+    /// Who threw it.
+    pub made_by: Option<String>,
 }
 
 /// A stored throw without its bulky detail: the API's trial summary.
@@ -40,7 +42,7 @@ pub struct ThrowTrialFilter {
 }
 
 const COLUMNS: &str = "id, created_at, method, backend, drag, seed, model, target_x, target_y, \
-                       landing_x, landing_y, error_m, success, resamples, attempts_json, measured_x, measured_y";
+                       landing_x, landing_y, error_m, success, resamples, attempts_json, measured_x, measured_y, made_by";
 
 fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
     let attempts: String = r.get(14)?;
@@ -64,6 +66,7 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
             rusqlite::Error::FromSqlConversionFailure(14, rusqlite::types::Type::Text, Box::new(e))
         })?,
         measured_landing: measured_x.zip(measured_y).map(|(x, y)| [x, y]),
+        made_by: r.get(17)?,
     })
 }
 
@@ -72,8 +75,8 @@ impl Store {
     pub fn insert_throw_trial(&self, t: &NewThrowTrial) -> Result<i64, StoreError> {
         self.conn().execute(
             "INSERT INTO throw_trials (method, backend, drag, seed, model, target_x, target_y,
-                 landing_x, landing_y, error_m, success, resamples, attempts_json, detail_json)
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
+                 landing_x, landing_y, error_m, success, resamples, attempts_json, detail_json, made_by)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)",
             params![
                 t.method,
                 t.backend,
@@ -88,7 +91,8 @@ impl Store {
                 t.success,
                 t.resamples as i64,
                 t.attempts.to_string(),
-                t.detail.to_string()
+                t.detail.to_string(),
+                t.made_by
             ],
         )?;
         Ok(self.conn().last_insert_rowid())
@@ -101,7 +105,7 @@ impl Store {
             .query_row(
                 &format!("SELECT {COLUMNS}, detail_json FROM throw_trials WHERE id = ?1"),
                 params![id],
-                |r| Ok((record_from_row(r)?, r.get::<_, String>(17)?)),
+                |r| Ok((record_from_row(r)?, r.get::<_, String>(18)?)),
             )
             .optional()?;
         row.map(|(rec, detail)| {
@@ -136,6 +140,14 @@ impl Store {
         Ok((total as usize, list))
     }
 
+    /// Deletes a stored throw; false when there is no such throw.
+    pub fn delete_throw_trial(&self, id: i64) -> Result<bool, StoreError> {
+        let n = self
+            .conn()
+            .execute("DELETE FROM throw_trials WHERE id = ?1", params![id])?;
+        Ok(n == 1)
+    }
+
     /// Attaches a measured landing to a throw; false when there is no such throw.
     pub fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
         let n = self.conn().execute(
@@ -165,6 +177,7 @@ mod tests {
             resamples: 0,
             attempts: json!([{"landing": [1.75, 0.01]}]),
             detail: json!({"flight_path": [[0.0, 0.0, 1.0]]}),
+            made_by: Some("ann".into()),
         }
     }
 
@@ -190,10 +203,14 @@ mod tests {
         assert_eq!((n, page.len(), page[0].id), (2, 1, b));
         let (rec, detail) = store.throw_trial(a).unwrap().unwrap();
         assert_eq!(rec.seed, 3);
+        assert_eq!(rec.made_by.as_deref(), Some("ann"));
         assert_eq!(detail["flight_path"][0][2], 1.0);
         assert!(rec.measured_landing.is_none());
         assert!(store.set_measured_landing(a, [1.7, 0.02]).unwrap());
         assert!(!store.set_measured_landing(999, [1.7, 0.02]).unwrap());
+        assert!(store.delete_throw_trial(c).unwrap());
+        assert!(!store.delete_throw_trial(c).unwrap());
+        assert!(store.throw_trial(c).unwrap().is_none());
         let (rec, _) = store.throw_trial(a).unwrap().unwrap();
         assert_eq!(rec.measured_landing, Some([1.7, 0.02]));
     }

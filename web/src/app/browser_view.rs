@@ -121,7 +121,7 @@ fn trials() {
         match http::get::<TrialPage>(&url).await {
             Ok(p) => {
                 let selected = super::with(|a| a.route.selection.trial()).flatten();
-                let mut html = String::from("<tr><th>id</th><th>method</th><th>backend</th><th>r [m]</th><th>error [cm]</th><th>result</th><th>time</th></tr>");
+                let mut html = String::from("<tr><th>id</th><th>method</th><th>backend</th><th>r [m]</th><th>error [cm]</th><th>result</th><th>by</th><th>time</th></tr>");
                 for t in &p.trials {
                     let class = if selected == Some(t.id) {
                         " class=\"selected\""
@@ -129,10 +129,11 @@ fn trials() {
                         ""
                     };
                     html.push_str(&format!(
-                        "<tr data-trial=\"{}\"{class}><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td title=\"{}\">{}</td></tr>",
+                        "<tr data-trial=\"{}\"{class}><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td>{}</td><td title=\"{}\">{}</td></tr>",
                         t.id, t.id, escape(&t.method), escape(&t.backend), t.r,
                         t.error_m * 100.0,
                         if t.success { "success" } else { "miss" },
+                        escape(t.made_by.as_deref().unwrap_or("-")),
                         escape(&t.created_at),
                         escape(crate::api::clock_time(&t.created_at))
                     ));

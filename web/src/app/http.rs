@@ -8,44 +8,43 @@ use web_sys::{Request, RequestInit, Response};
 use super::dom::window;
 use crate::api::error_words;
 
-/// Bearer token for POSTs, from `?token=...` in the page URL (servers started with
-/// `--token`); empty when absent.
-fn token() -> Option<String> {
-    let search = window().location().search().ok()?;
-    search
-        .trim_start_matches('?')
-        .split('&')
-        .find_map(|kv| kv.strip_prefix("token="))
-        .map(crate::route::decode)
+async fn send(method: &str, url: &str, body: Option<String>) -> Result<String, String> {
+    send_status(method, url, body).await.map_err(|(_, e)| e)
 }
 
-async fn send(method: &str, url: &str, body: Option<String>) -> Result<String, String> {
+/// The answer's text, or its status (0: no answer) with the error in words.
+async fn send_status(
+    method: &str,
+    url: &str,
+    body: Option<String>,
+) -> Result<String, (u16, String)> {
     let init = RequestInit::new();
     init.set_method(method);
     if let Some(b) = &body {
         init.set_body(&wasm_bindgen::JsValue::from_str(b));
     }
-    let req = Request::new_with_str_and_init(url, &init).map_err(|e| format!("{e:?}"))?;
+    let req = Request::new_with_str_and_init(url, &init).map_err(|e| (0, format!("{e:?}")))?;
     if body.is_some() {
         req.headers().set("Content-Type", "application/json").ok();
     }
-    if let (Some(t), "POST") = (token(), method) {
+    // The tab's token goes with every request (a server with users needs it for reads).
+    if let Some(t) = super::session::token() {
         req.headers()
             .set("Authorization", &format!("Bearer {t}"))
             .ok();
     }
     let resp: Response = JsFuture::from(window().fetch_with_request(&req))
         .await
-        .map_err(|_| format!("{method} {url}: the server cannot be reached"))?
+        .map_err(|_| (0, format!("{method} {url}: the server cannot be reached")))?
         .dyn_into()
-        .map_err(|_| "fetch gave no response".to_string())?;
-    let text = JsFuture::from(resp.text().map_err(|e| format!("{e:?}"))?)
+        .map_err(|_| (0, "fetch gave no response".to_string()))?;
+    let text = JsFuture::from(resp.text().map_err(|e| (0, format!("{e:?}")))?)
         .await
-        .map_err(|e| format!("{e:?}"))?
+        .map_err(|e| (0, format!("{e:?}")))?
         .as_string()
         .unwrap_or_default();
     if !resp.ok() {
-        return Err(error_words(resp.status(), &text));
+        return Err((resp.status(), error_words(resp.status(), &text)));
     }
     Ok(text)
 }
@@ -57,6 +56,12 @@ fn parse<T: DeserializeOwned>(url: &str, text: &str) -> Result<T, String> {
 pub async fn get<T: DeserializeOwned>(url: &str) -> Result<T, String> {
     let text = send("GET", url, None).await?;
     parse(url, &text)
+}
+
+/// A GET whose failure keeps its status code.
+pub async fn get_with_status<T: DeserializeOwned>(url: &str) -> Result<T, (u16, String)> {
+    let text = send_status("GET", url, None).await?;
+    parse(url, &text).map_err(|e| (0, e))
 }
 
 pub async fn post<T: DeserializeOwned>(url: &str, body: &serde_json::Value) -> Result<T, String> {

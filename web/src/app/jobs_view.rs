@@ -128,7 +128,9 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
         .as_ref()
         .map(|e| format!("<div class=\"error\">{}</div>", escape(e)))
         .unwrap_or_default();
-    let action = if j.status.is_final() {
+    let action = if !super::session::may_control(j.owner.as_deref()) {
+        String::new()
+    } else if j.status.is_final() {
         if matches!(j.status.as_str(), "interrupted" | "cancelled" | "failed") {
             format!("<button data-resume=\"{}\">resume</button>", j.id)
         } else {
@@ -138,11 +140,16 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
         format!("<button data-cancel=\"{}\">cancel</button>", j.id)
     };
     format!(
-        "<div class=\"job {status}\" data-job=\"{id}\" id=\"job-{id}\"><b>#{id} {kind}</b> <span class=\"job-status\">{status}</span> {action}\
+        "<div class=\"job {status}\" data-job=\"{id}\" id=\"job-{id}\"><b>#{id} {kind}</b> <span class=\"job-status\">{status}</span> <span class=\"job-owner muted\">{owner}</span> {action}\
          <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}{eta}</small>{err}</div>",
         id = j.id,
         kind = escape(&j.kind),
         status = escape(j.status.as_str()),
+        owner = j
+            .owner
+            .as_deref()
+            .map(|o| format!("by {}", escape(o)))
+            .unwrap_or_default(),
         done = progress.done,
         total = progress.total,
         msg = escape(&msg),
@@ -206,10 +213,46 @@ fn update(job: Job) {
     }
 }
 
+/// Waits `ms` milliseconds.
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        let _ = dom::window().set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
+/// Follows a job by asking for it every second until its final status (an
+/// `EventSource` cannot send the tab's token, which a server with users needs).
+fn poll(id: i64) {
+    with(|a| a.jobs.streaming.push(id));
+    wasm_bindgen_futures::spawn_local(async move {
+        loop {
+            sleep_ms(1000).await;
+            match http::get::<Job>(&format!("/api/jobs/{id}")).await {
+                Ok(j) => {
+                    let done = j.status.is_final();
+                    update(j);
+                    if done {
+                        break;
+                    }
+                }
+                Err(e) => {
+                    dom::status(&format!("job {id}: {e}"), true);
+                    break;
+                }
+            }
+        }
+        with(|a| a.jobs.streaming.retain(|j| *j != id));
+    });
+}
+
 /// Follows a job's server-sent events until its final status.
 fn stream(id: i64) {
     if with(|a| a.jobs.streaming.contains(&id)).unwrap_or(true) {
         return;
+    }
+    if super::session::token().is_some() {
+        return poll(id);
     }
     let Ok(es) = web_sys::EventSource::new(&format!("/api/jobs/{id}/events")) else {
         return;

@@ -16,6 +16,7 @@ mod marker;
 mod plots_view;
 mod reports_view;
 mod scene_view;
+mod session;
 mod throw_panel;
 
 use std::cell::RefCell;
@@ -107,6 +108,10 @@ fn fill_vocabulary_selects() {
 }
 
 async fn boot() -> Result<(), String> {
+    dom::status("signing in...", false);
+    if !session::sign_in().await? {
+        return Ok(());
+    }
     dom::status("loading the robot and the scene...", false);
     let desc: RobotDescription = http::get("/api/robot").await?;
     let robot = desc
