@@ -109,13 +109,14 @@ fn add_user(file: &Path, name: &str, role: &str) -> String {
     v["token"].as_str().unwrap().to_string()
 }
 
-fn start_server(data: &Path, tokens: &Path) -> (Proc, u16) {
+/// `dammp serve` on a free port with `auth` (`--tokens FILE` or `--token T`).
+fn start_server(data: &Path, auth: [&str; 2]) -> (Proc, u16) {
     let port = free_port();
     let mut child = Command::new(dammp_bin())
         .args([
             "serve",
-            "--tokens",
-            tokens.to_str().unwrap(),
+            auth[0],
+            auth[1],
             "--bootstrap",
             "off",
             "--addr",
@@ -402,7 +403,10 @@ async fn web_workbench_in_headless_chromium() {
     let admin = add_user(&tokens, "ada", "admin");
     let viewer = add_user(&tokens, "vic", "viewer");
     TOKEN.set(admin.clone()).unwrap();
-    let (_server, port) = start_server(&data.path().join("data"), &tokens);
+    let (_server, port) = start_server(
+        &data.path().join("data"),
+        ["--tokens", tokens.to_str().unwrap()],
+    );
     let (_driver, c) = start_browser(profile.path()).await;
     let base = format!("http://127.0.0.1:{port}/");
     c.goto(&base).await.unwrap();

@@ -325,6 +325,7 @@ fn openapi_document_is_consistent_and_matches_the_routes() {
             let a = match method.as_str() {
                 "get" => s.get(&concrete),
                 "post" => s.post_raw(&concrete, b"{}"),
+                "delete" => s.delete(&concrete),
                 other => panic!("undocumented method kind {other}"),
             };
             assert!(

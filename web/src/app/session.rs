@@ -95,6 +95,22 @@ fn apply_roles() {
     });
 }
 
+/// The header's sign-in button opens the form (once the form is set up).
+fn ask_for_token_later() {
+    dom::on(&dom::by_id("signin-open"), "click", |_: web_sys::Event| {
+        dom::by_id("signin").set_hidden(false);
+    });
+    dom::on(
+        &dom::by_id("signin-cancel"),
+        "click",
+        |_: web_sys::Event| {
+            dom::by_id("signin").set_hidden(true);
+        },
+    );
+    ask_for_token("", true);
+    dom::by_id("signin").set_hidden(true);
+}
+
 /// Loads the page again without a `?token=` in the address (it would come back).
 fn restart() {
     let loc = dom::window().location();
@@ -105,9 +121,11 @@ fn restart() {
     }
 }
 
-/// Shows the sign-in form; its button keeps the token for the tab and reloads.
-fn ask_for_token(why: &str) {
+/// Shows the sign-in form; its button keeps the token for the tab and reloads. A form
+/// the page can do without (one server token, for changes only) can be closed.
+fn ask_for_token(why: &str, closable: bool) {
     dom::by_id("signin").set_hidden(false);
+    dom::by_id("signin-cancel").set_hidden(!closable);
     dom::set_text("signin-error", why);
     dom::status("sign in with your token", false);
     dom::on(&dom::by_id("signin-btn"), "click", |_: web_sys::Event| {
@@ -129,13 +147,13 @@ pub async fn sign_in() -> Result<bool, String> {
         Ok(s) => s,
         Err((401, _)) => {
             forget_token();
-            ask_for_token("that token is not known to this server");
+            ask_for_token("that token is not known to this server", false);
             return Ok(false);
         }
         Err((_, e)) => return Err(e),
     };
     if session.token_needed {
-        ask_for_token("");
+        ask_for_token("", false);
         return Ok(false);
     }
     let who = match (&session.user, session.role) {
@@ -144,10 +162,18 @@ pub async fn sign_in() -> Result<bool, String> {
         _ => "local".to_string(),
     };
     dom::set_text("session", &who);
+    let auth = session.auth;
     SESSION.with(|s| *s.borrow_mut() = session);
     apply_roles();
     let signed_in = token().is_some();
     dom::by_id("signout-btn").set_hidden(!signed_in);
+    // One server token: the page works for reads without it, and offers to sign in
+    // for what changes state.
+    let offer = auth == AuthMode::Token && !signed_in;
+    dom::by_id("signin-open").set_hidden(!offer);
+    if offer {
+        ask_for_token_later();
+    }
     dom::on(&dom::by_id("signout-btn"), "click", |_: web_sys::Event| {
         forget_token();
         restart();
