@@ -313,7 +313,11 @@ fn roles_quotas_owners_and_no_token_in_answers_or_logs() {
             assert!(!a.contains(t.as_str()), "{name}'s token in an answer: {a}");
         }
         assert!(!log_text.contains(t.as_str()), "{name}'s token in the log");
-        let hash_prefix = &t["dammp_".len().."dammp_".len() + 16];
-        assert!(!log_text.contains(hash_prefix));
+        // Nor a piece of one (the first 64 of its 256 random bits).
+        let token_piece = &t["dammp_".len().."dammp_".len() + 16];
+        assert!(
+            !log_text.contains(token_piece),
+            "part of {name}'s token in the log"
+        );
     }
 }

@@ -17,8 +17,9 @@ use dammp_shared::vocab::{AuthMode, Role};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::Modify;
 
-use super::tokens::{digest, unhex, Quota, TokenFile};
+use super::tokens::{digest, unhex, TokenFile};
 use super::{ApiError, SharedState};
+use crate::jobs::Limits;
 
 /// The caller of a request, as handlers see it (a request extension).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -118,10 +119,16 @@ impl AccessPolicy {
         found.map(Some).ok_or(WrongToken)
     }
 
-    /// Limits on the jobs a caller may start: None without a token file.
-    pub fn limits(&self, role: Role) -> Option<(Quota, usize)> {
-        (self.mode == AuthMode::Users)
-            .then(|| (self.file.quota(role), self.file.heavy_jobs_at_once))
+    /// Limits on the jobs a caller of `role` may start: None without a token file.
+    pub fn limits(&self, role: Role) -> Option<Limits> {
+        (self.mode == AuthMode::Users).then(|| {
+            let q = self.file.quota(role);
+            Limits {
+                jobs: q.jobs,
+                heavy_jobs: q.heavy_jobs,
+                heavy_at_once: self.file.heavy_jobs_at_once,
+            }
+        })
     }
 }
 
@@ -223,6 +230,6 @@ mod tests {
         let open = AccessPolicy::open();
         assert_eq!(open.resolve(None).ok().flatten().unwrap().role, Role::Admin);
         assert!(open.limits(Role::Admin).is_none());
-        assert_eq!(policy.limits(Role::Operator).unwrap().0.jobs, 0);
+        assert_eq!(policy.limits(Role::Operator).unwrap().jobs, 0);
     }
 }

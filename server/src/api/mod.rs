@@ -74,14 +74,7 @@ impl AppState {
         crate::jobs::Submitter {
             name: caller.name.clone(),
             role: caller.role,
-            limits: self
-                .access
-                .limits(caller.role)
-                .map(|(q, heavy_at_once)| crate::jobs::Limits {
-                    jobs: q.jobs,
-                    heavy_jobs: q.heavy_jobs,
-                    heavy_at_once,
-                }),
+            limits: self.access.limits(caller.role),
         }
     }
 
