@@ -128,7 +128,8 @@ pub enum GeneratorError {
 #[derive(Debug, Clone)]
 pub struct GeneratedThrow {
     pub request: ThrowRequest,
-    /// The candidate's 193 decoded VMP parameters (before the joint-1 turn).
+    /// The executed throw's 193 VMP parameters: the decoded candidate with the joint-1
+    /// turn applied ([`VmpParams::turned`]), so they and the landing belong together.
     pub params: Vec<f64>,
     /// Candidates drawn from the flow.
     pub drawn: usize,
@@ -449,7 +450,7 @@ fn accepted(
 ) -> GeneratedThrow {
     GeneratedThrow {
         request,
-        params: c.params.to_vec(),
+        params: c.params.turned(c.turn_rad).to_vec(),
         drawn,
         refused: refusals.len(),
         refusals,

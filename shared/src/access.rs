@@ -45,9 +45,10 @@ pub const CHANGES: &[(&str, &str, Role)] = &[
     ("POST", "/api/throws", Role::Operator),
     ("POST", "/api/execute", Role::Operator),
     ("POST", "/api/trials/{id}/landing", Role::Operator),
+    ("POST", "/api/models/{name}/adapt", Role::Operator),
     ("POST", "/api/jobs", Role::Researcher),
-    ("POST", "/api/jobs/{id}/cancel", Role::Researcher),
-    ("POST", "/api/jobs/{id}/resume", Role::Researcher),
+    ("POST", "/api/jobs/{id}/cancel", Role::Operator),
+    ("POST", "/api/jobs/{id}/resume", Role::Operator),
     ("DELETE", "/api/trials/{id}", Role::Admin),
 ];
 
@@ -73,9 +74,10 @@ pub fn need(mode: AuthMode, method: &str, path: &str) -> Need {
         .map_or(Need::Role(Role::Admin), |(_, _, role)| Need::Role(*role))
 }
 
-/// Whether `role` may start, cancel or resume a job that `owner` started.
+/// Whether `role` may cancel or resume a job that `owner` started: an admin any job,
+/// anyone from operator up their own (an operator starts adaptations only).
 pub fn may_control_job(role: Role, caller: &str, owner: Option<&str>) -> bool {
-    role.at_least(Role::Admin) || (role.at_least(Role::Researcher) && owner == Some(caller))
+    role.at_least(Role::Admin) || (role.at_least(Role::Operator) && owner == Some(caller))
 }
 
 #[cfg(test)]
@@ -122,7 +124,9 @@ mod tests {
         assert!(may_control_job(Role::Researcher, "ann", Some("ann")));
         assert!(!may_control_job(Role::Researcher, "ann", Some("bob")));
         assert!(!may_control_job(Role::Researcher, "ann", None));
-        assert!(!may_control_job(Role::Operator, "ann", Some("ann")));
+        assert!(may_control_job(Role::Operator, "ann", Some("ann")));
+        assert!(!may_control_job(Role::Viewer, "ann", Some("ann")));
+        assert!(!may_control_job(Role::Operator, "ann", Some("bob")));
         assert!(may_control_job(Role::Admin, "ann", Some("bob")));
     }
 }

@@ -260,6 +260,30 @@ pub struct FlowSummary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub config: Option<Value>,
+    /// Distances its trials landed at (min, max, m): where DA-MMP has learned; outside
+    /// this band it extrapolates.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landing_range_m: Option<[f64; 2]>,
+    /// Adaptations it finished (`dammp adapt`, `POST /api/models/{name}/adapt`).
+    #[serde(default)]
+    pub adaptations: usize,
+}
+
+/// The body of `POST /api/models/{name}/adapt`: the throws (ids of `POST /api/throws`)
+/// and trial sets whose measured landings the model learns from.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct AdaptRequest {
+    /// Stored throws to learn from (at most 1000).
+    #[serde(default)]
+    pub throws: Vec<i64>,
+    /// A trial set to learn from (collect, evaluate or import).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trials: Option<String>,
+    /// Fine-tuning epochs (default by the flow's preset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epochs: Option<usize>,
 }
 
 /// A model (autoencoder) with its flow.
@@ -413,7 +437,8 @@ impl JobStatus {
 #[serde(default)]
 pub struct Job {
     pub id: i64,
-    /// `plan`, `train-ae`, `collect`, `train-fm`, `pipeline`, `reproduce` or `evaluate`.
+    /// `plan`, `train-ae`, `collect`, `train-fm`, `pipeline`, `reproduce`, `evaluate` or
+    /// `adapt`.
     pub kind: String,
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub params: Value,

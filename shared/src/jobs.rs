@@ -26,11 +26,18 @@ pub enum JobSpec {
     Reproduce(ReproduceParams),
     /// `dammp evaluate`: success rates of throw methods on seeded random targets.
     Evaluate(EvaluateParams),
+    /// `dammp adapt`: executed throws join a model's flow trials, the landing model
+    /// refits and the flow fine-tunes (an operator's job).
+    Adapt(AdaptParams),
 }
+
+/// Stored throws one adaptation takes at most.
+pub const MAX_ADAPT_THROWS: usize = 1000;
 
 /// Throws or epochs above which a job counts as heavy ([`JobSpec::is_heavy`]).
 pub const HEAVY_PLAN_THROWS: usize = 20_000;
 pub const HEAVY_EXECUTED_THROWS: usize = 2_000;
+pub const HEAVY_ADAPT_EPOCHS: usize = 20_000;
 
 impl JobSpec {
     /// Whether the job holds the machine for a long time: anything at the paper's
@@ -53,6 +60,7 @@ impl JobSpec {
                 let attempts: usize = p.methods.iter().map(|m| m.attempts()).sum();
                 p.n * p.seeds.len() * attempts > HEAVY_EXECUTED_THROWS
             }
+            JobSpec::Adapt(p) => p.epochs.is_some_and(|e| e > HEAVY_ADAPT_EPOCHS),
         }
     }
 }
@@ -86,6 +94,25 @@ pub struct EvaluateParams {
     pub tag: Option<String>,
 }
 
+/// What `dammp adapt` runs: the throws (ids of `POST /api/throws`) and trial sets whose
+/// landings the model learns from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct AdaptParams {
+    /// Model with a trained flow.
+    pub model: String,
+    /// Stored throws to learn from (at most 1000).
+    #[serde(default)]
+    pub throws: Vec<i64>,
+    /// A trial set to learn from (collect, evaluate or import).
+    #[serde(default)]
+    pub trials: Option<String>,
+    /// Fine-tuning epochs (1..=100000; default by the flow's preset).
+    #[serde(default)]
+    pub epochs: Option<usize>,
+}
+
 /// What `dammp reproduce` runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -94,7 +121,7 @@ pub struct ReproduceParams {
     #[serde(default = "default_preset")]
     pub preset: Preset,
     /// Parts, comma-separated (table1, table2, table3, ablation, scatter,
-    /// generalization); all when absent.
+    /// generalization, efficiency); all when absent.
     #[serde(default)]
     pub only: Option<String>,
     #[serde(default)]
@@ -254,6 +281,7 @@ impl JobSpec {
             JobSpec::Pipeline(_) => "pipeline",
             JobSpec::Reproduce(_) => "reproduce",
             JobSpec::Evaluate(_) => "evaluate",
+            JobSpec::Adapt(_) => "adapt",
         }
     }
 
@@ -288,12 +316,14 @@ mod tests {
             json!({"kind": "collect", "params": {"trials": "t", "backend": "sim", "n": 2001}}),
             json!({"kind": "evaluate", "params": {"model": "m", "backend": "sim", "n": 400,
                 "seeds": [1, 2], "methods": ["dammp", "residual"]}}),
+            json!({"kind": "adapt", "params": {"model": "m", "trials": "t", "epochs": 20001}}),
         ];
         let light = [
             json!({"kind": "reproduce", "params": {"preset": "quick"}}),
             json!({"kind": "plan", "params": {"dataset": "d", "n": 20000}}),
             json!({"kind": "pipeline", "params": {}}),
             json!({"kind": "evaluate", "params": {"model": "m", "backend": "sim"}}),
+            json!({"kind": "adapt", "params": {"model": "m", "throws": [3, 4]}}),
         ];
         for v in heavy {
             assert!(parse(v.clone()).is_heavy(), "{v}");

@@ -151,6 +151,15 @@ impl VmpParams {
         })
     }
 
+    /// The same throw with joint 1 (the base) turned by `angle_rad`: a constant offset
+    /// of a joint is an offset of its release position, since q(s) - q_r does not
+    /// depend on q_r. The whole throw rotates about the base axis.
+    pub fn turned(&self, angle_rad: f64) -> Self {
+        let mut p = self.clone();
+        p.q_release[0] += angle_rad;
+        p
+    }
+
     /// Integer number of control steps used when evaluating.
     pub fn step_count(&self) -> usize {
         (self.steps.round() as usize).max(MIN_STEPS)

@@ -189,3 +189,25 @@ fn waypoints_round_trip_and_interpolate_linearly() {
     // A linear curve through 32 samples of a smooth swing stays close to it.
     assert!(rms(&eval.q, &traj.q) < 0.02);
 }
+
+#[test]
+fn a_turned_throw_is_the_same_throw_with_joint_1_offset() {
+    let p = VmpParams::fit(&Basis::default(), &test_trajectory(180, 0.7)).unwrap();
+    let angle = -0.4;
+    let a = p.evaluate(&Basis::default(), RATE);
+    let b = p.turned(angle).evaluate(&Basis::default(), RATE);
+    assert_eq!(a.q.len(), b.q.len());
+    for (qa, qb) in a.q.iter().zip(&b.q) {
+        assert!((qb[0] - qa[0] - angle).abs() < 1e-12);
+        for j in 1..DOF {
+            assert_eq!(qa[j], qb[j]);
+        }
+    }
+    // Velocities do not change.
+    assert!(rms(&a.qd, &b.qd) < 1e-12);
+    // Turning back restores the vector.
+    let back = p.turned(angle).turned(-angle).to_vec();
+    for (x, y) in back.iter().zip(p.to_vec()) {
+        assert!((x - y).abs() < 1e-12);
+    }
+}

@@ -835,6 +835,30 @@ async fn web_workbench_in_headless_chromium() {
     goto_view(&c, "#/landings").await;
     wait_for(&c, &landing_count_expr(before + 4 + thrown), 30).await;
     screenshot(&c, "landings").await;
+    // The 3D view marks the band the flow's trials landed in.
+    let band = wait_for(
+        &c,
+        "document.getElementById('band-text').textContent.includes(\"model browser's trials landed at\") && document.getElementById('band-text').textContent",
+        30,
+    )
+    .await;
+    println!("{band}");
+    // Learning from the throws shown: an adapt job on the model, and what it added.
+    js(
+        &c,
+        "document.getElementById('adapt-model').value = 'browser'; document.getElementById('adapt-btn').click(); return true;",
+    )
+    .await;
+    let adapted = wait_for(
+        &c,
+        "/^job #\\d+: browser added \\d+ throws/.test(document.getElementById('adapt-text').textContent) && document.getElementById('adapt-text').textContent",
+        300,
+    )
+    .await;
+    println!("{adapted}");
+    let (_, models) = http_get(port, "/api/models/browser").unwrap();
+    let models: Value = serde_json::from_str(&models).unwrap();
+    assert_eq!(models["flow"]["adaptations"], 1, "{models}");
 
     goto_view(&c, "#/browser").await;
     wait_for(

@@ -1,5 +1,6 @@
 //! End to end through the binary at toy scale: plan -> train-ae (interrupted, then
-//! resumed) -> collect -> train-fm -> throw, with the JSON contract of each step.
+//! resumed) -> collect -> train-fm -> adapt (interrupted, then resumed) -> throw, with
+//! the JSON contract of each step.
 
 use std::path::Path;
 
@@ -113,6 +114,73 @@ fn quick_pipeline_runs_end_to_end() {
         ],
     );
     assert_eq!(fm["status"], "ready", "{fm}");
+
+    // Adaptation: another trial set's landings join the flow's trials; interrupted, the
+    // fine-tune resumes; rerun, nothing is added twice.
+    let more = dammp(
+        data,
+        &[
+            "collect",
+            "--trials",
+            "t2",
+            "--backend",
+            "kinematic",
+            "--n",
+            "2",
+            "--seed",
+            "5",
+            "--r-min",
+            "1.0",
+            "--r-max",
+            "1.4",
+        ],
+    );
+    assert_eq!(more["stored"], 2, "{more}");
+    let adapt = |extra: &[&str]| {
+        let mut args = vec!["adapt", "--model", "m", "--trials", "t2", "--epochs", "4"];
+        args.extend_from_slice(extra);
+        dammp(data, &args)
+    };
+    let part = adapt(&["--stop-after", "2"]);
+    assert_eq!(part["status"], "interrupted", "{part}");
+    assert_eq!(
+        (
+            part["added"].as_u64(),
+            part["trials"].as_u64(),
+            part["epochs_run"].as_u64()
+        ),
+        (Some(2), Some(5), Some(2)),
+        "{part}"
+    );
+    assert_eq!(part["trial_set"], "m.adapted");
+    assert_eq!(
+        part["landing_model"]["trials"], 5,
+        "the landing model refits at once"
+    );
+    let done = adapt(&[]);
+    assert_eq!(done["status"], "ready", "{done}");
+    assert_eq!(
+        (done["added"].as_u64(), done["epochs_run"].as_u64()),
+        (Some(0), Some(2))
+    );
+    let skipped = done["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 2, "{done}");
+    assert!(
+        skipped[0]["reason"].as_str().unwrap().contains("already"),
+        "{done}"
+    );
+    let again = adapt(&[]);
+    assert_eq!(
+        (again["added"].as_u64(), again["epochs_run"].as_u64()),
+        (Some(0), Some(0))
+    );
+    // Nothing to learn from, an unknown set or throw: clear errors.
+    let none = dammp(data, &["adapt", "--model", "m"]);
+    assert_eq!(none["error"]["kind"], "invalid_input", "{none}");
+    let unknown = dammp(data, &["adapt", "--model", "m", "--trials", "nope"]);
+    assert_eq!(unknown["error"]["kind"], "not_found", "{unknown}");
+    let unknown = dammp(data, &["adapt", "--model", "m", "--throws", "77"]);
+    assert_eq!(unknown["error"]["kind"], "not_found", "{unknown}");
 
     let throw = dammp(
         data,

@@ -51,7 +51,14 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let results: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
-    for fig in ["table1", "table2", "table3", "scatter", "fig7"] {
+    for fig in [
+        "table1",
+        "table2",
+        "table3",
+        "scatter",
+        "fig7",
+        "efficiency",
+    ] {
         for ext in ["png", "svg"] {
             let p = out.join("figures").join(format!("{fig}.{ext}"));
             assert!(
@@ -175,6 +182,51 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
                     1.2
                 ));
             }
+        }
+    }
+
+    // Sample efficiency: one row per trial count; each band's count is its trial sets'
+    // hits, the flows learned from exactly that many trials.
+    let e = &results["efficiency"];
+    let sizes: Vec<u64> = e["sizes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert!(report.contains("## How many trials does DA-MMP need?"));
+    for backend in ["sim", "reality"] {
+        let rows = e[backend]["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), sizes.len(), "{e}");
+        for (row, n) in rows.iter().zip(&sizes) {
+            assert_eq!(row["trials"].as_u64(), Some(*n));
+            for band in ["in", "below", "above"] {
+                let b = &row[band];
+                let mut hits = 0;
+                for s in b["per_seed"].as_array().unwrap() {
+                    let set = s["trial_set"].as_str().unwrap();
+                    let targets = s["targets"].as_u64().unwrap() as usize;
+                    hits += hits_from_trials(data, set, targets);
+                    // The model's flow learned from its first-N trial set.
+                    let model = set.split(".eval.").next().unwrap();
+                    let (ok, t) = dammp(data, &["trials", model]);
+                    assert!(ok, "{t}");
+                    assert_eq!(t["rows"].as_array().unwrap().len() as u64, *n, "{model}");
+                }
+                assert_eq!(
+                    b["successes"].as_u64(),
+                    Some(hits as u64),
+                    "{backend} {n} {band}"
+                );
+            }
+            let out = &row["outside"];
+            assert_eq!(
+                out["targets"].as_u64(),
+                Some(
+                    row["below"]["targets"].as_u64().unwrap()
+                        + row["above"]["targets"].as_u64().unwrap()
+                )
+            );
         }
     }
 

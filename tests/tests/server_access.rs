@@ -15,9 +15,10 @@ const EXPECTED: &[(&str, &str, &str)] = &[
     ("post", "/api/throws", "operator"),
     ("post", "/api/execute", "operator"),
     ("post", "/api/trials/{id}/landing", "operator"),
+    ("post", "/api/models/{name}/adapt", "operator"),
     ("post", "/api/jobs", "researcher"),
-    ("post", "/api/jobs/{id}/cancel", "researcher"),
-    ("post", "/api/jobs/{id}/resume", "researcher"),
+    ("post", "/api/jobs/{id}/cancel", "operator"),
+    ("post", "/api/jobs/{id}/resume", "operator"),
     ("delete", "/api/trials/{id}", "admin"),
 ];
 
@@ -44,7 +45,9 @@ fn add_user(file: &std::path::Path, name: &str, role: &str) -> String {
 /// A request body and path that passes the access check and then fails cheaply in
 /// the handler (unknown id, missing field), so an allowed call does no work.
 fn probe(method: &str, pattern: &str) -> (String, Option<Vec<u8>>) {
-    let path = pattern.replace("{id}", "999999");
+    let path = pattern
+        .replace("{id}", "999999")
+        .replace("{name}", "no-such-model");
     let body = match (method, pattern) {
         ("delete", _) => None,
         (_, "/api/trials/{id}/landing") => Some(br#"{"x": 1.0, "y": 0.0}"#.to_vec()),

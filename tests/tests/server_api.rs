@@ -140,6 +140,7 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     assert!(!loss["epochs"].as_array().unwrap().is_empty(), "{loss}");
 
     // Throws by DA-MMP and by planning; each answers its stored trial.
+    let mut thrown = Vec::new();
     for method in ["dammp", "planning"] {
         let a = s.post(
             "/api/throws",
@@ -150,6 +151,7 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
         let trial = a.json();
         assert_eq!(trial["method"], method);
         let id = trial["id"].as_i64().unwrap();
+        thrown.push(id);
         let fetched = s.get(&format!("/api/trials/{id}")).json();
         assert_eq!(fetched["id"], id);
         for key in [
@@ -221,7 +223,71 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     assert!((after["measured_landing"][0].as_f64().unwrap() - (tx + 0.03)).abs() < 1e-12);
     assert!((after["measured_landing"][1].as_f64().unwrap() - (ty - 0.04)).abs() < 1e-12);
 
-    // The job list shows the finished pipeline.
+    // Learning from the throws: one more planning throw, then an adapt job over all
+    // three. The planning throw with a camera landing is a hardware trial, which a flow
+    // trained on sim does not take.
+    let extra = s.post(
+        "/api/throws",
+        &json!({"r": 1.7, "method": "planning", "backend": "sim", "seed": 4}),
+    );
+    assert_eq!(extra.status, 201, "{}", extra.text());
+    thrown.push(extra.json()["id"].as_i64().unwrap());
+    for (body, status) in [
+        (json!({}), 400),
+        (json!({"throws": [1], "epochs": 0}), 400),
+        (json!({"throws": [1], "extra": 1}), 400),
+    ] {
+        let a = s.post("/api/models/m/adapt", &body);
+        assert_eq!(a.status, status, "{body}: {}", a.text());
+    }
+    assert_eq!(
+        s.post("/api/models/nope/adapt", &json!({"throws": [1]}))
+            .status,
+        404
+    );
+    let before = s.get("/api/models/m").json();
+    let flow_epochs = s.get("/api/models/m/loss?stage=fm").json()["epochs"]
+        .as_array()
+        .unwrap()
+        .len();
+    let posted = s.post(
+        "/api/models/m/adapt",
+        &json!({"throws": thrown, "epochs": 3}),
+    );
+    assert_eq!(posted.status, 202, "{}", posted.text());
+    let job = posted.json();
+    assert_eq!(job["kind"], "adapt");
+    let id = job["id"].as_i64().unwrap();
+    s.job_events(id);
+    let job = s.get(&format!("/api/jobs/{id}")).json();
+    assert_eq!(job["status"], "done", "{job}");
+    let result = &job["result"][0]["result"];
+    let skipped = result["skipped"].as_array().unwrap();
+    assert!(
+        skipped
+            .iter()
+            .any(|k| k["source"] == format!("throw {}", thrown[1])
+                && k["reason"].as_str().unwrap().contains("hardware")),
+        "{result}"
+    );
+    let added = result["added"].as_u64().unwrap();
+    assert!(added >= 1, "the plain planning throw joins: {result}");
+    let after = s.get("/api/models/m").json();
+    assert_eq!(after["flow"]["trials"], "m.adapted", "{after}");
+    assert_eq!(after["flow"]["adaptations"], 1);
+    let trials_before = before["flow"]["metrics"]["trials"].as_u64().unwrap();
+    assert_eq!(
+        after["flow"]["metrics"]["landing_model"]["trials"].as_u64(),
+        Some(trials_before + added),
+        "{after}"
+    );
+    let range = after["flow"]["landing_range_m"].as_array().unwrap();
+    assert!(range[0].as_f64() <= range[1].as_f64(), "{after}");
+    // The fine-tune's epochs continue the flow's loss curve.
+    let curve = s.get("/api/models/m/loss?stage=fm").json();
+    assert_eq!(curve["epochs"].as_array().unwrap().len(), flow_epochs + 3);
+
+    // The job list shows the finished jobs.
     let jobs = s.get("/api/jobs").json();
     assert_eq!(jobs["jobs"][0]["status"], "done");
 }

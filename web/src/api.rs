@@ -83,6 +83,63 @@ pub fn losses(job: &Job) -> Vec<LossPoint> {
         .unwrap_or_default()
 }
 
+/// What an adapt job's result says (`dammp adapt`'s answer, the job's one stage).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct Adapted {
+    #[serde(default)]
+    pub model: String,
+    #[serde(default)]
+    pub trial_set: String,
+    #[serde(default)]
+    pub added: usize,
+    #[serde(default)]
+    pub trials: usize,
+    #[serde(default)]
+    pub epochs_run: usize,
+    #[serde(default)]
+    pub skipped: Vec<SkippedTrial>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct SkippedTrial {
+    pub source: String,
+    pub reason: String,
+}
+
+/// One line on an adapt job that ended: what it added and skipped (grouped by
+/// reason), or why it failed.
+pub fn adapt_summary(job: &Job) -> String {
+    if job.status.as_str() != "done" {
+        return format!(
+            "job #{} {}: {}",
+            job.id,
+            job.status.as_str(),
+            job.error.as_deref().unwrap_or("no reason given")
+        );
+    }
+    let a: Adapted = job
+        .result
+        .as_ref()
+        .and_then(|r| r.get(0))
+        .and_then(|r| serde_json::from_value(r["result"].clone()).ok())
+        .unwrap_or_default();
+    let mut reasons: Vec<(String, usize)> = Vec::new();
+    for s in &a.skipped {
+        match reasons.iter_mut().find(|(r, _)| *r == s.reason) {
+            Some((_, n)) => *n += 1,
+            None => reasons.push((s.reason.clone(), 1)),
+        }
+    }
+    let mut text = format!(
+        "job #{}: {} added {} throws, {} trials in {} ({} fine-tuning epochs)",
+        job.id, a.model, a.added, a.trials, a.trial_set, a.epochs_run
+    );
+    for (reason, n) in reasons {
+        text.push_str(&format!("; {n} skipped: {reason}"));
+    }
+    text
+}
+
 /// The error body of every 4xx/5xx answer.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct ApiError {
@@ -111,6 +168,33 @@ pub fn error_words(status: u16, body: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_adapt_job_is_summed_up_with_its_skips_grouped() {
+        let job: Job = serde_json::from_value(serde_json::json!({
+            "id": 7, "kind": "adapt", "status": "done",
+            "result": [{"stage": "adapt", "result": {
+                "model": "m", "trial_set": "m.adapted", "added": 3, "trials": 63,
+                "epochs_run": 1500,
+                "skipped": [
+                    {"source": "throw 4", "reason": "the flow has it already"},
+                    {"source": "throw 5", "reason": "the flow has it already"},
+                    {"source": "throw 9", "reason": "it ran on reality, drag on; the flow learned from sim, drag on"}
+                ]}}]
+        }))
+        .unwrap();
+        assert_eq!(
+            adapt_summary(&job),
+            "job #7: m added 3 throws, 63 trials in m.adapted (1500 fine-tuning epochs); \
+             2 skipped: the flow has it already; 1 skipped: it ran on reality, drag on; \
+             the flow learned from sim, drag on"
+        );
+        let failed: Job = serde_json::from_value(serde_json::json!({
+            "id": 8, "kind": "adapt", "status": "failed", "error": "no throw with id 3"
+        }))
+        .unwrap();
+        assert_eq!(adapt_summary(&failed), "job #8 failed: no throw with id 3");
+    }
 
     #[test]
     fn error_words_use_the_api_message() {

@@ -146,6 +146,29 @@ pub fn flying_ring_pose(position: [f64; 3], spin_rad: f64) -> Isometry3<f64> {
     )
 }
 
+/// The band of distances a flow's trials landed at, on the floor around the base axis:
+/// a translucent annulus from `r_lo` to `r_hi` m with its two edge circles. Inside it
+/// DA-MMP has learned from executed throws; outside it extrapolates.
+pub fn trial_band(m: &mut Mesh, r_lo: f64, r_hi: f64, fill: [f32; 4], edge: [f32; 4]) {
+    if !(r_lo.is_finite() && r_hi.is_finite() && 0.0 <= r_lo && r_lo < r_hi) {
+        return;
+    }
+    let z = 0.002;
+    let n = 128;
+    let at = |r: f64, i: usize| {
+        let a = std::f64::consts::TAU * i as f64 / n as f64;
+        nalgebra::Point3::new(r * a.cos(), r * a.sin(), z)
+    };
+    for i in 0..n {
+        m.quad(
+            [at(r_lo, i), at(r_hi, i), at(r_hi, i + 1), at(r_lo, i + 1)],
+            fill,
+        );
+    }
+    m.circle_z([0.0, 0.0, z], r_lo, n, edge);
+    m.circle_z([0.0, 0.0, z], r_hi, n, edge);
+}
+
 /// A small cross marker on the floor at `xy`.
 pub fn floor_cross(m: &mut Mesh, xy: [f64; 2], half_m: f64, rgba: [f32; 4]) {
     let z = 0.003;
@@ -164,6 +187,36 @@ pub fn floor_cross(m: &mut Mesh, xy: [f64; 2], half_m: f64, rgba: [f32; 4]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_trial_band_covers_its_distances_only() {
+        let mut m = Mesh::default();
+        trial_band(
+            &mut m,
+            1.47,
+            2.03,
+            [0.2, 0.6, 0.9, 0.25],
+            [0.3, 0.7, 1.0, 1.0],
+        );
+        assert_eq!(m.triangles.len(), 128 * 2 * 3);
+        for v in &m.triangles {
+            let r = f64::from(v.pos[0]).hypot(f64::from(v.pos[1]));
+            assert!((1.47 - 1e-5..=2.03 + 1e-5).contains(&r), "vertex at {r} m");
+            assert!(v.pos[2] > 0.0, "the band lies on the floor, above it");
+        }
+        let radii: Vec<f64> = m
+            .lines
+            .iter()
+            .map(|v| f64::from(v.pos[0]).hypot(f64::from(v.pos[1])))
+            .collect();
+        assert!(radii.iter().any(|r| (r - 1.47).abs() < 1e-5));
+        assert!(radii.iter().any(|r| (r - 2.03).abs() < 1e-5));
+        // An empty or reversed band draws nothing.
+        let mut none = Mesh::default();
+        trial_band(&mut none, 2.0, 1.5, [1.0; 4], [1.0; 4]);
+        trial_band(&mut none, f64::NAN, 1.5, [1.0; 4], [1.0; 4]);
+        assert!(none.triangles.is_empty() && none.lines.is_empty());
+    }
 
     fn setup() -> (Robot, SceneConfig) {
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets");

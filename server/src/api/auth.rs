@@ -230,6 +230,7 @@ mod tests {
         let open = AccessPolicy::open();
         assert_eq!(open.resolve(None).ok().flatten().unwrap().role, Role::Admin);
         assert!(open.limits(Role::Admin).is_none());
-        assert_eq!(policy.limits(Role::Operator).unwrap().jobs, 0);
+        assert_eq!(policy.limits(Role::Operator).unwrap().jobs, 1);
+        assert_eq!(policy.limits(Role::Viewer).unwrap().jobs, 0);
     }
 }

@@ -34,7 +34,7 @@ impl From<JobError> for ApiError {
 }
 
 /// A job as the API shows it: its error message without the data directory's location.
-fn job_body(j: &JobRecord) -> Job {
+pub(super) fn job_body(j: &JobRecord) -> Job {
     Job {
         error: j.error.as_deref().map(super::hide_paths),
         ..j.clone()
@@ -42,7 +42,7 @@ fn job_body(j: &JobRecord) -> Job {
 }
 
 /// Start a job: `{"kind": "plan" | "train-ae" | "collect" | "train-fm" | "pipeline" |
-/// "reproduce" | "evaluate", "params": {...}}`.
+/// "reproduce" | "evaluate" | "adapt", "params": {...}}`.
 #[utoipa::path(post, path = "/api/jobs", tag = "jobs", request_body = JobSpec,
     security((), ("bearer" = [])),
     responses((status = 202, description = "The queued job", body = Job),

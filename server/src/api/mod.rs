@@ -152,6 +152,7 @@ pub fn api_router() -> (Router<SharedState>, utoipa::openapi::OpenApi) {
         .routes(routes!(models::list_models))
         .routes(routes!(models::get_model))
         .routes(routes!(models::loss_curve))
+        .routes(routes!(models::adapt_model))
         .routes(routes!(latents::latents))
         .routes(routes!(latents::samples))
         .routes(routes!(trials::list_trials))

@@ -1,23 +1,38 @@
 //! Trained models: list, one with its metrics and flow, loss curves.
 
 use axum::extract::{Path, State};
-use axum::Json;
-use dammp_shared::api::{FlowSummary, LossCurve, ModelList, ModelSummary};
+use axum::http::StatusCode;
+use axum::{Extension, Json};
+use dammp_shared::api::{AdaptRequest, FlowSummary, Job, LossCurve, ModelList, ModelSummary};
+use dammp_shared::jobs::{AdaptParams, JobSpec};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
-use super::error::ApiQuery;
+use super::auth::Caller;
+use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
 use crate::store::{ModelRecord, Store};
 
 /// A model as the API shows it; `full` adds the model's and the flow's settings.
 fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary, ApiError> {
-    let flow = store.flow(&m.name)?.map(|f| FlowSummary {
-        trials: f.trials,
-        status: f.status,
-        metrics: f.metrics,
-        seed: f.seed,
-        config: full.then_some(f.config),
+    let flow = store.flow(&m.name)?.map(|f| {
+        let metrics = f.metrics.as_ref();
+        let range = metrics
+            .and_then(|m| m["landing_model"]["landing_range_m"].as_array())
+            .and_then(|r| Some([r.first()?.as_f64()?, r.get(1)?.as_f64()?]))
+            .map(|r| r.map(|v| (v * 1e3).round() / 1e3));
+        let adaptations = metrics
+            .and_then(|m| m["adaptation"]["runs"].as_array())
+            .map_or(0, Vec::len);
+        FlowSummary {
+            trials: f.trials,
+            status: f.status,
+            metrics: f.metrics,
+            seed: f.seed,
+            config: full.then_some(f.config),
+            landing_range_m: range,
+            adaptations,
+        }
     });
     Ok(ModelSummary {
         name: m.name.clone(),
@@ -110,4 +125,47 @@ pub async fn loss_curve(
             }))
         })
         .await
+}
+
+/// Learn from executed throws: starts an `adapt` job (its owner is the caller; an
+/// operator may start one). The throws join the model's flow trials, the landing model
+/// refits as soon as they are stored and the flow fine-tunes on old and new trials.
+#[utoipa::path(post, path = "/api/models/{name}/adapt", tag = "models",
+    params(("name" = String, Path, description = "Model name")),
+    request_body = AdaptRequest, security((), ("bearer" = [])),
+    responses((status = 202, description = "The queued adapt job", body = Job),
+              (status = 400, body = super::error::ErrorBody), (status = 401, body = super::error::ErrorBody),
+              (status = 403, body = super::error::ErrorBody), (status = 404, body = super::error::ErrorBody),
+              (status = 409, description = "the model has no trained flow", body = super::error::ErrorBody),
+              (status = 429, body = super::error::ErrorBody)))]
+pub async fn adapt_model(
+    State(state): State<SharedState>,
+    Extension(caller): Extension<Caller>,
+    Path(name): Path<String>,
+    ApiJson(body): ApiJson<AdaptRequest>,
+) -> Result<(StatusCode, Json<Job>), ApiError> {
+    let spec = JobSpec::Adapt(AdaptParams {
+        model: name.clone(),
+        throws: body.throws,
+        trials: body.trials,
+        epochs: body.epochs,
+    });
+    crate::jobs::spec::JobPlan::validate(&spec).map_err(ApiError::invalid)?;
+    let data = state.data_dir.clone();
+    state
+        .blocking(move || {
+            let store = Store::open(&data)?;
+            if store.model(&name)?.is_none() {
+                return Err(ApiError::not_found(format!("no model named `{name}`")));
+            }
+            if store.flow(&name)?.is_none_or(|f| f.status != "ready") {
+                return Err(ApiError::conflict(format!(
+                    "model `{name}` has no trained flow yet"
+                )));
+            }
+            Ok(())
+        })
+        .await?;
+    let job = state.jobs.submit(spec, &state.submitter(&caller))?;
+    Ok((StatusCode::ACCEPTED, Json(super::jobs::job_body(&job))))
 }

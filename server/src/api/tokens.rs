@@ -38,12 +38,17 @@ pub struct Quota {
 }
 
 impl Quota {
-    /// Defaults: viewers and operators start no jobs, a researcher two (one heavy), an
+    /// Defaults: viewers start no jobs, an operator one (an adaptation of a model to
+    /// its throws, the one job an operator may start), a researcher two (one heavy), an
     /// admin four (one heavy).
     pub fn default_for(role: Role) -> Quota {
         match role {
-            Role::Viewer | Role::Operator => Quota {
+            Role::Viewer => Quota {
                 jobs: 0,
+                heavy_jobs: 0,
+            },
+            Role::Operator => Quota {
+                jobs: 1,
                 heavy_jobs: 0,
             },
             Role::Researcher => Quota {

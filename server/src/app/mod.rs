@@ -14,6 +14,7 @@
 //!   the jobs run the same commands as child processes, and reproduce builds the
 //!   requests itself.
 
+pub mod adaptation;
 pub mod collection;
 pub mod dataset;
 mod error;

@@ -129,12 +129,14 @@ pub struct TrainFmRequest {
     pub cosine_final: Option<f64>,
 }
 
-/// Runs the training loop with a progress bar and the loss curve going to the store.
+/// Runs the training loop with a progress bar and the loss curve going to the store
+/// (epochs numbered after `epoch_offset`: a fine-tune continues its stage's curve).
 #[allow(clippy::too_many_arguments)]
 pub fn run_loop(
     store: &mut Store,
     model: &str,
     stage: &str,
+    epoch_offset: usize,
     objective: &dyn crate::learning::training::Objective,
     config: &TrainConfig,
     dir: &CheckpointDir,
@@ -152,7 +154,7 @@ pub fn run_loop(
     bar.set_position(done as u64);
     let mut on_epoch = |r: &crate::learning::EpochRecord, s: &crate::learning::TrainState| {
         let row = EpochRow {
-            epoch: r.epoch,
+            epoch: epoch_offset + r.epoch,
             train_loss: r.train_loss,
             val_loss: r.val_loss,
             seconds: r.seconds,
@@ -174,7 +176,8 @@ pub fn run_loop(
             None => format!("loss {:.3e}", r.train_loss),
         });
         progress.event(
-            json!({"event": "epoch", "stage": stage, "epoch": r.epoch, "max_epochs": config.max_epochs,
+            json!({"event": "epoch", "stage": stage, "epoch": epoch_offset + r.epoch,
+                   "max_epochs": epoch_offset + config.max_epochs,
                    "train_loss": r.train_loss, "val_loss": r.val_loss}),
         );
         Ok(())
@@ -241,7 +244,7 @@ pub fn train_ae(
     let (train_rows, val_rows) = (pick(&train_idx), pick(&val_idx));
     let norm = Normalizer::fit(&train_rows).map_err(learn_err)?;
     let dir_rel = format!("models/{}", args.model);
-    let record = store
+    store
         .create_or_resume_model(&ModelRecord {
             name: args.model.clone(),
             created_at: String::new(),
@@ -265,6 +268,7 @@ pub fn train_ae(
         &mut store,
         &args.model,
         "autoencoder",
+        0,
         &objective,
         &settings.training,
         &dir,
@@ -288,7 +292,6 @@ pub fn train_ae(
             .finish_model(&args.model, &metrics)
             .map_err(AppError::from)?;
     }
-    let _ = record;
     Ok(Trained {
         model: args.model.clone(),
         finished,
@@ -374,6 +377,7 @@ pub fn train_fm(
         &mut store,
         &args.model,
         "flow",
+        0,
         &objective,
         &settings.training,
         &dir,

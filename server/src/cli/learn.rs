@@ -1,11 +1,12 @@
-//! `dammp train-ae` and `dammp train-fm`: the trainings of [`crate::app::training`]
-//! with their reports.
+//! `dammp train-ae`, `dammp train-fm` and `dammp adapt`: the trainings of
+//! [`crate::app::training`] and [`crate::app::adaptation`] with their reports.
 
 use std::path::Path;
 
 use serde_json::{json, Value};
 
 use super::output::{AppError, Report};
+use crate::app::adaptation::{self, AdaptRequest};
 use crate::app::training::{self, TrainAeRequest, TrainFmRequest, Trained};
 use crate::app::Progress;
 
@@ -46,4 +47,46 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Repo
         ),
         json: done_json(&t),
     })
+}
+
+/// `dammp adapt`.
+pub fn adapt(data: &Path, as_json: bool, args: AdaptRequest) -> Result<Report, AppError> {
+    let a = adaptation::adapt(data, Progress::for_json(as_json), &args)?;
+    let fit = &a.landing_model;
+    let mut text = format!(
+        "model {} ({}): {} trials added, {} in `{}` (landings {:.2}-{:.2} m); {} fine-tuning epochs this run, {:.1} s",
+        a.model, a.status, a.added, a.trials, a.trial_set, a.landing_range_m.0, a.landing_range_m.1,
+        a.epochs_run, a.seconds
+    );
+    if !fit.is_null() {
+        text.push_str(&format!(
+            "; landing model (leave-one-out RMS): distance {:.1} cm, sideways {:.1} cm",
+            100.0 * f(&fit["loo_radial_rms_m"]),
+            100.0 * f(&fit["loo_lateral_rms_m"])
+        ));
+    }
+    // Skipped trials grouped by reason, the first few sources named.
+    let mut reasons: Vec<(&str, Vec<&str>)> = Vec::new();
+    for s in &a.skipped {
+        match reasons.iter_mut().find(|(r, _)| *r == s.reason) {
+            Some((_, sources)) => sources.push(&s.source),
+            None => reasons.push((&s.reason, vec![&s.source])),
+        }
+    }
+    for (reason, sources) in reasons {
+        let more = sources.len().saturating_sub(3);
+        let named = sources[..sources.len().min(3)].join(", ");
+        text.push_str(&format!(
+            "\n  skipped {} ({named}{}): {reason}",
+            sources.len(),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        ));
+    }
+    let mut json = serde_json::to_value(&a).expect("plain data");
+    json["event"] = json!("done");
+    Ok(Report { text, json })
 }

@@ -121,6 +121,9 @@ pub enum Command {
     Collect(crate::app::collection::CollectRequest),
     /// Train the latent conditional flow of a model on a trial set (resumes).
     TrainFm(crate::app::training::TrainFmRequest),
+    /// Learn from executed throws: they join the flow's trials, the landing model refits
+    /// and the flow fine-tunes on old and new trials together (resumes).
+    Adapt(crate::app::adaptation::AdaptRequest),
     /// Throw at a target with DA-MMP or the motion-planning baseline.
     Throw(throw::ThrowArgs),
     /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
@@ -130,7 +133,7 @@ pub enum Command {
     /// The `reality` stand-in's calibration figures from motion-planning throws: bias,
     /// spread across plans, spread of one plan repeated, and Table I's baselines.
     CalibrateReality(calibrate::CalibrateArgs),
-    /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) as a report
+    /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) and the sample-efficiency study as a report
     Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
     Serve(serve::ServeArgs),
@@ -173,6 +176,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::TrainAe(args) => learn::train_ae(&cli.data, cli.json, args),
         Command::Collect(args) => collect::run(&cli.data, cli.json, args),
         Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
+        Command::Adapt(args) => learn::adapt(&cli.data, cli.json, args),
         Command::Throw(args) => throw::throw(&cli.data, args),
         Command::EvalAe(args) => eval_ae::run(&cli.data, args),
         Command::Evaluate(args) => evaluate::run(&cli.data, cli.json, args),

@@ -3,8 +3,8 @@
 //! that carry it out, one per stage.
 
 pub use dammp_shared::jobs::{
-    CollectParams, EvaluateParams, JobSpec, PipelineParams, PlanParams, ReproduceParams,
-    TrainAeParams, TrainFmParams,
+    AdaptParams, CollectParams, EvaluateParams, JobSpec, PipelineParams, PlanParams,
+    ReproduceParams, TrainAeParams, TrainFmParams,
 };
 use dammp_shared::vocab::{self, Backend, Drag, EVALUATION_RANGE_M, PLAN_RANGE_M};
 
@@ -116,6 +116,31 @@ impl JobPlan for JobSpec {
                 }
                 vocab::check_range(p.r_min, p.r_max)
             }
+            JobSpec::Adapt(p) => {
+                vocab::check_name("model", &p.model)?;
+                if let Some(t) = &p.trials {
+                    vocab::check_name("trials", t)?;
+                }
+                if p.throws.is_empty() && p.trials.is_none() {
+                    return Err("give the throws or a trial set to learn from".into());
+                }
+                if p.throws.len() > dammp_shared::jobs::MAX_ADAPT_THROWS {
+                    return Err(format!(
+                        "throws: at most {} at once (got {})",
+                        dammp_shared::jobs::MAX_ADAPT_THROWS,
+                        p.throws.len()
+                    ));
+                }
+                if p.throws.iter().any(|&id| id < 1) {
+                    return Err("throws: ids are positive numbers".into());
+                }
+                match p.epochs {
+                    Some(n) if !(1..=100_000).contains(&n) => {
+                        Err(format!("epochs must be in 1..=100000 (got {n})"))
+                    }
+                    _ => Ok(()),
+                }
+            }
         }
     }
 
@@ -143,6 +168,24 @@ impl JobPlan for JobSpec {
                 }]
             }
             JobSpec::Evaluate(p) => vec![evaluate_stage(p)],
+            JobSpec::Adapt(p) => {
+                let mut args = vec![s("adapt"), s("--model"), p.model.clone()];
+                if let Some(t) = &p.trials {
+                    args.extend([s("--trials"), t.clone()]);
+                }
+                if !p.throws.is_empty() {
+                    let ids: Vec<String> = p.throws.iter().map(s).collect();
+                    args.extend([s("--throws"), ids.join(",")]);
+                }
+                if let Some(e) = p.epochs {
+                    args.extend([s("--epochs"), s(e)]);
+                }
+                vec![Stage {
+                    name: "adapt",
+                    args,
+                    total: p.epochs,
+                }]
+            }
             JobSpec::Pipeline(p) => vec![
                 plan_stage(&PlanParams {
                     dataset: p.dataset.clone(),

@@ -132,6 +132,7 @@ fn raw_flow(
         &mut store,
         model,
         "raw-flow",
+        0,
         &objective,
         &settings.training,
         &ckpt,

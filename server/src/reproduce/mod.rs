@@ -7,10 +7,13 @@
 //! - [`preset`]: sizes, seeds and names of the `quick` and `paper` scales.
 //! - [`stages`]: datasets, autoencoders, per-backend flows and evaluations on demand.
 //! - [`ablation`]: raw-parameter flow vs latent flow, unconditional samples.
+//! - [`efficiency`]: DA-MMP's success vs the number of executed trials, in and outside
+//!   the trials' band.
 //! - [`report`]: markdown, paper values, qualitative claims, figures.
 //! - [`plots`]: the figures (plotters; PNG and SVG).
 
 pub mod ablation;
+pub mod efficiency;
 pub mod plots;
 pub mod preset;
 pub mod report;
@@ -40,16 +43,18 @@ pub enum Part {
     Ablation,
     Scatter,
     Generalization,
+    Efficiency,
 }
 
 impl Part {
-    pub const ALL: [Part; 6] = [
+    pub const ALL: [Part; 7] = [
         Part::Table2,
         Part::Table3,
         Part::Table1,
         Part::Ablation,
         Part::Scatter,
         Part::Generalization,
+        Part::Efficiency,
     ];
 
     pub fn key(self) -> &'static str {
@@ -60,6 +65,7 @@ impl Part {
             Part::Ablation => "ablation",
             Part::Scatter => "scatter",
             Part::Generalization => "generalization",
+            Part::Efficiency => "efficiency",
         }
     }
 
@@ -72,7 +78,7 @@ impl Part {
         for key in text.split(',').map(str::trim) {
             let p = Self::ALL.into_iter().find(|p| p.key() == key).ok_or_else(|| {
                 AppError::invalid(format!(
-                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization)"
+                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization, efficiency)"
                 ))
             })?;
             if !parts.contains(&p) {
@@ -508,6 +514,7 @@ pub fn run(
             Part::Table3 => table3(&mut ctx)?,
             Part::Scatter => scatter(&mut ctx)?,
             Part::Generalization => generalization(&mut ctx)?,
+            Part::Efficiency => efficiency::run(&mut ctx)?,
             Part::Ablation => {
                 let model = stages::policy(&mut ctx, Backend::Sim)?;
                 let (v, paths) = ablation::run(&mut ctx, &model, &preset.trials("sim"), 10)?;

@@ -53,6 +53,10 @@ pub struct ReproducePreset {
     pub ablation_samples: usize,
     /// Autoencoders of Tables II / III on more throws than this are left out.
     pub max_train_rows: Option<usize>,
+    /// Sample-efficiency study: trial counts, seeds, DA-MMP targets per band and seed.
+    pub efficiency_sizes: Vec<usize>,
+    pub efficiency_seeds: Vec<u64>,
+    pub efficiency_targets: usize,
 }
 
 impl ReproducePreset {
@@ -103,6 +107,9 @@ impl ReproducePreset {
             generalization_targets: 10,
             ablation_samples: 100,
             max_train_rows: None,
+            efficiency_sizes: vec![10, 20, 30, 60, 120],
+            efficiency_seeds: vec![1, 2, 3],
+            efficiency_targets: 10,
         }
     }
 
@@ -140,6 +147,9 @@ impl ReproducePreset {
             generalization_targets: 2,
             ablation_samples: 6,
             max_train_rows: None,
+            efficiency_sizes: vec![4, 8],
+            efficiency_seeds: vec![1],
+            efficiency_targets: 1,
         }
     }
 

@@ -55,7 +55,7 @@ const METHOD_LABELS: [(&str, &str); 5] = [
     ("dammp_paper", "DA-MMP, the paper's generator"),
 ];
 
-fn plot_err(e: plots::PlotError) -> AppError {
+pub(super) fn plot_err(e: plots::PlotError) -> AppError {
     AppError::new(ErrorKind::Io, e.to_string())
 }
 
@@ -204,6 +204,9 @@ pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
     }
     if results["generalization"].is_object() {
         generalization(&mut md, results);
+    }
+    if results["efficiency"].is_object() {
+        super::efficiency::report(&mut md, results, &fig)?;
     }
     if !claims.is_empty() {
         let _ = writeln!(

@@ -181,18 +181,8 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
     let model = p.policy_model(&ctx.label(backend.name()));
     let trials = p.trials(&ctx.label(backend.name()));
+    copy_autoencoder(ctx, &ae, &model)?;
     let store = ctx.store()?;
-    if store.model(&model).map_err(AppError::from)?.is_none() {
-        ctx.step(&format!("copy autoencoder {ae} to {model}"));
-        let src = crate::app::models::model_dir(ctx.data, &ae).join("autoencoder.safetensors");
-        let dst_dir = crate::app::models::model_dir(ctx.data, &model);
-        std::fs::create_dir_all(&dst_dir)
-            .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
-            .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", src.display())))?;
-        store
-            .copy_model(&ae, &model, &format!("models/{model}"))
-            .map_err(AppError::from)?;
-    }
     let stored = store
         .trial_set(&trials)
         .map_err(AppError::from)?
@@ -251,6 +241,24 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
         )?;
     }
     Ok(model)
+}
+
+/// Makes `model` a copy of the trained autoencoder `ae` (its record and weights), once.
+pub fn copy_autoencoder(ctx: &mut Ctx, ae: &str, model: &str) -> Result<(), AppError> {
+    let store = ctx.store()?;
+    if store.model(model).map_err(AppError::from)?.is_some() {
+        return Ok(());
+    }
+    ctx.step(&format!("copy autoencoder {ae} to {model}"));
+    let src = crate::app::models::model_dir(ctx.data, ae).join("autoencoder.safetensors");
+    let dst_dir = crate::app::models::model_dir(ctx.data, model);
+    std::fs::create_dir_all(&dst_dir)
+        .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
+        .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", src.display())))?;
+    store
+        .copy_model(ae, model, &format!("models/{model}"))
+        .map_err(AppError::from)?;
+    Ok(())
 }
 
 /// One evaluation protocol run (resuming what is stored).

@@ -215,6 +215,22 @@ impl Store {
         Ok(())
     }
 
+    /// Points a model's flow at another trial set and replaces its metrics, keeping its
+    /// weights' status (an adaptation: the trials it learns from grew). False when the
+    /// model has no flow.
+    pub fn update_flow(
+        &self,
+        model: &str,
+        trials: &str,
+        metrics: &Value,
+    ) -> Result<bool, StoreError> {
+        let n = self.conn().execute(
+            "UPDATE model_flows SET trials = ?1, metrics_json = ?2 WHERE model = ?3",
+            params![trials, metrics.to_string(), model],
+        )?;
+        Ok(n == 1)
+    }
+
     /// Writes epochs of a loss curve (replacing epochs replayed after a resume).
     pub fn record_epochs(
         &mut self,

@@ -208,9 +208,24 @@ fn update(job: Job) {
         }
     });
     render_list();
-    if finished {
-        super::landing_view::refresh();
+    if !finished {
+        return;
     }
+    super::landing_view::refresh();
+    let Some(job) = with(|a| a.jobs.jobs.get(&id).cloned()).flatten() else {
+        return;
+    };
+    match job.kind.as_str() {
+        "adapt" => super::adapt_panel::finished(&job),
+        // A new flow: the model choices and the trials' band follow.
+        "train-fm" | "pipeline" | "reproduce" => super::adapt_panel::refresh_models(),
+        _ => {}
+    }
+}
+
+/// Follows a job the page started elsewhere (the adapt panel) until it ends.
+pub fn follow(id: i64) {
+    stream(id);
 }
 
 /// Waits `ms` milliseconds.

@@ -121,6 +121,11 @@ impl LandingView {
         );
     }
 
+    /// The stored throws the filter shows, newest first.
+    pub fn shown_ids(&self) -> Vec<i64> {
+        self.shown.clone()
+    }
+
     fn rehighlight(&mut self, gpu: &Gpu, selection: &Selection) {
         self.highlight = Default::default();
         let (Some(id), Some(idx)) = (selection.trial(), &self.index) else {

@@ -5,6 +5,7 @@
 //! an `.await`. One canvas is moved into the active view; each view turns its state
 //! into a list of draws for the renderer every animation frame.
 
+mod adapt_panel;
 mod browser_view;
 mod dom;
 mod gpu;
@@ -145,6 +146,7 @@ async fn boot() -> Result<(), String> {
     throw_panel::install();
     latent_view::install();
     landing_view::install();
+    adapt_panel::install();
     plots_view::install();
     jobs_view::install();
     browser_view::install();

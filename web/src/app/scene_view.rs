@@ -23,6 +23,8 @@ const SUCCESS: [f32; 4] = [0.3, 0.9, 0.4, 1.0];
 const MISS: [f32; 4] = [0.95, 0.3, 0.3, 1.0];
 const PICK: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
 const HISTORY: [f32; 4] = [0.75, 0.75, 0.35, 1.0];
+const BAND_FILL: [f32; 4] = [0.25, 0.55, 0.95, 0.22];
+const BAND_EDGE: [f32; 4] = [0.40, 0.70, 1.00, 1.0];
 
 /// A motion loaded for playback.
 pub struct Playback {
@@ -50,6 +52,8 @@ pub struct SceneView {
     style: SceneStyle,
     static_layer: Layer,
     history: Layer,
+    /// The band of distances the throwing model's trials landed at.
+    band: Layer,
     pub playback: Option<Playback>,
     range: TargetRangeConfig,
     pub(super) pick: Option<Target>,
@@ -71,6 +75,7 @@ impl SceneView {
             style,
             static_layer,
             history: Layer::default(),
+            band: Layer::default(),
             playback: None,
             range: TargetRangeConfig::default(),
             pick: None,
@@ -105,6 +110,15 @@ impl SceneView {
         self.history = Layer::new(gpu, &m, &[]);
     }
 
+    /// Marks on the floor the distances (m) a model's flow trials landed at.
+    pub fn set_band(&mut self, gpu: &Gpu, range_m: Option<[f64; 2]>) {
+        let mut m = Mesh::default();
+        if let Some([lo, hi]) = range_m {
+            model::trial_band(&mut m, lo, hi, BAND_FILL, BAND_EDGE);
+        }
+        self.band = Layer::new(gpu, &m, &[]);
+    }
+
     pub fn draws<'a>(
         &'a self,
         gpu: &Gpu,
@@ -119,6 +133,12 @@ impl SceneView {
         let mut draws = vec![
             Draw {
                 layer: &self.static_layer,
+                clip_from_world: m,
+                viewport: vp,
+                point_px: 0.0,
+            },
+            Draw {
+                layer: &self.band,
                 clip_from_world: m,
                 viewport: vp,
                 point_px: 0.0,

@@ -1,0 +1,276 @@
+//! How many trials does DA-MMP need? The paper fixes 60 executed trials per backend and
+//! never measures the curve. This study trains one flow per trial count (the first N
+//! trials of one collection per seed, so a larger set contains the smaller ones) on a
+//! copy of the policy autoencoder, and measures DA-MMP in the trials' band (1.5-2.0 m)
+//! and outside it (1.0-1.45 m and 2.05-2.5 m), on `sim` and `reality`.
+//!
+//! Every flow of the study trains the `quick` flow schedule (6000 epochs of a smaller
+//! network; the preset's `flow_epochs` when set): at the paper's schedule the study's
+//! 30 flows would take hours on two cores. The report says so.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use serde_json::{json, Value};
+
+use super::stages::{self, Ctx, Evaluation};
+use super::{method_summary, plots, DAMMP_TAG};
+use crate::app::collection::{collect, CollectRequest};
+use crate::app::training::{train_fm, TrainFmRequest};
+use crate::app::AppError;
+use crate::learning::{Parameterization, SamplerConfig};
+use crate::store::StoredTrial;
+use dammp_shared::stats::Rate;
+use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M};
+
+/// The bands DA-MMP is measured in: the trials' band and the two sides outside it.
+pub const BANDS: [(&str, f64, f64); 3] =
+    [("in", 1.5, 2.0), ("below", 1.0, 1.45), ("above", 2.05, 2.5)];
+
+/// Seed of the collection of study seed `s` (apart from the policy's trials).
+fn collect_seed(s: u64) -> u64 {
+    100 + s
+}
+
+/// The study on one backend: per trial count, the DA-MMP summaries per band.
+fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
+    let p = ctx.preset;
+    let ae = stages::autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
+    let label = ctx.label(backend.name());
+    let most = p.efficiency_sizes.iter().copied().max().unwrap_or(0);
+    let mut rows = Vec::new();
+    let mut per_size: Vec<Vec<(String, Vec<crate::app::evaluation::SeedResult>)>> =
+        vec![Vec::new(); p.efficiency_sizes.len()];
+    for &seed in &p.efficiency_seeds {
+        let full = format!("{}-{label}-eff{seed}", p.name);
+        let stored = ctx
+            .store()?
+            .trial_set(&full)
+            .map_err(AppError::from)?
+            .map_or(0, |t| t.stored);
+        if stored < most {
+            ctx.step(&format!(
+                "collect {full}: {} {backend} trials",
+                most - stored
+            ));
+            collect(
+                ctx.data,
+                ctx.progress(),
+                &CollectRequest {
+                    trials: full.clone(),
+                    backend,
+                    drag: Drag::EXECUTED,
+                    n: most,
+                    r_min: EVALUATION_RANGE_M.0,
+                    r_max: EVALUATION_RANGE_M.1,
+                    seed: collect_seed(seed),
+                },
+            )?;
+        }
+        for (k, &n) in p.efficiency_sizes.iter().enumerate() {
+            let name = format!("{full}-n{n}");
+            subset(ctx, &full, &name, n)?;
+            stages::copy_autoencoder(ctx, &ae, &name)?;
+            let flow_ready = ctx
+                .store()?
+                .flow(&name)
+                .map_err(AppError::from)?
+                .is_some_and(|f| f.status == "ready" && f.trials == name);
+            if !flow_ready {
+                ctx.step(&format!("train the flow of {name} on its {n} trials"));
+                train_fm(
+                    ctx.data,
+                    ctx.progress(),
+                    &TrainFmRequest {
+                        model: name.clone(),
+                        trials: name.clone(),
+                        preset: Preset::Quick,
+                        seed,
+                        guidance: SamplerConfig::default().guidance_weight,
+                        step_size: SamplerConfig::default().step_size,
+                        noise_scale: SamplerConfig::default().noise_scale,
+                        max_epochs: p.flow_epochs,
+                        stop_after: None,
+                        condition_scale: None,
+                        fill_batch: None,
+                        cosine_final: None,
+                    },
+                )?;
+            }
+            for (band, lo, hi) in BANDS {
+                let tag = format!("eff-{band}.{DAMMP_TAG}");
+                let results = stages::evaluate(
+                    ctx,
+                    &Evaluation {
+                        model: &name,
+                        backend,
+                        methods: &[Method::Dammp],
+                        targets: p.efficiency_targets,
+                        seeds: &[seed],
+                        r: (lo, hi),
+                        tag: Some(&tag),
+                        paper_generator: false,
+                    },
+                )?;
+                per_size[k].push((band.to_string(), results));
+            }
+        }
+    }
+    for (k, &n) in p.efficiency_sizes.iter().enumerate() {
+        let mut row = json!({"trials": n});
+        let of = |bands: &[&str]| -> Vec<crate::app::evaluation::SeedResult> {
+            per_size[k]
+                .iter()
+                .filter(|(b, _)| bands.contains(&b.as_str()))
+                .flat_map(|(_, r)| r.iter().cloned())
+                .collect()
+        };
+        for (band, _, _) in BANDS {
+            row[band] = method_summary(&of(&[band]), Method::Dammp);
+        }
+        row["outside"] = method_summary(&of(&["below", "above"]), Method::Dammp);
+        rows.push(row);
+    }
+    Ok(json!({"autoencoder": ae, "rows": rows}))
+}
+
+/// Makes the trial set `name` hold the first `n` trials of `full` (once).
+fn subset(ctx: &mut Ctx, full: &str, name: &str, n: usize) -> Result<(), AppError> {
+    let store = ctx.store()?;
+    if store
+        .trial_set(name)
+        .map_err(AppError::from)?
+        .is_some_and(|t| t.stored >= n)
+    {
+        return Ok(());
+    }
+    let trials: Vec<StoredTrial> = store
+        .trials(full)
+        .map_err(AppError::from)?
+        .unwrap_or_default()
+        .into_iter()
+        .take(n)
+        .collect();
+    let settings = json!({"first": n, "of": full});
+    store
+        .create_or_resume_trials(name, &settings, n)
+        .map_err(AppError::from)?;
+    let mut store = store;
+    store.insert_trials(name, &trials).map_err(AppError::from)?;
+    Ok(())
+}
+
+/// The study on both backends (`reproduce --only efficiency`).
+pub fn run(ctx: &mut Ctx) -> Result<Value, AppError> {
+    let p = ctx.preset;
+    let mut out = json!({
+        "sizes": p.efficiency_sizes, "seeds": p.efficiency_seeds,
+        "targets_per_band_and_seed": p.efficiency_targets,
+        "bands": BANDS.iter().map(|(b, lo, hi)| json!({"band": b, "r": [lo, hi]})).collect::<Vec<_>>(),
+        "flow_schedule": "quick", "flow_epochs": p.flow_epochs,
+    });
+    for backend in [Backend::Sim, Backend::Reality] {
+        out[backend.name()] = backend_rows(ctx, backend)?;
+    }
+    Ok(out)
+}
+
+fn rate(summary: &Value) -> Option<Rate> {
+    Some(Rate::new(
+        summary["successes"].as_u64()? as usize,
+        summary["targets"].as_u64()? as usize,
+    ))
+}
+
+fn cell(summary: &Value) -> String {
+    rate(summary).map_or("–".into(), |r| {
+        format!(
+            "{}/{} ({:.0} %, {:.0}-{:.0} %)",
+            r.successes,
+            r.targets,
+            100.0 * r.rate,
+            100.0 * r.ci95[0],
+            100.0 * r.ci95[1]
+        )
+    })
+}
+
+/// The report's section: the table and the figure.
+pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
+    let e = &r["efficiency"];
+    let sizes: Vec<u64> = e["sizes"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_u64).collect())
+        .unwrap_or_default();
+    let seeds = e["seeds"].as_array().map_or(0, Vec::len);
+    let _ = writeln!(
+        md,
+        "## How many trials does DA-MMP need? Success vs executed trials\n\n\
+         One flow per trial count N, trained on the first N trials of one collection per seed \
+         (targets in 1.5-2.0 m, drag on) on a copy of the policy autoencoder, with the `quick` \
+         flow schedule; DA-MMP with the default generator throws at {} random targets per band \
+         and seed, {seeds} seed(s), pooled. In band: 1.5-2.0 m (where the trials land); outside: \
+         1.0-1.45 m and 2.05-2.5 m.\n\n\
+         | trials | sim, in band | sim, outside | reality, in band | reality, outside |\n|---|---|---|---|---|",
+        e["targets_per_band_and_seed"]
+    );
+    let row = |backend: &str, n: u64| -> Option<&Value> {
+        e[backend]["rows"]
+            .as_array()?
+            .iter()
+            .find(|r| r["trials"].as_u64() == Some(n))
+    };
+    for &n in &sizes {
+        let c = |b: &str, band: &str| row(b, n).map_or("–".into(), |r| cell(&r[band]));
+        let _ = writeln!(
+            md,
+            "| {n} | {} | {} | {} | {} |",
+            c("sim", "in"),
+            c("sim", "outside"),
+            c("reality", "in"),
+            c("reality", "outside")
+        );
+    }
+    md.push('\n');
+    let series = [
+        ("sim", "in", "sim, in band"),
+        ("sim", "outside", "sim, outside"),
+        ("reality", "in", "reality, in band"),
+        ("reality", "outside", "reality, outside"),
+    ];
+    let categories: Vec<String> = sizes.iter().map(|n| format!("{n} trials")).collect();
+    let mut values = Vec::new();
+    let mut intervals = Vec::new();
+    for (b, band, _) in series {
+        let rates: Vec<Option<Rate>> = sizes
+            .iter()
+            .map(|&n| row(b, n).and_then(|r| rate(&r[band])))
+            .collect();
+        values.push(
+            rates
+                .iter()
+                .map(|r| r.map_or(f64::NAN, |r| 100.0 * r.rate))
+                .collect(),
+        );
+        intervals.push(
+            rates
+                .iter()
+                .map(|r| r.map(|r| [100.0 * r.ci95[0], 100.0 * r.ci95[1]]))
+                .collect(),
+        );
+    }
+    let names: Vec<String> = series.iter().map(|s| s.2.to_string()).collect();
+    plots::bar_chart_with_intervals(
+        &fig.join("efficiency"),
+        "DA-MMP success vs executed trials (95 % Wilson intervals)",
+        "success rate (%)",
+        &categories,
+        &names,
+        &values,
+        &intervals,
+        100.0,
+    )
+    .map_err(super::report::plot_err)?;
+    let _ = writeln!(md, "![success vs trials](figures/efficiency.png)\n");
+    Ok(())
+}
