@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p dammp-server --example goal_manifold -- [N] [wide]`
 //! draws N feasible throw states (default 300) for targets r ~ U[1.0, 2.5] m,
-//! alpha = 0, with the default sampling region (or the brief's wider one); with
+//! alpha = 0, with the default sampling region (or the wider one, `GoalManifoldConfig::wide`); with
 //! `collision`, only the collision timing runs.
 
 use std::time::Instant;
@@ -94,8 +94,7 @@ fn main() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Acceptance of single candidates by target distance and by spin (the brief's
-/// feasibility facts list the same bands).
+/// Acceptance of single candidates by target distance and by spin.
 fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
     let pi = std::f64::consts::PI;
     let rate = |config: GoalManifoldConfig, r: [f64; 2]| {

@@ -68,7 +68,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn grasp_axes_match_the_brief() {
+    fn grasp_axes_are_the_fixed_ring_grasp() {
         let g = tcp_from_ring(0.085);
         // x_R = x_TCP, z_R = +y_TCP, y_R = -z_TCP, centre on z_TCP.
         assert!((g.rotation * Vector3::x() - Vector3::x()).norm() < 1e-12);

@@ -42,7 +42,7 @@ impl JointTrajectory {
 }
 
 /// The motion after release: every joint keeps its release velocity for `settle_s`
-/// (the brief's settling horizon), then brakes at its acceleration limit until it
+/// (the settling horizon of the scene's control settings), then brakes at its acceleration limit until it
 /// stops. Returns the samples after the release step (step L + 1 onwards), ending
 /// when the last joint is at rest; positions are exact on the piecewise-parabolic
 /// profile at each control step.

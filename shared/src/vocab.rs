@@ -129,10 +129,6 @@ impl Drag {
     pub const EXECUTED: Drag = Drag::On;
     /// The setting inside planning (the stability filter's executions).
     pub const PLANNING: Drag = Drag::Off;
-
-    pub fn is_on(self) -> bool {
-        self == Drag::On
-    }
 }
 
 vocabulary! {

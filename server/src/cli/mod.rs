@@ -88,7 +88,7 @@ pub enum Command {
         trajectory: PathBuf,
         #[arg(long, value_parser = vocab::<Backend>())]
         backend: Backend,
-        /// Air drag (the brief's rule). Default on: a single execution is an
+        /// Air drag (dv/dt = -d v (1 + |v|), the simulator's damping rule). Default on: a single execution is an
         /// evaluation; data collection passes off. `reality` always has its air.
         #[arg(long, value_parser = vocab::<Drag>(), default_value = "on")]
         drag: Drag,

@@ -1,4 +1,4 @@
-//! The motion-manifold autoencoder (paper III-C, brief step 9): the normalized
+//! The motion-manifold autoencoder (paper III-C): the normalized
 //! 193-number VMP vector p -> MLP encoder -> latent z (d_z = 64) -> mirrored MLP
 //! decoder -> p̂, trained on the mean squared reconstruction error.
 //!

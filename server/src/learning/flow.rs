@@ -1,4 +1,4 @@
-//! Conditional flow matching in the latent space (paper III-C, brief step 10) with
+//! Conditional flow matching in the latent space (paper III-C) with
 //! classifier-free guidance and a midpoint sampler.
 //!
 //! Training pairs a data latent z_tau with Gaussian noise z_noise and a time u ~ U[0, 1]:

@@ -111,11 +111,6 @@ impl ParamSet {
         Ok(var.set(&value.to_dtype(self.dtype)?)?)
     }
 
-    /// Total number of scalars.
-    pub fn len_scalars(&self) -> usize {
-        self.vars.iter().map(|(_, v)| v.elem_count()).sum()
-    }
-
     /// Current values keyed by name (detached copies sharing no graph).
     pub fn tensors(&self) -> HashMap<String, Tensor> {
         self.vars
@@ -254,11 +249,6 @@ impl Mlp {
 
     pub fn output_dim(&self) -> usize {
         self.layers[self.layers.len() - 1].weight().dims()[0]
-    }
-
-    /// The first layer's weight (out x in), for callers that split its input.
-    pub fn first_layer(&self) -> &Linear {
-        &self.layers[0]
     }
 
     /// Runs layers 1.. on the first layer's pre-activation output `h0`.

@@ -1,4 +1,4 @@
-//! Stage II of DA-MMP (paper III-C, brief steps 9-12): the motion-manifold autoencoder
+//! Stage II of DA-MMP (paper III-C): the motion-manifold autoencoder
 //! over VMP parameter vectors and the conditional flow in its latent space that maps a
 //! landing target to a throw.
 //!

@@ -1,5 +1,5 @@
 //! The DA-MMP policy: the flow trained on executed trials in the autoencoder's latent
-//! space, and target -> throw parameters at inference (brief step 12).
+//! space, and target -> throw parameters at inference (paper III-C).
 //!
 //! Training data: each trial's parameter vector p is normalized with the autoencoder's
 //! normalizer and encoded to z; latents are standardised with their own [`Normalizer`]

@@ -55,8 +55,8 @@ pub struct CollisionConfig {
     /// Clearance required between the arm (with the ring) and the table and floor,
     /// metres. Default 0: contact is collision.
     pub environment_margin_m: f64,
-    /// Number of capsules approximating the ring torus. Default 16 (the brief's ring
-    /// of 16 capsules, the same as the simulator's); with end points on the centre
+    /// Number of capsules approximating the ring torus. Default 16 (the same
+    /// 16 capsules as the simulator's ring); with end points on the centre
     /// circle the chords sit at most R (1 - cos(pi / n)) = 1.4 mm inside it.
     pub ring_capsules: usize,
 }

@@ -64,7 +64,7 @@ pub struct GoalManifoldConfig {
 }
 
 impl Default for GoalManifoldConfig {
-    /// The sector that covers the brief's dense sampling box (x in [0.15, 0.45], y in
+    /// The sector that covers the dense box of feasible releases (x in [0.15, 0.45], y in
     /// [-0.80, -0.55], 0.15-0.45 m above the table; the lobe of feasible states lies at
     /// y < 0 for positive spin): rho 0.55-0.92 m, azimuth -80 to -50 deg. Spin range of
     /// the paper's section IV: [1.5 pi, 3 pi] rad/s. Measured: 34% of candidates pass
@@ -82,9 +82,9 @@ impl Default for GoalManifoldConfig {
 }
 
 impl GoalManifoldConfig {
-    /// The brief's wider region (rho 0.5-0.95 m, azimuth -95 to -35 deg, 0.05-0.7 m
+    /// A wider region (rho 0.5-0.95 m, azimuth -95 to -35 deg, 0.05-0.7 m
     /// above the table), which holds most feasible states at a lower acceptance
-    /// (measured 15%, as the brief states).
+    /// (measured: 15 % of candidates pass).
     pub fn wide() -> Self {
         Self {
             radius_m: [0.5, 0.95],

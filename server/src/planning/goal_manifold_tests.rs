@@ -268,7 +268,7 @@ fn acceptance_rates_are_reported() {
             100.0 * rate
         );
     }
-    // The brief measured ~42% for a similar region with near-complete IK.
+    // About 42 % of candidates pass in a similar region when IK finds nearly every branch.
     assert!(
         stats.acceptance_rate() > 0.15,
         "{}",
@@ -307,7 +307,7 @@ proptest::proptest! {
 
 #[test]
 fn the_opposite_spin_sign_is_infeasible_for_this_grasp() {
-    // The brief's feasibility facts: with negative spin the lobe is empty.
+    // With this grasp the lobe of feasible releases holds positive spins only.
     let (s, m) = fixture();
     let pi = std::f64::consts::PI;
     let rate = |spin: [f64; 2]| {

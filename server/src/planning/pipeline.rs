@@ -1,4 +1,4 @@
-//! The throw-planning pipeline (the brief's steps 1-8): goal-manifold sample -> quick
+//! The throw-planning pipeline (the paper's section III-B, stage I): goal-manifold sample -> quick
 //! rejection -> DIMT-RRT -> shortcut smoothing -> 240 Hz resampling up to release ->
 //! safety check of the motion with its settle and brake tail -> stability filter ->
 //! VMP fit.
@@ -35,7 +35,7 @@ use crate::safety::{check_trajectory, peak_acceleration_ratio};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StabilityConfig {
     pub enabled: bool,
-    /// Largest accepted distance between the two landings, m (the brief: 0.02).
+    /// Largest accepted distance between the two landings, m (default 0.02).
     pub threshold_m: f64,
     /// Size of the seeded joint-offset perturbation of the second execution, rad
     /// (each joint offset by ±this amount for the whole motion; at the ring this is a

@@ -170,13 +170,6 @@ impl ReproducePreset {
         self.max_train_rows.is_none_or(|m| rows <= m)
     }
 
-    pub fn dataset_size(&self) -> usize {
-        let mut sizes: Vec<usize> = self.table2.iter().map(|a| a.rows).collect();
-        sizes.extend(&self.table3_rows);
-        sizes.push(self.policy_rows);
-        sizes.into_iter().max().unwrap_or(0)
-    }
-
     pub fn heldout(&self) -> String {
         format!("{}-heldout", self.name)
     }
@@ -233,7 +226,6 @@ mod tests {
             assert!(crate::store::is_valid_name(&p.ae_model(90_000, true)));
             assert!(crate::store::is_valid_name(&p.trials("reality-v2")));
         }
-        assert_eq!(ReproducePreset::paper().dataset_size(), 90_000);
         assert_eq!(size_label(9000), "9k");
         assert_eq!(size_label(900), "900");
     }

@@ -1,6 +1,6 @@
 //! The `kinematic` backend: the arm follows the trajectory exactly and the ring leaves
 //! the grasp at step L with the exact velocity of its grasp point, then flies as a
-//! point (no drag, or the brief's drag rule when drag is on).
+//! point (no drag, or the damping rule dv/dt = -d v (1 + |v|) when drag is on).
 //!
 //! Release state: `world_from_ring = fk_tcp(q_L) * tcp_from_ring`, the TCP twist
 //! (v_tcp, w) = J(q_L) q̇_L, and the ring centre's velocity
@@ -20,12 +20,12 @@ use super::{
 pub struct KinematicBackend {
     scene: SceneConfig,
     robot: Robot,
-    /// The brief's drag coefficient d used when drag is on (1/s and 1/m).
+    /// The drag coefficient d used when drag is on (1/s and 1/m).
     drag_d: f64,
 }
 
 impl KinematicBackend {
-    /// `drag_d`: the brief's d = 0.1.
+    /// `drag_d`: d = 0.1, the simulator's.
     pub fn new(scene: SceneConfig, robot: Robot, drag_d: f64) -> Self {
         Self {
             scene,
@@ -82,7 +82,7 @@ impl ExecutionBackend for KinematicBackend {
         let ring = ring_state_in_grasp(&self.robot, &self.scene, &t.q[l], &t.qd[l]);
         let law = match drag {
             Drag::Off => DragLaw::NONE,
-            Drag::On => DragLaw::brief(self.drag_d),
+            Drag::On => DragLaw::damping(self.drag_d),
         };
         // Ten substeps per control step keep the drag splitting error far below 1 mm.
         let config = flight_config(&self.scene, 10);

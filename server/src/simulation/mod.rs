@@ -9,8 +9,8 @@
 //!
 //! | backend | arm | release | air |
 //! |---|---|---|---|
-//! | [`KinematicBackend`] | exact tracking | TCP's exact velocity through the grasp | none, or the brief's drag rule |
-//! | [`SimBackend`] | rapier3d multibody, motors capped at the URDF efforts | fingers open at step L | off or the brief's drag rule |
+//! | [`KinematicBackend`] | exact tracking | TCP's exact velocity through the grasp | none, or the damping drag rule |
+//! | [`SimBackend`] | rapier3d multibody, motors capped at the URDF efforts | fingers open at step L | off or the damping drag rule |
 //! | [`RealityBackend`] | `sim` with hidden actuator, gripper and air gaps | late, random | always on (hidden law) |
 //!
 //! A call is a pure function of (request, seed, drag): the same inputs give the same

@@ -5,7 +5,7 @@
 //!
 //! Every law here acts along the velocity relative to the air, u = v - wind:
 //! `du/dt = -(a + b |u|) u` (and the same for the angular velocity with its own
-//! coefficients, wind zero). The brief's rule (PyBullet's multibody damping) is
+//! coefficients, wind zero). The damping rule (PyBullet's multibody damping) is
 //! `a = b = d = 0.1`; quadratic drag is `a = 0`. With gravity split off, the speed
 //! obeys `ds/dt = -(a s + b s^2)`, a Bernoulli equation with the exact solution
 //! `1/s(t) = (1/s0 + b/a) e^(a t) - b/a` (`1/s0 + b t` when a = 0), so a drag update
@@ -65,8 +65,8 @@ impl DragLaw {
         wind_m_per_s: [0.0; 3],
     };
 
-    /// The brief's rule: dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
-    pub fn brief(d: f64) -> Self {
+    /// The damping rule: dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
+    pub fn damping(d: f64) -> Self {
         Self {
             linear_a: d,
             linear_b: d,
@@ -92,12 +92,6 @@ impl DragLaw {
     /// Exact drag-only update of the angular velocity over `dt` seconds.
     pub fn decay_angular(&self, w: Vector3<f64>, dt: f64) -> Vector3<f64> {
         decay(w, self.angular_a, self.angular_b, dt)
-    }
-
-    /// The drag acceleration at velocity `v` (for reference integrators).
-    pub fn linear_acceleration(&self, v: Vector3<f64>) -> Vector3<f64> {
-        let u = v - Vector3::from(self.wind_m_per_s);
-        -(self.linear_a + self.linear_b * u.norm()) * u
     }
 }
 
@@ -247,7 +241,7 @@ mod tests {
     fn drag_decay_matches_the_closed_form_and_small_steps() {
         // ds/dt = -(a s + b s^2) from s0 = 4 over 0.5 s, a = b = 0.1:
         // 1/s = (1/4 + 1) e^0.05 - 1 = 0.314088... -> s = 3.18382...
-        let law = DragLaw::brief(0.1);
+        let law = DragLaw::damping(0.1);
         let v = law.decay_linear(Vector3::new(4.0, 0.0, 0.0), 0.5);
         let expected = 1.0 / (1.25 * 0.05f64.exp() - 1.0);
         assert!((v.x - expected).abs() < 1e-12, "{v} vs {expected}");

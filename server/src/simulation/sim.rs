@@ -14,7 +14,7 @@
 //!
 //! The ring's gravity and air drag are applied by this module around each rapier step
 //! (drag h/2 + gravity kick h/2, step, gravity kick h/2 + drag h/2; see `ring`), so
-//! free flight is exact for a parabola and drag follows the brief's law exactly.
+//! free flight is exact for a parabola and drag follows the damping law exactly.
 //!
 //! Every contact and solver parameter comes from `assets/config/sim.toml`
 //! ([`SimConfig`]); nothing is random, so a call is deterministic (the seed is only
@@ -61,7 +61,7 @@ impl Gaps {
             finger_friction: config.contact.finger_friction,
             air: match drag {
                 Drag::Off => DragLaw::NONE,
-                Drag::On => DragLaw::brief(config.air.drag_d),
+                Drag::On => DragLaw::damping(config.air.drag_d),
             },
         }
     }

@@ -71,7 +71,7 @@ pub struct RingBodyConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AirConfig {
-    /// The brief's d in dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
+    /// The damping coefficient d in dv/dt = -d v (1 + |v|), dw/dt = -d w (1 + |w|).
     pub drag_d: f64,
     /// Longest flight simulated after release, s.
     pub max_flight_s: f64,

@@ -1,8 +1,8 @@
 //! Throws built without a planner, for tests, benchmarks and the calibration of
 //! `reality` (the planning stage will replace them with planned throws).
 //!
-//! A throw is built from a ring release state in the brief's feasible region
-//! ("Feasibility facts": ring centre x in [0.15, 0.45] m, y in [-0.80, -0.55] m from
+//! A throw is built from a ring release state in the feasible region of the
+//! goal manifold (ring centre x in [0.15, 0.45] m, y in [-0.80, -0.55] m from
 //! the base axis, 0.15-0.45 m above the table, spin w_z in [1.5 pi, 3 pi] rad/s,
 //! v_z = 0, |v| = `release_speed` towards the target):
 //!

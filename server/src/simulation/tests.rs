@@ -103,7 +103,7 @@ fn ring_only_flight_with_drag_matches_an_rk4_integration_of_the_rule() {
     let s = setup();
     for t in throws_18().iter().take(4) {
         let start = release_state(t);
-        let path = fly_ring_only(&s.scene, &sim_config(), &start, &DragLaw::brief(0.1));
+        let path = fly_ring_only(&s.scene, &sim_config(), &start, &DragLaw::damping(0.1));
         let got = crossing(&path);
         let reference = rk4_landing(start.position, start.velocity, 0.1, 1e-5, 0.1);
         let err = task::landing_error(got, reference);

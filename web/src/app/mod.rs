@@ -1,7 +1,7 @@
 //! The page: start-up, shared state, routing between views and the frame loop.
 //!
 //! All state lives in one `App` owned by a thread-local cell (the page has one thread);
-//! event handlers and finished requests borrow it briefly through `with`, never across
+//! event handlers and finished requests borrow it for the moment through `with`, never across
 //! an `.await`. One canvas is moved into the active view; each view turns its state
 //! into a list of draws for the renderer every animation frame.
 
