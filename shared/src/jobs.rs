@@ -121,7 +121,7 @@ pub struct ReproduceParams {
     #[serde(default = "default_preset")]
     pub preset: Preset,
     /// Parts, comma-separated (table1, table2, table3, ablation, scatter,
-    /// generalization, efficiency); all when absent.
+    /// generalization, efficiency, adaptation); all when absent.
     #[serde(default)]
     pub only: Option<String>,
     #[serde(default)]

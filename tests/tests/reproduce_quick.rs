@@ -230,6 +230,28 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
         }
     }
 
+    // Learning from throws: the adapted copy's flow learns from its trial set, which
+    // holds the policy's trials and the throws it kept; before and after are measured on
+    // the same targets.
+    let a = &results["adaptation"];
+    assert!(report.contains("## Learning from throws"));
+    for backend in ["sim", "reality"] {
+        let b = &a[backend];
+        let set = b["trial_set"].as_str().unwrap();
+        let (ok, t) = dammp(data, &["trials", set]);
+        assert!(ok, "{t}");
+        assert_eq!(
+            t["rows"].as_array().unwrap().len() as u64,
+            b["trials"].as_u64().unwrap()
+        );
+        assert!(
+            b["trials"].as_u64().unwrap() >= results["settings"]["collect_n"].as_u64().unwrap()
+        );
+        for row in b["rows"].as_array().unwrap() {
+            assert_eq!(row["before"]["targets"], row["after"]["targets"], "{row}");
+        }
+    }
+
     // Nothing new to compute: the rerun only reads, and reports the same Table I.
     let (ok, again) = dammp(data, &["reproduce", "--preset", "quick"]);
     assert!(ok, "{again}");

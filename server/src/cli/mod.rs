@@ -133,7 +133,7 @@ pub enum Command {
     /// The `reality` stand-in's calibration figures from motion-planning throws: bias,
     /// spread across plans, spread of one plan repeated, and Table I's baselines.
     CalibrateReality(calibrate::CalibrateArgs),
-    /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) and the sample-efficiency study as a report
+    /// Reproduce the paper's section IV (Tables I-III, ablation, scatter, generalization) the sample-efficiency and adaptation studies as a report
     Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
     Serve(serve::ServeArgs),

@@ -16,7 +16,7 @@ pub struct ReproduceArgs {
     #[arg(long, value_parser = super::vocab::<Preset>(), default_value = "quick")]
     pub preset: Preset,
     /// Parts to run, comma-separated: table1, table2, table3, ablation, scatter,
-    /// generalization, efficiency (default: all).
+    /// generalization, efficiency, adaptation (default: all).
     #[arg(long)]
     pub only: Option<String>,
     /// Report directory (default: DATA/reports/PRESET).

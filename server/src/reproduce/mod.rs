@@ -9,10 +9,12 @@
 //! - [`ablation`]: raw-parameter flow vs latent flow, unconditional samples.
 //! - [`efficiency`]: DA-MMP's success vs the number of executed trials, in and outside
 //!   the trials' band.
+//! - [`adaptation`]: DA-MMP before and after learning from its own throws.
 //! - [`report`]: markdown, paper values, qualitative claims, figures.
 //! - [`plots`]: the figures (plotters; PNG and SVG).
 
 pub mod ablation;
+pub mod adaptation;
 pub mod efficiency;
 pub mod plots;
 pub mod preset;
@@ -44,10 +46,11 @@ pub enum Part {
     Scatter,
     Generalization,
     Efficiency,
+    Adaptation,
 }
 
 impl Part {
-    pub const ALL: [Part; 7] = [
+    pub const ALL: [Part; 8] = [
         Part::Table2,
         Part::Table3,
         Part::Table1,
@@ -55,6 +58,7 @@ impl Part {
         Part::Scatter,
         Part::Generalization,
         Part::Efficiency,
+        Part::Adaptation,
     ];
 
     pub fn key(self) -> &'static str {
@@ -66,6 +70,7 @@ impl Part {
             Part::Scatter => "scatter",
             Part::Generalization => "generalization",
             Part::Efficiency => "efficiency",
+            Part::Adaptation => "adaptation",
         }
     }
 
@@ -78,7 +83,7 @@ impl Part {
         for key in text.split(',').map(str::trim) {
             let p = Self::ALL.into_iter().find(|p| p.key() == key).ok_or_else(|| {
                 AppError::invalid(format!(
-                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization, efficiency)"
+                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization, efficiency, adaptation)"
                 ))
             })?;
             if !parts.contains(&p) {
@@ -515,6 +520,7 @@ pub fn run(
             Part::Scatter => scatter(&mut ctx)?,
             Part::Generalization => generalization(&mut ctx)?,
             Part::Efficiency => efficiency::run(&mut ctx)?,
+            Part::Adaptation => adaptation::run(&mut ctx)?,
             Part::Ablation => {
                 let model = stages::policy(&mut ctx, Backend::Sim)?;
                 let (v, paths) = ablation::run(&mut ctx, &model, &preset.trials("sim"), 10)?;

@@ -57,6 +57,8 @@ pub struct ReproducePreset {
     pub efficiency_sizes: Vec<usize>,
     pub efficiency_seeds: Vec<u64>,
     pub efficiency_targets: usize,
+    /// Learning from throws: DA-MMP throws the model learns from.
+    pub adaptation_throws: usize,
 }
 
 impl ReproducePreset {
@@ -110,6 +112,7 @@ impl ReproducePreset {
             efficiency_sizes: vec![10, 20, 30, 60, 120],
             efficiency_seeds: vec![1, 2, 3],
             efficiency_targets: 10,
+            adaptation_throws: 20,
         }
     }
 
@@ -150,6 +153,7 @@ impl ReproducePreset {
             efficiency_sizes: vec![4, 8],
             efficiency_seeds: vec![1],
             efficiency_targets: 1,
+            adaptation_throws: 4,
         }
     }
 

@@ -112,7 +112,7 @@ fn rate_of(summary: &Value) -> Option<Rate> {
 
 /// A method's rate over the seeds, with its count and interval: "30.0 % (9/30, 95 % CI
 /// 16.7-47.9 %)".
-fn rate_cell(summary: &Value) -> String {
+pub(super) fn rate_cell(summary: &Value) -> String {
     rate_of(summary).map_or("–".into(), |r| {
         format!(
             "{:.1} % ({}/{}, 95 % CI {:.1}-{:.1} %)",
@@ -207,6 +207,9 @@ pub fn write(out: &Path, results: &Value) -> Result<(), AppError> {
     }
     if results["efficiency"].is_object() {
         super::efficiency::report(&mut md, results, &fig)?;
+    }
+    if results["adaptation"].is_object() {
+        super::adaptation::report(&mut md, results);
     }
     if !claims.is_empty() {
         let _ = writeln!(

@@ -1,0 +1,204 @@
+//! Learning from throws (not in the paper): each backend's DA-MMP model throws at
+//! random targets over the whole planned range (1.0-2.5 m), learns from those throws
+//! (`dammp adapt` on a copy of the model), and is measured again where the
+//! generalization study and Table I measured it: at 1.2 m and 2.3 m, and in the band.
+
+use std::fmt::Write as _;
+
+use serde_json::{json, Value};
+
+use super::stages::{self, Ctx, Evaluation};
+use super::{method_summary, DAMMP_TAG, GENERALIZATION_R};
+use crate::app::adaptation::{adapt, adapted_set_name, AdaptRequest};
+use crate::app::models::model_dir;
+use crate::app::{AppError, ErrorKind};
+use crate::store::FlowRecord;
+use dammp_shared::vocab::{Backend, Method, EVALUATION_RANGE_M, PLAN_RANGE_M};
+
+/// Seed of the targets the model learns from (apart from every evaluation seed).
+pub const ADAPTATION_SEED: u64 = 7;
+
+/// Makes `dst` a copy of the model `src` with its ready flow (records and weights).
+fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
+    let store = ctx.store()?;
+    if store
+        .flow(dst)
+        .map_err(AppError::from)?
+        .is_some_and(|f| f.status == "ready")
+    {
+        return Ok(());
+    }
+    let flow = store
+        .flow(src)
+        .map_err(AppError::from)?
+        .filter(|f| f.status == "ready")
+        .ok_or_else(|| AppError::invalid(format!("model `{src}` has no trained flow")))?;
+    ctx.step(&format!("copy model {src} with its flow to {dst}"));
+    let (from, to) = (model_dir(ctx.data, src), model_dir(ctx.data, dst));
+    std::fs::create_dir_all(&to).map_err(|e| io(&to, e))?;
+    for file in ["autoencoder.safetensors", "flow.safetensors"] {
+        std::fs::copy(from.join(file), to.join(file)).map_err(|e| io(&from.join(file), e))?;
+    }
+    if store.model(dst).map_err(AppError::from)?.is_none() {
+        store
+            .copy_model(src, dst, &format!("models/{dst}"))
+            .map_err(AppError::from)?;
+    }
+    store
+        .create_or_resume_flow(&FlowRecord {
+            model: dst.into(),
+            trials: flow.trials.clone(),
+            seed: flow.seed,
+            config: flow.config.clone(),
+            normalization: flow.normalization.clone(),
+            metrics: None,
+            status: String::new(),
+        })
+        .map_err(AppError::from)?;
+    store
+        .finish_flow(dst, &flow.metrics.unwrap_or_else(|| json!({})))
+        .map_err(AppError::from)?;
+    Ok(())
+}
+
+fn io(path: &std::path::Path, e: std::io::Error) -> AppError {
+    AppError::new(ErrorKind::Io, format!("{}: {e}", path.display()))
+}
+
+/// Targets DA-MMP is measured on before and after (the same seeds as Table I).
+struct Targets {
+    label: String,
+    r: (f64, f64),
+    n: usize,
+    tag: String,
+}
+
+/// One backend: the model's throws, what it learned, and DA-MMP before and after.
+fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
+    let p = ctx.preset;
+    let model = stages::policy(ctx, backend)?;
+    let adapted = format!("{model}-adapted");
+    copy_with_flow(ctx, &model, &adapted)?;
+    let throws = stages::evaluate(
+        ctx,
+        &Evaluation {
+            model: &model,
+            backend,
+            methods: &[Method::Dammp],
+            targets: p.adaptation_throws,
+            seeds: &[ADAPTATION_SEED],
+            r: PLAN_RANGE_M,
+            tag: Some(&format!("adapt-src.{DAMMP_TAG}")),
+            paper_generator: false,
+        },
+    )?;
+    let source = throws[0].trial_set.clone();
+    let learned = ctx
+        .store()?
+        .flow(&adapted)
+        .map_err(AppError::from)?
+        .is_some_and(|f| {
+            f.trials == adapted_set_name(&adapted)
+                && f.metrics
+                    .as_ref()
+                    .is_some_and(|m| m["adaptation"]["pending"].is_null())
+        });
+    if !learned {
+        ctx.step(&format!("adapt {adapted} to the throws of {source}"));
+    }
+    let done = adapt(
+        ctx.data,
+        ctx.progress(),
+        &AdaptRequest {
+            model: adapted.clone(),
+            trials: Some(source.clone()),
+            throws: Vec::new(),
+            epochs: None,
+            no_fine_tune: false,
+            stop_after: None,
+        },
+    )?;
+    // Where DA-MMP was measured before: the generalization distances and the band.
+    let mut rows = Vec::new();
+    let mut points: Vec<Targets> = GENERALIZATION_R
+        .iter()
+        .map(|&r| Targets {
+            label: format!("{r} m"),
+            r: (r, r),
+            n: p.generalization_targets,
+            tag: format!("r{r}.{DAMMP_TAG}"),
+        })
+        .collect();
+    points.push(Targets {
+        label: format!("{:.1}-{:.1} m", EVALUATION_RANGE_M.0, EVALUATION_RANGE_M.1),
+        r: EVALUATION_RANGE_M,
+        n: p.targets,
+        tag: DAMMP_TAG.to_string(),
+    });
+    for t in points {
+        let mut row = json!({"targets": t.label});
+        for (key, m) in [("before", &model), ("after", &adapted)] {
+            let results = stages::evaluate(
+                ctx,
+                &Evaluation {
+                    model: m,
+                    backend,
+                    methods: &[Method::Dammp],
+                    targets: t.n,
+                    seeds: &p.seeds,
+                    r: t.r,
+                    tag: Some(&t.tag),
+                    paper_generator: false,
+                },
+            )?;
+            row[key] = method_summary(&results, Method::Dammp);
+        }
+        rows.push(row);
+    }
+    Ok(json!({
+        "model": model, "adapted_model": adapted, "throws": source,
+        "throws_hit": throws[0].successes, "throws_made": throws[0].targets,
+        "trials": done.trials, "trial_set": done.trial_set,
+        "landing_range_m": done.landing_range_m, "landing_model": done.landing_model,
+        "rows": rows,
+    }))
+}
+
+/// The study on both backends (`reproduce --only adaptation`).
+pub fn run(ctx: &mut Ctx) -> Result<Value, AppError> {
+    let mut out = json!({"throws": ctx.preset.adaptation_throws, "seed": ADAPTATION_SEED,
+                         "r": PLAN_RANGE_M});
+    for backend in [Backend::Sim, Backend::Reality] {
+        out[backend.name()] = backend_part(ctx, backend)?;
+    }
+    Ok(out)
+}
+
+/// The report's section.
+pub fn report(md: &mut String, r: &Value) {
+    let a = &r["adaptation"];
+    let _ = writeln!(
+        md,
+        "## Learning from throws: DA-MMP before and after {} of its own throws\n\n\
+         Each backend's DA-MMP model throws at {} random targets in {}-{} m (seed {}); a copy \
+         of the model learns from them (`dammp adapt`: they join its flow's trials, the landing \
+         model refits, the flow fine-tunes on old and new trials), and is measured again on the \
+         generalization study's and Table I's targets.\n\n\
+         | targets | backend | before | after | trials after |\n|---|---|---|---|---|",
+        a["throws"], a["throws"], a["r"][0], a["r"][1], a["seed"]
+    );
+    for b in ["sim", "reality"] {
+        let e = &a[b];
+        for row in e["rows"].as_array().into_iter().flatten() {
+            let _ = writeln!(
+                md,
+                "| {} | {b} | {} | {} | {} |",
+                row["targets"].as_str().unwrap_or("?"),
+                super::report::rate_cell(&row["before"]),
+                super::report::rate_cell(&row["after"]),
+                e["trials"]
+            );
+        }
+    }
+    md.push('\n');
+}
