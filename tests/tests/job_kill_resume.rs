@@ -485,6 +485,39 @@ fn evaluate_job() {
 }
 
 #[test]
+fn adapt_job() {
+    kill_and_resume(
+        "adapt",
+        8,
+        |d| {
+            plan(d, "120");
+            train_ae(d, "40");
+            collect(d, "16");
+            train_fm(d, "300");
+            dammp(
+                d,
+                &[
+                    "collect",
+                    "--trials",
+                    "t2",
+                    "--backend",
+                    "sim",
+                    "--n",
+                    "8",
+                    "--seed",
+                    "5",
+                    "--r-min",
+                    "1.1",
+                    "--r-max",
+                    "2.4",
+                ],
+            );
+        },
+        json!({"kind": "adapt", "params": {"model": "m", "trials": "t2", "epochs": 1500}}),
+    );
+}
+
+#[test]
 fn pipeline_job() {
     kill_and_resume(
         "pipeline",
