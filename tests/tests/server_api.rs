@@ -282,7 +282,8 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
         "{after}"
     );
     let range = after["flow"]["landing_range_m"].as_array().unwrap();
-    assert!(range[0].as_f64() <= range[1].as_f64(), "{after}");
+    let (lo, hi) = (range[0].as_f64().unwrap(), range[1].as_f64().unwrap());
+    assert!(0.3 < lo && lo <= hi && hi < 5.0, "{after}");
     // The fine-tune's epochs continue the flow's loss curve.
     let curve = s.get("/api/models/m/loss?stage=fm").json();
     assert_eq!(curve["epochs"].as_array().unwrap().len(), flow_epochs + 3);

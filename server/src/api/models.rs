@@ -150,6 +150,7 @@ pub async fn adapt_model(
         trials: body.trials,
         epochs: body.epochs,
     });
+    // Bad parameters answer 400 before the model is looked up (submit checks them too).
     crate::jobs::spec::JobPlan::validate(&spec).map_err(ApiError::invalid)?;
     let data = state.data_dir.clone();
     state

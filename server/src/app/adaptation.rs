@@ -195,7 +195,10 @@ fn unfit(setup: &Setup, t: &StoredTrial, kinds: &[(String, String)]) -> Option<S
     if t.params.len() != PARAM_LEN || !t.landing.iter().all(|v| v.is_finite()) {
         return Some("no motion or landing stored".into());
     }
-    let params = VmpParams::from_slice(&t.params).ok()?;
+    let params = match VmpParams::from_slice(&t.params) {
+        Ok(p) => p,
+        Err(e) => return Some(format!("its motion is unreadable ({e})")),
+    };
     let Some(b) = ballistic(setup, &params) else {
         return Some("its release never comes down through the peg-top plane".into());
     };
@@ -387,7 +390,7 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
             .update_flow(
                 &args.model,
                 &merged_name,
-                &with_state(&flow.metrics, &state, &setup, &all),
+                &with_state(&flow.metrics, &state, &landing_fit(&setup, &all), all.len()),
             )
             .map_err(AppError::from)?;
         progress.stage(
@@ -456,11 +459,15 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
                 .flow(&args.model)
                 .map_err(AppError::from)?
                 .expect("the flow exists");
+            let fit = flow_now
+                .metrics
+                .as_ref()
+                .map_or(Value::Null, |m| m["landing_model"].clone());
             store
                 .update_flow(
                     &args.model,
                     &flow_now.trials,
-                    &with_state(&flow_now.metrics, &state, &setup, &all),
+                    &with_state(&flow_now.metrics, &state, &fit, all.len()),
                 )
                 .map_err(AppError::from)?;
             if adapt_dir.0.exists() {
@@ -468,7 +475,13 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
             }
         }
     }
-    let fit = landing_fit(&setup, &all);
+    // The landing model's figures as stored with the flow (fitted once, when its trials
+    // last changed).
+    let fit = store
+        .flow(&args.model)
+        .map_err(AppError::from)?
+        .and_then(|f| f.metrics)
+        .map_or(Value::Null, |m| m["landing_model"].clone());
     Ok(Adapted {
         model: args.model.clone(),
         trial_set,
@@ -493,21 +506,22 @@ fn landing_fit(setup: &Setup, trials: &[StoredTrial]) -> Value {
         .map_or(Value::Null, |m| json!(m.fit))
 }
 
-/// The flow's metrics with the adaptation state and the landing model's figures on the
-/// trials now (the generator cache keys on the metrics, so a change reloads it).
+/// The flow's metrics with the adaptation state, the number of trials and the landing
+/// model's figures on them (the generator cache keys on the metrics, so a change
+/// reloads it).
 fn with_state(
     metrics: &Option<Value>,
     state: &AdaptationState,
-    setup: &Setup,
-    trials: &[StoredTrial],
+    landing_model: &Value,
+    trials: usize,
 ) -> Value {
     let mut m = metrics.clone().unwrap_or_else(|| json!({}));
     if !m.is_object() {
         m = json!({});
     }
     m["adaptation"] = json!(state);
-    m["trials"] = json!(trials.len());
-    m["landing_model"] = landing_fit(setup, trials);
+    m["trials"] = json!(trials);
+    m["landing_model"] = landing_model.clone();
     m
 }
 

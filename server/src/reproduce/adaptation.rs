@@ -33,17 +33,12 @@ fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
         .map_err(AppError::from)?
         .filter(|f| f.status == "ready")
         .ok_or_else(|| AppError::invalid(format!("model `{src}` has no trained flow")))?;
-    ctx.step(&format!("copy model {src} with its flow to {dst}"));
-    let (from, to) = (model_dir(ctx.data, src), model_dir(ctx.data, dst));
-    std::fs::create_dir_all(&to).map_err(|e| io(&to, e))?;
-    for file in ["autoencoder.safetensors", "flow.safetensors"] {
-        std::fs::copy(from.join(file), to.join(file)).map_err(|e| io(&from.join(file), e))?;
-    }
-    if store.model(dst).map_err(AppError::from)?.is_none() {
-        store
-            .copy_model(src, dst, &format!("models/{dst}"))
-            .map_err(AppError::from)?;
-    }
+    stages::copy_autoencoder(ctx, src, dst)?;
+    ctx.step(&format!("copy the flow of {src} to {dst}"));
+    let file = "flow.safetensors";
+    let from = model_dir(ctx.data, src).join(file);
+    std::fs::copy(&from, model_dir(ctx.data, dst).join(file))
+        .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", from.display())))?;
     store
         .create_or_resume_flow(&FlowRecord {
             model: dst.into(),
@@ -59,10 +54,6 @@ fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
         .finish_flow(dst, &flow.metrics.unwrap_or_else(|| json!({})))
         .map_err(AppError::from)?;
     Ok(())
-}
-
-fn io(path: &std::path::Path, e: std::io::Error) -> AppError {
-    AppError::new(ErrorKind::Io, format!("{}: {e}", path.display()))
 }
 
 /// Targets DA-MMP is measured on before and after (the same seeds as Table I).

@@ -13,12 +13,12 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
+use super::report::rate_of;
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, plots, DAMMP_TAG};
 use crate::app::collection::{collect, CollectRequest};
-use crate::app::training::{train_fm, TrainFmRequest};
 use crate::app::AppError;
-use crate::learning::{Parameterization, SamplerConfig};
+use crate::learning::Parameterization;
 use crate::store::StoredTrial;
 use dammp_shared::stats::Rate;
 use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M};
@@ -78,24 +78,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
                 .is_some_and(|f| f.status == "ready" && f.trials == name);
             if !flow_ready {
                 ctx.step(&format!("train the flow of {name} on its {n} trials"));
-                train_fm(
-                    ctx.data,
-                    ctx.progress(),
-                    &TrainFmRequest {
-                        model: name.clone(),
-                        trials: name.clone(),
-                        preset: Preset::Quick,
-                        seed,
-                        guidance: SamplerConfig::default().guidance_weight,
-                        step_size: SamplerConfig::default().step_size,
-                        noise_scale: SamplerConfig::default().noise_scale,
-                        max_epochs: p.flow_epochs,
-                        stop_after: None,
-                        condition_scale: None,
-                        fill_batch: None,
-                        cosine_final: None,
-                    },
-                )?;
+                stages::train_flow(ctx, &name, &name, Preset::Quick, seed)?;
             }
             for (band, lo, hi) in BANDS {
                 let tag = format!("eff-{band}.{DAMMP_TAG}");
@@ -152,10 +135,10 @@ fn subset(ctx: &mut Ctx, full: &str, name: &str, n: usize) -> Result<(), AppErro
         .take(n)
         .collect();
     let settings = json!({"first": n, "of": full});
+    let mut store = store;
     store
         .create_or_resume_trials(name, &settings, n)
         .map_err(AppError::from)?;
-    let mut store = store;
     store.insert_trials(name, &trials).map_err(AppError::from)?;
     Ok(())
 }
@@ -175,15 +158,8 @@ pub fn run(ctx: &mut Ctx) -> Result<Value, AppError> {
     Ok(out)
 }
 
-fn rate(summary: &Value) -> Option<Rate> {
-    Some(Rate::new(
-        summary["successes"].as_u64()? as usize,
-        summary["targets"].as_u64()? as usize,
-    ))
-}
-
 fn cell(summary: &Value) -> String {
-    rate(summary).map_or("–".into(), |r| {
+    rate_of(summary).map_or("–".into(), |r| {
         format!(
             "{}/{} ({:.0} %, {:.0}-{:.0} %)",
             r.successes,
@@ -244,7 +220,7 @@ pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
     for (b, band, _) in series {
         let rates: Vec<Option<Rate>> = sizes
             .iter()
-            .map(|&n| row(b, n).and_then(|r| rate(&r[band])))
+            .map(|&n| row(b, n).and_then(|r| rate_of(&r[band])))
             .collect();
         values.push(
             rates

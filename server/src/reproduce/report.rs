@@ -101,7 +101,7 @@ fn t1_mean(results: &Value, backend: &str, method: &str) -> Option<f64> {
 
 /// A method summary's pooled count over its seeds (from `successes`/`targets`, or
 /// summed over `per_seed` in a results file written before those keys existed).
-fn rate_of(summary: &Value) -> Option<Rate> {
+pub(super) fn rate_of(summary: &Value) -> Option<Rate> {
     if let (Some(k), Some(n)) = (summary["successes"].as_u64(), summary["targets"].as_u64()) {
         return Some(Rate::new(k as usize, n as usize));
     }

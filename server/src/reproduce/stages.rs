@@ -221,26 +221,39 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
             }
         }
         ctx.step(&format!("train the flow of {model} on {trials}"));
-        train_fm(
-            ctx.data,
-            ctx.progress(),
-            &TrainFmRequest {
-                model: model.clone(),
-                trials,
-                preset: p.flow_schedule,
-                seed: p.model_seed,
-                guidance: SamplerConfig::default().guidance_weight,
-                step_size: SamplerConfig::default().step_size,
-                noise_scale: SamplerConfig::default().noise_scale,
-                max_epochs: p.flow_epochs,
-                stop_after: None,
-                condition_scale: None,
-                fill_batch: None,
-                cosine_final: None,
-            },
-        )?;
+        train_flow(ctx, &model, &trials, p.flow_schedule, p.model_seed)?;
     }
     Ok(model)
+}
+
+/// Trains (or resumes) `model`'s flow on `trials` with a schedule's defaults (the
+/// preset's `flow_epochs` when set).
+pub fn train_flow(
+    ctx: &mut Ctx,
+    model: &str,
+    trials: &str,
+    schedule: dammp_shared::vocab::Preset,
+    seed: u64,
+) -> Result<(), AppError> {
+    train_fm(
+        ctx.data,
+        ctx.progress(),
+        &TrainFmRequest {
+            model: model.into(),
+            trials: trials.into(),
+            preset: schedule,
+            seed,
+            guidance: SamplerConfig::default().guidance_weight,
+            step_size: SamplerConfig::default().step_size,
+            noise_scale: SamplerConfig::default().noise_scale,
+            max_epochs: ctx.preset.flow_epochs,
+            stop_after: None,
+            condition_scale: None,
+            fill_batch: None,
+            cosine_final: None,
+        },
+    )?;
+    Ok(())
 }
 
 /// Makes `model` a copy of the trained autoencoder `ae` (its record and weights), once.
