@@ -33,6 +33,7 @@ use crate::app::evaluation::{self as evaluate, SeedResult};
 use crate::app::AppError;
 use crate::app::ErrorKind;
 use crate::learning::Parameterization;
+use dammp_shared::vocab::Preset;
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{Backend, Method};
 
@@ -449,11 +450,11 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
             p.seeds.len()
         ));
     }
-    if p.name == "paper" {
+    if p.ae_schedule == Preset::Paper {
         n.push(
-            "Autoencoders train with the `quick` schedule (Adam 1e-3, at most 400 epochs, \
-             patience 50) instead of the paper's 1e-4: on two CPU cores an epoch of the paper's \
-             network on 9000 throws takes seconds, and the 1e-4 schedule needs thousands."
+            "Autoencoders train with the paper's schedule (Adam 1e-4, weight decay 1e-5, batch \
+             256, up to 30 000 epochs); early stopping waits 300 epochs without a better \
+             held-out loss and halves the rate after 100 (the paper gives no patience)."
                 .to_string(),
         );
     }

@@ -65,10 +65,10 @@ impl ReproducePreset {
     /// The paper's sizes: 90 / 900 / 9000 / 90 000 throws, 100 held out, 60 trials per
     /// backend, 3 seeds x 10 targets, 100 samples. Capacity is scaled down for the two
     /// small sets (the paper's network has far more weights than 90 throws have
-    /// numbers). Schedules: the flow trains the paper's 20 000 epochs; the autoencoder
-    /// uses the `quick` schedule (Adam 1e-3, at most 400 epochs, patience 50) because the
-    /// paper's 1e-4 schedule needs thousands of epochs at ~2.6 s each for 9k rows on two
-    /// cores (`dammp train-ae --preset paper` runs it on its own).
+    /// numbers). Schedules: the paper's for both networks: the autoencoder Adam 1e-4,
+    /// weight decay 1e-5, batch 256, up to 30 000 epochs with early stopping (patience
+    /// 300, the paper gives none); the flow 20 000 epochs. DA-MMP runs on the 90 000-throw
+    /// autoencoder.
     pub fn paper() -> Self {
         let big = |rows| AeSpec {
             rows,
@@ -95,8 +95,8 @@ impl ReproducePreset {
                 big(90_000),
             ],
             table3_rows: vec![900, 9000, 90_000],
-            policy_rows: 9000,
-            ae_schedule: Preset::Quick,
+            policy_rows: 90_000,
+            ae_schedule: Preset::Paper,
             flow_schedule: Preset::Paper,
             flow_epochs: None,
             collect_n: 60,
