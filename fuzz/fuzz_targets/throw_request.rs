@@ -12,7 +12,7 @@ fuzz_target!(|data: &[u8]| {
             let r = spec.target[0].hypot(spec.target[1]);
             assert!((0.5..=3.0).contains(&r), "accepted r = {r}");
             if let Some(m) = &spec.model {
-                assert!(dammp_server::store::is_valid_name(m));
+                assert!(dammp_store::is_valid_name(m));
             }
         }
     }

@@ -4,8 +4,8 @@
 
 use std::sync::OnceLock;
 
-use dammp_server::config::Setup;
-use dammp_server::simulation::ExportedThrow;
+use dammp_core::config::Setup;
+use dammp_core::simulation::ExportedThrow;
 use libfuzzer_sys::fuzz_target;
 
 fn setup() -> &'static Setup {

@@ -1,33 +1,100 @@
-//! The layering rule of ARCHITECTURE.md as a check: the domain modules (and the
-//! storage below them) never name the layers above them (the command line, the HTTP
-//! API, the jobs, the application layer with the throw service, the reproduction), the
-//! application layer never names its adapters, and the HTTP API, the jobs and reproduce
-//! reach the commands' work through the application layer, never through the command
-//! line.
+//! The layering rule of ARCHITECTURE.md as a check. Between crates Cargo enforces it
+//! once the manifests say it: every workspace crate depends only on crates of lower
+//! layers (nothing upward, nothing sideways), and clap is the binary's alone (the
+//! application layer derives its parsers only under the binary's `cli` feature).
+//! Inside the binary, the HTTP API, the jobs and reproduce reach the commands' work
+//! through the application layer, never through the command line.
 
 use std::path::{Path, PathBuf};
 
-/// Modules (files or folders under `server/src`) that form the domain floors.
-const DOMAIN: &[&str] = &[
-    "config.rs",
-    "kinematics",
-    "planning",
-    "simulation",
-    "safety.rs",
-    "motion.rs",
-    "learning",
-    "landing_model.rs",
-    "generator.rs",
-    "protocol.rs",
-    "reality_calibration.rs",
-    "store",
+/// The workspace's crates by layer, bottom up: a crate may depend only on crates of a
+/// lower layer.
+const LAYERS: &[(&str, &str, usize)] = &[
+    ("shared", "dammp-shared", 0),
+    ("learn", "dammp-learn", 1),
+    ("store", "dammp-store", 1),
+    ("web", "dammp-web", 1),
+    ("core", "dammp-core", 2),
+    ("app", "dammp-app", 3),
+    ("server", "dammp-server", 4),
+    ("tests", "dammp-tests", 5),
 ];
 
-/// Modules above the domain.
-const UPPER: &[&str] = &["app", "cli", "api", "jobs", "reproduce"];
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
 
-/// The adapters above the application layer (`app`).
-const ADAPTERS: &[&str] = &["cli", "api", "jobs", "reproduce"];
+/// The `dammp-*` crates and clap among a manifest's dependencies (all kinds), with
+/// whether each is optional.
+fn dependencies(dir: &str) -> Vec<(String, bool, &'static str)> {
+    let path = workspace().join(dir).join("Cargo.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let manifest: toml::Table = toml::from_str(&text).unwrap();
+    let mut found = Vec::new();
+    for kind in ["dependencies", "dev-dependencies", "build-dependencies"] {
+        let Some(deps) = manifest.get(kind).and_then(|d| d.as_table()) else {
+            continue;
+        };
+        for (name, spec) in deps {
+            if name.starts_with("dammp-") || name == "clap" {
+                let optional = spec
+                    .as_table()
+                    .and_then(|t| t.get("optional"))
+                    .and_then(|o| o.as_bool())
+                    .unwrap_or(false);
+                found.push((name.clone(), optional, kind));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn every_crate_depends_only_on_lower_layers() {
+    let members: toml::Table =
+        toml::from_str(&std::fs::read_to_string(workspace().join("Cargo.toml")).unwrap()).unwrap();
+    let listed: Vec<&str> = members["workspace"]["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    for dir in &listed {
+        assert!(
+            LAYERS.iter().any(|(d, _, _)| d == dir),
+            "workspace member {dir} has no layer"
+        );
+    }
+    let rank = |name: &str| LAYERS.iter().find(|(_, n, _)| *n == name).map(|l| l.2);
+    let mut edges = 0;
+    for (dir, name, layer) in LAYERS {
+        for (dep, _, kind) in dependencies(dir) {
+            if dep == "clap" {
+                continue;
+            }
+            let r = rank(&dep).unwrap_or_else(|| panic!("{name} depends on unknown {dep}"));
+            assert!(
+                r < *layer,
+                "{name} (layer {layer}) depends on {dep} (layer {r}) in [{kind}]"
+            );
+            edges += 1;
+        }
+    }
+    assert!(edges >= 10, "only {edges} crate dependencies seen");
+}
+
+#[test]
+fn clap_is_the_binarys_alone() {
+    for (dir, name, _) in LAYERS {
+        for (dep, optional, kind) in dependencies(dir) {
+            if dep != "clap" || kind != "dependencies" {
+                continue;
+            }
+            let allowed = *dir == "server" || (*dir == "app" && optional);
+            assert!(allowed, "{name} depends on clap (optional: {optional})");
+        }
+    }
+}
 
 fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
     if path.is_dir() {
@@ -37,12 +104,6 @@ fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
     } else if path.extension().is_some_and(|e| e == "rs") {
         out.push(path.to_path_buf());
     }
-}
-
-/// The upper modules a source text names through `crate::`, including inside a
-/// grouped `use crate::{...}`.
-fn upper_imports(text: &str) -> Vec<String> {
-    imports_of(text, UPPER)
 }
 
 /// The modules of `of` a source text names through `crate::`.
@@ -82,17 +143,11 @@ fn imports_of(text: &str, of: &[&str]) -> Vec<String> {
 
 #[test]
 fn the_detector_sees_plain_and_grouped_imports_and_skips_comments() {
-    assert_eq!(upper_imports("use crate::cli::CliError;"), ["cli"]);
-    assert_eq!(
-        upper_imports("use crate::{planning::X, api::Y,\n jobs};"),
-        ["api", "jobs"]
-    );
-    assert_eq!(
-        upper_imports("let e = crate::app::check_target(x);"),
-        ["app"]
-    );
-    assert!(upper_imports("// see crate::cli::throw\nuse crate::planning::P;").is_empty());
-    assert!(upper_imports("use crate::client::X; use crate::apis;").is_empty());
+    let cli = |t: &str| imports_of(t, &["cli", "api"]);
+    assert_eq!(cli("use crate::cli::CliError;"), ["cli"]);
+    assert_eq!(cli("use crate::{jobs::X, api::Y,\n cli};"), ["api", "cli"]);
+    assert!(cli("// see crate::cli::throw\nuse dammp_app::Progress;").is_empty());
+    assert!(cli("use crate::client::X; use crate::apis;").is_empty());
 }
 
 /// Every file under `modules` that names one of `forbidden`.
@@ -117,28 +172,6 @@ fn violations(modules: &[&str], forbidden: &[&str]) -> (usize, Vec<String>) {
         }
     }
     (checked, found)
-}
-
-#[test]
-fn domain_modules_never_import_an_upper_layer() {
-    let (checked, found) = violations(DOMAIN, UPPER);
-    assert!(checked > 40, "only {checked} files checked");
-    assert!(
-        found.is_empty(),
-        "domain modules import upper layers:\n{}",
-        found.join("\n")
-    );
-}
-
-#[test]
-fn the_application_layer_never_imports_its_adapters() {
-    let (checked, found) = violations(&["app"], ADAPTERS);
-    assert!(checked >= 2, "only {checked} files checked");
-    assert!(
-        found.is_empty(),
-        "the application layer imports an adapter:\n{}",
-        found.join("\n")
-    );
 }
 
 #[test]

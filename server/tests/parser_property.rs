@@ -11,13 +11,11 @@
 
 use std::cell::Cell;
 
-use dammp_server::config::{default_assets_dir, load_scene, Setup};
+use dammp_core::config::{default_assets_dir, load_scene, Setup};
+use dammp_core::motion::request_from_params;
+use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange};
+use dammp_core::simulation::ExportedThrow;
 use dammp_server::jobs::{JobPlan, JobSpec};
-use dammp_server::motion::request_from_params;
-use dammp_server::planning::{
-    CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange,
-};
-use dammp_server::simulation::ExportedThrow;
 use dammp_shared::Robot;
 use nalgebra::Isometry3;
 use proptest::prelude::*;
@@ -397,7 +395,7 @@ fn the_throw_request_parser_refuses_garbage_with_an_error_and_accepts_only_throw
                         prop_assert!(spec.target.iter().all(|v| v.is_finite()));
                         prop_assert!((0.5..=3.0).contains(&r), "accepted r = {}", r);
                         if let Some(m) = &spec.model {
-                            prop_assert!(dammp_server::store::is_valid_name(m));
+                            prop_assert!(dammp_store::is_valid_name(m));
                         }
                         accepted.set(accepted.get() + 1);
                     }

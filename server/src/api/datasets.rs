@@ -12,10 +12,10 @@ use utoipa::IntoParams;
 use super::error::ApiQuery;
 use super::npz::{self, Array};
 use super::{ApiError, SharedState};
-use crate::app::throwing::trajectory_body;
-use crate::motion::request_from_vector;
-use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
-use crate::store::Store;
+use dammp_app::throwing::trajectory_body;
+use dammp_core::motion::request_from_vector;
+use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use dammp_store::Store;
 
 /// List all datasets.
 #[utoipa::path(get, path = "/api/datasets", tag = "datasets",
@@ -116,10 +116,10 @@ pub async fn list_throws(
 /// A stored throw and the motion its parameters evaluate to (with the tail).
 fn stored_motion(
     data: &std::path::Path,
-    setup: &crate::config::Setup,
+    setup: &dammp_core::config::Setup,
     name: &str,
     index: usize,
-) -> Result<(crate::store::StoredThrow, ThrowRequest, ReleaseState), ApiError> {
+) -> Result<(dammp_store::StoredThrow, ThrowRequest, ReleaseState), ApiError> {
     let t = Store::open(data)?.throw(name, index)?;
     let (request, release) = request_from_vector(setup, &t.params, t.target)
         .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;

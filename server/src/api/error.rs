@@ -12,8 +12,8 @@ use serde::Serialize;
 use serde_json::json;
 use utoipa::ToSchema;
 
-use crate::app::{AppError, ErrorKind};
-use crate::store::{StorageFault, StoreError};
+use dammp_app::{AppError, ErrorKind};
+use dammp_store::{StorageFault, StoreError};
 
 /// Body of every error answer.
 #[derive(Debug, Serialize, ToSchema)]

@@ -15,7 +15,7 @@ use super::auth::Caller;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use crate::jobs::{JobError, JobSpec};
-use crate::store::JobRecord;
+use dammp_store::JobRecord;
 
 impl From<JobError> for ApiError {
     fn from(e: JobError) -> Self {

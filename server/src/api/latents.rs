@@ -15,12 +15,12 @@ use utoipa::IntoParams;
 
 use super::error::ApiQuery;
 use super::{ApiError, SharedState};
-use crate::app::models::load_autoencoder;
-use crate::app::ErrorKind;
-use crate::landing_model::ballistic;
-use crate::learning::encode_latents;
-use crate::store::Store;
+use dammp_app::models::load_autoencoder;
+use dammp_app::ErrorKind;
+use dammp_core::landing_model::ballistic;
+use dammp_learn::encode_latents;
 use dammp_shared::vmp::{VmpParams, STEPS_OFFSET};
+use dammp_store::Store;
 
 /// Rows encoded per batch (bounds memory for 90 000-throw datasets).
 const ENCODE_BATCH: usize = 4096;

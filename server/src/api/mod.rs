@@ -40,8 +40,8 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
-use crate::app::ThrowService;
 use crate::jobs::JobManager;
+use dammp_app::ThrowService;
 pub use error::{hide_paths, ApiError};
 pub use throws::parse_throw_request;
 

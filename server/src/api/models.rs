@@ -11,7 +11,7 @@ use utoipa::IntoParams;
 use super::auth::Caller;
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
-use crate::store::{ModelRecord, Store};
+use dammp_store::{ModelRecord, Store};
 
 /// A model as the API shows it; `full` adds the model's and the flow's settings.
 fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary, ApiError> {

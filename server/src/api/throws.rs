@@ -10,8 +10,8 @@ use dammp_shared::api::{ExecuteRequest, ExecutionResult, ThrowRequest, Trial};
 use super::auth::Caller;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
-use crate::app::ThrowSpec;
-use crate::simulation::{Drag, ExportedThrow};
+use dammp_app::ThrowSpec;
+use dammp_core::simulation::{Drag, ExportedThrow};
 
 fn target_of(b: &ThrowRequest) -> Result<[f64; 2], ApiError> {
     match (b.r, b.angle_deg, b.x, b.y) {
@@ -50,9 +50,9 @@ fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
 /// Checks a throw request and turns it into the throw to make.
 pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
     let target = target_of(&body)?;
-    crate::app::check_target(target)?;
+    dammp_app::check_target(target)?;
     if let Some(m) = &body.model {
-        if !crate::store::is_valid_name(m) {
+        if !dammp_store::is_valid_name(m) {
             return Err(ApiError::invalid(format!(
                 "model must be 1-64 characters of A-Z a-z 0-9 _ . - (got `{m}`)"
             )));
@@ -97,7 +97,7 @@ pub async fn post_throw(
     let trial = state
         .cpu(move || {
             let outcome = thrower.throw(&spec)?;
-            let (t, d) = crate::store::Store::open(&data)?
+            let (t, d) = dammp_store::Store::open(&data)?
                 .throw_trial(outcome.id)?
                 .ok_or_else(|| ApiError::internal("stored trial vanished"))?;
             super::trials::trial_body(&t, d)
@@ -127,9 +127,9 @@ pub async fn post_execute(
             let doc =
                 ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(
                     |e| match e {
-                        crate::simulation::ExportError::Limit(_)
-                        | crate::simulation::ExportError::NotAtRest { .. }
-                        | crate::simulation::ExportError::NotFinite { .. } => ApiError::new(
+                        dammp_core::simulation::ExportError::Limit(_)
+                        | dammp_core::simulation::ExportError::NotAtRest { .. }
+                        | dammp_core::simulation::ExportError::NotFinite { .. } => ApiError::new(
                             StatusCode::UNPROCESSABLE_ENTITY,
                             "unsafe_trajectory",
                             e.to_string(),

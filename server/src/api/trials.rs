@@ -10,9 +10,9 @@ use utoipa::IntoParams;
 
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
-use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
-use crate::store::{Store, ThrowTrialFilter, ThrowTrialRecord};
+use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use dammp_shared::vocab::{Backend, Method, Vocabulary};
+use dammp_store::{Store, ThrowTrialFilter, ThrowTrialRecord};
 
 /// The full trial: summary plus the stored detail.
 pub(super) fn trial_body(t: &ThrowTrialRecord, detail: Value) -> Result<Trial, ApiError> {

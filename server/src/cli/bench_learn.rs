@@ -13,11 +13,11 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::output::{parse_list, AppError, Report};
-use crate::app::models::learn_err;
-use crate::learning::flow::standard_normal;
-use crate::learning::fused::pool;
-use crate::learning::training::{optimizer_step, Objective};
-use crate::learning::{
+use dammp_app::models::learn_err;
+use dammp_learn::flow::standard_normal;
+use dammp_learn::fused::pool;
+use dammp_learn::training::{optimizer_step, Objective};
+use dammp_learn::{
     Adam, AdamConfig, AeObjective, Autoencoder, AutoencoderConfig, FlowConfig, FlowObjective,
     GuidedSampler, LearningError, SamplerConfig, VelocityNet,
 };

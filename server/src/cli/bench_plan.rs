@@ -9,9 +9,9 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::ErrorKind;
-use crate::app::PlannerParts;
-use crate::planning::{PipelineConfig, PlannedThrow, StageSeconds, TargetRange};
+use dammp_app::ErrorKind;
+use dammp_app::PlannerParts;
+use dammp_core::planning::{PipelineConfig, PlannedThrow, StageSeconds, TargetRange};
 
 #[derive(Debug, Args)]
 pub struct BenchPlanArgs {

@@ -23,8 +23,8 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
 use super::output::{print_line, AppError, Report};
-use crate::app::ErrorKind;
-use crate::protocol::execution_seed;
+use dammp_app::ErrorKind;
+use dammp_core::protocol::execution_seed;
 
 /// The job `--busy-job` runs beside the throws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

@@ -30,7 +30,7 @@ use serde_json::{json, Value};
 
 use super::bench_serve::{agent, percentile, start_server};
 use super::output::{AppError, Report};
-use crate::app::ErrorKind;
+use dammp_app::ErrorKind;
 
 #[derive(Debug, Args)]
 pub struct BenchSoakArgs {

@@ -1,5 +1,5 @@
 //! `dammp calibrate-reality`: the `reality` stand-in's calibration figures, measured
-//! with motion-planning throws only ([`crate::reality_calibration`]): the bias and the
+//! with motion-planning throws only ([`dammp_core::reality_calibration`]): the bias and the
 //! spreads of ten plans to one target, and Table I's baselines on `reality`.
 
 use std::path::PathBuf;
@@ -9,10 +9,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use super::output::{parse_seeds, AppError, Report};
-use crate::app::ErrorKind;
-use crate::app::PlannerParts;
-use crate::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
-use crate::simulation::RealityBackend;
+use dammp_app::ErrorKind;
+use dammp_app::PlannerParts;
+use dammp_core::reality_calibration::{self as cal, SpreadConfig, PAPER_REAL, RANGES};
+use dammp_core::simulation::RealityBackend;
 
 #[derive(Debug, Args)]
 pub struct CalibrateArgs {

@@ -1,12 +1,12 @@
-//! `dammp collect`: the collection of [`crate::app::collection`] with its report.
+//! `dammp collect`: the collection of [`dammp_app::collection`] with its report.
 
 use std::path::Path;
 
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::collection::{collect, CollectRequest};
-use crate::app::Progress;
+use dammp_app::collection::{collect, CollectRequest};
+use dammp_app::Progress;
 
 /// `dammp collect`.
 pub fn run(data: &Path, as_json: bool, args: CollectRequest) -> Result<Report, AppError> {

@@ -6,7 +6,7 @@ use clap::Subcommand;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::store::{DatasetSummary, Store};
+use dammp_store::{DatasetSummary, Store};
 
 #[derive(Debug, Subcommand)]
 pub enum DatasetCommand {

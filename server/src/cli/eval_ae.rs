@@ -1,10 +1,10 @@
-//! `dammp eval-ae`: the reconstruction figures of [`crate::app::reconstruction`] with
+//! `dammp eval-ae`: the reconstruction figures of [`dammp_app::reconstruction`] with
 //! their report.
 
 use std::path::Path;
 
 use super::output::{AppError, Report};
-use crate::app::reconstruction::{eval_ae, EvalAeRequest};
+use dammp_app::reconstruction::{eval_ae, EvalAeRequest};
 
 /// `dammp eval-ae`.
 pub fn run(data: &Path, args: EvalAeRequest) -> Result<Report, AppError> {

@@ -1,12 +1,12 @@
-//! `dammp evaluate`: the evaluation of [`crate::app::evaluation`] with its report.
+//! `dammp evaluate`: the evaluation of [`dammp_app::evaluation`] with its report.
 
 use std::path::Path;
 
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::evaluation::{evaluate, EvaluateRequest, SeedResult};
-use crate::app::Progress;
+use dammp_app::evaluation::{evaluate, EvaluateRequest, SeedResult};
+use dammp_app::Progress;
 use dammp_shared::stats::{Estimate, Paired, Rate};
 use dammp_shared::vocab::Method;
 

@@ -10,10 +10,10 @@ use dammp_shared::vocab::Backend;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::{build_backend, ErrorKind};
-use crate::config::Setup;
-use crate::simulation::test_throws::{build_throws, BuiltThrow};
-use crate::simulation::{
+use dammp_app::{build_backend, ErrorKind};
+use dammp_core::config::Setup;
+use dammp_core::simulation::test_throws::{build_throws, BuiltThrow};
+use dammp_core::simulation::{
     fly_ring_only, Drag, ExecutionBackend, ExportedThrow, RingState, SimBackend, SimConfig,
     ThrowRequest,
 };
@@ -63,7 +63,7 @@ pub fn execute(
     // The reader checked the limits; the full safety check (collisions included, the
     // one every backend's motion passes) runs before anything moves.
     let request = throw.to_request();
-    crate::app::PlannerParts::new(setup)?.check(&request)?;
+    dammp_app::PlannerParts::new(setup)?.check(&request)?;
     let e = backend
         .execute(&request, seed, drag)
         .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
@@ -205,7 +205,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
             &setup.scene,
             &config,
             &state,
-            &crate::simulation::DragLaw::NONE,
+            &dammp_core::simulation::DragLaw::NONE,
         );
     }
     let flight_ms = t0.elapsed().as_secs_f64() * 1e3 / built.len().max(1) as f64;

@@ -7,11 +7,11 @@ use clap::Args;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::motion::request_from_vector;
-use crate::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
-use crate::store::{Store, StoredThrow};
+use dammp_app::ErrorKind;
+use dammp_core::config::Setup;
+use dammp_core::motion::request_from_vector;
+use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use dammp_store::{Store, StoredThrow};
 
 #[derive(Debug, Args)]
 pub struct ExportArgs {

@@ -9,9 +9,9 @@ use dammp_shared::task::{is_success, landing_error};
 use serde_json::json;
 
 use super::output::{parse_list, AppError, Report};
-use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::store::{Store, StoredTrial};
+use dammp_app::ErrorKind;
+use dammp_core::config::Setup;
+use dammp_store::{Store, StoredTrial};
 
 /// Backend name of imported trials.
 pub const HARDWARE_BACKEND: &str = "hardware";

@@ -1,14 +1,14 @@
 //! `dammp train-ae`, `dammp train-fm` and `dammp adapt`: the trainings of
-//! [`crate::app::training`] and [`crate::app::adaptation`] with their reports.
+//! [`dammp_app::training`] and [`dammp_app::adaptation`] with their reports.
 
 use std::path::Path;
 
 use serde_json::{json, Value};
 
 use super::output::{AppError, Report};
-use crate::app::adaptation::{self, AdaptRequest};
-use crate::app::training::{self, TrainAeRequest, TrainFmRequest, Trained};
-use crate::app::Progress;
+use dammp_app::adaptation::{self, AdaptRequest};
+use dammp_app::training::{self, TrainAeRequest, TrainFmRequest, Trained};
+use dammp_app::Progress;
 
 fn done_json(t: &Trained) -> Value {
     json!({"event": "done", "model": t.model, "status": t.status(), "metrics": t.metrics})

@@ -31,7 +31,7 @@ use dammp_shared::vocab::{Backend, Drag};
 
 pub use output::{AppError, Report};
 
-pub(crate) use crate::app::request::vocab;
+pub(crate) use dammp_app::request::vocab;
 
 /// DA-MMP ring-tossing workbench.
 #[derive(Debug, Parser)]
@@ -69,7 +69,7 @@ pub enum Command {
     /// List the trials of a trial set (executed throws with their measured landings).
     Trials { name: String },
     /// Plan a dataset of throws (resumes an interrupted one).
-    Plan(crate::app::dataset::PlanRequest),
+    Plan(dammp_app::dataset::PlanRequest),
     /// List the datasets of planned throws.
     Datasets,
     /// Inspect one dataset.
@@ -116,20 +116,20 @@ pub enum Command {
         command: execute::BenchCommand,
     },
     /// Train the manifold autoencoder on a dataset of planned throws (resumes).
-    TrainAe(crate::app::training::TrainAeRequest),
+    TrainAe(dammp_app::training::TrainAeRequest),
     /// Plan throws, execute them on a backend and store the trials for the flow.
-    Collect(crate::app::collection::CollectRequest),
+    Collect(dammp_app::collection::CollectRequest),
     /// Train the latent conditional flow of a model on a trial set (resumes).
-    TrainFm(crate::app::training::TrainFmRequest),
+    TrainFm(dammp_app::training::TrainFmRequest),
     /// Learn from executed throws: they join the flow's trials, the landing model refits
     /// and the flow fine-tunes on old and new trials together (resumes).
-    Adapt(crate::app::adaptation::AdaptRequest),
+    Adapt(dammp_app::adaptation::AdaptRequest),
     /// Throw at a target with DA-MMP or the motion-planning baseline.
     Throw(throw::ThrowArgs),
     /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
-    EvalAe(crate::app::reconstruction::EvalAeRequest),
+    EvalAe(dammp_app::reconstruction::EvalAeRequest),
     /// Success rates of DA-MMP and motion planning on the same random targets, by seed.
-    Evaluate(crate::app::evaluation::EvaluateRequest),
+    Evaluate(dammp_app::evaluation::EvaluateRequest),
     /// The `reality` stand-in's calibration figures from motion-planning throws: bias,
     /// spread across plans, spread of one plan repeated, and Table I's baselines.
     CalibrateReality(calibrate::CalibrateArgs),

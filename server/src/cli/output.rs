@@ -3,7 +3,7 @@
 
 use serde_json::{json, Value};
 
-pub use crate::app::{AppError, ErrorKind};
+pub use dammp_app::{AppError, ErrorKind};
 
 /// What a command produced: the JSON object and its human rendering.
 pub struct Report {
@@ -11,7 +11,7 @@ pub struct Report {
     pub text: String,
 }
 
-pub use crate::app::write_line as print_line;
+pub use dammp_app::write_line as print_line;
 
 /// Prints a result or an error and returns the exit code.
 pub fn emit(result: Result<Report, AppError>, as_json: bool) -> i32 {

@@ -1,12 +1,12 @@
-//! `dammp plan`: the dataset planning of [`crate::app::dataset`] with its report.
+//! `dammp plan`: the dataset planning of [`dammp_app::dataset`] with its report.
 
 use std::path::Path;
 
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::dataset::{plan, PlanRequest};
-use crate::app::Progress;
+use dammp_app::dataset::{plan, PlanRequest};
+use dammp_app::Progress;
 
 /// `dammp plan`.
 pub fn run(data: &Path, as_json: bool, args: PlanRequest) -> Result<Report, AppError> {

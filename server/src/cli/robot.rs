@@ -8,9 +8,9 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
 use super::output::{parse_list, AppError, Report};
-use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::kinematics::{IkConfig, IkError, IkSolver};
+use dammp_app::ErrorKind;
+use dammp_core::config::Setup;
+use dammp_core::kinematics::{IkConfig, IkError, IkSolver};
 
 #[derive(Debug, Subcommand)]
 pub enum RobotCommand {

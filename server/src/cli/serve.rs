@@ -14,11 +14,11 @@ use serde_json::json;
 
 use super::output::{print_line, AppError, Report};
 use crate::api::{app, AppState};
-use crate::app::ErrorKind;
-use crate::app::ThrowService;
 use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec, Submitter};
-use crate::store::{StorageFault, Store, DB_FILE};
+use dammp_app::ErrorKind;
+use dammp_app::ThrowService;
+use dammp_store::{StorageFault, Store, DB_FILE};
 
 /// An on/off flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

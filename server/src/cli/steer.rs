@@ -15,7 +15,7 @@ use std::io::{BufRead, Write};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::planning::{steer, DimtTrajectory, SteerProblem};
+use dammp_core::planning::{steer, DimtTrajectory, SteerProblem};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

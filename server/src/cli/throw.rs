@@ -1,7 +1,7 @@
 //! `dammp throw`: one throw by DA-MMP or by the motion-planning baseline, executed on a
-//! backend, through the throw service of [`crate::app`].
+//! backend, through the throw service of [`dammp_app`].
 //!
-//! DA-MMP throws come from [`crate::generator`]: candidates from the flow, a joint-1
+//! DA-MMP throws come from [`dammp_core::generator`]: candidates from the flow, a joint-1
 //! turn onto the target, a selection, the safety check. The choices are selectable
 //! (`--aim`, `--selection`); the paper's generator is `--aim condition --selection
 //! first`.
@@ -14,11 +14,11 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use crate::app::models::GeneratorOptions;
-use crate::app::{ErrorKind, MotionSource, ThrowService};
-use crate::simulation::Execution;
-use crate::store::Store;
+use dammp_app::models::GeneratorOptions;
+use dammp_app::{ErrorKind, MotionSource, ThrowService};
+use dammp_core::simulation::Execution;
 use dammp_shared::vocab::{check_distance, Backend, Drag, Method};
+use dammp_store::Store;
 
 #[derive(Debug, Args)]
 pub struct ThrowArgs {

@@ -10,7 +10,7 @@ use serde_json::json;
 
 use super::output::{AppError, Report};
 use crate::api::tokens::TokenFile;
-use crate::app::request::vocab;
+use dammp_app::request::vocab;
 
 #[derive(Debug, Args)]
 pub struct AddUserArgs {

@@ -30,7 +30,7 @@ use tokio::sync::{watch, Semaphore};
 use dammp_shared::access::may_control_job;
 use dammp_shared::vocab::Role;
 
-use crate::store::{JobRecord, JobStatus, Store, StoreError};
+use dammp_store::{JobRecord, JobStatus, Store, StoreError};
 pub use spec::{JobPlan, JobSpec};
 
 /// Errors of job control.

@@ -12,7 +12,7 @@ use tokio::sync::{watch, Notify, Semaphore};
 
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
-use crate::store::{JobRecord, JobStatus, Store};
+use dammp_store::{JobRecord, JobStatus, Store};
 
 pub(super) struct RunContext {
     pub data_dir: PathBuf,

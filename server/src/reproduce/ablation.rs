@@ -17,15 +17,15 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::stages::Ctx;
-use crate::app::models::{learn_err, load_policy, model_dir};
-use crate::app::settings::FlowSettings;
-use crate::app::AppError;
-use crate::app::ErrorKind;
-use crate::config::Setup;
-use crate::learning::{
+use dammp_app::models::{learn_err, load_policy, model_dir};
+use dammp_app::settings::FlowSettings;
+use dammp_app::AppError;
+use dammp_app::ErrorKind;
+use dammp_core::config::Setup;
+use dammp_core::planning::{with_tail, CollisionConfig, CollisionModel};
+use dammp_learn::{
     CheckpointDir, FlowObjective, GuidedSampler, Normalizer, SamplerConfig, VelocityNet,
 };
-use crate::planning::{with_tail, CollisionConfig, CollisionModel};
 
 /// What the raw flow was trained with (kept beside its weights).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -128,7 +128,7 @@ fn raw_flow(
     ));
     let objective = FlowObjective::new(&net, &record.params, &record.landing, &params, &landings)
         .map_err(learn_err)?;
-    let out = crate::app::training::run_loop(
+    let out = dammp_app::training::run_loop(
         &mut store,
         model,
         "raw-flow",
@@ -202,7 +202,7 @@ pub fn score(
     keep: usize,
 ) -> Result<(SampleScore, Vec<Path6>), AppError> {
     let scene = &setup.scene;
-    let stride = crate::safety::collision_stride(scene);
+    let stride = dammp_core::safety::collision_stride(scene);
     let basis = Basis::default();
     let rate = scene.control.rate_hz;
     let (mut valid, mut safe, mut mssd_sum) = (0, 0, 0.0);
@@ -216,10 +216,10 @@ pub fn score(
             continue;
         };
         valid += 1;
-        mssd_sum += crate::learning::manifold::mssd(p, rate).map_err(learn_err)?;
+        mssd_sum += dammp_learn::manifold::mssd(p, rate).map_err(learn_err)?;
         let traj = vmp.evaluate(&basis, rate);
         let motion = with_tail(&traj, scene);
-        match crate::safety::check_trajectory(
+        match dammp_core::safety::check_trajectory(
             &setup.robot,
             scene,
             Some(collision),

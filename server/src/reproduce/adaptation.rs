@@ -9,11 +9,11 @@ use serde_json::{json, Value};
 
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, DAMMP_TAG, GENERALIZATION_R};
-use crate::app::adaptation::{adapt, adapted_set_name, AdaptRequest};
-use crate::app::models::model_dir;
-use crate::app::{AppError, ErrorKind};
-use crate::store::FlowRecord;
+use dammp_app::adaptation::{adapt, adapted_set_name, AdaptRequest};
+use dammp_app::models::model_dir;
+use dammp_app::{AppError, ErrorKind};
 use dammp_shared::vocab::{Backend, Method, EVALUATION_RANGE_M, PLAN_RANGE_M};
+use dammp_store::FlowRecord;
 
 /// Seed of the targets the model learns from (apart from every evaluation seed).
 pub const ADAPTATION_SEED: u64 = 7;

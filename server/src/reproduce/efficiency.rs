@@ -16,12 +16,12 @@ use serde_json::{json, Value};
 use super::report::rate_of;
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, plots, DAMMP_TAG};
-use crate::app::collection::{collect, CollectRequest};
-use crate::app::AppError;
-use crate::learning::Parameterization;
-use crate::store::StoredTrial;
+use dammp_app::collection::{collect, CollectRequest};
+use dammp_app::AppError;
+use dammp_learn::Parameterization;
 use dammp_shared::stats::Rate;
 use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M};
+use dammp_store::StoredTrial;
 
 /// The bands DA-MMP is measured in: the trials' band and the two sides outside it.
 pub const BANDS: [(&str, f64, f64); 3] =
@@ -39,7 +39,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
     let label = ctx.label(backend.name());
     let most = p.efficiency_sizes.iter().copied().max().unwrap_or(0);
     let mut rows = Vec::new();
-    let mut per_size: Vec<Vec<(String, Vec<crate::app::evaluation::SeedResult>)>> =
+    let mut per_size: Vec<Vec<(String, Vec<dammp_app::evaluation::SeedResult>)>> =
         vec![Vec::new(); p.efficiency_sizes.len()];
     for &seed in &p.efficiency_seeds {
         let full = format!("{}-{label}-eff{seed}", p.name);
@@ -101,7 +101,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
     }
     for (k, &n) in p.efficiency_sizes.iter().enumerate() {
         let mut row = json!({"trials": n});
-        let of = |bands: &[&str]| -> Vec<crate::app::evaluation::SeedResult> {
+        let of = |bands: &[&str]| -> Vec<dammp_app::evaluation::SeedResult> {
             per_size[k]
                 .iter()
                 .filter(|(b, _)| bands.contains(&b.as_str()))

@@ -29,12 +29,12 @@ use serde_json::{json, Value};
 pub use preset::ReproducePreset;
 use stages::{Ctx, Evaluation};
 
-use crate::app::evaluation::{self as evaluate, SeedResult};
-use crate::app::AppError;
-use crate::app::ErrorKind;
-use crate::learning::Parameterization;
-use dammp_shared::vocab::Preset;
+use dammp_app::evaluation::{self as evaluate, SeedResult};
+use dammp_app::AppError;
+use dammp_app::ErrorKind;
+use dammp_learn::Parameterization;
 use dammp_shared::stats::{ErrorSummary, Rate};
+use dammp_shared::vocab::Preset;
 use dammp_shared::vocab::{Backend, Method};
 
 /// A part of the reproduction.
@@ -233,12 +233,13 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
 /// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
 /// about a second, deterministic, so not a step).
 fn reality_calibration(version: u32) -> Result<Value, AppError> {
-    let parts = crate::app::PlannerParts::load()?;
+    let parts = dammp_app::PlannerParts::load()?;
     let setup = &parts.setup;
     let planner = parts.default_planner()?;
-    let reality = crate::simulation::RealityBackend::load(parts.sim.clone(), &setup.assets_dir)
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
-    let s = crate::reality_calibration::spreads(
+    let reality =
+        dammp_core::simulation::RealityBackend::load(parts.sim.clone(), &setup.assets_dir)
+            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+    let s = dammp_core::reality_calibration::spreads(
         setup,
         &planner,
         &reality,
@@ -249,7 +250,7 @@ fn reality_calibration(version: u32) -> Result<Value, AppError> {
     Ok(
         json!({"version": version, "bias_m": s.bias_m, "plan_spread_m": s.plan_spread_m,
               "repeat_spread_m": s.repeat_spread_m, "r_m": s.config.r_m, "plans": s.config.plans,
-              "repeats": s.config.repeats, "ranges": crate::reality_calibration::RANGES}),
+              "repeats": s.config.repeats, "ranges": dammp_core::reality_calibration::RANGES}),
     )
 }
 
@@ -340,7 +341,7 @@ fn smoother_throws(rbf: &Value, wp: &Value) -> Value {
 
 fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
     let p = ctx.preset;
-    let setup = crate::config::Setup::load_default()?;
+    let setup = dammp_core::config::Setup::load_default()?;
     let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
     for backend in [Backend::Sim, Backend::Reality] {
         let model = p.policy_model(&ctx.label(backend.name()));
@@ -499,8 +500,8 @@ pub fn run(
         o.remove("data_dir");
     }
     results["notes"] = json!(notes(preset));
-    let setup = crate::config::Setup::load_default()?;
-    let reality_version = crate::simulation::RealityBackend::config_version(&setup.assets_dir)
+    let setup = dammp_core::config::Setup::load_default()?;
+    let reality_version = dammp_core::simulation::RealityBackend::config_version(&setup.assets_dir)
         .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
     results["reality_version"] = json!(reality_version);
     let mut ctx = Ctx {

@@ -227,8 +227,8 @@ mod tests {
                 assert!(p.ae_spec(*r).is_some(), "{} table 3 row {r}", p.name);
             }
             assert_ne!(p.heldout_seed, p.dataset_seed);
-            assert!(crate::store::is_valid_name(&p.ae_model(90_000, true)));
-            assert!(crate::store::is_valid_name(&p.trials("reality-v2")));
+            assert!(dammp_store::is_valid_name(&p.ae_model(90_000, true)));
+            assert!(dammp_store::is_valid_name(&p.trials("reality-v2")));
         }
         assert_eq!(size_label(9000), "9k");
         assert_eq!(size_label(900), "900");

@@ -8,8 +8,8 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::plots::{self, Panel, Series};
-use crate::app::AppError;
-use crate::app::ErrorKind;
+use dammp_app::AppError;
+use dammp_app::ErrorKind;
 use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
 
 /// The paper's Table I (success rates, %), by backend and method.

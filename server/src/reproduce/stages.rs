@@ -9,16 +9,16 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::preset::ReproducePreset;
-use crate::app::collection::{collect, CollectRequest};
-use crate::app::dataset::{plan, PlanRequest};
-use crate::app::evaluation::{self, EvaluateRequest, SeedResult};
-use crate::app::models::GeneratorOptions;
-use crate::app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
-use crate::app::training::{train_ae, train_fm, TrainAeRequest, TrainFmRequest};
-use crate::app::{AppError, ErrorKind, Progress};
-use crate::learning::{Parameterization, SamplerConfig};
-use crate::store::{Store, StoreError};
+use dammp_app::collection::{collect, CollectRequest};
+use dammp_app::dataset::{plan, PlanRequest};
+use dammp_app::evaluation::{self, EvaluateRequest, SeedResult};
+use dammp_app::models::GeneratorOptions;
+use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
+use dammp_app::training::{train_ae, train_fm, TrainAeRequest, TrainFmRequest};
+use dammp_app::{AppError, ErrorKind, Progress};
+use dammp_learn::{Parameterization, SamplerConfig};
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
+use dammp_store::{Store, StoreError};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
@@ -263,8 +263,8 @@ pub fn copy_autoencoder(ctx: &mut Ctx, ae: &str, model: &str) -> Result<(), AppE
         return Ok(());
     }
     ctx.step(&format!("copy autoencoder {ae} to {model}"));
-    let src = crate::app::models::model_dir(ctx.data, ae).join("autoencoder.safetensors");
-    let dst_dir = crate::app::models::model_dir(ctx.data, model);
+    let src = dammp_app::models::model_dir(ctx.data, ae).join("autoencoder.safetensors");
+    let dst_dir = dammp_app::models::model_dir(ctx.data, model);
     std::fs::create_dir_all(&dst_dir)
         .and_then(|_| std::fs::copy(&src, dst_dir.join("autoencoder.safetensors")))
         .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", src.display())))?;
@@ -331,18 +331,18 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
             max_samples: ctx.preset.max_samples,
             generator: GeneratorOptions {
                 aim: if e.paper_generator {
-                    crate::generator::Aim::Condition
+                    dammp_core::generator::Aim::Condition
                 } else {
-                    crate::generator::Aim::Release
+                    dammp_core::generator::Aim::Release
                 },
                 selection: if e.paper_generator {
-                    crate::generator::Selection::First
+                    dammp_core::generator::Selection::First
                 } else {
-                    crate::generator::Selection::Search
+                    dammp_core::generator::Selection::Search
                 },
                 guidance: None,
-                batches: crate::generator::GeneratorConfig::default().max_batches,
-                tolerance: crate::generator::GeneratorConfig::default().tolerance_m,
+                batches: dammp_core::generator::GeneratorConfig::default().max_batches,
+                tolerance: dammp_core::generator::GeneratorConfig::default().tolerance_m,
                 // The paper's generator samples with the paper's step.
                 step_size: e.paper_generator.then_some(0.001),
                 noise_scale: None,

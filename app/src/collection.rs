@@ -1,0 +1,284 @@
+//! A collection: executed trials for the flow, as `dammp collect`, the collect job and
+//! reproduce run it.
+//!
+//! Trial i of a set is planned from the stream (seed, i) exactly as `dammp plan` plans
+//! throw i of a dataset, and executed with the backend seed
+//! [`dammp_core::protocol::execution_seed`]`(seed, i)`, so a set is reproducible and an
+//! interrupted collection resumes with the missing indices.
+//!
+//! `r_min..r_max` is the range the trials' *landings* must cover (the range targets will
+//! be asked for). The first [`PILOT_TRIALS`] trials aim uniformly inside it; they
+//! measure the backend's distance ratio k = landing / aim (air drag and tracking make
+//! throws land short), and every later trial aims uniformly in
+//! [(r_min - m) / k, (r_max + m) / k] with m = [`COVER_MARGIN_M`], so that targets at
+//! the ends of the range are interpolation for the flow. Every trial executes exactly
+//! the motion its stored parameters describe (the VMP evaluated at the control rate plus
+//! the settle-and-brake tail), so the flow learns labels of the motion it will emit.
+
+use std::path::Path;
+
+use serde::Serialize;
+use serde_json::json;
+
+use super::request::check_name;
+use super::{build_backend, AppError, ErrorKind, PlannerParts, Progress};
+use dammp_core::planning::{PipelineConfig, TargetRange};
+use dammp_shared::vocab::{Backend, Drag, THROW_RANGE_M};
+use dammp_store::{Store, StoredTrial};
+
+/// Trials of a collection that aim inside the landing range and measure the ratio.
+pub const PILOT_TRIALS: usize = 10;
+/// How far past each end of the range later trials aim to land, m.
+pub const COVER_MARGIN_M: f64 = 0.05;
+
+#[derive(Debug)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct CollectRequest {
+    /// Name of the trial set (created, or resumed with the same settings).
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub trials: String,
+    #[cfg_attr(feature = "cli", arg(long, value_parser = crate::request::vocab::<Backend>()))]
+    pub backend: Backend,
+    /// Air drag; default on, as for every executed throw (the flow learns the dynamics
+    /// it is evaluated with).
+    #[cfg_attr(feature = "cli", arg(long, value_parser = crate::request::vocab::<Drag>(), default_value = "on"))]
+    pub drag: Drag,
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = 60))]
+    pub n: usize,
+    /// Nearest landing distance the trials must cover, m.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = dammp_shared::vocab::EVALUATION_RANGE_M.0))]
+    pub r_min: f64,
+    /// Farthest landing distance the trials must cover, m.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = dammp_shared::vocab::EVALUATION_RANGE_M.1))]
+    pub r_max: f64,
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = 0))]
+    pub seed: u64,
+}
+
+/// What a collection holds when it ends.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CollectSummary {
+    /// The trial set.
+    pub trials: String,
+    /// Trials stored in it.
+    pub stored: usize,
+    /// Trials this run added.
+    pub added: usize,
+    pub successes: usize,
+    pub mean_error_m: f64,
+    pub backend: String,
+    pub coverage: Coverage,
+}
+
+/// Runs what is missing of a collection (`dammp collect`).
+pub fn collect(
+    data: &Path,
+    progress: Progress,
+    args: &CollectRequest,
+) -> Result<CollectSummary, AppError> {
+    check_name("trials", &args.trials)?;
+    if args.n == 0 || args.n > 100_000 {
+        return Err(AppError::invalid("--n must be in 1..=100000"));
+    }
+    let range = TargetRange::new(args.r_min, args.r_max, 0.0)
+        .map_err(|e| AppError::invalid(e.to_string()))?;
+    let parts = PlannerParts::load()?;
+    let setup = &parts.setup;
+    let config = PipelineConfig::default();
+    let planner = parts.planner(config.clone())?;
+    let exec = build_backend(setup, args.backend)?;
+    let mut store = Store::open(data).map_err(AppError::from)?;
+    let settings = json!({"backend": exec.name(), "drag": args.drag.name(), "seed": args.seed,
+                          "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
+                          "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,
+                                  "margin_m": COVER_MARGIN_M},
+                          "executes": "vmp"});
+    store
+        .create_or_resume_trials(&args.trials, &settings, args.n)
+        .map_err(AppError::from)?;
+    let done = store.trial_indices(&args.trials).map_err(AppError::from)?;
+    let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
+    let bar = progress.bar(
+        todo.len(),
+        "collect {bar:30} {pos}/{len} trials  eta {eta}  {msg}",
+    );
+    let mut successes = 0usize;
+    // Measured once, when the first trial after the pilots is due (indices run in
+    // order, so every pilot is stored by then).
+    let mut after_pilots: Option<TargetRange> = None;
+    for &i in &todo {
+        let aim = if i < PILOT_TRIALS {
+            range
+        } else if let Some(r) = after_pilots {
+            r
+        } else {
+            let pilots = store
+                .trials(&args.trials)
+                .map_err(AppError::from)?
+                .unwrap_or_default();
+            *after_pilots.insert(aim_range(&pilots, args.r_min, args.r_max)?)
+        };
+        let plan = planner
+            .plan(args.seed, i as u64, &aim)
+            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
+        // Execute the stored parameters' own motion (the VMP fit), not the plan it
+        // was fitted to: the trial's label then belongs to its parameters exactly.
+        let (request, _) =
+            dammp_core::motion::request_from_params(setup, &plan.params, plan.state.target_xy);
+        parts
+            .check(&request)
+            .map_err(|e| AppError::new(e.kind, format!("trial {i}: {}", e.message)))?;
+        let seed = dammp_core::protocol::execution_seed(args.seed, i);
+        let e = exec
+            .execute(&request, seed, args.drag)
+            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+        successes += usize::from(e.success);
+        store
+            .insert_trials(
+                &args.trials,
+                &[StoredTrial {
+                    index: i,
+                    backend: e.backend.clone(),
+                    seed,
+                    drag: args.drag.name().into(),
+                    target: e.target,
+                    landing: e.landing.xy,
+                    error_m: e.error_m,
+                    success: e.success,
+                    steps: plan.params.step_count(),
+                    params: plan.params.to_vec(),
+                    ..Default::default()
+                }],
+            )
+            .map_err(AppError::from)?;
+        bar.inc(1);
+        bar.set_message(format!("{successes} hits"));
+        progress.event(
+            json!({"event": "progress", "done": args.n - todo.len() + bar.position() as usize,
+                   "total": args.n, "successes": successes}),
+        );
+    }
+    bar.finish_and_clear();
+    let all = store
+        .trials(&args.trials)
+        .map_err(AppError::from)?
+        .unwrap_or_default();
+    let hits = all.iter().filter(|t| t.success).count();
+    let mean_err = all.iter().map(|t| t.error_m).sum::<f64>() / all.len().max(1) as f64;
+    Ok(CollectSummary {
+        trials: args.trials.clone(),
+        stored: all.len(),
+        added: todo.len(),
+        successes: hits,
+        mean_error_m: mean_err,
+        backend: exec.name().to_string(),
+        coverage: coverage(&all, args.r_min, args.r_max),
+    })
+}
+
+/// Where the trials after the pilot aim: the landing range stretched by the pilots'
+/// mean landing/aim distance ratio, with [`COVER_MARGIN_M`] past each end.
+pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<TargetRange, AppError> {
+    let ratios: Vec<f64> = pilots
+        .iter()
+        .filter(|t| t.index < PILOT_TRIALS)
+        .map(|t| t.landing[0].hypot(t.landing[1]) / t.target[0].hypot(t.target[1]))
+        .filter(|k| k.is_finite() && *k > 0.2 && *k < 5.0)
+        .collect();
+    let k = if ratios.is_empty() {
+        1.0
+    } else {
+        ratios.iter().sum::<f64>() / ratios.len() as f64
+    };
+    let (min, max) = THROW_RANGE_M;
+    let lo = ((r_min - COVER_MARGIN_M) / k).clamp(min, max);
+    let hi = ((r_max + COVER_MARGIN_M) / k).clamp(lo, max);
+    TargetRange::new(lo, hi, 0.0).map_err(|e| AppError::invalid(e.to_string()))
+}
+
+/// How well a trial set's landing distances cover [r_min, r_max].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Coverage {
+    pub landing_min_m: f64,
+    pub landing_max_m: f64,
+    /// Share of [r_min, r_max] between the nearest and the farthest landing.
+    pub covered_fraction: f64,
+    /// Largest distance interval inside [r_min, r_max] holding no landing, m.
+    pub largest_gap_m: f64,
+}
+
+/// [`Coverage`] of `trials` over [r_min, r_max].
+pub fn coverage(trials: &[StoredTrial], r_min: f64, r_max: f64) -> Coverage {
+    let mut r: Vec<f64> = trials
+        .iter()
+        .map(|t| t.landing[0].hypot(t.landing[1]))
+        .collect();
+    r.sort_by(f64::total_cmp);
+    let (lo, hi) = (
+        r.first().copied().unwrap_or(f64::NAN),
+        r.last().copied().unwrap_or(f64::NAN),
+    );
+    let span = (hi.min(r_max) - lo.max(r_min)).max(0.0);
+    let mut edges = vec![r_min];
+    edges.extend(r.iter().copied().filter(|v| (r_min..=r_max).contains(v)));
+    edges.push(r_max);
+    let gap = edges.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    Coverage {
+        landing_min_m: lo,
+        landing_max_m: hi,
+        covered_fraction: if r_max > r_min {
+            span / (r_max - r_min)
+        } else {
+            1.0
+        },
+        largest_gap_m: gap,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(index: usize, aim_r: f64, landing_r: f64) -> StoredTrial {
+        StoredTrial {
+            index,
+            target: [aim_r, 0.0],
+            landing: [landing_r, 0.0],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn later_trials_aim_past_the_measured_shortfall() {
+        // Pilots land 5 % short: aims stretch by 1/0.95 beyond the margins.
+        let pilots: Vec<StoredTrial> = (0..PILOT_TRIALS)
+            .map(|i| {
+                let aim = 1.5 + 0.05 * i as f64;
+                trial(i, aim, 0.95 * aim)
+            })
+            .collect();
+        let r = aim_range(&pilots, 1.5, 2.0).unwrap();
+        assert!((r.r_min_m - (1.5 - COVER_MARGIN_M) / 0.95).abs() < 1e-12);
+        assert!((r.r_max_m - (2.0 + COVER_MARGIN_M) / 0.95).abs() < 1e-12);
+        // Trials after the pilot do not change the ratio; without pilots it is 1.
+        let mut more = pilots.clone();
+        more.push(trial(PILOT_TRIALS, 2.0, 1.0));
+        assert_eq!(aim_range(&more, 1.5, 2.0).unwrap(), r);
+        let plain = aim_range(&[], 1.5, 2.0).unwrap();
+        assert!((plain.r_min_m - 1.45).abs() < 1e-12 && (plain.r_max_m - 2.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coverage_reports_the_span_and_the_largest_hole() {
+        let t: Vec<StoredTrial> = [1.4, 1.6, 1.65, 1.9]
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| trial(i, r, r))
+            .collect();
+        let c = coverage(&t, 1.5, 2.0);
+        assert_eq!((c.landing_min_m, c.landing_max_m), (1.4, 1.9));
+        assert!((c.covered_fraction - 0.8).abs() < 1e-12, "{c:?}");
+        // Holes: 1.5-1.6, 1.6-1.65, 1.65-1.9 (the largest), 1.9-2.0.
+        assert!((c.largest_gap_m - 0.25).abs() < 1e-12, "{c:?}");
+    }
+}

@@ -1,0 +1,57 @@
+//! Calibration check of the `reality` stand-in against the paper's real-arm figures,
+//! with motion-planning throws only: ten plans to r = 1.8 m executed once each, and
+//! the first one repeated ten times ([`dammp_core::reality_calibration`], the same
+//! measurement `dammp calibrate-reality` prints). Fails when a figure leaves its range:
+//! bias 5-15 cm, spread across plans 12-15 cm, the same plan repeated 2-4 cm.
+
+use dammp_core::config::Setup;
+use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner};
+use dammp_core::reality_calibration::{spreads, SpreadConfig, RANGES};
+use dammp_core::simulation::{RealityBackend, SimBackend, SimConfig};
+
+#[test]
+fn reality_matches_the_calibration_targets_with_planned_throws() {
+    let setup = Setup::load_default().unwrap();
+    let collision = CollisionModel::new(&setup, &CollisionConfig::default()).unwrap();
+    let sim_config = SimConfig::load(&setup.assets_dir).unwrap();
+    let sim = SimBackend::new(setup.scene.clone(), setup.robot.clone(), sim_config.clone());
+    let planner = Planner::new(&setup, &collision, PipelineConfig::default(), Some(&sim)).unwrap();
+    let reality = RealityBackend::load(
+        SimBackend::new(setup.scene.clone(), setup.robot.clone(), sim_config),
+        &setup.assets_dir,
+    )
+    .unwrap();
+    let measure = || {
+        spreads(
+            &setup,
+            &planner,
+            &reality,
+            SpreadConfig::default(),
+            &mut || {},
+        )
+        .unwrap()
+    };
+    let s = measure();
+    eprintln!(
+        "reality v{} with planned throws: bias {:.3} m, spread across plans {:.3} m, same plan repeated {:.3} m",
+        reality.version(),
+        s.bias_m,
+        s.plan_spread_m,
+        s.repeat_spread_m
+    );
+    assert_eq!(s.no_plan, 0, "every calibration plan is found");
+    assert!(RANGES.bias_m.contains(s.bias_m), "bias {}", s.bias_m);
+    assert!(
+        RANGES.plan_spread_m.contains(s.plan_spread_m),
+        "spread across plans {}",
+        s.plan_spread_m
+    );
+    assert!(
+        RANGES.repeat_spread_m.contains(s.repeat_spread_m),
+        "same plan repeated {}",
+        s.repeat_spread_m
+    );
+    assert!(s.in_range());
+    // Deterministic: the same measurement again gives the same figures.
+    assert_eq!(measure(), s);
+}
