@@ -24,14 +24,15 @@ use serde_json::{json, Value};
 use super::service::{MotionSource, ThrowService};
 use super::{AppError, ErrorKind};
 use dammp_core::simulation::{Drag, Execution, ExecutionBackend, ThrowRequest};
-use dammp_shared::vocab::{Backend, Method, THROW_RANGE_M};
+use dammp_shared::target::Target;
+use dammp_shared::vocab::{Backend, Method};
 use dammp_store::{NewThrowTrial, Store};
 
 /// What to throw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThrowSpec {
-    /// Peg position on the floor (world x, y, m).
-    pub target: [f64; 2],
+    /// The peg on the floor (checked: inside the throwable range).
+    pub target: Target,
     pub method: Method,
     pub backend: Backend,
     pub drag: Drag,
@@ -47,23 +48,6 @@ pub struct ThrowSpec {
 pub struct ThrowOutcome {
     pub id: i64,
     pub execution: Execution,
-}
-
-/// Checks a target: finite, within [`THROW_RANGE_M`].
-pub fn check_target(target: [f64; 2]) -> Result<(), AppError> {
-    if !target.iter().all(|v| v.is_finite()) {
-        return Err(AppError::invalid(
-            "target coordinates must be finite numbers",
-        ));
-    }
-    let r = target[0].hypot(target[1]);
-    let (lo, hi) = THROW_RANGE_M;
-    if !(lo..=hi).contains(&r) {
-        return Err(AppError::invalid(format!(
-            "target distance {r:.3} m is outside the throwable range {lo}..{hi} m"
-        )));
-    }
-    Ok(())
 }
 
 /// The message of a throw that did not happen says why in the answer's words: a refused
@@ -84,7 +68,6 @@ impl ThrowService {
     }
 
     fn throw_inner(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
-        check_target(spec.target)?;
         let store = Store::open(self.data_dir())?;
         let exec = self.backend(spec.backend);
         let parts = self.parts();
@@ -107,29 +90,35 @@ impl ThrowService {
                 };
                 let generator = self.generator(&store, &name)?;
                 model = Some(name);
-                let s = parts.generate(&generator, spec.target, &mut rng)?;
+                let s = parts.generate(&generator, spec.target.xy(), &mut rng)?;
                 resamples = s.refused;
                 refusals = s.refusals;
                 generated = json!({"drawn": s.drawn, "refused": s.refused,
                     "turn_rad": s.turn_rad, "predicted_landing": s.predicted,
                     "aim": generator.config.aim, "selection": generator.config.selection});
-                self.attempt(exec, s.request, spec, spec.target, 0, &mut attempts)?
+                self.attempt(exec, s.request, spec, spec.target.xy(), 0, &mut attempts)?
             }
             Method::Planning | Method::Planning2 | Method::Residual => {
                 let planner = parts.default_planner()?;
                 let source = MotionSource::Plan(&planner);
-                let first = parts.motion(&source, spec.target, spec.target, &mut rng)?;
-                let first =
-                    self.attempt(exec, first.request, spec, spec.target, 0, &mut attempts)?;
+                let first = parts.motion(&source, spec.target.xy(), spec.target.xy(), &mut rng)?;
+                let first = self.attempt(
+                    exec,
+                    first.request,
+                    spec,
+                    spec.target.xy(),
+                    0,
+                    &mut attempts,
+                )?;
                 if spec.method == Method::Planning || first.1.success {
                     first
                 } else {
                     let aim = if spec.method == Method::Residual {
-                        dammp_core::protocol::residual_aim(spec.target, first.1.landing.xy)
+                        dammp_core::protocol::residual_aim(spec.target.xy(), first.1.landing.xy)
                     } else {
-                        spec.target
+                        spec.target.xy()
                     };
-                    let second = parts.motion(&source, spec.target, aim, &mut rng)?;
+                    let second = parts.motion(&source, spec.target.xy(), aim, &mut rng)?;
                     self.attempt(exec, second.request, spec, aim, 1, &mut attempts)?
                 }
             }
@@ -156,7 +145,7 @@ impl ThrowService {
             drag: spec.drag.name().into(),
             seed: spec.seed,
             model,
-            target: spec.target,
+            target: spec.target.xy(),
             landing: e.landing.xy,
             error_m: e.error_m,
             success: e.success,

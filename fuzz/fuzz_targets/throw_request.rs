@@ -8,9 +8,11 @@ fuzz_target!(|data: &[u8]| {
     match dammp_server::api::parse_throw_request(data) {
         Err(e) => assert!(!e.is_empty()),
         Ok(spec) => {
-            assert!(spec.target.iter().all(|v| v.is_finite()));
-            let r = spec.target[0].hypot(spec.target[1]);
-            assert!((0.5..=3.0).contains(&r), "accepted r = {r}");
+            let xy = spec.target.xy();
+            assert!(xy.iter().all(|v| v.is_finite()));
+            let r = xy[0].hypot(xy[1]);
+            let (lo, hi) = dammp_server::shared::vocab::THROW_RANGE_M;
+            assert!((lo..=hi).contains(&r), "accepted r = {r}");
             if let Some(m) = &spec.model {
                 assert!(dammp_store::is_valid_name(m));
             }

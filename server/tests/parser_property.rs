@@ -391,9 +391,11 @@ fn the_throw_request_parser_refuses_garbage_with_an_error_and_accepts_only_throw
                         refused.set(refused.get() + 1);
                     }
                     Ok(spec) => {
-                        let r = spec.target[0].hypot(spec.target[1]);
-                        prop_assert!(spec.target.iter().all(|v| v.is_finite()));
-                        prop_assert!((0.5..=3.0).contains(&r), "accepted r = {}", r);
+                        let xy = spec.target.xy();
+                        let r = xy[0].hypot(xy[1]);
+                        let (lo, hi) = dammp_shared::vocab::THROW_RANGE_M;
+                        prop_assert!(xy.iter().all(|v| v.is_finite()));
+                        prop_assert!((lo..=hi).contains(&r), "accepted r = {}", r);
                         if let Some(m) = &spec.model {
                             prop_assert!(dammp_store::is_valid_name(m));
                         }

@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod robot;
 pub mod scene;
 pub mod stats;
+pub mod target;
 pub mod task;
 pub mod trajectory;
 pub mod vmp;

@@ -1,6 +1,6 @@
 //! The task's vocabulary: one type per concept that the command line, the HTTP API,
 //! the jobs and the page all name (execution backend, air drag, throw method, preset),
-//! each with its one spelling (serde, [`FromStr`], [`Display`]), and the task rules
+//! each with its one spelling (serde, `FromStr`, [`Display`](std::fmt::Display)), and the task rules
 //! and defaults every caller shares (the throwable range, the planning and evaluation
 //! ranges, the name rule of stored things).
 
@@ -221,18 +221,6 @@ pub const PLAN_RANGE_M: (f64, f64) = (1.0, 2.5);
 /// Default target range of collected trials and of evaluations (Table I's 1.5-2.0 m).
 pub const EVALUATION_RANGE_M: (f64, f64) = (1.5, 2.0);
 
-/// Checks a single target distance against [`THROW_RANGE_M`].
-pub fn check_distance(r: f64) -> Result<(), String> {
-    let (lo, hi) = THROW_RANGE_M;
-    if r.is_finite() && (lo..=hi).contains(&r) {
-        Ok(())
-    } else {
-        Err(format!(
-            "target distance must be within {lo}..={hi} m (got {r})"
-        ))
-    }
-}
-
 /// Checks a target range: finite, `lo <= r_min <= r_max <= hi` of [`THROW_RANGE_M`].
 pub fn check_range(r_min: f64, r_max: f64) -> Result<(), String> {
     let (lo, hi) = THROW_RANGE_M;
@@ -307,7 +295,6 @@ mod tests {
         assert!(check_range(2.5, 1.0).is_err());
         assert!(check_range(0.4, 1.0).is_err());
         assert!(check_range(1.0, f64::NAN).is_err());
-        assert!(check_distance(3.0).is_ok() && check_distance(3.01).is_err());
         assert!(is_valid_name("quick-sim.v1_2") && !is_valid_name(".hidden"));
         assert!(!is_valid_name(&"a".repeat(65)) && is_valid_name(&"a".repeat(64)));
         assert!(check_name("dataset", "a b")

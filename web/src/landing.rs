@@ -97,9 +97,23 @@ pub fn group_stats(
     groups
 }
 
+/// Width of a target-distance band of the success-by-distance table (m).
+pub const BAND_WIDTH_M: f64 = 0.5;
 /// Target-distance bands (m) of the success-by-distance table: half-metre steps over
 /// the throwable range; the last band includes its upper end.
-pub const BANDS_M: [(f64, f64); 5] = [(0.5, 1.0), (1.0, 1.5), (1.5, 2.0), (2.0, 2.5), (2.5, 3.0)];
+pub const BANDS_M: [(f64, f64); 5] = {
+    let lo = dammp_shared::vocab::THROW_RANGE_M.0;
+    let mut bands = [(0.0, 0.0); 5];
+    let mut k = 0;
+    while k < 5 {
+        bands[k] = (
+            lo + k as f64 * BAND_WIDTH_M,
+            lo + (k + 1) as f64 * BAND_WIDTH_M,
+        );
+        k += 1;
+    }
+    bands
+};
 
 /// Success of one method's trials whose target lies in one distance band.
 #[derive(Debug, Clone, PartialEq)]

@@ -27,14 +27,21 @@ const PROFILE_ENV: [(&str, &str); 6] = [
 ];
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask sits in the repository").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask sits in the repository")
+        .to_path_buf()
 }
 
 fn rustup_has_wasm() -> bool {
     Command::new("rustup")
         .args(["target", "list", "--installed"])
         .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == TARGET))
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .any(|l| l.trim() == TARGET)
+        })
         .unwrap_or(false)
 }
 
@@ -47,12 +54,21 @@ fn build_wasm(root: &Path) -> Result<PathBuf> {
     } else if Path::new("/usr/bin/rustc").exists() {
         // Debian's rustc-web + rust-web-src: build std for wasm from source.
         cmd = Command::new("/usr/bin/cargo");
-        cmd.args(["build", "--release", "--target", TARGET, "-Z", "build-std=std,panic_abort", "-p", CRATE])
-            .env("RUSTC_BOOTSTRAP", "1")
-            .env("RUSTC", "/usr/bin/rustc")
-            .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", "wasm-ld")
-            .env_remove("RUSTUP_TOOLCHAIN")
-            .env_remove("CARGO");
+        cmd.args([
+            "build",
+            "--release",
+            "--target",
+            TARGET,
+            "-Z",
+            "build-std=std,panic_abort",
+            "-p",
+            CRATE,
+        ])
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", "/usr/bin/rustc")
+        .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", "wasm-ld")
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO");
     } else {
         bail!("no wasm32 toolchain: `rustup target add {TARGET}`, or install Debian's rustc-web rust-web-src lld");
     }
@@ -65,19 +81,32 @@ fn build_wasm(root: &Path) -> Result<PathBuf> {
     if !status.success() {
         bail!("wasm build failed");
     }
-    Ok(target_dir.join(TARGET).join("release").join("dammp_web.wasm"))
+    Ok(target_dir
+        .join(TARGET)
+        .join("release")
+        .join("dammp_web.wasm"))
 }
 
 fn bindgen(wasm: &Path, out: &Path) -> Result<()> {
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
-    b.input_path(wasm).web(true)?.omit_default_module_path(false).typescript(false).debug(false);
+    b.input_path(wasm)
+        .web(true)?
+        .omit_default_module_path(false)
+        .typescript(false)
+        .debug(false);
     b.generate(out).context("wasm-bindgen")?;
     Ok(())
 }
 
 fn gzip_len(path: &Path) -> Result<u64> {
-    let out = Command::new("sh").arg("-c").arg(format!("gzip -9 -c '{}' | wc -c", path.display())).output()?;
-    Ok(String::from_utf8_lossy(&out.stdout).trim().parse().unwrap_or(0))
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!("gzip -9 -c '{}' | wc -c", path.display()))
+        .output()?;
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .trim()
+        .parse()
+        .unwrap_or(0))
 }
 
 fn web() -> Result<()> {
@@ -90,7 +119,9 @@ fn web() -> Result<()> {
         let f = f?;
         std::fs::copy(f.path(), out.join(f.file_name()))?;
     }
-    let hash = Command::new(root.join("scripts/check-web-bundle.sh")).arg("--print").output()?;
+    let hash = Command::new(root.join("scripts/check-web-bundle.sh"))
+        .arg("--print")
+        .output()?;
     if !hash.status.success() {
         bail!("source hash script failed");
     }

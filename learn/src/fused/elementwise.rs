@@ -91,7 +91,7 @@ vectorized! {
 }
 
 vectorized! {
-    /// out[j] = sum over rows of d[row, j], rows added in order.
+    /// `out[j]` = sum over rows of `d[row, j]`, rows added in order.
     fn column_sums<'a>(d: &'a [f32], out: &'a mut [f32]) {
         out.fill(0.0);
         for row in d.chunks_exact(out.len()) {

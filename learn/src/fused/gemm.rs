@@ -205,7 +205,7 @@ fn small_rows(m: usize, n: usize, k: usize, a: View, b: View, c: &mut [f32], acc
 
 vectorized! {
     /// out[i, j] = sum over p of x[i, p] b[p, j] for m <= 4 rows of x (m x k) and the
-    /// `width` columns of b starting at b[0] (row stride `rs`); out is m x width.
+    /// `width` columns of b starting at `b[0]` (row stride `rs`); out is m x width.
     fn axpy_rows<'a>(x: &'a [f32], m: usize, k: usize, b: &'a [f32], rs: usize, width: usize, out: &'a mut [f32]) {
         out.fill(0.0);
         for p in 0..k {

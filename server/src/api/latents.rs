@@ -250,7 +250,7 @@ pub async fn samples(
 ) -> Result<Json<Samples>, ApiError> {
     let r = q.r.unwrap_or(1.8);
     let n = q.n.unwrap_or(8);
-    dammp_shared::vocab::check_distance(r).map_err(|e| ApiError::invalid(format!("r: {e}")))?;
+    dammp_shared::target::check_distance(r).map_err(|e| ApiError::invalid(format!("r: {e}")))?;
     if !(1..=64).contains(&n) {
         return Err(ApiError::invalid("n must be in 1..=64"));
     }

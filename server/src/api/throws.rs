@@ -6,6 +6,7 @@ use axum::extract::State;
 use axum::http::StatusCode;
 use axum::{Extension, Json};
 use dammp_shared::api::{ExecuteRequest, ExecutionResult, ThrowRequest, Trial};
+use dammp_shared::target::Target;
 
 use super::auth::Caller;
 use super::error::ApiJson;
@@ -13,28 +14,18 @@ use super::{ApiError, SharedState};
 use dammp_app::ThrowSpec;
 use dammp_core::simulation::{Drag, ExportedThrow};
 
-fn target_of(b: &ThrowRequest) -> Result<[f64; 2], ApiError> {
-    match (b.r, b.angle_deg, b.x, b.y) {
-        (Some(r), angle, None, None) => {
-            let a = angle.unwrap_or(0.0);
-            if !(r.is_finite() && a.is_finite()) {
-                return Err(ApiError::invalid("r and angle_deg must be finite numbers"));
-            }
-            if r < 0.0 {
-                return Err(ApiError::invalid(format!(
-                    "r is a distance and cannot be negative (got {r}); turn with angle_deg"
-                )));
-            }
-            if a.abs() > 180.0 {
-                return Err(ApiError::invalid("angle_deg must be within ±180"));
-            }
-            Ok(dammp_shared::task::target_xy(r, a.to_radians()))
+/// The target of a throw request, given either as r (and angle_deg) or as x and y.
+fn target_of(b: &ThrowRequest) -> Result<Target, ApiError> {
+    let target = match (b.r, b.angle_deg, b.x, b.y) {
+        (Some(r), angle, None, None) => Target::from_polar_deg(r, angle.unwrap_or(0.0)),
+        (None, None, Some(x), Some(y)) => Target::from_xy([x, y]),
+        _ => {
+            return Err(ApiError::invalid(
+                "give the target either as r (and angle_deg) or as x and y",
+            ))
         }
-        (None, None, Some(x), Some(y)) => Ok([x, y]),
-        _ => Err(ApiError::invalid(
-            "give the target either as r (and angle_deg) or as x and y",
-        )),
-    }
+    };
+    target.map_err(|e| ApiError::invalid(e.to_string()))
 }
 
 fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
@@ -50,7 +41,6 @@ fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
 /// Checks a throw request and turns it into the throw to make.
 pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
     let target = target_of(&body)?;
-    dammp_app::check_target(target)?;
     if let Some(m) = &body.model {
         if !dammp_store::is_valid_name(m) {
             return Err(ApiError::invalid(format!(
@@ -70,7 +60,7 @@ pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
 }
 
 /// The body of `POST /api/throws` as the server reads it: the JSON shape, then every
-/// check [`throw_spec`] makes. An error is the message the API would answer.
+/// check `throw_spec` makes. An error is the message the API would answer.
 pub fn parse_throw_request(bytes: &[u8]) -> Result<ThrowSpec, String> {
     let body: ThrowRequest = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
     throw_spec(body).map_err(|e| e.message)

@@ -11,6 +11,7 @@
 //! hit rate, the landing errors and the click-to-landing time (request to stored
 //! result) p50 / p95.
 
+use dammp_shared::vocab::EVALUATION_RANGE_M;
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -184,7 +185,7 @@ fn run_level(url: &str, clients: usize, requests: usize, seed: u64) -> Level {
                         break;
                     }
                     let mut rng = ChaCha8Rng::seed_from_u64(execution_seed(seed, i));
-                    let body = json!({"r": rng.random_range(1.5..2.0),
+                    let body = json!({"r": rng.random_range(EVALUATION_RANGE_M.0..EVALUATION_RANGE_M.1),
                         "angle_deg": rng.random_range(-20.0..20.0),
                         "method": "planning", "backend": "sim", "seed": i});
                     let t = Instant::now();
@@ -319,7 +320,7 @@ struct DammpLevel {
 
 fn dammp_throw(agent: &ureq::Agent, url: &str, i: usize, seed: u64) -> Option<Value> {
     let mut rng = ChaCha8Rng::seed_from_u64(execution_seed(seed, i));
-    let body = json!({"r": rng.random_range(1.5..2.0),
+    let body = json!({"r": rng.random_range(EVALUATION_RANGE_M.0..EVALUATION_RANGE_M.1),
         "angle_deg": rng.random_range(-20.0..20.0),
         "method": "dammp", "backend": "sim", "seed": i});
     let mut r = agent

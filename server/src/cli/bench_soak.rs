@@ -16,6 +16,7 @@
 //! run), memory that keeps growing through the second half of the run, or event streams
 //! that stall other requests (p95 over 2 s).
 
+use dammp_shared::vocab::EVALUATION_RANGE_M;
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -164,7 +165,7 @@ fn follow_stream(agent: &ureq::Agent, url: &str, opened: Option<&AtomicUsize>) -
 }
 
 fn throw_body(rng: &mut ChaCha8Rng, seed: u64) -> Value {
-    json!({"r": rng.random_range(1.5..2.0), "angle_deg": rng.random_range(-20.0..20.0),
+    json!({"r": rng.random_range(EVALUATION_RANGE_M.0..EVALUATION_RANGE_M.1), "angle_deg": rng.random_range(-20.0..20.0),
            "method": "planning", "backend": "sim", "seed": seed})
 }
 

@@ -40,8 +40,11 @@ pub struct CalibrateArgs {
 }
 
 pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
-    if !(args.r.is_finite() && (1.0..=2.5).contains(&args.r)) {
-        return Err(AppError::invalid("--r must be in 1.0..=2.5 m"));
+    let (lo, hi) = dammp_shared::vocab::PLAN_RANGE_M;
+    if !(args.r.is_finite() && (lo..=hi).contains(&args.r)) {
+        return Err(AppError::invalid(format!(
+            "--r must be in the planning range {lo}..={hi} m"
+        )));
     }
     if !(2..=1000).contains(&args.plans) || !(2..=1000).contains(&args.repeats) {
         return Err(AppError::invalid(

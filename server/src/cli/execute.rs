@@ -104,11 +104,8 @@ pub fn test_throw(
     seed: u64,
     out: Option<&PathBuf>,
 ) -> Result<Report, AppError> {
-    if !(r_m.is_finite() && (0.5..=3.0).contains(&r_m)) {
-        return Err(AppError::invalid(format!(
-            "--r {r_m} m is outside 0.5..3.0 m"
-        )));
-    }
+    dammp_shared::target::check_distance(r_m)
+        .map_err(|e| AppError::invalid(format!("--r: {e}")))?;
     if index >= 100 {
         return Err(AppError::invalid("--index must be below 100"));
     }

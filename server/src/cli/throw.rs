@@ -17,7 +17,8 @@ use super::output::{AppError, Report};
 use dammp_app::models::GeneratorOptions;
 use dammp_app::{ErrorKind, MotionSource, ThrowService};
 use dammp_core::simulation::Execution;
-use dammp_shared::vocab::{check_distance, Backend, Drag, Method};
+use dammp_shared::target::Target;
+use dammp_shared::vocab::{Backend, Drag, Method};
 use dammp_store::Store;
 
 #[derive(Debug, Args)]
@@ -61,14 +62,12 @@ fn execution_json(e: &Execution, method: &str, resamples: usize, drag: Drag) -> 
 
 /// `dammp throw`.
 pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
-    check_distance(args.r).map_err(|e| AppError::invalid(format!("--r: {e}")))?;
-    if !(args.angle.is_finite() && args.angle.abs() <= 180.0) {
-        return Err(AppError::invalid("--angle must be within ±180 degrees"));
-    }
+    let target = Target::from_polar_deg(args.r, args.angle)
+        .map_err(|e| AppError::invalid(format!("--r/--angle: {e}")))?
+        .xy();
     if args.max_samples == 0 || args.max_samples > 1000 {
         return Err(AppError::invalid("--max-samples must be in 1..=1000"));
     }
-    let target = dammp_shared::task::target_xy(args.r, args.angle.to_radians());
     let service = ThrowService::new(data)?;
     let parts = service.parts();
     let exec = service.backend(args.backend);

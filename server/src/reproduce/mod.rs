@@ -204,7 +204,7 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
                     methods,
                     targets: p.targets,
                     seeds: &p.seeds,
-                    r: (1.5, 2.0),
+                    r: dammp_shared::vocab::EVALUATION_RANGE_M,
                     tag,
                     paper_generator,
                 },

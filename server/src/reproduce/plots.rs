@@ -79,7 +79,7 @@ const MAX_GRID_SIDE: usize = 16;
 const GROUP: i64 = 1000;
 
 /// Grouped bar chart: one group per category (x axis), one bar per series in each group;
-/// values[s][c] is series s at category c; y from 0 to max(y_max, largest value). Value
+/// `values[s][c]` is series s at category c; y from 0 to max(y_max, largest value). Value
 /// labels above bars.
 ///
 /// 900 x 600 pixels; series `s` in `PALETTE[s % 10]`, legend on the right. Non-finite

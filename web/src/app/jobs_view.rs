@@ -350,7 +350,7 @@ fn render_form() {
             _ if f.nullable => "optional".into(),
             _ => String::new(),
         };
-        let title = escape(&[f.doc.as_str(), hint.as_str()].join(" ").trim().to_string());
+        let title = escape([f.doc.as_str(), hint.as_str()].join(" ").trim());
         let input = match &f.kind {
             FieldKind::Choice(names) => {
                 let mut sel = format!("<select id=\"{id}\" name=\"{}\">", escape(&f.name));

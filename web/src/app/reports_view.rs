@@ -18,9 +18,9 @@ pub fn refresh() {
                     .iter()
                     .map(|r| {
                         format!(
-                            "<article><h2>{}</h2><small>{}</small>{}</article>",
+                            "<article><h2>{}</h2><small>written {}</small>{}</article>",
                             escape(&r.name),
-                            format!("written {}", utc_time(r.modified_unix_s)),
+                            utc_time(r.modified_unix_s),
                             to_html(&r.markdown)
                         )
                     })

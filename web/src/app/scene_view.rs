@@ -166,7 +166,7 @@ impl SceneView {
     fn moving(&self, robot: &Robot, scene: &SceneConfig) -> Mesh {
         let mut m = Mesh::default();
         if let Some(t) = self.pick {
-            m.extend(&model::peg(scene, t.xy_m, &self.style, PICK));
+            m.extend(&model::peg(scene, t.xy(), &self.style, PICK));
         }
         let Some(p) = &self.playback else {
             m.extend(&model::arm(
@@ -431,7 +431,7 @@ fn pick_at(x: f64, y: f64, w: f64, h: f64) {
         Some(Ok(t)) => {
             dom::set_text(
                 "pick-text",
-                &format!("r = {:.2} m, angle {:.1}°", t.r_m, t.angle_deg()),
+                &format!("r = {:.2} m, angle {:.1}°", t.r_m(), t.angle_deg()),
             );
             dom::toggle_class(&dom::by_id("pick-text"), "error", false);
             if dom::input("throw-on-click").checked() {

@@ -35,7 +35,7 @@ pub fn throw() {
     if busy {
         return;
     }
-    match panel_request(target.xy_m) {
+    match panel_request(target.xy()) {
         Ok(req) => post(req),
         Err(e) => dom::status(&format!("throw refused: {e}"), true),
     }
@@ -125,7 +125,7 @@ pub fn batch() {
         dammp_shared::vocab::EVALUATION_RANGE_M,
         30f64.to_radians(),
     );
-    let first = match panel_request(targets[0].xy_m) {
+    let first = match panel_request(targets[0].xy()) {
         Ok(r) => r,
         Err(e) => return dom::status(&format!("batch refused: {e}"), true),
     };
@@ -141,12 +141,12 @@ pub fn batch() {
                 break;
             }
             let mut req = first.clone();
-            req.x = Some(t.xy_m[0]);
-            req.y = Some(t.xy_m[1]);
+            req.x = Some(t.xy()[0]);
+            req.y = Some(t.xy()[1]);
             req.seed = seed + k as u64;
             dom::set_text(
                 "batch-text",
-                &format!("batch: throw {} of {n} (r = {:.2} m)...", k + 1, t.r_m),
+                &format!("batch: throw {} of {n} (r = {:.2} m)...", k + 1, t.r_m()),
             );
             let Some(hit) = send(&req).await else {
                 break;
