@@ -414,9 +414,9 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
     if let Some(mut run) = state.pending.clone() {
         if run.epochs > 0 {
             let z_norm: Normalizer = serde_json::from_value(flow.normalization["latent"].clone())
-                .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+                .map_err(|e| AppError::from_source(ErrorKind::Store, e))?;
             let c_norm: Normalizer = serde_json::from_value(flow.normalization["landing"].clone())
-                .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+                .map_err(|e| AppError::from_source(ErrorKind::Store, e))?;
             let net = VelocityNet::new(&settings.flow, flow.seed, DType::F32).map_err(learn_err)?;
             let weights = model_dir(data, &args.model).join("flow.safetensors");
             net.params

@@ -120,7 +120,7 @@ pub fn collect(
         };
         let plan = planner
             .plan(args.seed, i as u64, &aim)
-            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Planning, e))?;
         // Execute the stored parameters' own motion (the VMP fit), not the plan it
         // was fitted to: the trial's label then belongs to its parameters exactly.
         let (request, _) =
@@ -131,7 +131,7 @@ pub fn collect(
         let seed = dammp_core::protocol::execution_seed(args.seed, i);
         let e = exec
             .execute(&request, seed, args.drag)
-            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
         successes += usize::from(e.success);
         store
             .insert_trials(

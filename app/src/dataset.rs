@@ -118,7 +118,7 @@ pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Plann
             .par_iter()
             .map(|&i| planner.plan(args.seed, i as u64, &range).map(|t| (i, t)))
             .collect::<Result<_, _>>()
-            .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Planning, e))?;
         let rows: Vec<StoredThrow> = planned
             .into_iter()
             .map(|(i, t)| {

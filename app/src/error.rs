@@ -1,6 +1,7 @@
 //! The one error type of the layers above the domain: a kind every caller matches
 //! exhaustively (the command line's exit codes and JSON errors, the HTTP API's status
-//! codes) and a message.
+//! codes), a message, and the error it came from (kept as its `source`, so a log or a
+//! caller can follow the chain; answers show the message only).
 
 use dammp_store::{fault_kind, StorageFault, StoreError};
 
@@ -11,6 +12,9 @@ pub enum ErrorKind {
     InvalidInput,
     /// A named thing does not exist.
     NotFound,
+    /// A named thing exists with other settings than the request's (a stored run that
+    /// a resume would have to change).
+    Conflict,
     /// A generated candidate failed the safety check.
     Unsafe,
     /// A motion failed the safety check before execution.
@@ -49,6 +53,7 @@ impl ErrorKind {
         match self {
             ErrorKind::InvalidInput => "invalid_input",
             ErrorKind::NotFound => "not_found",
+            ErrorKind::Conflict => "conflict",
             ErrorKind::Unsafe => "unsafe",
             ErrorKind::UnsafeTrajectory => "unsafe_trajectory",
             ErrorKind::Planning => "planning",
@@ -73,6 +78,8 @@ impl ErrorKind {
 pub struct AppError {
     pub kind: ErrorKind,
     pub message: String,
+    /// The error this one was made from, if any.
+    pub source: Option<Box<dyn std::error::Error + Send + Sync + 'static>>,
 }
 
 impl AppError {
@@ -80,7 +87,26 @@ impl AppError {
         Self {
             kind,
             message: message.into(),
+            source: None,
         }
+    }
+
+    /// An error of `kind` made from `source`, whose text is the message.
+    pub fn from_source(
+        kind: ErrorKind,
+        source: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            kind,
+            message: source.to_string(),
+            source: Some(Box::new(source)),
+        }
+    }
+
+    /// The same error with `context` before its message (the source is kept).
+    pub fn context(mut self, context: impl std::fmt::Display) -> Self {
+        self.message = format!("{context}: {}", self.message);
+        self
     }
 
     pub fn invalid(message: impl Into<String>) -> Self {
@@ -94,29 +120,35 @@ impl std::fmt::Display for AppError {
     }
 }
 
-impl std::error::Error for AppError {}
+impl std::error::Error for AppError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
 
 impl From<dammp_core::config::ConfigError> for AppError {
     fn from(e: dammp_core::config::ConfigError) -> Self {
-        Self::new(ErrorKind::Config, e.to_string())
+        Self::from_source(ErrorKind::Config, e)
     }
 }
 
 impl From<StoreError> for AppError {
-    /// Storage faults keep their kind; an unknown dataset or throw is not found;
-    /// settings that differ from a stored run's are the caller's mistake; anything else
-    /// is the database's.
+    /// The one mapping of store errors (the command line and the HTTP API both use
+    /// it): storage faults keep their kind; an unknown dataset or throw is not found;
+    /// settings that differ from a stored run's are a conflict; anything else is the
+    /// database's.
     fn from(e: StoreError) -> Self {
-        if let Some(fault) = e.fault() {
-            return Self::new(ErrorKind::Fault(fault), e.to_string());
-        }
-        match e {
-            StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. } => {
-                Self::new(ErrorKind::NotFound, e.to_string())
+        let kind = match (&e, e.fault()) {
+            (_, Some(fault)) => ErrorKind::Fault(fault),
+            (StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. }, None) => {
+                ErrorKind::NotFound
             }
-            StoreError::SettingsMismatch { .. } => Self::invalid(e.to_string()),
-            _ => Self::new(ErrorKind::Store, e.to_string()),
-        }
+            (StoreError::SettingsMismatch { .. }, None) => ErrorKind::Conflict,
+            _ => ErrorKind::Store,
+        };
+        Self::from_source(kind, e)
     }
 }
 
@@ -131,5 +163,25 @@ mod tests {
         assert_eq!(ErrorKind::UnsafeTrajectory.name(), "unsafe_trajectory");
         let e = AppError::invalid("--n must be positive");
         assert_eq!(e.to_string(), "--n must be positive (invalid_input)");
+    }
+
+    #[test]
+    fn a_store_error_keeps_its_source_and_maps_to_one_kind() {
+        use std::error::Error;
+        let e = AppError::from(StoreError::SettingsMismatch {
+            name: "d".into(),
+            reason: "seed 1 vs 2".into(),
+        });
+        assert_eq!(e.kind, ErrorKind::Conflict);
+        let source = e.source().expect("the store error is kept");
+        assert!(source.to_string().contains("seed 1 vs 2"), "{source}");
+        let e = AppError::from(StoreError::UnknownDataset("x".into())).context("plan");
+        assert_eq!(e.kind, ErrorKind::NotFound);
+        assert!(
+            e.message.starts_with("plan: no dataset named"),
+            "{}",
+            e.message
+        );
+        assert!(e.source().is_some());
     }
 }

@@ -352,7 +352,7 @@ pub fn evaluate(
                     let exec_seed = execution_seed(seed, index);
                     let e = exec
                         .execute(&thrown.request, exec_seed, args.drag)
-                        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+                        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
                     let trial = StoredTrial {
                         index,
                         backend: e.backend.clone(),

@@ -36,7 +36,7 @@ pub fn learn_err(e: LearningError) -> AppError {
         LearningError::Setting(_) | LearningError::Architecture(_) => {
             AppError::invalid(e.to_string())
         }
-        _ => AppError::new(ErrorKind::Learning, e.to_string()),
+        _ => AppError::from_source(ErrorKind::Learning, e),
     }
 }
 
@@ -133,10 +133,10 @@ pub fn load_policy(
             ))
         })?;
     let settings: FlowSettings = serde_json::from_value(flow.config["settings"].clone())
-        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Store, e))?;
     let norm = |key: &str| -> Result<Normalizer, AppError> {
         serde_json::from_value(flow.normalization[key].clone())
-            .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))
+            .map_err(|e| AppError::from_source(ErrorKind::Store, e))
     };
     let net = VelocityNet::new(&settings.flow, 0, candle_core::DType::F32).map_err(learn_err)?;
     net.params

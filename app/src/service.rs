@@ -37,9 +37,9 @@ impl PlannerParts {
     /// The parts of `setup`.
     pub fn new(setup: Setup) -> Result<Self, AppError> {
         let collision = CollisionModel::new(&setup, &CollisionConfig::default())
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
         let sim = SimBackend::from_setup(&setup)
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
         Ok(Self {
             setup,
             collision,
@@ -55,7 +55,7 @@ impl PlannerParts {
     /// A planner with `config`, its stability filter on `sim`.
     pub fn planner(&self, config: PipelineConfig) -> Result<Planner<'_>, AppError> {
         Planner::new(&self.setup, &self.collision, config, Some(&self.sim))
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))
+            .map_err(|e| AppError::from_source(ErrorKind::Config, e))
     }
 
     /// The pipeline's default planner.
@@ -72,7 +72,7 @@ impl PlannerParts {
             request.release_step,
             &request.trajectory,
         )
-        .map_err(|v| AppError::new(ErrorKind::UnsafeTrajectory, v.to_string()))
+        .map_err(|v| AppError::from_source(ErrorKind::UnsafeTrajectory, v))
     }
 
     /// A motion for `target` from `source`: planned for `aim` (the target itself, or
@@ -89,7 +89,7 @@ impl PlannerParts {
             MotionSource::Plan(planner) => {
                 let plan = planner
                     .plan_target(aim[0].hypot(aim[1]), aim[1].atan2(aim[0]), rng)
-                    .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
+                    .map_err(|e| AppError::from_source(ErrorKind::Planning, e))?;
                 Ok(Motion {
                     request: dammp_core::motion::request_from_plan(&self.setup, &plan, target),
                     params: plan.params.to_vec(),
@@ -123,7 +123,7 @@ impl PlannerParts {
         generator
             .generate(&self.setup, &self.collision, target, rng)
             .map_err(|e| match e {
-                GeneratorError::Unsafe { .. } => AppError::new(ErrorKind::Unsafe, e.to_string()),
+                GeneratorError::Unsafe { .. } => AppError::from_source(ErrorKind::Unsafe, e),
                 GeneratorError::NoLandingModel(_) => AppError::invalid(e.to_string()),
                 GeneratorError::Learning(l) => super::models::learn_err(l),
             })
@@ -152,8 +152,7 @@ pub struct Motion {
 /// (and `reality.toml` for `reality`).
 pub fn build_backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionBackend>, AppError> {
     let config = || {
-        SimConfig::load(&setup.assets_dir)
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))
+        SimConfig::load(&setup.assets_dir).map_err(|e| AppError::from_source(ErrorKind::Config, e))
     };
     let (scene, robot) = (setup.scene.clone(), setup.robot.clone());
     Ok(match which {
@@ -164,7 +163,7 @@ pub fn build_backend(setup: &Setup, which: Backend) -> Result<Box<dyn ExecutionB
         Backend::Sim => Box::new(SimBackend::new(scene, robot, config()?)),
         Backend::Reality => Box::new(
             RealityBackend::load(SimBackend::new(scene, robot, config()?), &setup.assets_dir)
-                .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?,
+                .map_err(|e| AppError::from_source(ErrorKind::Config, e))?,
         ),
     })
 }

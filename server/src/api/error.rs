@@ -130,17 +130,9 @@ impl IntoResponse for ApiError {
 }
 
 impl From<StoreError> for ApiError {
+    /// Through the application layer's one mapping of store errors.
     fn from(e: StoreError) -> Self {
-        if let Some(fault) = e.fault() {
-            return ApiError::storage(fault, &e.to_string());
-        }
-        match e {
-            StoreError::UnknownDataset(_) | StoreError::UnknownThrow { .. } => {
-                ApiError::not_found(e.to_string())
-            }
-            StoreError::SettingsMismatch { .. } => ApiError::conflict(e.to_string()),
-            _ => ApiError::internal(e.to_string()),
-        }
+        ApiError::from(AppError::from(e))
     }
 }
 
@@ -179,6 +171,7 @@ impl From<AppError> for ApiError {
         match e.kind {
             ErrorKind::InvalidInput => ApiError::invalid(m),
             ErrorKind::NotFound => ApiError::not_found(m),
+            ErrorKind::Conflict => ApiError::conflict(m),
             ErrorKind::Unsafe | ErrorKind::UnsafeTrajectory => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "unsafe_trajectory", m)
             }

@@ -45,7 +45,7 @@ pub fn run(args: BenchPlanArgs) -> Result<Report, AppError> {
         .into_par_iter()
         .map(|i| planner.plan(args.seed, i, &range))
         .collect::<Result<_, _>>()
-        .map_err(|e| AppError::new(ErrorKind::Planning, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Planning, e))?;
     let wall = start.elapsed().as_secs_f64();
 
     let mut split = StageSeconds::default();

@@ -107,7 +107,7 @@ pub(super) fn start_server(
     bootstrap: bool,
     job_nice: u8,
 ) -> Result<(ServerProc, String), AppError> {
-    let io = |e: std::io::Error| AppError::new(ErrorKind::Io, e.to_string());
+    let io = |e: std::io::Error| AppError::from_source(ErrorKind::Io, e);
     let dir = std::env::temp_dir().join(format!("dammp-bench-serve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(io)?;
     let exe = std::env::current_exe().map_err(io)?;

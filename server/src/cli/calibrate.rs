@@ -68,7 +68,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
         .clone()
         .unwrap_or_else(|| setup.assets_dir.join("config/reality.toml"));
     let reality = RealityBackend::load_file(sim.clone(), &path)
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
 
     let total = args.plans + args.repeats + seeds.len() * args.targets;
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());

@@ -66,7 +66,7 @@ pub fn execute(
     dammp_app::PlannerParts::new(setup)?.check(&request)?;
     let e = backend
         .execute(&request, seed, drag)
-        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
     let json = json!({
         "landing": e.landing.xy,
         "target": e.target,
@@ -160,7 +160,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     }
     let setup = Setup::load_default()?;
     let config = SimConfig::load(&setup.assets_dir)
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
     let built: Vec<BuiltThrow> = (0..throws)
         .map(|i| 1.5 + 0.5 * (i as f64 + 0.5) / throws as f64)
         .enumerate()
@@ -171,7 +171,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     // Warm-up (allocations, caches), then the timed runs.
     if let Some(r) = requests.first() {
         sim.execute(r, 0, Drag::Off)
-            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
     }
     let mut ms = Vec::new();
     let mut steps = 0usize;
@@ -182,7 +182,7 @@ pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
         let t0 = Instant::now();
         let (e, stats) = sim
             .execute_with_stats(r, 0, Drag::Off)
-            .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
         ms.push(t0.elapsed().as_secs_f64() * 1e3);
         steps += stats.steps;
         tracking.push(e.max_tracking_error_rad);

@@ -39,7 +39,7 @@ pub fn emit(result: Result<Report, AppError>, as_json: bool) -> i32 {
 /// The exit code of a failed command: 2 for a wrong request, 1 for anything else.
 pub fn exit_code(kind: ErrorKind) -> i32 {
     match kind {
-        ErrorKind::InvalidInput => 2,
+        ErrorKind::InvalidInput | ErrorKind::Conflict => 2,
         ErrorKind::NotFound
         | ErrorKind::Unsafe
         | ErrorKind::UnsafeTrajectory

@@ -186,6 +186,6 @@ fn ik(
             ),
         }),
         Err(e @ IkError::NotFinite) => Err(AppError::invalid(e.to_string())),
-        Err(e) => Err(AppError::new(ErrorKind::NoSolution, e.to_string())),
+        Err(e) => Err(AppError::from_source(ErrorKind::NoSolution, e)),
     }
 }

@@ -65,18 +65,18 @@ fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
     let store = Store::open(data)?;
     let trained = store
         .newest_model_with_flow()
-        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?
+        .map_err(|e| AppError::from_source(ErrorKind::Store, e))?
         .is_some();
     let ran_before = jobs
         .has_any()
-        .map_err(|e| AppError::new(ErrorKind::Store, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Store, e))?;
     if !trained && !ran_before {
         let job = jobs
             .submit(
                 JobSpec::Pipeline(PipelineParams::default()),
                 &Submitter::server(),
             )
-            .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Jobs, e))?;
         tracing::info!(
             job = job.id,
             "fresh data directory: queued the quick pipeline"
@@ -110,8 +110,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         )
         .with_writer(std::io::stderr)
         .try_init();
-    let data =
-        std::path::absolute(data).map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
+    let data = std::path::absolute(data).map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     crate::api::error::hide_data_dir(&data);
     // A damaged database is refused before anything is served from it.
     Store::open(&data)
@@ -131,14 +130,14 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
     let web_dir = args
         .web_dir
         .unwrap_or_else(|| thrower.setup().assets_dir.join("web"));
-    let exe = std::env::current_exe().map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
+    let exe = std::env::current_exe().map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
-        .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     runtime.block_on(async move {
         let jobs = JobManager::new(data.clone(), exe, args.workers, args.job_nice)
-            .map_err(|e| AppError::new(ErrorKind::Jobs, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Jobs, e))?;
         if args.bootstrap == Switch::On {
             bootstrap(&jobs, &data)?;
         }
@@ -162,7 +161,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             })?;
         let addr = listener
             .local_addr()
-            .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
         let url = format!("http://{addr}");
         if as_json {
             print_line(json!({"event": "listening", "url": url, "data": data}));
@@ -176,7 +175,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         axum::serve(listener, app(state))
             .with_graceful_shutdown(shutdown_signal())
             .await
-            .map_err(|e| AppError::new(ErrorKind::Io, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
         let interrupted = Store::open(&data)
             .and_then(|s| s.interrupt_unfinished_jobs())
             .unwrap_or(0);

@@ -102,7 +102,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
     let drag = args.drag;
     let e = exec
         .execute(&request, args.seed, drag)
-        .map_err(|e| AppError::new(ErrorKind::Execution, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
     let mut json = execution_json(&e, method, resamples, args.drag);
     json["refusals"] = json!(refusals);
     Ok(Report {

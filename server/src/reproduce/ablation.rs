@@ -182,7 +182,7 @@ pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSampl
         .sample(&vec![[0.0, 0.0]; n], &mut rng)
         .map_err(learn_err)?
         .to_vec2()
-        .map_err(|e| AppError::new(ErrorKind::Learning, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Learning, e))?;
     let raw = rows
         .iter()
         .map(|r| record.params.denormalize(r))
@@ -264,7 +264,7 @@ pub fn run(
     let s = samples(ctx, model, trials)?;
     let setup = Setup::load_default()?;
     let collision = CollisionModel::new(&setup, &CollisionConfig::default())
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
     let (raw, raw_paths) = score(&setup, &collision, &s.raw, keep)?;
     let (latent, latent_paths) = score(&setup, &collision, &s.latent, keep)?;
     Ok((

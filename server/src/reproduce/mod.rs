@@ -238,7 +238,7 @@ fn reality_calibration(version: u32) -> Result<Value, AppError> {
     let planner = parts.default_planner()?;
     let reality =
         dammp_core::simulation::RealityBackend::load(parts.sim.clone(), &setup.assets_dir)
-            .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+            .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
     let s = dammp_core::reality_calibration::spreads(
         setup,
         &planner,
@@ -502,7 +502,7 @@ pub fn run(
     results["notes"] = json!(notes(preset));
     let setup = dammp_core::config::Setup::load_default()?;
     let reality_version = dammp_core::simulation::RealityBackend::config_version(&setup.assets_dir)
-        .map_err(|e| AppError::new(ErrorKind::Config, e.to_string()))?;
+        .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
     results["reality_version"] = json!(reality_version);
     let mut ctx = Ctx {
         data,

@@ -56,7 +56,7 @@ const METHOD_LABELS: [(&str, &str); 5] = [
 ];
 
 pub(super) fn plot_err(e: plots::PlotError) -> AppError {
-    AppError::new(ErrorKind::Io, e.to_string())
+    AppError::from_source(ErrorKind::Io, e)
 }
 
 fn pct(v: Option<f64>) -> String {
