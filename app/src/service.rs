@@ -4,8 +4,9 @@
 //! `collect`, `throw`, `evaluate` and `calibrate-reality`, reproduce and the HTTP API all
 //! go through it.
 
+use dammp_store::StorePool;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use rand_chacha::ChaCha8Rng;
@@ -174,7 +175,8 @@ pub struct ThrowService {
     parts: PlannerParts,
     kinematic: Box<dyn ExecutionBackend>,
     reality: Box<dyn ExecutionBackend>,
-    data_dir: PathBuf,
+    /// The data directory's database, opened once per concurrent throw and reused.
+    stores: StorePool,
     generators: Mutex<HashMap<String, Arc<Generator>>>,
 }
 
@@ -188,7 +190,7 @@ impl ThrowService {
             parts,
             kinematic,
             reality,
-            data_dir: data_dir.to_path_buf(),
+            stores: StorePool::new(data_dir),
             generators: Mutex::new(HashMap::new()),
         })
     }
@@ -202,7 +204,12 @@ impl ThrowService {
     }
 
     pub fn data_dir(&self) -> &Path {
-        &self.data_dir
+        self.stores.dir()
+    }
+
+    /// The pool of open databases on the data directory (shared with the server).
+    pub fn stores(&self) -> &StorePool {
+        &self.stores
     }
 
     /// The backend of a name.
@@ -221,7 +228,7 @@ impl ThrowService {
         model: &str,
         config: GeneratorConfig,
     ) -> Result<Generator, AppError> {
-        load_generator(&self.data_dir, store, &self.parts.setup, model, config)
+        load_generator(self.data_dir(), store, &self.parts.setup, model, config)
     }
 
     /// The model's generator with the default choices and [`MAX_SAMPLES`] candidates,

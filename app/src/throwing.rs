@@ -26,7 +26,7 @@ use super::{AppError, ErrorKind};
 use dammp_core::simulation::{Drag, Execution, ExecutionBackend, ThrowRequest};
 use dammp_shared::target::Target;
 use dammp_shared::vocab::{Backend, Method};
-use dammp_store::{NewThrowTrial, Store};
+use dammp_store::NewThrowTrial;
 
 /// What to throw.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,7 +68,7 @@ impl ThrowService {
     }
 
     fn throw_inner(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
-        let store = Store::open(self.data_dir())?;
+        let store = self.stores().get()?;
         let exec = self.backend(spec.backend);
         let parts = self.parts();
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);

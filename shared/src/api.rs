@@ -16,6 +16,17 @@ use crate::robot::JointVector;
 use crate::scene::SceneConfig;
 use crate::vocab::{Backend, Method};
 
+/// A constant derived in floating point (a difference of two configured lengths, say)
+/// as the wire shows it: rounded to 12 significant digits, so `0.075 - 0.005` reads
+/// `0.07`, not `0.06999999999999999`. Far below any measured quantity's precision;
+/// the rules themselves keep the exact value.
+pub fn wire_round(x: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
 /// `GET /api/health`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -28,7 +39,8 @@ pub struct Health {
     pub token_required: bool,
     /// Target distances a throw accepts, m.
     pub throw_range_m: [f64; 2],
-    /// A landing within this distance of the peg is a success, m.
+    /// A landing within this distance of the peg is a success, m (rounded as
+    /// [`wire_round`] says).
     pub success_radius_m: f64,
 }
 
@@ -659,6 +671,8 @@ pub struct ExecutionResult {
     /// `on` or `off`.
     pub drag: String,
     pub landing_kind: String,
+    /// Time from release to the landing (s).
+    pub flight_time_s: f64,
     pub release: ReleaseState,
     pub max_tracking_error_rad: f64,
 }
@@ -724,5 +738,23 @@ mod tests {
         let v = serde_json::to_value(&m).unwrap();
         assert!(v.get("config").is_none());
         assert!(v.get("flow").unwrap().is_null());
+    }
+}
+
+#[cfg(test)]
+mod wire_tests {
+    use super::wire_round;
+
+    #[test]
+    fn derived_constants_read_as_written_and_keep_twelve_digits() {
+        assert_eq!(wire_round(0.075 - 0.005), 0.07);
+        assert_eq!(
+            serde_json::to_string(&wire_round(0.075 - 0.005)).unwrap(),
+            "0.07"
+        );
+        assert_eq!(wire_round(1.0 / 3.0), 0.333333333333);
+        assert_eq!(wire_round(-2.5e-7), -2.5e-7);
+        assert_eq!(wire_round(0.0), 0.0);
+        assert!(wire_round(f64::NAN).is_nan());
     }
 }

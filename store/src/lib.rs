@@ -9,6 +9,7 @@ mod dataset_pages;
 mod datasets;
 mod jobs;
 mod models;
+mod pool;
 mod projections;
 mod schema;
 mod throw_trials;
@@ -20,6 +21,7 @@ pub use dammp_shared::vocab::is_valid_name;
 pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
 pub use jobs::{JobRecord, JobStatus};
 pub use models::{EpochRow, FlowRecord, ModelRecord};
+pub use pool::{PooledStore, StorePool};
 pub use throw_trials::{NewThrowTrial, ThrowTrialFilter, ThrowTrialRecord};
 pub use trials::{StoredTrial, TrialSetInfo};
 

@@ -79,6 +79,26 @@ pub struct Execution {
     pub max_tracking_error_rad: f64,
 }
 
+impl Execution {
+    /// What an execution answers (`POST /api/execute`, `dammp execute`, `dammp throw`):
+    /// the landing against the target and the release, without the trajectories.
+    pub fn result(&self) -> dammp_shared::api::ExecutionResult {
+        dammp_shared::api::ExecutionResult {
+            landing: self.landing.xy,
+            target: self.target,
+            error_m: self.error_m,
+            success: self.success,
+            backend: self.backend.clone(),
+            seed: self.seed,
+            drag: self.drag.name().into(),
+            landing_kind: self.landing.kind.name().into(),
+            flight_time_s: self.landing.time_after_release_s,
+            release: self.release,
+            max_tracking_error_rad: self.max_tracking_error_rad,
+        }
+    }
+}
+
 /// Errors of the execution backends.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SimulationError {

@@ -143,28 +143,53 @@ fn unauthorized(message: &str) -> Response {
     ApiError::new(StatusCode::UNAUTHORIZED, "unauthorized", message).into_response()
 }
 
+/// Bytes of a refused request's body read (and dropped) before the refusal is sent, so
+/// the client's kept-alive connection stays usable for its next request; a larger body
+/// closes the connection instead.
+const REFUSED_BODY_DRAIN: usize = 64 * 1024;
+
 /// The access check of every request: resolves the caller, answers 401 without a
 /// valid token where one is needed and 403 where the role is too low, and hands the
 /// caller to the handler.
 pub async fn authorize(State(state): State<SharedState>, mut req: Request, next: Next) -> Response {
+    match check(&state, &req) {
+        Ok(caller) => {
+            if let Some(c) = caller {
+                req.extensions_mut().insert(c);
+            }
+            next.run(req).await
+        }
+        Err(refusal) => {
+            let _ = axum::body::to_bytes(req.into_body(), REFUSED_BODY_DRAIN).await;
+            refusal
+        }
+    }
+}
+
+/// The caller of a request, or the refusal to answer.
+fn check(state: &SharedState, req: &Request) -> Result<Option<Caller>, Response> {
     let policy = &state.access;
     let need = access::need(policy.mode(), req.method().as_str(), req.uri().path());
-    let caller = match policy.resolve(bearer(&req)) {
+    let caller = match policy.resolve(bearer(req)) {
         Ok(c) => c,
-        Err(WrongToken) => return unauthorized("the bearer token matches no user of this server"),
+        Err(WrongToken) => {
+            return Err(unauthorized(
+                "the bearer token matches no user of this server",
+            ))
+        }
     };
     if let Need::Role(needed) = need {
         match &caller {
             None => {
-                return unauthorized(match policy.mode() {
+                return Err(unauthorized(match policy.mode() {
                     AuthMode::Users => {
                         "this server requires `Authorization: Bearer <token>`; ask its admin for a token"
                     }
                     _ => "this server requires `Authorization: Bearer <token>` for requests that change state",
-                })
+                }))
             }
             Some(c) if !c.role.at_least(needed) => {
-                return ApiError::new(
+                return Err(ApiError::new(
                     StatusCode::FORBIDDEN,
                     "forbidden",
                     format!(
@@ -176,15 +201,12 @@ pub async fn authorize(State(state): State<SharedState>, mut req: Request, next:
                         req.uri().path()
                     ),
                 )
-                .into_response()
+                .into_response())
             }
             Some(_) => {}
         }
     }
-    if let Some(c) = caller {
-        req.extensions_mut().insert(c);
-    }
-    next.run(req).await
+    Ok(caller)
 }
 
 fn article(role: Role) -> &'static str {

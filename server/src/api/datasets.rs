@@ -15,7 +15,7 @@ use super::{ApiError, SharedState};
 use dammp_app::throwing::trajectory_body;
 use dammp_core::motion::request_from_vector;
 use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
-use dammp_store::Store;
+use dammp_store::StorePool;
 
 /// List all datasets.
 #[utoipa::path(get, path = "/api/datasets", tag = "datasets",
@@ -23,10 +23,10 @@ use dammp_store::Store;
 pub async fn list_datasets(
     State(state): State<SharedState>,
 ) -> Result<Json<DatasetList>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let datasets = Store::open(&data)?.datasets()?;
+            let datasets = stores.get()?.datasets()?;
             Ok(Json(DatasetList { datasets }))
         })
         .await
@@ -40,9 +40,9 @@ pub async fn get_dataset(
     State(state): State<SharedState>,
     Path(name): Path<String>,
 ) -> Result<Json<DatasetSummary>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
-        .blocking(move || Ok(Json(Store::open(&data)?.dataset_summary(&name)?)))
+        .blocking(move || Ok(Json(stores.get()?.dataset_summary(&name)?)))
         .await
 }
 
@@ -98,11 +98,12 @@ pub async fn list_throws(
             ));
         }
     }
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let (total, throws) =
-                Store::open(&data)?.throw_page(&name, offset, limit, q.r_min, q.r_max)?;
+            let (total, throws) = stores
+                .get()?
+                .throw_page(&name, offset, limit, q.r_min, q.r_max)?;
             Ok(Json(ThrowPageBody {
                 total,
                 offset,
@@ -115,12 +116,12 @@ pub async fn list_throws(
 
 /// A stored throw and the motion its parameters evaluate to (with the tail).
 fn stored_motion(
-    data: &std::path::Path,
+    stores: &StorePool,
     setup: &dammp_core::config::Setup,
     name: &str,
     index: usize,
 ) -> Result<(dammp_store::StoredThrow, ThrowRequest, ReleaseState), ApiError> {
-    let t = Store::open(data)?.throw(name, index)?;
+    let t = stores.get()?.throw(name, index)?;
     let (request, release) = request_from_vector(setup, &t.params, t.target)
         .map_err(|e| ApiError::internal(format!("stored parameters: {e}")))?;
     Ok((t, request, release))
@@ -135,11 +136,11 @@ pub async fn get_throw(
     State(state): State<SharedState>,
     Path((name, index)): Path<(String, usize)>,
 ) -> Result<Json<DatasetThrow>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let (t, request, release) = stored_motion(&data, thrower.setup(), &name, index)?;
+            let (t, request, release) = stored_motion(&stores, thrower.setup(), &name, index)?;
             Ok(Json(DatasetThrow {
                 index: t.index,
                 target: t.target,
@@ -164,12 +165,12 @@ pub async fn export_throw(
     State(state): State<SharedState>,
     Path((name, index)): Path<(String, usize)>,
 ) -> Result<Json<ExportedThrow>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
             let setup = thrower.setup();
-            let (_, request, release) = stored_motion(&data, setup, &name, index)?;
+            let (_, request, release) = stored_motion(&stores, setup, &name, index)?;
             Ok(Json(ExportedThrow::new(
                 &setup.robot,
                 &setup.scene,
@@ -189,7 +190,7 @@ pub async fn export_npz(
     State(state): State<SharedState>,
     Path(name): Path<String>,
 ) -> Result<impl IntoResponse, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let safe: String = name
         .chars()
         .filter(|c| c.is_ascii_alphanumeric() || "_.-".contains(*c))
@@ -197,7 +198,7 @@ pub async fn export_npz(
     let file = format!("attachment; filename=\"{safe}.npz\"");
     let bytes = state
         .blocking(move || {
-            let rows = Store::open(&data)?.all_params(&name)?;
+            let rows = stores.get()?.all_params(&name)?;
             let n = rows.len();
             let width = rows
                 .first()

@@ -20,7 +20,7 @@ use dammp_app::ErrorKind;
 use dammp_core::landing_model::ballistic;
 use dammp_learn::encode_latents;
 use dammp_shared::vmp::{VmpParams, STEPS_OFFSET};
-use dammp_store::Store;
+use dammp_store::StorePool;
 
 /// Rows encoded per batch (bounds memory for 90 000-throw datasets).
 const ENCODE_BATCH: usize = 4096;
@@ -114,11 +114,11 @@ pub struct LatentQuery {
 
 /// The projection of a model's latents of a dataset, computing and caching it once.
 fn projection_of(
-    data: &std::path::Path,
+    stores: &StorePool,
     model: &str,
     dataset: Option<String>,
 ) -> Result<Value, ApiError> {
-    let store = Store::open(data)?;
+    let store = stores.get()?;
     let rec = store
         .model(model)?
         .ok_or_else(|| ApiError::not_found(format!("no model named `{model}`")))?;
@@ -126,11 +126,12 @@ fn projection_of(
     if let Some(cached) = store.latent_projection(model, &dataset)? {
         return Ok(cached);
     }
-    let (_, ae, p_norm) = load_autoencoder(data, &store, model).map_err(|e| match e.kind {
-        // A model without an autoencoder yet: the request is fine, the model is not ready.
-        ErrorKind::InvalidInput => ApiError::conflict(e.message),
-        _ => ApiError::from(e),
-    })?;
+    let (_, ae, p_norm) =
+        load_autoencoder(stores.dir(), &store, model).map_err(|e| match e.kind {
+            // A model without an autoencoder yet: the request is fine, the model is not ready.
+            ErrorKind::InvalidInput => ApiError::conflict(e.message),
+            _ => ApiError::from(e),
+        })?;
     let rows = store.all_params(&dataset)?;
     if rows.is_empty() {
         return Err(ApiError::conflict(format!(
@@ -171,12 +172,12 @@ pub async fn latents(
     Path(name): Path<String>,
     ApiQuery(q): ApiQuery<LatentQuery>,
 ) -> Result<Json<Latents>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let cached = projection_of(&data, &name, q.dataset)?;
+            let cached = projection_of(&stores, &name, q.dataset)?;
             if let Some(set) = q.trials {
-                return trial_latents(&data, &name, &set, &cached).map(Json);
+                return trial_latents(&stores, &name, &set, &cached).map(Json);
             }
             serde_json::from_value(cached)
                 .map(Json)
@@ -188,18 +189,18 @@ pub async fn latents(
 /// The latent codes of a trial set's executed motions, projected like `base` (the
 /// model's dataset projection), with each trial's landing distance and success.
 fn trial_latents(
-    data: &std::path::Path,
+    stores: &StorePool,
     model: &str,
     set: &str,
     base: &Value,
 ) -> Result<Latents, ApiError> {
     let proj = Projection::from_json(&base["projection"])
         .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
-    let store = Store::open(data)?;
+    let store = stores.get()?;
     let trials = store
         .trials(set)?
         .ok_or_else(|| ApiError::not_found(format!("no trial set named `{set}`")))?;
-    let (_, ae, p_norm) = load_autoencoder(data, &store, model)?;
+    let (_, ae, p_norm) = load_autoencoder(stores.dir(), &store, model)?;
     let mut xy = Vec::with_capacity(trials.len());
     for chunk in trials.chunks(ENCODE_BATCH) {
         let params: Vec<Vec<f64>> = chunk.iter().map(|t| t.params.clone()).collect();
@@ -255,13 +256,14 @@ pub async fn samples(
         return Err(ApiError::invalid("n must be in 1..=64"));
     }
     let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let thrower = state.thrower.clone();
     state
         .cpu(move || {
-            let base = projection_of(&data, &name, None)?;
+            let base = projection_of(&stores, &name, None)?;
             let proj = Projection::from_json(&base["projection"])
                 .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             let generator = thrower.generator(&store, &name)?;
             let policy = &generator.policy;
             let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));

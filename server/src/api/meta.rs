@@ -18,7 +18,9 @@ pub async fn health(State(state): State<SharedState>) -> Json<Health> {
         version: env!("CARGO_PKG_VERSION").into(),
         token_required: state.access.mode() != dammp_shared::vocab::AuthMode::None,
         throw_range_m: [THROW_RANGE_M.0, THROW_RANGE_M.1],
-        success_radius_m: state.thrower.setup().scene.success_radius_m(),
+        success_radius_m: dammp_shared::api::wire_round(
+            state.thrower.setup().scene.success_radius_m(),
+        ),
     })
 }
 

@@ -54,6 +54,8 @@ pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(120);
 /// What every handler shares.
 pub struct AppState {
     pub data_dir: PathBuf,
+    /// The database, opened once per concurrent request and reused.
+    pub stores: dammp_store::StorePool,
     pub thrower: Arc<ThrowService>,
     pub jobs: Arc<JobManager>,
     /// Who may call what ([`auth`]).

@@ -50,10 +50,10 @@ fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary
 #[utoipa::path(get, path = "/api/models", tag = "models",
     responses((status = 200, body = ModelList)))]
 pub async fn list_models(State(state): State<SharedState>) -> Result<Json<ModelList>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             let mut out = Vec::new();
             for name in store.model_names()? {
                 if let Some(m) = store.model(&name)? {
@@ -73,10 +73,10 @@ pub async fn get_model(
     State(state): State<SharedState>,
     Path(name): Path<String>,
 ) -> Result<Json<ModelSummary>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             let m = store
                 .model(&name)?
                 .ok_or_else(|| ApiError::not_found(format!("no model named `{name}`")))?;
@@ -111,10 +111,10 @@ pub async fn loss_curve(
             )))
         }
     };
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             if store.model(&name)?.is_none() {
                 return Err(ApiError::not_found(format!("no model named `{name}`")));
             }
@@ -152,10 +152,10 @@ pub async fn adapt_model(
     });
     // Bad parameters answer 400 before the model is looked up (submit checks them too).
     crate::jobs::spec::JobPlan::validate(&spec).map_err(ApiError::invalid)?;
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             if store.model(&name)?.is_none() {
                 return Err(ApiError::not_found(format!("no model named `{name}`")));
             }

@@ -83,11 +83,12 @@ pub async fn post_throw(
     let mut spec = throw_spec(body)?;
     spec.made_by = caller.map(|Extension(c)| c.name);
     let thrower = state.thrower.clone();
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let trial = state
         .cpu(move || {
             let outcome = thrower.throw(&spec)?;
-            let (t, d) = dammp_store::Store::open(&data)?
+            let (t, d) = stores
+                .get()?
                 .throw_trial(outcome.id)?
                 .ok_or_else(|| ApiError::internal("stored trial vanished"))?;
             super::trials::trial_body(&t, d)
@@ -129,18 +130,7 @@ pub async fn post_execute(
                 )?;
             let request = doc.to_request();
             let e = thrower.execute_checked(&request, body.backend, drag, body.seed)?;
-            Ok(Json(ExecutionResult {
-                landing: e.landing.xy,
-                target: e.target,
-                error_m: e.error_m,
-                success: e.success,
-                backend: e.backend,
-                seed: e.seed,
-                drag: drag.name().into(),
-                landing_kind: e.landing.kind.name().into(),
-                release: e.release,
-                max_tracking_error_rad: e.max_tracking_error_rad,
-            }))
+            Ok(Json(e.result()))
         })
         .await
 }

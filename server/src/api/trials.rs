@@ -12,7 +12,7 @@ use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
 use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
 use dammp_shared::vocab::{Backend, Method, Vocabulary};
-use dammp_store::{Store, ThrowTrialFilter, ThrowTrialRecord};
+use dammp_store::{StorePool, ThrowTrialFilter, ThrowTrialRecord};
 
 /// The full trial: summary plus the stored detail.
 pub(super) fn trial_body(t: &ThrowTrialRecord, detail: Value) -> Result<Trial, ApiError> {
@@ -66,14 +66,14 @@ pub async fn list_trials(
             )));
         }
     }
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
             let filter = ThrowTrialFilter {
                 method: q.method,
                 backend: q.backend,
             };
-            let (total, trials) = Store::open(&data)?.throw_trials(&filter, offset, limit)?;
+            let (total, trials) = stores.get()?.throw_trials(&filter, offset, limit)?;
             Ok(Json(TrialPage {
                 total,
                 offset,
@@ -84,8 +84,9 @@ pub async fn list_trials(
         .await
 }
 
-fn load(data: &std::path::Path, id: i64) -> Result<(ThrowTrialRecord, Value), ApiError> {
-    Store::open(data)?
+fn load(stores: &StorePool, id: i64) -> Result<(ThrowTrialRecord, Value), ApiError> {
+    stores
+        .get()?
         .throw_trial(id)?
         .ok_or_else(|| ApiError::not_found(format!("no trial with id {id}")))
 }
@@ -98,10 +99,10 @@ pub async fn get_trial(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
 ) -> Result<Json<Trial>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            let (t, d) = load(&data, id)?;
+            let (t, d) = load(&stores, id)?;
             Ok(Json(trial_body(&t, d)?))
         })
         .await
@@ -116,10 +117,10 @@ pub async fn delete_trial(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
 ) -> Result<axum::http::StatusCode, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     state
         .blocking(move || {
-            if Store::open(&data)?.delete_throw_trial(id)? {
+            if stores.get()?.delete_throw_trial(id)? {
                 Ok(axum::http::StatusCode::NO_CONTENT)
             } else {
                 Err(ApiError::not_found(format!("no trial with id {id}")))
@@ -136,11 +137,11 @@ pub async fn export_trial(
     State(state): State<SharedState>,
     Path(id): Path<i64>,
 ) -> Result<Json<ExportedThrow>, ApiError> {
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let thrower = state.thrower.clone();
     state
         .blocking(move || {
-            let (t, d) = load(&data, id)?;
+            let (t, d) = load(&stores, id)?;
             let traj: dammp_shared::JointTrajectory = serde_json::from_value(json!({
                 "rate_hz": d["planned"]["rate_hz"], "q": d["planned"]["q"], "qd": d["planned"]["qd"],
             }))
@@ -184,15 +185,15 @@ pub async fn import_landing(
             "landing coordinates must be finite and within 20 m of the base",
         ));
     }
-    let data = state.data_dir.clone();
+    let stores = state.stores.clone();
     let radius = state.thrower.setup().scene.success_radius_m();
     state
         .blocking(move || {
-            let store = Store::open(&data)?;
+            let store = stores.get()?;
             if !store.set_measured_landing(id, [body.x, body.y])? {
                 return Err(ApiError::not_found(format!("no trial with id {id}")));
             }
-            let (t, _) = load(&data, id)?;
+            let (t, _) = load(&stores, id)?;
             let err = (body.x - t.target[0]).hypot(body.y - t.target[1]);
             let success = dammp_shared::task::is_success([body.x, body.y], t.target, radius);
             Ok(Json(MeasuredTrial {

@@ -67,19 +67,7 @@ pub fn execute(
     let e = backend
         .execute(&request, seed, drag)
         .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
-    let json = json!({
-        "landing": e.landing.xy,
-        "target": e.target,
-        "error_m": e.error_m,
-        "success": e.success,
-        "backend": e.backend,
-        "seed": e.seed,
-        "drag": e.drag.name(),
-        "landing_kind": e.landing.kind,
-        "flight_time_s": e.landing.time_after_release_s,
-        "release": e.release,
-        "max_tracking_error_rad": e.max_tracking_error_rad,
-    });
+    let json = serde_json::to_value(e.result()).expect("plain data");
     let text = format!(
         "{} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {}\nmax tracking error {:.5} rad",
         e.backend,

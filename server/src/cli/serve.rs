@@ -144,6 +144,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         let state = Arc::new(AppState {
             data_dir: data.clone(),
+            stores: thrower.stores().clone(),
             thrower,
             jobs,
             access,

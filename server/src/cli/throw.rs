@@ -51,13 +51,12 @@ pub struct ThrowArgs {
     pub generator: GeneratorOptions,
 }
 
-fn execution_json(e: &Execution, method: &str, resamples: usize, drag: Drag) -> serde_json::Value {
-    json!({
-        "landing": e.landing.xy, "target": e.target, "error_m": e.error_m, "success": e.success,
-        "backend": e.backend, "seed": e.seed, "method": method, "resamples": resamples,
-        "drag": drag.name(), "landing_kind": e.landing.kind, "release": e.release,
-        "max_tracking_error_rad": e.max_tracking_error_rad,
-    })
+/// The execution's answer with the method and its refused candidates.
+fn execution_json(e: &Execution, method: &str, resamples: usize) -> serde_json::Value {
+    let mut json = serde_json::to_value(e.result()).expect("plain data");
+    json["method"] = json!(method);
+    json["resamples"] = json!(resamples);
+    json
 }
 
 /// `dammp throw`.
@@ -103,7 +102,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
     let e = exec
         .execute(&request, args.seed, drag)
         .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
-    let mut json = execution_json(&e, method, resamples, args.drag);
+    let mut json = execution_json(&e, method, resamples);
     json["refusals"] = json!(refusals);
     Ok(Report {
         text: format!(

@@ -1,0 +1,145 @@
+//! Open databases kept for reuse: a server opens (and migrates) the database once per
+//! concurrent request instead of once per request.
+
+use std::ops::{Deref, DerefMut};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use crate::{Store, StoreError};
+
+/// Idle connections kept at most; more concurrent requests open more, and the extra
+/// ones close when they are handed back.
+const MAX_IDLE: usize = 8;
+
+/// A pool of [`Store`]s on one data directory; clones share it.
+#[derive(Clone)]
+pub struct StorePool {
+    inner: Arc<Inner>,
+}
+
+struct Inner {
+    dir: PathBuf,
+    idle: Mutex<Vec<Store>>,
+}
+
+impl StorePool {
+    /// A pool on `data_dir`; the first [`StorePool::get`] opens the database.
+    pub fn new(data_dir: &Path) -> Self {
+        Self {
+            inner: Arc::new(Inner {
+                dir: data_dir.to_path_buf(),
+                idle: Mutex::new(Vec::new()),
+            }),
+        }
+    }
+
+    /// The data directory.
+    pub fn dir(&self) -> &Path {
+        &self.inner.dir
+    }
+
+    /// An open database: an idle one, or a newly opened one ([`Store::open`]). It
+    /// returns to the pool when dropped.
+    pub fn get(&self) -> Result<PooledStore, StoreError> {
+        let idle = self
+            .inner
+            .idle
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .pop();
+        let store = match idle {
+            Some(s) => s,
+            None => Store::open(&self.inner.dir)?,
+        };
+        Ok(PooledStore {
+            store: Some(store),
+            pool: self.clone(),
+        })
+    }
+
+    /// Connections waiting for reuse.
+    pub fn idle(&self) -> usize {
+        self.inner
+            .idle
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .len()
+    }
+}
+
+/// A [`Store`] borrowed from a [`StorePool`].
+pub struct PooledStore {
+    store: Option<Store>,
+    pool: StorePool,
+}
+
+impl Deref for PooledStore {
+    type Target = Store;
+    fn deref(&self) -> &Store {
+        self.store.as_ref().expect("held until drop")
+    }
+}
+
+impl DerefMut for PooledStore {
+    fn deref_mut(&mut self) -> &mut Store {
+        self.store.as_mut().expect("held until drop")
+    }
+}
+
+impl Drop for PooledStore {
+    fn drop(&mut self) {
+        let Some(store) = self.store.take() else {
+            return;
+        };
+        // A connection inside a transaction (a panic mid-write) is not reused.
+        if !store.conn.is_autocommit() {
+            return;
+        }
+        let mut idle = self
+            .pool
+            .inner
+            .idle
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
+        if idle.len() < MAX_IDLE {
+            idle.push(store);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_connection_is_reused_and_sees_what_another_wrote() {
+        let dir = tempfile::tempdir().unwrap();
+        let pool = StorePool::new(dir.path());
+        assert_eq!(pool.idle(), 0);
+        {
+            let a = pool.get().unwrap();
+            let b = pool.get().unwrap();
+            assert!(a.datasets().unwrap().is_empty() && b.datasets().unwrap().is_empty());
+        }
+        assert_eq!(pool.idle(), 2, "both handed back");
+        let mut direct = Store::open(dir.path()).unwrap();
+        direct
+            .create_or_resume_dataset("d", &serde_json::json!({}), 2)
+            .unwrap();
+        let again = pool.get().unwrap();
+        assert_eq!(pool.idle(), 1, "one reused");
+        assert_eq!(
+            again.datasets().unwrap().len(),
+            1,
+            "a reused connection reads new rows"
+        );
+    }
+
+    #[test]
+    fn opening_fails_with_the_stores_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("not-a-dir");
+        std::fs::write(&file, b"x").unwrap();
+        assert!(StorePool::new(&file).get().is_err());
+    }
+}
