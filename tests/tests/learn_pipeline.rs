@@ -71,7 +71,7 @@ fn quick_pipeline_runs_end_to_end() {
         .as_f64()
         .unwrap()
         .is_finite());
-    // Changing the settings of an existing model is refused.
+    // Changing the settings of an existing model is refused as a conflict (exit code 2).
     let clash = dammp(
         data,
         &[
@@ -84,7 +84,7 @@ fn quick_pipeline_runs_end_to_end() {
             "5",
         ],
     );
-    assert_eq!(clash["error"]["kind"], "invalid_input", "{clash}");
+    assert_eq!(clash["error"]["kind"], "conflict", "{clash}");
 
     let trials = dammp(
         data,
