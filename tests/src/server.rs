@@ -264,6 +264,68 @@ impl Server {
         parse_raw_answer(&raw, &format!("{method} {path}"))
     }
 
+    /// Sends `requests` (method, path, extra head lines, body) one after the other on
+    /// one kept-alive connection, each after the previous answer has been read; the
+    /// answers, with `None` for a request the connection closed before answering. The
+    /// head lines are sent as given: no token is added.
+    pub fn on_one_connection(
+        &self,
+        requests: &[(&str, &str, Vec<String>, Vec<u8>)],
+    ) -> Vec<Option<Answer>> {
+        use std::io::{BufRead, BufReader, Read, Write};
+        let addr = self.url.trim_start_matches("http://").to_string();
+        let stream = std::net::TcpStream::connect(&addr).expect("connect");
+        stream
+            .set_read_timeout(Some(Duration::from_secs(60)))
+            .unwrap();
+        let mut writer = stream.try_clone().expect("a second handle on the socket");
+        let mut reader = BufReader::new(stream);
+        let mut answers = Vec::new();
+        for (method, path, lines, body) in requests {
+            let mut head = format!("{method} {path} HTTP/1.1\r\n");
+            for l in lines {
+                head.push_str(l);
+                head.push_str("\r\n");
+            }
+            head.push_str(&format!("Content-Length: {}\r\n\r\n", body.len()));
+            if writer.write_all(head.as_bytes()).is_err() || writer.write_all(body).is_err() {
+                answers.push(None);
+                continue;
+            }
+            // The head up to its blank line, then exactly Content-Length bytes.
+            let mut raw = Vec::new();
+            let mut length = 0usize;
+            loop {
+                let mut line = String::new();
+                match reader.read_line(&mut line) {
+                    Ok(0) | Err(_) => break,
+                    Ok(_) => {}
+                }
+                if let Some((k, v)) = line.split_once(':') {
+                    if k.eq_ignore_ascii_case("content-length") {
+                        length = v.trim().parse().unwrap_or(0);
+                    }
+                }
+                raw.extend_from_slice(line.as_bytes());
+                if line == "\r\n" {
+                    break;
+                }
+            }
+            if raw.is_empty() {
+                answers.push(None);
+                continue;
+            }
+            let mut body = vec![0u8; length];
+            if reader.read_exact(&mut body).is_err() {
+                answers.push(None);
+                continue;
+            }
+            raw.extend_from_slice(&body);
+            answers.push(Some(parse_raw_answer(&raw, &format!("{method} {path}"))));
+        }
+        answers
+    }
+
     /// POSTs raw bytes with `authorization` set to exactly `header`.
     pub fn post_with_authorization(&self, path: &str, header: &str, body: &[u8]) -> Answer {
         let req = self

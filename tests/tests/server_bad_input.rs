@@ -453,6 +453,45 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
             }
         }
     }
+    // A refused POST's body is read before the refusal, by both guards in front of the
+    // routes: the client's next request on the same kept-alive connection is answered.
+    let host_line = format!("Host: 127.0.0.1:{port}");
+    let auth_line = format!("Authorization: Bearer {TOKEN}");
+    let json_line = "Content-Type: application/json".to_string();
+    let big = vec![b' '; 60 * 1024];
+    for (what, lines, status) in [
+        (
+            "a foreign Origin",
+            vec![
+                host_line.clone(),
+                "Origin: http://evil.example".to_string(),
+                json_line.clone(),
+                auth_line.clone(),
+            ],
+            403,
+        ),
+        ("no token", vec![host_line.clone(), json_line.clone()], 401),
+    ] {
+        for _ in 0..5 {
+            let answers = s.on_one_connection(&[
+                ("POST", "/api/throws", lines.clone(), big.clone()),
+                (
+                    "GET",
+                    "/api/health",
+                    vec![host_line.clone(), auth_line.clone()],
+                    Vec::new(),
+                ),
+            ]);
+            let first = answers[0]
+                .as_ref()
+                .unwrap_or_else(|| panic!("no answer to a POST with {what}"));
+            assert_eq!(first.status, status, "POST with {what}: {}", first.text());
+            let next = answers[1].as_ref().unwrap_or_else(|| {
+                panic!("the connection closed after the refusal of a POST with {what}")
+            });
+            assert_eq!(next.status, 200, "GET after {what}: {}", next.text());
+        }
+    }
     // Loopback names, the allowed host and the page's own origin pass the guard (a bad
     // body then gets the ordinary 400).
     for host in [

@@ -143,11 +143,6 @@ fn unauthorized(message: &str) -> Response {
     ApiError::new(StatusCode::UNAUTHORIZED, "unauthorized", message).into_response()
 }
 
-/// Bytes of a refused request's body read (and dropped) before the refusal is sent, so
-/// the client's kept-alive connection stays usable for its next request; a larger body
-/// closes the connection instead.
-const REFUSED_BODY_DRAIN: usize = 64 * 1024;
-
 /// The access check of every request: resolves the caller, answers 401 without a
 /// valid token where one is needed and 403 where the role is too low, and hands the
 /// caller to the handler.
@@ -159,10 +154,7 @@ pub async fn authorize(State(state): State<SharedState>, mut req: Request, next:
             }
             next.run(req).await
         }
-        Err(refusal) => {
-            let _ = axum::body::to_bytes(req.into_body(), REFUSED_BODY_DRAIN).await;
-            refusal
-        }
+        Err(refusal) => super::error::refuse(req, refusal).await,
     }
 }
 

@@ -36,6 +36,21 @@ pub struct ErrorDetail {
     pub running: Option<Vec<serde_json::Value>>,
 }
 
+/// Bytes of a refused request's body read (and dropped) before the refusal is sent, so
+/// the client's kept-alive connection stays usable for its next request; a larger body
+/// closes the connection instead.
+const REFUSED_BODY_DRAIN: usize = 64 * 1024;
+
+/// Answers `req` with `refusal` without running its handler: the one refusal path of
+/// the guards in front of the routes (the host check and the access check). The body
+/// the client sent is read first: answering a POST before its body has been read
+/// leaves the rest of it on a kept-alive connection, and the client's next request on
+/// it meets a closed peer.
+pub async fn refuse(req: Request, refusal: Response) -> Response {
+    let _ = axum::body::to_bytes(req.into_body(), REFUSED_BODY_DRAIN).await;
+    refusal
+}
+
 /// Absolute prefixes no answer shows: the data directory as given and as resolved.
 static HIDDEN: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
 

@@ -151,7 +151,14 @@ fn refused(message: String) -> Response {
 /// The middleware: refuses a foreign `Host` on every request and a foreign `Origin`
 /// on every request that may change state.
 pub async fn check_host(State(state): State<SharedState>, req: Request, next: Next) -> Response {
-    let policy = &state.hosts;
+    match check(&state.hosts, &req) {
+        Ok(()) => next.run(req).await,
+        Err(refusal) => super::error::refuse(req, refusal).await,
+    }
+}
+
+/// Whether `policy` answers `req`, or the refusal.
+fn check(policy: &HostPolicy, req: &Request) -> Result<(), Response> {
     let host = req
         .headers()
         .get(header::HOST)
@@ -161,12 +168,12 @@ pub async fn check_host(State(state): State<SharedState>, req: Request, next: Ne
         match host_of_authority(&raw) {
             Some(h) if policy.allows(&h) => {}
             _ => {
-                return refused(format!(
+                return Err(refused(format!(
                     "this server does not answer to the host {:?}: it answers to loopback \
                      names and addresses and to `--allowed-host` names ({})",
                     raw.chars().take(100).collect::<String>(),
                     names_for_message(policy)
-                ))
+                )))
             }
         }
     }
@@ -177,17 +184,17 @@ pub async fn check_host(State(state): State<SharedState>, req: Request, next: Ne
             match host_of_origin(text) {
                 Some(h) if policy.allows(&h) => {}
                 _ => {
-                    return refused(format!(
+                    return Err(refused(format!(
                         "requests from the origin {:?} may not change state here: it is \
                          neither loopback nor an `--allowed-host` name ({})",
                         text.chars().take(100).collect::<String>(),
                         names_for_message(policy)
-                    ))
+                    )))
                 }
             }
         }
     }
-    next.run(req).await
+    Ok(())
 }
 
 fn names_for_message(policy: &HostPolicy) -> String {
