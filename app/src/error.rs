@@ -103,12 +103,6 @@ impl AppError {
         }
     }
 
-    /// The same error with `context` before its message (the source is kept).
-    pub fn context(mut self, context: impl std::fmt::Display) -> Self {
-        self.message = format!("{context}: {}", self.message);
-        self
-    }
-
     pub fn invalid(message: impl Into<String>) -> Self {
         Self::new(ErrorKind::InvalidInput, message)
     }
@@ -175,13 +169,9 @@ mod tests {
         assert_eq!(e.kind, ErrorKind::Conflict);
         let source = e.source().expect("the store error is kept");
         assert!(source.to_string().contains("seed 1 vs 2"), "{source}");
-        let e = AppError::from(StoreError::UnknownDataset("x".into())).context("plan");
+        let e = AppError::from(StoreError::UnknownDataset("x".into()));
         assert_eq!(e.kind, ErrorKind::NotFound);
-        assert!(
-            e.message.starts_with("plan: no dataset named"),
-            "{}",
-            e.message
-        );
+        assert!(e.message.starts_with("no dataset named"), "{}", e.message);
         assert!(e.source().is_some());
     }
 }

@@ -58,7 +58,8 @@ impl StorePool {
     }
 
     /// Connections waiting for reuse.
-    pub fn idle(&self) -> usize {
+    #[cfg(test)]
+    fn idle(&self) -> usize {
         self.inner
             .idle
             .lock()

@@ -45,7 +45,7 @@ impl TargetRangeConfig {
     /// reasons are the page's), then the throwable range every caller checks.
     pub fn check(&self, xy_m: [f64; 2]) -> Result<Target, PickError> {
         if !(xy_m[0].is_finite() && xy_m[1].is_finite()) {
-            return Err(Target::from_xy(xy_m).unwrap_err().into());
+            return Err(dammp_shared::target::TargetError::NotFinite.into());
         }
         let r_m = xy_m[0].hypot(xy_m[1]);
         let angle_rad = xy_m[1].atan2(xy_m[0]);
