@@ -29,8 +29,13 @@ impl AeSettings {
     /// epochs; patience 300 epochs (the paper gives none), the rate halved after 100
     /// epochs without a better held-out loss (down to 1e-6). quick: the same network
     /// with lr 1e-3 and at most 400 epochs, patience 50, halving after 20. Both add the
-    /// linear path started at the principal axes (`AutoencoderConfig::linear_skip`;
-    /// `--plain` trains the paper's plain MLP).
+    /// linear path started at the principal axes of the bulk of the rows
+    /// (`AutoencoderConfig::linear_skip`; `--plain` trains the paper's plain MLP), and
+    /// both decay the weights decoupled (AdamW's form, `AdamConfig::decoupled_decay`):
+    /// under the coupled form the MLPs beside the linear path, which the loss does not
+    /// need at the start, shrank by about lr per step to subnormal values (1e-36 after
+    /// 300 epochs on 9 000 throws, every epoch six times slower), so the autoencoder
+    /// never left its linear start.
     pub fn preset(preset: Preset, seed: u64) -> Self {
         let (max_epochs, lr, patience, decay_patience) = match preset {
             Preset::Paper => (30_000, 1e-4, 300, 100),
@@ -44,7 +49,7 @@ impl AeSettings {
             training: TrainConfig {
                 max_epochs,
                 batch_size: 256,
-                adam: AdamConfig::new(lr, 1e-5),
+                adam: AdamConfig::new(lr, 1e-5).decoupled(),
                 patience: Some(patience),
                 checkpoint_every: 10,
                 seed,

@@ -1,10 +1,21 @@
-//! Adam with coupled L2 weight decay, as PyTorch's `torch.optim.Adam(weight_decay=..)`
-//! (the optimizer the paper names): the decay term `wd * theta` is added to the
-//! gradient before the moment updates, unlike AdamW's decoupled decay.
+//! Adam with weight decay, coupled by default as PyTorch's
+//! `torch.optim.Adam(weight_decay=..)` (the optimizer the paper names): the decay term
+//! `wd * theta` is added to the gradient before the moment updates. With
+//! [`AdamConfig::decoupled_decay`] it is AdamW's instead (`torch.optim.AdamW`,
+//! Loshchilov & Hutter): theta shrinks by the factor (1 - lr wd) beside the step.
 //!
-//! With g = grad + wd theta, step t (from 1):
+//! Coupled, with g = grad + wd theta, step t (from 1):
 //!   m = b1 m + (1 - b1) g,  v = b2 v + (1 - b2) g²,
 //!   theta -= lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps).
+//! Decoupled, g = grad and theta = (1 - lr wd) theta before the same step.
+//!
+//! Why the choice matters: Adam divides by the gradient's own scale, so a weight whose
+//! loss gradient is far below `wd * theta` moves by about `lr` per step under the
+//! coupled form, whatever `wd` is: it runs to zero within |theta| / lr steps. A network
+//! part that the loss does not need yet (the autoencoder's MLP beside its linear path,
+//! started at the principal axes) dies that way, down to subnormal values that also make
+//! every product through it many times slower. Decoupled decay shrinks it by `lr wd`
+//! relative per step instead.
 //! The moments live in flat buffers in the variable's precision (f32 for the models,
 //! as PyTorch keeps them; f64 for gradient checks) and each variable is updated in one
 //! fused, vectorized loop (instead of a dozen whole-tensor operations with their
@@ -30,11 +41,16 @@ use super::LearningError;
 pub struct AdamConfig {
     /// Learning rate.
     pub lr: f64,
-    /// Coupled L2 weight decay.
+    /// Weight decay: coupled L2 (added to the gradient), or decoupled with
+    /// `decoupled_decay`.
     pub weight_decay: f64,
     pub beta1: f64,
     pub beta2: f64,
     pub eps: f64,
+    /// AdamW's decoupled decay instead of the coupled L2 term (models stored before
+    /// this setting existed used the coupled one).
+    #[serde(default)]
+    pub decoupled_decay: bool,
 }
 
 impl AdamConfig {
@@ -46,6 +62,24 @@ impl AdamConfig {
             beta1: 0.9,
             beta2: 0.999,
             eps: 1e-8,
+            decoupled_decay: false,
+        }
+    }
+
+    /// The same settings with AdamW's decoupled decay.
+    pub fn decoupled(self) -> Self {
+        Self {
+            decoupled_decay: true,
+            ..self
+        }
+    }
+
+    /// (coupled L2 coefficient, factor theta is multiplied by before the step).
+    fn decay_terms(&self) -> (f64, f64) {
+        if self.decoupled_decay {
+            (0.0, 1.0 - self.lr * self.weight_decay)
+        } else {
+            (self.weight_decay, 1.0)
         }
     }
 }
@@ -236,16 +270,19 @@ struct Rule {
 }
 
 impl Rule {
-    /// (lr / bias1, 1 / bias2, decay, beta1, beta2, eps) in f32, for f32 variables.
-    fn f32_constants(&self) -> [f32; 6] {
+    /// (lr / bias1, 1 / bias2, coupled decay, beta1, beta2, eps, shrink factor) in
+    /// f32, for f32 variables.
+    fn f32_constants(&self) -> [f32; 7] {
         let c = self.c;
+        let (l2, shrink) = c.decay_terms();
         [
             (c.lr / self.bias1) as f32,
             (1.0 / self.bias2) as f32,
-            c.weight_decay as f32,
+            l2 as f32,
             c.beta1 as f32,
             c.beta2 as f32,
             c.eps as f32,
+            shrink as f32,
         ]
     }
 
@@ -266,12 +303,13 @@ impl Rule {
         };
         let step_size = c.lr / self.bias1;
         let inv_bias2 = 1.0 / self.bias2;
+        let (l2, shrink) = c.decay_terms();
         let mut out = Vec::with_capacity(th.len());
         for (k, &x) in th.iter().enumerate() {
-            let gk = g.as_ref().map_or(0.0, |g| g[k]) + c.weight_decay * x;
+            let gk = g.as_ref().map_or(0.0, |g| g[k]) + l2 * x;
             m[k] = c.beta1 * m[k] + (1.0 - c.beta1) * gk;
             v[k] = c.beta2 * v[k] + (1.0 - c.beta2) * gk * gk;
-            out.push(x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + c.eps));
+            out.push(shrink * x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + c.eps));
         }
         Ok(Tensor::from_vec(out, theta.shape(), theta.device())?)
     }
@@ -279,9 +317,10 @@ impl Rule {
 
 vectorized! {
     /// The Adam rule in f32 over slices, with constants (step size lr / bias1,
-    /// 1 / bias2, decay, beta1, beta2, eps); an empty `g` is a zero gradient.
-    fn update_f32<'a>(k: [f32; 6], theta: &'a mut [f32], g: &'a [f32], m: &'a mut [f32], v: &'a mut [f32]) {
-        let [step_size, inv_bias2, wd, b1, b2, eps] = k;
+    /// 1 / bias2, coupled decay, beta1, beta2, eps, shrink factor); an empty `g` is a
+    /// zero gradient.
+    fn update_f32<'a>(k: [f32; 7], theta: &'a mut [f32], g: &'a [f32], m: &'a mut [f32], v: &'a mut [f32]) {
+        let [step_size, inv_bias2, wd, b1, b2, eps, shrink] = k;
         let n = theta.len();
         let (m, v) = (&mut m[..n], &mut v[..n]);
         let zero = g.is_empty();
@@ -290,7 +329,7 @@ vectorized! {
             let gk = if zero { 0.0 } else { g[k] } + wd * x;
             m[k] = b1 * m[k] + (1.0 - b1) * gk;
             v[k] = b2 * v[k] + (1.0 - b2) * gk * gk;
-            theta[k] = x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps);
+            theta[k] = shrink * x - step_size * m[k] / ((v[k] * inv_bias2).sqrt() + eps);
         }
     }
 }
@@ -317,7 +356,7 @@ const BLOCK: usize = 1 << 14;
 
 /// The update of one f32 variable in place (a candle in-place operation).
 struct InPlace<'a> {
-    k: [f32; 6],
+    k: [f32; 7],
     grad: &'a [f32],
     moments: RefCell<(&'a mut Vec<f32>, &'a mut Vec<f32>)>,
 }
@@ -404,6 +443,62 @@ mod tests {
             (theta - expected).abs() < 1e-12,
             "theta {theta} vs {expected}"
         );
+    }
+
+    /// A weight the loss does not depend on, under each decay, in f64 and f32 (the
+    /// fused path): coupled, Adam normalizes the decay term away and the weight moves by
+    /// about lr per step (to zero within |theta| / lr steps); decoupled, it shrinks by
+    /// exactly (1 - lr wd) per step.
+    #[test]
+    fn an_unused_weight_runs_to_zero_under_coupled_decay_and_shrinks_slowly_decoupled() {
+        let (lr, wd, theta0, steps) = (1e-3, 1e-5, 0.05, 40usize);
+        for dtype in [DType::F64, DType::F32] {
+            for decoupled in [false, true] {
+                let mut params = ParamSet::new(0, dtype);
+                let t = Tensor::new(&[theta0], &candle_core::Device::Cpu)
+                    .unwrap()
+                    .to_dtype(dtype)
+                    .unwrap();
+                let var = Var::from_tensor(&t).unwrap();
+                params_push(&mut params, var.clone());
+                let mut config = AdamConfig::new(lr, wd);
+                if decoupled {
+                    config = config.decoupled();
+                }
+                let mut adam = Adam::new(&params, config).unwrap();
+                // Gradients of a loss on another variable: none for theta.
+                let other = Var::new(&[1.0f64], &candle_core::Device::Cpu).unwrap();
+                let none = other.as_tensor().sqr().unwrap().sum_all().unwrap();
+                let none = none.backward().unwrap();
+                for _ in 0..steps {
+                    match dtype {
+                        DType::F32 => adam.step_flat(&params, &[Vec::new()]).unwrap(),
+                        _ => adam.step(&params, &none).unwrap(),
+                    }
+                }
+                let theta: f64 = var
+                    .as_tensor()
+                    .to_dtype(DType::F64)
+                    .unwrap()
+                    .to_vec1::<f64>()
+                    .unwrap()[0];
+                let tol = if dtype == DType::F32 { 1e-7 } else { 1e-12 };
+                if decoupled {
+                    let want = theta0 * (1.0 - lr * wd).powi(steps as i32);
+                    assert!((theta - want).abs() < tol, "{dtype:?}: {theta} vs {want}");
+                } else {
+                    // g = wd theta keeps one sign, so each step moves theta by at
+                    // most lr (|m̂| <= sqrt(v̂)) and, while theta stays of the same
+                    // order, by most of it.
+                    let moved = theta0 - theta;
+                    let budget = lr * steps as f64;
+                    assert!(
+                        moved > 0.5 * budget && moved <= budget * (1.0 + 1e-6),
+                        "{dtype:?}: moved {moved} of at most {budget}"
+                    );
+                }
+            }
+        }
     }
 
     fn params_push(params: &mut ParamSet, var: Var) {

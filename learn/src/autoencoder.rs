@@ -8,12 +8,20 @@
 //!
 //! With `linear_skip` each half also has a bias-free linear path beside its MLP:
 //! z = A p + MLP_enc(p) and p̂ = B z + MLP_dec(z). [`Autoencoder::init_principal_axes`]
-//! sets A to the top d_z principal axes of the training rows (B = Aᵀ) and zeroes the
-//! last layer of both MLPs, so training starts from the best linear autoencoder (PCA)
-//! and the MLPs learn the nonlinear remainder. Planned throws lie close to a linear
-//! subspace (64 principal axes leave a normalized RMSE of about 0.003 on 9k throws),
-//! which a plain MLP started from random weights approaches only after very long
-//! training; the skip keeps the paper's layer sizes, optimizer and latent width.
+//! sets A to the top d_z principal axes of the bulk of the training rows (B = Aᵀ) and
+//! zeroes the last layer of both MLPs, so training starts from the best linear
+//! autoencoder of the bulk (PCA) and the MLPs learn the nonlinear remainder. Planned
+//! throws lie close to a linear subspace, which a plain MLP started from random weights
+//! approaches only after very long training; the skip keeps the paper's layer sizes,
+//! optimizer and latent width.
+//!
+//! "The bulk": the few throws whose path needed the RRT's detour (about 3 % of a
+//! dataset) sit far off that subspace (single parameters up to 40 standard deviations
+//! out) and carry most of the variance the axes would otherwise chase: on 9 000 throws,
+//! the top 64 axes of all rows leave a normalized RMSE of 0.003 on 100 held-out
+//! throws, the top 64 of the rows that remain once those far out are set aside about
+//! 2e-8 (on 900 throws and 32 axes, 0.0019 and 1.5e-4). [`principal_axes_of_bulk`]
+//! does that one trimming pass; the detours are the MLPs' to learn.
 
 use std::path::Path;
 
@@ -184,7 +192,7 @@ impl Autoencoder {
                 "principal-axis start needs linear_skip".into(),
             ));
         }
-        let axes = principal_axes(train, self.config.latent_dim)?;
+        let axes = principal_axes_of_bulk(train, self.config.latent_dim)?;
         let (d, k) = (self.config.input_dim, self.config.latent_dim);
         let dt = self.params.dtype;
         let a = Tensor::from_vec(axes, (k, d), &Device::Cpu)?.to_dtype(dt)?;
@@ -222,6 +230,63 @@ pub fn principal_axes(x: &Tensor, k: usize) -> Result<Vec<f64>, LearningError> {
         out.extend(eig.eigenvectors.column(i).iter());
     }
     Ok(out)
+}
+
+/// A row counts as off the bulk when its squared residual from the first fit's axes is
+/// more than this many times the median row's.
+pub const BULK_RESIDUAL_FACTOR: f64 = 25.0;
+
+/// A row counts as off the bulk when its mean square (of standardized values) is more
+/// than this many times the median row's: a few rows far out can take axes of their
+/// own and then have no residual at all. Ordinary planned throws stay within 3 times
+/// the median (the 90th percentile is 2.8 times it), detours reach 100.
+pub const BULK_NORM_FACTOR: f64 = 4.0;
+
+/// Residuals (mean square per value) below this are never set aside: rows already
+/// reconstructed to about 1e-4 per value are part of the bulk even when the median
+/// is exactly zero.
+const BULK_RESIDUAL_FLOOR: f64 = 1e-8;
+
+/// The top `k` principal axes (as [`principal_axes`]) of the bulk of the rows of `x`:
+/// rows whose mean square exceeds [`BULK_NORM_FACTOR`] times the median row's, or whose
+/// residual from the top `k` axes of all rows exceeds [`BULK_RESIDUAL_FACTOR`] times the
+/// median residual, are set aside and the axes are fitted again on the rest (one pass;
+/// all rows when none is set aside or fewer than `k` would remain).
+pub fn principal_axes_of_bulk(x: &Tensor, k: usize) -> Result<Vec<f64>, LearningError> {
+    let axes = principal_axes(x, k)?;
+    let (n, d) = x.dims2()?;
+    let rows: Vec<Vec<f64>> = x.to_dtype(DType::F64)?.to_vec2()?;
+    let residual = |r: &[f64]| -> f64 {
+        let mut rest = r.to_vec();
+        for a in axes.chunks(d) {
+            let c: f64 = a.iter().zip(r).map(|(a, v)| a * v).sum();
+            rest.iter_mut().zip(a).for_each(|(v, a)| *v -= c * a);
+        }
+        rest.iter().map(|v| v * v).sum::<f64>() / d as f64
+    };
+    let median = |v: &[f64]| {
+        let mut sorted = v.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        sorted[n / 2]
+    };
+    let res: Vec<f64> = rows.iter().map(|r| residual(r)).collect();
+    let ms: Vec<f64> = rows
+        .iter()
+        .map(|r| r.iter().map(|v| v * v).sum::<f64>() / d as f64)
+        .collect();
+    let res_limit = (BULK_RESIDUAL_FACTOR * median(&res)).max(BULK_RESIDUAL_FLOOR);
+    let ms_limit = BULK_NORM_FACTOR * median(&ms);
+    let kept: Vec<f64> = rows
+        .iter()
+        .zip(res.iter().zip(&ms))
+        .filter(|(_, (&e, &m))| e <= res_limit && m <= ms_limit)
+        .flat_map(|(r, _)| r.iter().copied())
+        .collect();
+    let n_kept = kept.len() / d;
+    if n_kept == n || n_kept < k.max(1) {
+        return Ok(axes);
+    }
+    principal_axes(&Tensor::from_vec(kept, (n_kept, d), &Device::Cpu)?, k)
 }
 
 /// Rows of normalized values as an (n x width) f32 tensor.

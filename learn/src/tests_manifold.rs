@@ -5,7 +5,7 @@ use candle_core::{DType, Device, Tensor, Var};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::autoencoder::principal_axes;
+use super::autoencoder::{principal_axes, principal_axes_of_bulk};
 use super::manifold::{mssd, MSSD_SAMPLES};
 use super::training::{Objective, PlateauDecay};
 use super::*;
@@ -41,6 +41,36 @@ fn principal_axes_recover_the_spanning_directions_in_order() {
         assert!((dot.abs() - 1.0).abs() < 1e-4, "axis {k}: |dot| {dot}");
     }
     assert!(principal_axes(&x, 7).is_err());
+}
+
+#[test]
+fn the_bulk_axes_ignore_a_few_rows_far_off_the_subspace() {
+    // 400 rows on the plane (variances 9 and 1) and 4 rows far along e4, whose share of
+    // the variance there (4 * 20² / 404, about 4) beats the plane's second axis: the
+    // plain fit takes e4 as its second axis, the bulk fit the plane's.
+    let (mut rows, u) = plane_rows(400);
+    for sign in [1.0f32, -1.0, 1.0, -1.0] {
+        rows.extend([0.0, 0.0, 0.0, 0.0, 20.0 * sign, 0.0]);
+    }
+    let x = Tensor::from_vec(rows, (404, 6), &Device::Cpu).unwrap();
+    let plain = principal_axes(&x, 2).unwrap();
+    assert!(
+        plain[6 + 4].abs() > 0.99,
+        "plain second axis {:?}",
+        &plain[6..]
+    );
+    let bulk = principal_axes_of_bulk(&x, 2).unwrap();
+    for (k, truth) in u.iter().enumerate() {
+        let dot: f64 = (0..6).map(|j| bulk[k * 6 + j] * truth[j]).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-4, "bulk axis {k}: |dot| {dot}");
+    }
+    // Without rows off the plane nothing is set aside: the same axes as the plain fit.
+    let (rows, _) = plane_rows(400);
+    let x = Tensor::from_vec(rows, (400, 6), &Device::Cpu).unwrap();
+    assert_eq!(
+        principal_axes_of_bulk(&x, 2).unwrap(),
+        principal_axes(&x, 2).unwrap()
+    );
 }
 
 #[test]
