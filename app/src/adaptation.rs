@@ -37,7 +37,9 @@ use dammp_learn::policy::encode_latents;
 use dammp_learn::{CheckpointDir, FlowObjective, Normalizer, VelocityNet};
 use dammp_shared::api::TrialDetail;
 use dammp_shared::vmp::{Basis, VmpParams, PARAM_LEN};
-use dammp_shared::vocab::Preset;
+#[cfg(test)]
+use dammp_shared::vocab::{Backend, Drag, Method};
+use dammp_shared::vocab::{LandingKind, Preset};
 use dammp_shared::JointTrajectory;
 use dammp_store::{Store, StoredTrial, ThrowTrialRecord};
 
@@ -137,22 +139,23 @@ pub fn adapted_set_name(model: &str) -> String {
 /// parameters, its measured landing (the imported one when there is one, then the
 /// backend is `hardware`). A throw whose ring never crossed the peg-top plane has no
 /// landing to learn from.
-pub fn trial_from_throw(rec: &ThrowTrialRecord, detail: &Value) -> Result<StoredTrial, String> {
-    let detail: TrialDetail =
-        serde_json::from_value(detail.clone()).map_err(|e| format!("unreadable detail: {e}"))?;
+pub fn trial_from_throw(
+    rec: &ThrowTrialRecord,
+    detail: &TrialDetail,
+) -> Result<StoredTrial, String> {
     let (landing, backend) = match rec.measured_landing {
         Some(m) => (m, "hardware".to_string()),
         None => {
-            if detail.landing_kind.as_deref() != Some("peg_plane") {
+            if detail.landing_kind != Some(LandingKind::PegPlane) {
                 return Err(format!(
                     "the ring never crossed the peg-top plane ({})",
-                    detail.landing_kind.as_deref().unwrap_or("no landing")
+                    detail.landing_kind.map_or("no landing", LandingKind::name)
                 ));
             }
-            (rec.landing, rec.backend.clone())
+            (rec.landing, rec.backend.name().to_string())
         }
     };
-    let planned = detail.planned.ok_or("no planned motion stored")?;
+    let planned = detail.planned.as_ref().ok_or("no planned motion stored")?;
     let release = planned.release_step;
     if release + 1 > planned.q.len() || planned.q.len() != planned.qd.len() {
         return Err("the planned motion ends before its release".into());
@@ -166,7 +169,7 @@ pub fn trial_from_throw(rec: &ThrowTrialRecord, detail: &Value) -> Result<Stored
         index: 0,
         backend,
         seed: rec.seed,
-        drag: rec.drag.clone(),
+        drag: rec.drag.name().to_string(),
         target: rec.target,
         landing,
         error_m: dammp_shared::task::landing_error(landing, rec.target),
@@ -534,7 +537,11 @@ mod tests {
     }
 
     /// A planned-looking throw record with a VMP motion and its drag-free landing.
-    fn throw_of(params: &VmpParams, landing: [f64; 2], kind: &str) -> (ThrowTrialRecord, Value) {
+    fn throw_of(
+        params: &VmpParams,
+        landing: [f64; 2],
+        kind: LandingKind,
+    ) -> (ThrowTrialRecord, TrialDetail) {
         let traj = params.evaluate(&Basis::default(), 240.0);
         let release = traj.q.len() - 1;
         let detail = TrialDetail {
@@ -544,19 +551,19 @@ mod tests {
                 q: traj.q.clone(),
                 qd: traj.qd.clone(),
             }),
-            landing_kind: Some(kind.into()),
+            landing_kind: Some(kind),
             ..Default::default()
         };
         let rec = ThrowTrialRecord {
             id: 1,
-            method: "planning".into(),
-            backend: "sim".into(),
-            drag: "on".into(),
+            method: Method::Planning,
+            backend: Backend::Sim,
+            drag: Drag::On,
             target: landing,
             landing,
             ..Default::default()
         };
-        (rec, serde_json::to_value(detail).unwrap())
+        (rec, detail)
     }
 
     fn planned_params() -> VmpParams {
@@ -584,7 +591,7 @@ mod tests {
         let p = planned_params();
         let b = ballistic(&setup, &p).unwrap();
         let landing = [b.r_m * b.azimuth_rad.cos(), b.r_m * b.azimuth_rad.sin()];
-        let (rec, detail) = throw_of(&p, landing, "peg_plane");
+        let (rec, detail) = throw_of(&p, landing, LandingKind::PegPlane);
         let t = trial_from_throw(&rec, &detail).unwrap();
         // Fit of an evaluated VMP motion: the same parameters back.
         let back = VmpParams::from_slice(&t.params).unwrap();
@@ -623,7 +630,7 @@ mod tests {
     #[test]
     fn throws_without_a_landing_or_with_a_camera_landing() {
         let p = planned_params();
-        let (rec, detail) = throw_of(&p, [1.5, 0.0], "floor");
+        let (rec, detail) = throw_of(&p, [1.5, 0.0], LandingKind::Floor);
         let e = trial_from_throw(&rec, &detail).unwrap_err();
         assert!(e.contains("never crossed the peg-top plane (floor)"), "{e}");
         // A measured landing counts whatever the backend saw, as a hardware trial.
@@ -633,7 +640,14 @@ mod tests {
         assert_eq!(t.landing, [1.61, 0.02]);
         assert_eq!(t.backend, "hardware");
         // A throw stored without its planned motion has nothing to learn from.
-        let e = trial_from_throw(&rec, &json!({"landing_kind": "peg_plane"})).unwrap_err();
+        let e = trial_from_throw(
+            &rec,
+            &TrialDetail {
+                landing_kind: Some(LandingKind::PegPlane),
+                ..TrialDetail::default()
+            },
+        )
+        .unwrap_err();
         assert!(e.contains("no planned motion"), "{e}");
     }
 }

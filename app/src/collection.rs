@@ -138,7 +138,7 @@ pub fn collect(
                 &args.trials,
                 &[StoredTrial {
                     index: i,
-                    backend: e.backend.clone(),
+                    backend: e.backend.name().to_string(),
                     seed,
                     drag: args.drag.name().into(),
                     target: e.target,

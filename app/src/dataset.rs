@@ -70,8 +70,8 @@ fn stored(index: usize, t: PlannedThrow) -> StoredThrow {
         target: t.state.target_xy,
         steps: t.params.step_count(),
         params: t.params.to_vec(),
-        throw_state: serde_json::to_value(&t.state).expect("throw state serializes"),
-        stats: serde_json::to_value(&t.stats).expect("stats serialize"),
+        throw_state: t.state,
+        stats: t.stats,
         stable: t.stable,
     }
 }

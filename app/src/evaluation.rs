@@ -355,7 +355,7 @@ pub fn evaluate(
                         .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
                     let trial = StoredTrial {
                         index,
-                        backend: e.backend.clone(),
+                        backend: e.backend.name().to_string(),
                         seed: exec_seed,
                         drag: drag.into(),
                         target: e.target,

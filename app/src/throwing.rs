@@ -16,10 +16,9 @@
 //! numbers) right before it is executed, whatever produced it; a failing one is refused
 //! with the reason and nothing is executed.
 
-use dammp_shared::api::{Trajectory, TrialDetail};
+use dammp_shared::api::{Attempt, GeneratorReport, Trajectory, TrialDetail};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde_json::{json, Value};
 
 use super::service::{MotionSource, ThrowService};
 use super::{AppError, ErrorKind};
@@ -75,7 +74,7 @@ impl ThrowService {
         let mut attempts = Vec::new();
         let mut resamples = 0;
         let mut refusals = Vec::new();
-        let mut generated = Value::Null;
+        let mut generated = None;
         let mut model = None;
         let (request, execution) = match spec.method {
             Method::Dammp => {
@@ -93,9 +92,14 @@ impl ThrowService {
                 let s = parts.generate(&generator, spec.target.xy(), &mut rng)?;
                 resamples = s.refused;
                 refusals = s.refusals;
-                generated = json!({"drawn": s.drawn, "refused": s.refused,
-                    "turn_rad": s.turn_rad, "predicted_landing": s.predicted,
-                    "aim": generator.config.aim, "selection": generator.config.selection});
+                generated = Some(GeneratorReport {
+                    drawn: s.drawn,
+                    refused: s.refused,
+                    turn_rad: s.turn_rad,
+                    predicted_landing: s.predicted,
+                    aim: generator.config.aim,
+                    selection: generator.config.selection,
+                });
                 self.attempt(exec, s.request, spec, spec.target.xy(), 0, &mut attempts)?
             }
             Method::Planning | Method::Planning2 | Method::Residual => {
@@ -134,15 +138,15 @@ impl ThrowService {
             flight_path: e.flight_path.iter().map(|p| p.map(round6)).collect(),
             release: Some(e.release),
             planned_release: Some(dammp_core::motion::planned_release(self.setup(), &request)),
-            landing_kind: Some(e.landing.kind.name().to_string()),
+            landing_kind: Some(e.landing.kind),
             max_tracking_error_rad: Some(e.max_tracking_error_rad),
             refusals,
             generator: generated,
         };
         let id = store.insert_throw_trial(&NewThrowTrial {
-            method: spec.method.name().into(),
-            backend: e.backend.clone(),
-            drag: spec.drag.name().into(),
+            method: spec.method,
+            backend: e.backend,
+            drag: spec.drag,
             seed: spec.seed,
             model,
             target: spec.target.xy(),
@@ -150,8 +154,8 @@ impl ThrowService {
             error_m: e.error_m,
             success: e.success,
             resamples,
-            attempts: Value::Array(attempts),
-            detail: serde_json::to_value(&detail).expect("plain data"),
+            attempts,
+            detail,
             made_by: spec.made_by.clone(),
         })?;
         Ok(ThrowOutcome { id, execution })
@@ -166,17 +170,21 @@ impl ThrowService {
         spec: &ThrowSpec,
         aim: [f64; 2],
         attempt: u64,
-        attempts: &mut Vec<Value>,
+        attempts: &mut Vec<Attempt>,
     ) -> Result<(ThrowRequest, Execution), AppError> {
         self.parts().check(&request)?;
         let seed = spec.seed.wrapping_add(attempt);
         let e = exec
             .execute(&request, seed, spec.drag)
             .map_err(|e| AppError::new(ErrorKind::Execution, format!("execution: {e}")))?;
-        attempts.push(json!({
-            "aim": aim, "landing": e.landing.xy, "error_m": e.error_m, "success": e.success,
-            "landing_kind": e.landing.kind, "backend_seed": seed,
-        }));
+        attempts.push(Attempt {
+            aim,
+            landing: e.landing.xy,
+            error_m: e.error_m,
+            success: e.success,
+            landing_kind: Some(e.landing.kind),
+            backend_seed: seed,
+        });
         Ok((request, e))
     }
 }

@@ -30,7 +30,6 @@
 //! trials' stored parameters and measured landings only.
 
 use dammp_shared::vmp::{Basis, VmpParams};
-use dammp_shared::vocab::Vocabulary;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -43,51 +42,7 @@ use dammp_learn::{LatentPolicy, LearningError};
 pub mod search;
 pub use search::{LatentBank, SearchConfig};
 
-/// How joint 1 is turned onto the target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Aim {
-    /// By the angle between the target and the conditioned azimuth (the paper).
-    Condition,
-    /// Per candidate, onto its predicted landing azimuth.
-    Release,
-}
-
-/// Which candidate is executed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Selection {
-    /// The first sample that passes the safety check (the paper).
-    First,
-    /// The safe sample whose predicted landing is closest to the target.
-    Predicted,
-    /// `predicted`, then a latent search from the flow's samples and planned throws'
-    /// codes while no safe candidate is predicted within the tolerance.
-    Search,
-}
-
-impl Vocabulary for Aim {
-    const CONCEPT: &'static str = "aim";
-    const ALL: &'static [Self] = &[Aim::Condition, Aim::Release];
-    fn name(self) -> &'static str {
-        match self {
-            Aim::Condition => "condition",
-            Aim::Release => "release",
-        }
-    }
-}
-
-impl Vocabulary for Selection {
-    const CONCEPT: &'static str = "selection";
-    const ALL: &'static [Self] = &[Selection::First, Selection::Predicted, Selection::Search];
-    fn name(self) -> &'static str {
-        match self {
-            Selection::First => "first",
-            Selection::Predicted => "predicted",
-            Selection::Search => "search",
-        }
-    }
-}
+pub use dammp_shared::vocab::{Aim, Selection};
 
 /// The generator's choices.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -12,9 +12,10 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::planning::{PlanStats, ThrowState};
 use crate::robot::JointVector;
 use crate::scene::SceneConfig;
-use crate::vocab::{Backend, Method};
+use crate::vocab::{Aim, Backend, Drag, LandingKind, Method, Selection};
 
 /// A constant derived in floating point (a difference of two configured lengths, say)
 /// as the wire shows it: rounded to 12 significant digits, so `0.075 - 0.005` reads
@@ -247,11 +248,9 @@ pub struct DatasetThrow {
     /// The 193 VMP parameters.
     pub params: Vec<f64>,
     /// The sampled throw state (ring release state, q and q̇ at release).
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub throw_state: Value,
+    pub throw_state: ThrowState,
     /// Planning statistics (timings, samples, rejections by reason).
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub stats: Value,
+    pub stats: PlanStats,
     pub planned_release: ReleaseState,
     pub trajectory: Trajectory,
 }
@@ -491,9 +490,9 @@ pub struct JobList {
 pub struct TrialSummary {
     pub id: i64,
     pub created_at: String,
-    pub method: String,
-    pub backend: String,
-    pub drag: String,
+    pub method: Method,
+    pub backend: Backend,
+    pub drag: Drag,
     pub seed: u64,
     pub model: Option<String>,
     pub target: [f64; 2],
@@ -505,10 +504,8 @@ pub struct TrialSummary {
     pub success: bool,
     /// Learned-generator candidates refused before the executed one.
     pub resamples: usize,
-    /// Every executed attempt: `{aim, landing, error_m, success, landing_kind,
-    /// backend_seed}`.
-    #[cfg_attr(feature = "openapi", schema(value_type = Vec<Object>))]
-    pub attempts: Value,
+    /// Every executed attempt, in order.
+    pub attempts: Vec<Attempt>,
     /// A landing measured outside the program (camera), when one was imported.
     pub measured_landing: Option<[f64; 2]>,
     /// Who threw it (the caller's user name; `local` without tokens).
@@ -533,19 +530,49 @@ pub struct TrialDetail {
     pub release: Option<ReleaseState>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planned_release: Option<ReleaseState>,
-    /// How the landing was found (`crossing`, `floor`, ...).
+    /// How the landing was found.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub landing_kind: Option<String>,
+    pub landing_kind: Option<LandingKind>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_tracking_error_rad: Option<f64>,
     /// The safety check's reasons for every refused candidate.
     #[serde(default)]
     pub refusals: Vec<String>,
-    /// The generator's figures of a DA-MMP throw (`drawn`, `refused`, `turn_rad`,
-    /// `predicted_landing`, `aim`, `selection`); null for planned throws.
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
+    /// The generator's figures of a DA-MMP throw; null for planned throws.
     #[serde(default)]
-    pub generator: Value,
+    pub generator: Option<GeneratorReport>,
+}
+
+/// One executed attempt of a trial (motion planning's second attempt is the second).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(default)]
+pub struct Attempt {
+    /// Where this attempt aimed (the target, or the residual correction's shifted aim).
+    pub aim: [f64; 2],
+    pub landing: [f64; 2],
+    pub error_m: f64,
+    pub success: bool,
+    /// How the landing was found; absent in attempts stored without it.
+    pub landing_kind: Option<LandingKind>,
+    /// Seed of the backend's noise for this attempt (the throw's seed + the attempt).
+    pub backend_seed: u64,
+}
+
+/// What DA-MMP's generator did for one throw.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct GeneratorReport {
+    /// Candidates drawn from the flow.
+    pub drawn: usize,
+    /// Candidates refused (safety check or undecodable) before the executed one.
+    pub refused: usize,
+    /// Joint-1 turn applied to the executed candidate, rad.
+    pub turn_rad: f64,
+    /// The landing model's prediction for the executed candidate, when there is one.
+    pub predicted_landing: Option<[f64; 2]>,
+    pub aim: Aim,
+    pub selection: Selection,
 }
 
 /// `GET /api/trials/{id}` and the answer of `POST /api/throws`: summary and detail.
@@ -604,7 +631,7 @@ pub struct ThrowRequest {
     /// Air drag, `on` (default, an evaluation throw) or `off`. `reality` always has its
     /// air.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub drag: Option<String>,
+    pub drag: Option<Drag>,
     #[serde(default)]
     pub seed: u64,
     /// Model with a trained flow (DA-MMP; default the newest one).
@@ -640,7 +667,7 @@ pub struct ExecuteRequest {
     pub backend: Backend,
     /// Air drag, `on` (default) or `off`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub drag: Option<String>,
+    pub drag: Option<Drag>,
     #[serde(default)]
     pub seed: u64,
 }
@@ -658,19 +685,17 @@ pub struct LandingRequest {
 }
 
 /// `POST /api/execute`: where an uploaded motion landed (nothing stored).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(default)]
 pub struct ExecutionResult {
     pub landing: [f64; 2],
     pub target: [f64; 2],
     pub error_m: f64,
     pub success: bool,
-    pub backend: String,
+    pub backend: Backend,
     pub seed: u64,
-    /// `on` or `off`.
-    pub drag: String,
-    pub landing_kind: String,
+    pub drag: Drag,
+    pub landing_kind: LandingKind,
     /// Time from release to the landing (s).
     pub flight_time_s: f64,
     pub release: ReleaseState,
@@ -688,7 +713,7 @@ mod tests {
           "resamples":0,"attempts":[],"measured_landing":null,
           "planned":{"rate_hz":240.0,"release_step":1,"q":[[0,0,0,0,0,0],[0,0,0,0,0,0.1],[0,0,0,0,0,0.2]],"qd":[[0,0,0,0,0,0],[0,0,0,0,0,1],[0,0,0,0,0,1]]},
           "flight_path":[[0,0,1],[1,0,0.5]],"release":{"position_m":[0,0,1],"velocity_m_per_s":[3,0,0],"angular_velocity_rad_per_s":[0,0,0],"time_s":0.5},
-          "landing_kind":"crossing"}"#;
+          "landing_kind":"peg_plane"}"#;
         let t: Trial = serde_json::from_str(body).unwrap();
         assert_eq!(t.summary.id, 4);
         assert!(t.summary.success);
@@ -698,7 +723,8 @@ mod tests {
         // Serialized again, it is one flat object with both parts' keys.
         let v = serde_json::to_value(&t).unwrap();
         assert_eq!(v["id"], 4);
-        assert_eq!(v["landing_kind"], "crossing");
+        assert_eq!(v["landing_kind"], "peg_plane");
+        assert_eq!(t.detail.landing_kind, Some(LandingKind::PegPlane));
         assert!(v.get("summary").is_none() && v.get("detail").is_none());
     }
 

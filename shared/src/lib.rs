@@ -11,6 +11,7 @@ pub mod api;
 pub mod calendar;
 pub mod jobs;
 pub mod metrics;
+pub mod planning;
 pub mod robot;
 pub mod scene;
 pub mod stats;

@@ -146,6 +146,41 @@ vocabulary! {
 }
 
 vocabulary! {
+    /// How DA-MMP's generator turns joint 1 onto the target.
+    Aim, "aim" {
+        /// By the angle between the target and the conditioned azimuth (the paper).
+        Condition => "condition",
+        /// Per candidate, onto its predicted landing azimuth.
+        Release => "release",
+    }
+}
+
+vocabulary! {
+    /// Which of the generator's candidates is executed.
+    Selection, "selection" {
+        /// The first sample that passes the safety check (the paper).
+        First => "first",
+        /// The safe sample whose predicted landing is closest to the target.
+        Predicted => "predicted",
+        /// `predicted`, then a latent search from the flow's samples and planned throws'
+        /// codes while no safe candidate is predicted within the tolerance.
+        Search => "search",
+    }
+}
+
+vocabulary! {
+    /// How a throw's landing point was found on the ring's flight path.
+    LandingKind, "landing kind" {
+        /// The centre crossed the peg-top plane going down (the paper's measure).
+        PegPlane => "peg_plane",
+        /// It never did; the first point touching the floor.
+        Floor => "floor",
+        /// Neither: the last simulated point (e.g. the ring came to rest on the table).
+        LastPoint => "last_point",
+    }
+}
+
+vocabulary! {
     /// Scale of a training run or a reproduction.
     Preset, "preset" {
         /// Small budgets so the whole pipeline runs in minutes.
@@ -170,7 +205,29 @@ vocabulary! {
     }
 }
 
-// The vocabulary macro derives a fixed set of traits; `Default` is written out.
+// The vocabulary macro derives a fixed set of traits; `Default` is written out. A
+// backend, method or drag a record leaves out reads as what a request leaves out gets.
+#[allow(clippy::derivable_impls)]
+impl Default for Backend {
+    fn default() -> Self {
+        Backend::Sim
+    }
+}
+
+#[allow(clippy::derivable_impls)]
+impl Default for Method {
+    fn default() -> Self {
+        Method::Dammp
+    }
+}
+
+#[allow(clippy::derivable_impls)]
+impl Default for Drag {
+    fn default() -> Self {
+        Drag::EXECUTED
+    }
+}
+
 #[allow(clippy::derivable_impls)]
 impl Default for AuthMode {
     fn default() -> Self {
@@ -286,6 +343,9 @@ mod tests {
         round_trips::<Drag>();
         round_trips::<Method>();
         round_trips::<Preset>();
+        round_trips::<Aim>();
+        round_trips::<Selection>();
+        round_trips::<LandingKind>();
     }
 
     #[test]

@@ -9,6 +9,7 @@ use serde_json::Value;
 use super::{check_same_settings, decode_f64s, encode_f64s, Store, StoreError};
 
 pub use dammp_shared::api::{DatasetInfo, DatasetSummary};
+use dammp_shared::planning::{PlanStats, ThrowState};
 
 /// One planned throw as stored.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -20,9 +21,9 @@ pub struct StoredThrow {
     /// The 193-number parameter vector.
     pub params: Vec<f64>,
     /// The sampled throw state (ring release state, q and q̇ at release).
-    pub throw_state: Value,
+    pub throw_state: ThrowState,
     /// Planning statistics (timings, samples, rejections by reason).
-    pub stats: Value,
+    pub stats: PlanStats,
     /// Whether it passed the stability filter.
     pub stable: bool,
 }
@@ -126,8 +127,8 @@ impl Store {
                     t.target[1],
                     t.steps as i64,
                     encode_f64s(&t.params),
-                    t.throw_state.to_string(),
-                    t.stats.to_string(),
+                    serde_json::to_string(&t.throw_state).expect("plain data"),
+                    serde_json::to_string(&t.stats).expect("plain data"),
                     t.stable,
                 ])?;
             }
@@ -178,15 +179,15 @@ impl Store {
         let mut out = Vec::new();
         for row in rows {
             let (idx, x, y, steps, params, state, stats, stable) = row?;
-            let parse =
-                |s: &str| serde_json::from_str(s).map_err(|e| StoreError::Corrupt(e.to_string()));
             out.push(StoredThrow {
                 index: idx as usize,
                 target: [x, y],
                 steps: steps as usize,
                 params: decode_f64s(&params)?,
-                throw_state: parse(&state)?,
-                stats: parse(&stats)?,
+                throw_state: serde_json::from_str(&state)
+                    .map_err(|e| StoreError::Corrupt(format!("throw {idx}'s state: {e}")))?,
+                stats: serde_json::from_str(&stats)
+                    .map_err(|e| StoreError::Corrupt(format!("throw {idx}'s statistics: {e}")))?,
                 stable,
             });
         }
@@ -216,12 +217,10 @@ impl Store {
             .conn()
             .prepare("SELECT stats_json FROM throws WHERE dataset = ?1")?;
         for stats in stmt.query_map([name], |r| r.get::<_, String>(0))? {
-            let stats: Value =
+            let stats: PlanStats =
                 serde_json::from_str(&stats?).map_err(|e| StoreError::Corrupt(e.to_string()))?;
-            if let Some(map) = stats.get("rejected").and_then(Value::as_object) {
-                for (reason, count) in map {
-                    *rejected.entry(reason.clone()).or_insert(0) += count.as_u64().unwrap_or(0);
-                }
+            for (reason, count) in stats.rejected {
+                *rejected.entry(reason).or_insert(0) += count;
             }
         }
         let (steps_min, steps_mean, steps_max): (Option<i64>, Option<f64>, Option<i64>) =
@@ -262,8 +261,19 @@ mod tests {
             target: [1.5 + i as f64 * 0.01, 0.0],
             steps: 200 + i,
             params: (0..193).map(|k| k as f64 * 0.5 + i as f64).collect(),
-            throw_state: json!({"q_release": [0.1, 0.2]}),
-            stats: json!({"rejected": {"ik": 2, "collision": i}}),
+            throw_state: ThrowState {
+                target_xy: [1.5 + i as f64 * 0.01, 0.0],
+                angle_rad: 0.0,
+                ring_position: [0.3, -0.5, 1.0],
+                ring_velocity: [3.0, 1.2, 0.0],
+                spin_rad_per_s: 6.0,
+                q_release: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+                qd_release: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            },
+            stats: PlanStats {
+                rejected: [("ik".to_string(), 2), ("collision".to_string(), i as u64)].into(),
+                ..PlanStats::default()
+            },
             stable: true,
         }
     }

@@ -4,16 +4,18 @@
 //! A landing measured by a camera on a real arm can be attached afterwards.
 
 use rusqlite::{params, OptionalExtension, Row};
-use serde_json::Value;
+
+use dammp_shared::api::{Attempt, TrialDetail};
+use dammp_shared::vocab::{Backend, Drag, Method, Vocabulary};
 
 use super::{Store, StoreError};
 
 /// What a caller stores for one throw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewThrowTrial {
-    pub method: String,
-    pub backend: String,
-    pub drag: String,
+    pub method: Method,
+    pub backend: Backend,
+    pub drag: Drag,
     pub seed: u64,
     pub model: Option<String>,
     pub target: [f64; 2],
@@ -24,9 +26,9 @@ pub struct NewThrowTrial {
     /// Flow samples refused by the safety check before the executed one.
     pub resamples: usize,
     /// Every attempt (one for most methods, two for residual correction).
-    pub attempts: Value,
+    pub attempts: Vec<Attempt>,
     /// Trajectories, flight path and release of the last attempt.
-    pub detail: Value,
+    pub detail: TrialDetail,
     /// Who threw it.
     pub made_by: Option<String>,
 }
@@ -37,8 +39,16 @@ pub use dammp_shared::api::TrialSummary as ThrowTrialRecord;
 /// Which throws to list.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ThrowTrialFilter {
-    pub method: Option<String>,
-    pub backend: Option<String>,
+    pub method: Option<Method>,
+    pub backend: Option<Backend>,
+}
+
+/// A vocabulary column: its stored name read back as the value.
+fn vocabulary<T: Vocabulary>(r: &Row<'_>, column: usize) -> rusqlite::Result<T> {
+    let name: String = r.get(column)?;
+    T::from_name(&name).map_err(|e| {
+        rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Text, Box::new(e))
+    })
 }
 
 const COLUMNS: &str = "id, created_at, method, backend, drag, seed, model, target_x, target_y, \
@@ -51,9 +61,9 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
     Ok(ThrowTrialRecord {
         id: r.get(0)?,
         created_at: r.get(1)?,
-        method: r.get(2)?,
-        backend: r.get(3)?,
-        drag: r.get(4)?,
+        method: vocabulary(r, 2)?,
+        backend: vocabulary(r, 3)?,
+        drag: vocabulary(r, 4)?,
         seed: r.get::<_, i64>(5)? as u64,
         model: r.get(6)?,
         target: [r.get(7)?, r.get(8)?],
@@ -78,9 +88,9 @@ impl Store {
                  landing_x, landing_y, error_m, success, resamples, attempts_json, detail_json, made_by)
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)",
             params![
-                t.method,
-                t.backend,
-                t.drag,
+                t.method.name(),
+                t.backend.name(),
+                t.drag.name(),
                 t.seed as i64,
                 t.model,
                 t.target[0],
@@ -90,8 +100,8 @@ impl Store {
                 t.error_m,
                 t.success,
                 t.resamples as i64,
-                t.attempts.to_string(),
-                t.detail.to_string(),
+                serde_json::to_string(&t.attempts).expect("plain data"),
+                serde_json::to_string(&t.detail).expect("plain data"),
                 t.made_by
             ],
         )?;
@@ -99,7 +109,10 @@ impl Store {
     }
 
     /// One throw with its detail (trajectories, flight, release).
-    pub fn throw_trial(&self, id: i64) -> Result<Option<(ThrowTrialRecord, Value)>, StoreError> {
+    pub fn throw_trial(
+        &self,
+        id: i64,
+    ) -> Result<Option<(ThrowTrialRecord, TrialDetail)>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -124,16 +137,20 @@ impl Store {
         limit: usize,
     ) -> Result<(usize, Vec<ThrowTrialRecord>), StoreError> {
         let cond = "(?1 IS NULL OR method = ?1) AND (?2 IS NULL OR backend = ?2)";
+        let (method, backend) = (
+            filter.method.map(Method::name),
+            filter.backend.map(Backend::name),
+        );
         let total: i64 = self.conn().query_row(
             &format!("SELECT COUNT(*) FROM throw_trials WHERE {cond}"),
-            params![filter.method, filter.backend],
+            params![method, backend],
             |r| r.get(0),
         )?;
         let mut stmt = self.conn().prepare(&format!(
             "SELECT {COLUMNS} FROM throw_trials WHERE {cond} ORDER BY id DESC LIMIT ?3 OFFSET ?4"
         ))?;
         let rows = stmt.query_map(
-            params![filter.method, filter.backend, limit as i64, offset as i64],
+            params![method, backend, limit as i64, offset as i64],
             record_from_row,
         )?;
         let list = rows.collect::<rusqlite::Result<Vec<_>>>()?;
@@ -161,13 +178,12 @@ impl Store {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
 
-    fn trial(method: &str, backend: &str) -> NewThrowTrial {
+    fn trial(method: Method, backend: Backend) -> NewThrowTrial {
         NewThrowTrial {
-            method: method.into(),
-            backend: backend.into(),
-            drag: "on".into(),
+            method,
+            backend,
+            drag: Drag::On,
             seed: 3,
             model: None,
             target: [1.8, 0.0],
@@ -175,8 +191,14 @@ mod tests {
             error_m: 0.051,
             success: false,
             resamples: 0,
-            attempts: json!([{"landing": [1.75, 0.01]}]),
-            detail: json!({"flight_path": [[0.0, 0.0, 1.0]]}),
+            attempts: vec![Attempt {
+                landing: [1.75, 0.01],
+                ..Attempt::default()
+            }],
+            detail: TrialDetail {
+                flight_path: vec![[0.0, 0.0, 1.0]],
+                ..TrialDetail::default()
+            },
             made_by: Some("ann".into()),
         }
     }
@@ -185,10 +207,14 @@ mod tests {
     fn throws_store_filter_page_and_take_a_measured_landing() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let a = store.insert_throw_trial(&trial("planning", "sim")).unwrap();
-        let b = store.insert_throw_trial(&trial("dammp", "sim")).unwrap();
+        let a = store
+            .insert_throw_trial(&trial(Method::Planning, Backend::Sim))
+            .unwrap();
+        let b = store
+            .insert_throw_trial(&trial(Method::Dammp, Backend::Sim))
+            .unwrap();
         let c = store
-            .insert_throw_trial(&trial("dammp", "reality"))
+            .insert_throw_trial(&trial(Method::Dammp, Backend::Reality))
             .unwrap();
         let (total, all) = store
             .throw_trials(&ThrowTrialFilter::default(), 0, 10)
@@ -196,7 +222,7 @@ mod tests {
         assert_eq!(total, 3);
         assert_eq!(all.iter().map(|t| t.id).collect::<Vec<_>>(), vec![c, b, a]);
         let filter = ThrowTrialFilter {
-            method: Some("dammp".into()),
+            method: Some(Method::Dammp),
             backend: None,
         };
         let (n, page) = store.throw_trials(&filter, 1, 1).unwrap();
@@ -204,7 +230,9 @@ mod tests {
         let (rec, detail) = store.throw_trial(a).unwrap().unwrap();
         assert_eq!(rec.seed, 3);
         assert_eq!(rec.made_by.as_deref(), Some("ann"));
-        assert_eq!(detail["flight_path"][0][2], 1.0);
+        assert_eq!(detail.flight_path[0][2], 1.0);
+        assert_eq!(rec.method, Method::Planning);
+        assert_eq!(rec.attempts[0].landing, [1.75, 0.01]);
         assert!(rec.measured_landing.is_none());
         assert!(store.set_measured_landing(a, [1.7, 0.02]).unwrap());
         assert!(!store.set_measured_landing(999, [1.7, 0.02]).unwrap());

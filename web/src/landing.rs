@@ -13,8 +13,8 @@ pub struct LandingFilter {
 
 impl LandingFilter {
     pub fn accepts(&self, t: &Trial) -> bool {
-        (self.method.is_empty() || self.method == t.method)
-            && (self.backend.is_empty() || self.backend == t.backend)
+        (self.method.is_empty() || self.method == t.method.name())
+            && (self.backend.is_empty() || self.backend == t.backend.name())
     }
 }
 
@@ -75,13 +75,13 @@ pub fn group_stats(
         let e = o[0].hypot(o[1]);
         let g = match groups
             .iter_mut()
-            .position(|g| g.method == t.method && g.backend == t.backend)
+            .position(|g| g.method == t.method.name() && g.backend == t.backend.name())
         {
             Some(i) => &mut groups[i],
             None => {
                 groups.push(GroupStats {
-                    method: t.method.clone(),
-                    backend: t.backend.clone(),
+                    method: t.method.name().to_string(),
+                    backend: t.backend.name().to_string(),
                     trials: 0,
                     successes: 0,
                     errors_m: Vec::new(),
@@ -145,12 +145,15 @@ pub fn band_stats(
             continue;
         };
         let hit = usize::from(o[0].hypot(o[1]) <= success_radius_m);
-        match cells.iter_mut().find(|c| c.0 == b && c.1 == t.method) {
+        match cells
+            .iter_mut()
+            .find(|c| c.0 == b && c.1 == t.method.name())
+        {
             Some(c) => {
                 c.2 += hit;
                 c.3 += 1;
             }
-            None => cells.push((b, t.method.clone(), hit, 1)),
+            None => cells.push((b, t.method.name().to_string(), hit, 1)),
         }
     }
     cells.sort_by(|a, b| (a.0, &a.1).cmp(&(b.0, &b.1)));
@@ -168,7 +171,7 @@ pub fn band_stats(
 pub fn group_of(groups: &[GroupStats], t: &Trial) -> Option<usize> {
     groups
         .iter()
-        .position(|g| g.method == t.method && g.backend == t.backend)
+        .position(|g| g.method == t.method.name() && g.backend == t.backend.name())
 }
 
 #[cfg(test)]
@@ -178,8 +181,8 @@ mod tests {
     fn trial(method: &str, backend: &str, target: [f64; 2], landing: Option<[f64; 2]>) -> Trial {
         // None: a landing that is not a point (skipped by the scatter).
         Trial {
-            method: method.into(),
-            backend: backend.into(),
+            method: method.parse().unwrap(),
+            backend: backend.parse().unwrap(),
             target,
             landing: landing.unwrap_or([f64::NAN; 2]),
             ..Default::default()

@@ -116,24 +116,7 @@ pub enum GoalManifoldError {
     Exhausted { candidates: u64 },
 }
 
-/// A release state of the ring and the arm.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ThrowState {
-    /// Target peg position on the floor (world x, y), metres.
-    pub target_xy: [f64; 2],
-    /// Rotation added to q1 after sampling in the alpha = 0 frame, radians (the
-    /// target's polar angle about joint 1's axis).
-    pub angle_rad: f64,
-    /// Ring centre at release, world frame, metres.
-    pub ring_position: [f64; 3],
-    /// Ring centre velocity at release, world frame, m/s (horizontal, towards the
-    /// target).
-    pub ring_velocity: [f64; 3],
-    /// Spin about the world z axis (the ring normal), rad/s.
-    pub spin_rad_per_s: f64,
-    pub q_release: JointVector,
-    pub qd_release: JointVector,
-}
+pub use dammp_shared::planning::ThrowState;
 
 /// Why one candidate was discarded by the sampler.
 /// With several IK branches, the rejection of the branch that passed the most

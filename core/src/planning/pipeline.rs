@@ -133,35 +133,7 @@ impl TargetRange {
     }
 }
 
-/// Seconds spent per stage for one throw (all candidates included).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct StageSeconds {
-    pub sampling: f64,
-    pub planning: f64,
-    pub smoothing: f64,
-    pub filtering: f64,
-    pub fitting: f64,
-}
-
-/// What planning one throw took.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct PlanStats {
-    /// Candidates drawn from the goal manifold.
-    pub candidates: u64,
-    /// Rejections by reason, every stage.
-    pub rejected: BTreeMap<String, u64>,
-    pub rrt_samples: usize,
-    pub duration_planned_s: f64,
-    pub duration_smoothed_s: f64,
-    pub seconds: StageSeconds,
-    /// RMS of the VMP fit over positions (rad) and velocities (rad/s).
-    pub fit_rms_q_rad: f64,
-    pub fit_rms_qd_rad_per_s: f64,
-    /// Peak |acceleration| / limit of the fitted trajectory.
-    pub fit_peak_acceleration_ratio: f64,
-    /// Landings of the stability filter's two executions, when it ran.
-    pub stability_landings: Option<[[f64; 2]; 2]>,
-}
+pub use dammp_shared::planning::{PlanStats, StageSeconds};
 
 /// One planned throw.
 #[derive(Debug, Clone)]

@@ -10,6 +10,7 @@
 use dammp_shared::{task, Robot, SceneConfig};
 
 use super::ring::{find_landing, fly_point, DragLaw, FlightConfig, Landing, LandingKind};
+use super::Backend;
 use super::{
     finish, to_array, Drag, Execution, ExecutionBackend, ExecutionParts, ReleaseState, RingState,
     SimulationError, ThrowRequest,
@@ -100,7 +101,7 @@ impl ExecutionBackend for KinematicBackend {
             flight_s: config.max_flight_s,
         })?;
         let parts = ExecutionParts {
-            backend: "kinematic",
+            backend: Backend::Kinematic,
             seed,
             drag,
             executed: t.clone(),

@@ -43,7 +43,7 @@ use dammp_shared::{JointTrajectory, JointVector, SceneConfig};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-pub use dammp_shared::vocab::Drag;
+pub use dammp_shared::vocab::{Backend, Drag};
 
 /// A throw to execute.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,7 +61,7 @@ pub use dammp_shared::api::ReleaseState;
 /// What a backend reports for one throw.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Execution {
-    pub backend: String,
+    pub backend: Backend,
     pub seed: u64,
     pub drag: Drag,
     /// Joint positions and velocities reached at every control step.
@@ -88,10 +88,10 @@ impl Execution {
             target: self.target,
             error_m: self.error_m,
             success: self.success,
-            backend: self.backend.clone(),
+            backend: self.backend,
             seed: self.seed,
-            drag: self.drag.name().into(),
-            landing_kind: self.landing.kind.name().into(),
+            drag: self.drag,
+            landing_kind: self.landing.kind,
             flight_time_s: self.landing.time_after_release_s,
             release: self.release,
             max_tracking_error_rad: self.max_tracking_error_rad,
@@ -184,7 +184,7 @@ pub(crate) fn finish(
         dammp_shared::task::is_success(parts.landing.xy, request.target, scene.success_radius_m());
     let max_tracking_error_rad = tracking_error(&request.trajectory, &parts.executed);
     Execution {
-        backend: parts.backend.to_string(),
+        backend: parts.backend,
         seed: parts.seed,
         drag: parts.drag,
         executed: parts.executed,
@@ -200,7 +200,7 @@ pub(crate) fn finish(
 
 /// Backend output before scoring.
 pub(crate) struct ExecutionParts {
-    pub backend: &'static str,
+    pub backend: Backend,
     pub seed: u64,
     pub drag: Drag,
     pub executed: JointTrajectory,

@@ -36,6 +36,7 @@ use super::kinematic::ring_state_in_grasp;
 use super::ring::DragLaw;
 use super::servo::ServoModel;
 use super::sim::Gaps;
+use super::Backend;
 use super::{
     finish, Drag, Execution, ExecutionBackend, Landing, SimBackend, SimulationError, ThrowRequest,
 };
@@ -265,7 +266,7 @@ impl ExecutionBackend for RealityBackend {
             xy: [out.landing.xy[0] + shift[0], out.landing.xy[1] + shift[1]],
             ..out.landing
         };
-        let parts = out.into_parts("reality", seed, Drag::On);
+        let parts = out.into_parts(Backend::Reality, seed, Drag::On);
         Ok(finish(&self.sim.scene, parts, request))
     }
 }

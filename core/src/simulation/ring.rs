@@ -157,28 +157,7 @@ pub fn fly_point(start: &RingState, law: &DragLaw, config: &FlightConfig) -> Vec
     path
 }
 
-/// How the landing point was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LandingKind {
-    /// The centre crossed the peg-top plane going down (the paper's measure).
-    PegPlane,
-    /// It never did; the first point touching the floor.
-    Floor,
-    /// Neither: the last simulated point (e.g. the ring came to rest on the table).
-    LastPoint,
-}
-
-impl LandingKind {
-    /// The name in JSON (`peg_plane`, `floor`, `last_point`).
-    pub fn name(self) -> &'static str {
-        match self {
-            LandingKind::PegPlane => "peg_plane",
-            LandingKind::Floor => "floor",
-            LandingKind::LastPoint => "last_point",
-        }
-    }
-}
+pub use dammp_shared::vocab::LandingKind;
 
 /// Where the ring landed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

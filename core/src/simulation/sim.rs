@@ -26,6 +26,7 @@ use rapier3d::prelude::*;
 use serde::Serialize;
 
 use super::sim_config::SimConfig;
+use super::Backend;
 
 use super::kinematic::{flight_config, ring_state_in_grasp};
 use super::ring::{find_landing, DragLaw, RingState};
@@ -122,7 +123,7 @@ impl SimBackend {
     ) -> Result<(Execution, SimStats), SimulationError> {
         let gaps = Gaps::nominal(&self.config, drag);
         let (out, stats) = self.run(request, &gaps)?;
-        let parts = out.into_parts("sim", seed, drag);
+        let parts = out.into_parts(Backend::Sim, seed, drag);
         Ok((finish(&self.scene, parts, request), stats))
     }
 }
@@ -151,7 +152,7 @@ pub(crate) struct RunOutput {
 }
 
 impl RunOutput {
-    pub fn into_parts(self, backend: &'static str, seed: u64, drag: Drag) -> ExecutionParts {
+    pub fn into_parts(self, backend: Backend, seed: u64, drag: Drag) -> ExecutionParts {
         ExecutionParts {
             backend,
             seed,

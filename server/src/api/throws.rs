@@ -28,16 +28,6 @@ fn target_of(b: &ThrowRequest) -> Result<Target, ApiError> {
     target.map_err(|e| ApiError::invalid(e.to_string()))
 }
 
-fn drag_of(d: Option<&str>) -> Result<Drag, ApiError> {
-    match d.unwrap_or("on") {
-        "on" => Ok(Drag::On),
-        "off" => Ok(Drag::Off),
-        other => Err(ApiError::invalid(format!(
-            "drag must be on or off (got `{other}`)"
-        ))),
-    }
-}
-
 /// Checks a throw request and turns it into the throw to make.
 pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
     let target = target_of(&body)?;
@@ -52,7 +42,7 @@ pub fn throw_spec(body: ThrowRequest) -> Result<ThrowSpec, ApiError> {
         target,
         method: body.method,
         backend: body.backend,
-        drag: drag_of(body.drag.as_deref())?,
+        drag: body.drag.unwrap_or(Drag::EXECUTED),
         seed: body.seed,
         model: body.model,
         made_by: None,
@@ -91,7 +81,7 @@ pub async fn post_throw(
                 .get()?
                 .throw_trial(outcome.id)?
                 .ok_or_else(|| ApiError::internal("stored trial vanished"))?;
-            super::trials::trial_body(&t, d)
+            Ok(super::trials::trial_body(&t, d))
         })
         .await?;
     Ok((StatusCode::CREATED, Json(trial)))
@@ -109,7 +99,7 @@ pub async fn post_execute(
     State(state): State<SharedState>,
     ApiJson(body): ApiJson<ExecuteRequest>,
 ) -> Result<Json<ExecutionResult>, ApiError> {
-    let drag = drag_of(body.drag.as_deref())?;
+    let drag = body.drag.unwrap_or(Drag::EXECUTED);
     let thrower = state.thrower.clone();
     state
         .cpu(move || {

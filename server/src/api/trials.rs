@@ -5,7 +5,6 @@ use axum::extract::{Path, State};
 use axum::Json;
 use dammp_shared::api::{LandingRequest, MeasuredTrial, Trial, TrialDetail, TrialPage};
 use serde::Deserialize;
-use serde_json::{json, Value};
 use utoipa::IntoParams;
 
 use super::error::{ApiJson, ApiQuery};
@@ -15,13 +14,11 @@ use dammp_shared::vocab::{Backend, Method, Vocabulary};
 use dammp_store::{StorePool, ThrowTrialFilter, ThrowTrialRecord};
 
 /// The full trial: summary plus the stored detail.
-pub(super) fn trial_body(t: &ThrowTrialRecord, detail: Value) -> Result<Trial, ApiError> {
-    let detail: TrialDetail = serde_json::from_value(detail)
-        .map_err(|e| ApiError::internal(format!("stored trial detail: {e}")))?;
-    Ok(Trial {
+pub(super) fn trial_body(t: &ThrowTrialRecord, detail: TrialDetail) -> Trial {
+    Trial {
         summary: t.clone(),
         detail,
-    })
+    }
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
@@ -42,37 +39,17 @@ pub struct TrialQuery {
               (status = 400, body = super::error::ErrorBody)))]
 pub async fn list_trials(
     State(state): State<SharedState>,
-    ApiQuery(mut q): ApiQuery<TrialQuery>,
+    ApiQuery(q): ApiQuery<TrialQuery>,
 ) -> Result<Json<TrialPage>, ApiError> {
     let (offset, limit) = super::datasets::page_bounds(q.offset, q.limit)?;
     // An empty filter (the page's "all" choice sends `method=`) filters nothing.
-    q.method = q.method.filter(|m| !m.is_empty());
-    q.backend = q.backend.filter(|b| !b.is_empty());
-    if let Some(m) = &q.method {
-        // The methods a throw can be made with (`POST /api/throws`).
-        let names: Vec<&str> = Method::names();
-        if !names.contains(&m.as_str()) {
-            return Err(ApiError::invalid(format!(
-                "method must be one of {} (got `{m}`)",
-                names.join(", ")
-            )));
-        }
-    }
-    if let Some(b) = &q.backend {
-        if Backend::from_name(b).is_err() {
-            return Err(ApiError::invalid(format!(
-                "backend must be one of {} (got `{b}`)",
-                Backend::names().join(", ")
-            )));
-        }
-    }
+    let filter = ThrowTrialFilter {
+        method: vocabulary_filter::<Method>(q.method.as_deref())?,
+        backend: vocabulary_filter::<Backend>(q.backend.as_deref())?,
+    };
     let stores = state.stores.clone();
     state
         .blocking(move || {
-            let filter = ThrowTrialFilter {
-                method: q.method,
-                backend: q.backend,
-            };
             let (total, trials) = stores.get()?.throw_trials(&filter, offset, limit)?;
             Ok(Json(TrialPage {
                 total,
@@ -84,7 +61,22 @@ pub async fn list_trials(
         .await
 }
 
-fn load(stores: &StorePool, id: i64) -> Result<(ThrowTrialRecord, Value), ApiError> {
+/// A filter by one vocabulary's value: none for a missing or empty one, a 400 for a
+/// name outside it.
+fn vocabulary_filter<T: Vocabulary>(name: Option<&str>) -> Result<Option<T>, ApiError> {
+    match name.filter(|n| !n.is_empty()) {
+        None => Ok(None),
+        Some(n) => T::from_name(n).map(Some).map_err(|_| {
+            ApiError::invalid(format!(
+                "{} must be one of {} (got `{n}`)",
+                T::CONCEPT,
+                T::names().join(", ")
+            ))
+        }),
+    }
+}
+
+fn load(stores: &StorePool, id: i64) -> Result<(ThrowTrialRecord, TrialDetail), ApiError> {
     stores
         .get()?
         .throw_trial(id)?
@@ -103,7 +95,7 @@ pub async fn get_trial(
     state
         .blocking(move || {
             let (t, d) = load(&stores, id)?;
-            Ok(Json(trial_body(&t, d)?))
+            Ok(Json(trial_body(&t, d)))
         })
         .await
 }
@@ -142,19 +134,20 @@ pub async fn export_trial(
     state
         .blocking(move || {
             let (t, d) = load(&stores, id)?;
-            let traj: dammp_shared::JointTrajectory = serde_json::from_value(json!({
-                "rate_hz": d["planned"]["rate_hz"], "q": d["planned"]["q"], "qd": d["planned"]["qd"],
-            }))
-            .map_err(|e| ApiError::internal(format!("stored trajectory: {e}")))?;
-            let release_step = d["planned"]["release_step"]
-                .as_u64()
-                .ok_or_else(|| ApiError::internal("stored trajectory lacks its release step"))?
-                as usize;
-            let planned: ReleaseState = serde_json::from_value(d["planned_release"].clone())
-                .map_err(|e| ApiError::internal(format!("stored release: {e}")))?;
+            let motion = d
+                .planned
+                .ok_or_else(|| ApiError::internal("the trial has no stored planned motion"))?;
+            let planned: ReleaseState = d
+                .planned_release
+                .ok_or_else(|| ApiError::internal("the trial has no stored planned release"))?;
+            let mut traj =
+                dammp_shared::JointTrajectory::with_capacity(motion.rate_hz, motion.q.len());
+            for (q, qd) in motion.q.iter().zip(&motion.qd) {
+                traj.push(*q, *qd);
+            }
             let request = ThrowRequest {
                 trajectory: traj,
-                release_step,
+                release_step: motion.release_step,
                 target: t.target,
             };
             let setup = thrower.setup();

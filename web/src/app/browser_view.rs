@@ -130,7 +130,7 @@ fn trials() {
                     };
                     html.push_str(&format!(
                         "<tr data-trial=\"{}\"{class}><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.1}</td><td>{}</td><td>{}</td><td title=\"{}\">{}</td></tr>",
-                        t.id, t.id, escape(&t.method), escape(&t.backend), t.r,
+                        t.id, t.id, escape(t.method.name()), escape(t.backend.name()), t.r,
                         t.error_m * 100.0,
                         if t.success { "success" } else { "miss" },
                         escape(t.made_by.as_deref().unwrap_or("-")),

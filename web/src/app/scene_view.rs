@@ -314,10 +314,10 @@ fn describe_trial(t: &Trial) -> String {
         s.target[1],
         s.error_m * 100.0
     );
-    let g = &t.detail.generator;
-    if let (Some(drawn), Some(refused)) = (g["drawn"].as_u64(), g["refused"].as_u64()) {
+    if let Some(g) = &t.detail.generator {
         text.push_str(&format!(
-            "\ncandidates: {drawn} drawn, {refused} refused by the safety check"
+            "\ncandidates: {} drawn, {} refused by the safety check",
+            g.drawn, g.refused
         ));
     } else if s.resamples > 0 {
         text.push_str(&format!("\ncandidates refused: {}", s.resamples));
@@ -325,8 +325,8 @@ fn describe_trial(t: &Trial) -> String {
     if let Some(first) = t.detail.refusals.first() {
         text.push_str(&format!("\nfirst refusal: {first}"));
     }
-    if let Some(n) = s.attempts.as_array().map(|a| a.len()).filter(|n| *n > 1) {
-        text.push_str(&format!("\nattempts: {n}"));
+    if s.attempts.len() > 1 {
+        text.push_str(&format!("\nattempts: {}", s.attempts.len()));
     }
     text
 }
