@@ -188,13 +188,9 @@ pub fn run_loop(
     Ok(out)
 }
 
-/// Trains (or resumes) a model's autoencoder (`dammp train-ae`).
-pub fn train_ae(
-    data: &Path,
-    progress: Progress,
-    args: &TrainAeRequest,
-) -> Result<Trained, AppError> {
-    check_name("model", &args.model)?;
+/// The autoencoder settings `train-ae` trains (and stores) for a request: the
+/// preset's with the request's overrides.
+pub fn ae_settings(args: &TrainAeRequest) -> Result<AeSettings, AppError> {
     let mut settings = AeSettings::preset(args.preset, args.seed);
     if let Some(n) = args.max_epochs {
         settings.training.max_epochs = n;
@@ -223,6 +219,23 @@ pub fn train_ae(
         settings.autoencoder.latent_dim = d;
     }
     settings.parameterization = args.parameterization;
+    Ok(settings)
+}
+
+/// The configuration a model trained by `args` is stored with, less its row count (the
+/// dataset's first `rows` throws, which its name and request fix).
+pub fn ae_config(args: &TrainAeRequest) -> Result<Value, AppError> {
+    Ok(json!({"preset": args.preset, "settings": ae_settings(args)?}))
+}
+
+/// Trains (or resumes) a model's autoencoder (`dammp train-ae`).
+pub fn train_ae(
+    data: &Path,
+    progress: Progress,
+    args: &TrainAeRequest,
+) -> Result<Trained, AppError> {
+    check_name("model", &args.model)?;
+    let settings = ae_settings(args)?;
     let mut store = Store::open(data).map_err(AppError::from)?;
     let rate_hz = dammp_core::config::Setup::load_default()?
         .scene
@@ -304,6 +317,31 @@ pub fn train_ae(
     })
 }
 
+/// The flow settings `train-fm` trains (and stores) for a request on an autoencoder
+/// with latent size `latent_dim`: the preset's with the request's overrides.
+pub fn flow_settings(args: &TrainFmRequest, latent_dim: usize) -> Result<FlowSettings, AppError> {
+    let mut settings = FlowSettings::preset(args.preset, latent_dim, args.seed);
+    settings.sampler = SamplerConfig {
+        step_size: args.step_size,
+        guidance_weight: args.guidance,
+        noise_scale: args.noise_scale,
+    };
+    settings.sampler.steps().map_err(learn_err)?;
+    if let Some(n) = args.max_epochs {
+        settings.training.max_epochs = n;
+    }
+    if let Some(c) = args.condition_scale {
+        settings.condition_scale = c;
+    }
+    if let Some(f) = args.fill_batch {
+        settings.training.fill_batch = f;
+    }
+    if let Some(f) = args.cosine_final {
+        settings.training.cosine_final_fraction = Some(f);
+    }
+    Ok(settings)
+}
+
 /// Trains (or resumes) a model's flow on a trial set (`dammp train-fm`).
 pub fn train_fm(
     data: &Path,
@@ -330,25 +368,7 @@ pub fn train_fm(
             trials.len()
         )));
     }
-    let mut settings = FlowSettings::preset(args.preset, ae.config.latent_dim, args.seed);
-    settings.sampler = SamplerConfig {
-        step_size: args.step_size,
-        guidance_weight: args.guidance,
-        noise_scale: args.noise_scale,
-    };
-    settings.sampler.steps().map_err(learn_err)?;
-    if let Some(n) = args.max_epochs {
-        settings.training.max_epochs = n;
-    }
-    if let Some(c) = args.condition_scale {
-        settings.condition_scale = c;
-    }
-    if let Some(f) = args.fill_batch {
-        settings.training.fill_batch = f;
-    }
-    if let Some(f) = args.cosine_final {
-        settings.training.cosine_final_fraction = Some(f);
-    }
+    let settings = flow_settings(args, ae.config.latent_dim)?;
     let params: Vec<Vec<f64>> = trials.iter().map(|t| t.params.clone()).collect();
     let landings: Vec<Vec<f64>> = trials.iter().map(|t| t.landing.to_vec()).collect();
     let latents = encode_latents(&ae, &p_norm, &params).map_err(learn_err)?;

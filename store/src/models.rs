@@ -113,6 +113,15 @@ impl Store {
         }))
     }
 
+    /// Deletes a model's record with its flow, loss curves and latent projections
+    /// (its files are the caller's); false when there is no such model.
+    pub fn delete_model(&self, name: &str) -> Result<bool, StoreError> {
+        let n = self
+            .conn()
+            .execute("DELETE FROM models WHERE name = ?1", [name])?;
+        Ok(n == 1)
+    }
+
     /// Registers `dst` as a copy of the model `src` (same dataset, configuration,
     /// normalization, metrics and status) with its files in `dir`; the caller copies
     /// the files. Used to give one autoencoder several flows (one per backend).

@@ -257,4 +257,40 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
     assert!(ok, "{again}");
     assert_eq!(again["computed_steps"], 0, "{again}");
     assert_eq!(again["results"]["table1"], results["table1"]);
+
+    // A model made with other settings than the code's is made again, and only it: the
+    // smallest Table II autoencoder stored as one from before decoupled weight decay.
+    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
+    let changed = db
+        .execute(
+            "UPDATE models SET config_json = json_set(config_json,
+                 '$.settings.training.adam.decoupled_decay', json('false'))
+             WHERE name = 'quick-ae40'",
+            [],
+        )
+        .unwrap();
+    assert_eq!(changed, 1);
+    drop(db);
+    let run = dammp_tests::dammp()
+        .data(data)
+        .json()
+        .args(&["reproduce", "--preset", "quick", "--only", "table2"])
+        .run();
+    assert!(run.ok(), "{}", run.stdout);
+    let redone = run.json();
+    assert_eq!(redone["computed_steps"], 2, "{redone}");
+    assert!(
+        run.stdout
+            .contains("discard autoencoder quick-ae40: it was trained with other settings"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout.contains("train autoencoder quick-ae40 "),
+        "{}",
+        run.stdout
+    );
+    let (ok, settled) = dammp(data, &["reproduce", "--preset", "quick"]);
+    assert!(ok, "{settled}");
+    assert_eq!(settled["computed_steps"], 0, "{settled}");
 }

@@ -20,6 +20,8 @@ pub const ADAPTATION_SEED: u64 = 7;
 
 /// Makes `dst` a copy of the model `src` with its ready flow (records and weights).
 fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
+    // A copy older than its source is discarded (with its flow) first.
+    stages::copy_autoencoder(ctx, src, dst)?;
     let store = ctx.store()?;
     if store
         .flow(dst)
@@ -33,7 +35,6 @@ fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
         .map_err(AppError::from)?
         .filter(|f| f.status == "ready")
         .ok_or_else(|| AppError::invalid(format!("model `{src}` has no trained flow")))?;
-    stages::copy_autoencoder(ctx, src, dst)?;
     ctx.step(&format!("copy the flow of {src} to {dst}"));
     let file = "flow.safetensors";
     let from = model_dir(ctx.data, src).join(file);

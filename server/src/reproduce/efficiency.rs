@@ -71,12 +71,8 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
             let name = format!("{full}-n{n}");
             subset(ctx, &full, &name, n)?;
             stages::copy_autoencoder(ctx, &ae, &name)?;
-            let flow_ready = ctx
-                .store()?
-                .flow(&name)
-                .map_err(AppError::from)?
-                .is_some_and(|f| f.status == "ready" && f.trials == name);
-            if !flow_ready {
+            let request = stages::flow_request(ctx, &name, &name, Preset::Quick, seed);
+            if !stages::flow_current(ctx, &request)? {
                 ctx.step(&format!("train the flow of {name} on its {n} trials"));
                 stages::train_flow(ctx, &name, &name, Preset::Quick, seed)?;
             }

@@ -3,6 +3,12 @@
 //! same code as the `plan`, `train-ae`, `collect`, `train-fm`, `evaluate` and
 //! `eval-ae` commands, so every intermediate result is stored (and resumable) exactly
 //! as those commands store it.
+//!
+//! A stored model is reused only while it is what the code would make now: an
+//! autoencoder whose stored settings differ from the ones `train-ae` would train with,
+//! a copy older than the autoencoder it copies, or a flow whose settings differ from
+//! `train-fm`'s, is discarded and made again (with the evaluations of its DA-MMP
+//! throws), so a report always comes from the code that made it.
 
 use std::path::Path;
 
@@ -14,11 +20,13 @@ use dammp_app::dataset::{plan, PlanRequest};
 use dammp_app::evaluation::{self, EvaluateRequest, SeedResult};
 use dammp_app::models::GeneratorOptions;
 use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
-use dammp_app::training::{train_ae, train_fm, TrainAeRequest, TrainFmRequest};
+use dammp_app::training::{
+    ae_config, flow_settings, train_ae, train_fm, TrainAeRequest, TrainFmRequest,
+};
 use dammp_app::{AppError, ErrorKind, Progress};
 use dammp_learn::{Parameterization, SamplerConfig};
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
-use dammp_store::{Store, StoreError};
+use dammp_store::{ModelRecord, Store, StoreError};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
@@ -104,15 +112,42 @@ pub fn autoencoder(
 ) -> Result<String, AppError> {
     let p = ctx.preset;
     let name = p.ae_model(rows, layout == Parameterization::Waypoints);
-    if model_ready(&ctx.store()?, &name)? {
-        return Ok(name);
-    }
     let spec = p.ae_spec(rows).ok_or_else(|| {
         AppError::invalid(format!(
             "preset {} has no autoencoder of {rows} rows",
             p.name
         ))
     })?;
+    let request = TrainAeRequest {
+        dataset: p.dataset(),
+        model: name.clone(),
+        preset: p.ae_schedule,
+        seed: p.model_seed,
+        rows: Some(rows),
+        max_epochs: None,
+        lr: None,
+        plain: false,
+        hidden: Some(
+            spec.hidden
+                .iter()
+                .map(|w| w.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+        latent_dim: Some(spec.latent_dim),
+        parameterization: layout,
+        stop_after: None,
+    };
+    if let Some(rec) = ctx.store()?.model(&name).map_err(AppError::from)? {
+        if !same_autoencoder(&rec, &request)? {
+            ctx.step(&format!(
+                "discard autoencoder {name}: it was trained with other settings"
+            ));
+            discard_model(ctx, &name)?;
+        } else if rec.status == "ready" {
+            return Ok(name);
+        }
+    }
     dataset(ctx, &p.dataset(), rows, p.dataset_seed)?;
     ctx.step(&format!(
         "train autoencoder {name} ({rows} throws, {} layout, hidden {:?}, d_z {})",
@@ -120,30 +155,7 @@ pub fn autoencoder(
         spec.hidden,
         spec.latent_dim
     ));
-    train_ae(
-        ctx.data,
-        ctx.progress(),
-        &TrainAeRequest {
-            dataset: p.dataset(),
-            model: name.clone(),
-            preset: p.ae_schedule,
-            seed: p.model_seed,
-            rows: Some(rows),
-            max_epochs: None,
-            lr: None,
-            plain: false,
-            hidden: Some(
-                spec.hidden
-                    .iter()
-                    .map(|w| w.to_string())
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-            latent_dim: Some(spec.latent_dim),
-            parameterization: layout,
-            stop_after: None,
-        },
-    )?;
+    train_ae(ctx.data, ctx.progress(), &request)?;
     if !model_ready(&ctx.store()?, &name)? {
         return Err(AppError::new(
             ErrorKind::Learning,
@@ -151,6 +163,40 @@ pub fn autoencoder(
         ));
     }
     Ok(name)
+}
+
+/// Whether a stored model is the autoencoder `request` trains: same dataset, seed,
+/// preset and settings (the row count is in its name).
+fn same_autoencoder(rec: &ModelRecord, request: &TrainAeRequest) -> Result<bool, AppError> {
+    let want = ae_config(request)?;
+    Ok(rec.dataset == request.dataset
+        && rec.seed == request.seed
+        && rec.config.get("preset") == want.get("preset")
+        && rec.config.get("settings") == want.get("settings"))
+}
+
+/// Deletes a model (its record, flow, loss curves and files) and the trial sets of its
+/// DA-MMP evaluations, which it made.
+fn discard_model(ctx: &Ctx, name: &str) -> Result<(), AppError> {
+    let store = ctx.store()?;
+    for set in store
+        .trial_sets_with_prefix(&format!("{name}.eval."))
+        .map_err(AppError::from)?
+    {
+        if set.contains(".dammp.") {
+            store.delete_trial_set(&set).map_err(AppError::from)?;
+        }
+    }
+    store.delete_model(name).map_err(AppError::from)?;
+    let dir = dammp_app::models::model_dir(ctx.data, name);
+    match std::fs::remove_dir_all(&dir) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(AppError::new(
+            ErrorKind::Io,
+            format!("{}: {e}", dir.display()),
+        )),
+    }
 }
 
 /// The held-out dataset.
@@ -206,11 +252,8 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
             },
         )?;
     }
-    let flow_ready = store
-        .flow(&model)
-        .map_err(AppError::from)?
-        .is_some_and(|f| f.status == "ready" && f.trials == trials);
-    if !flow_ready {
+    let request = flow_request(ctx, &model, &trials, p.flow_schedule, p.model_seed);
+    if !flow_current(ctx, &request)? {
         // Evaluations of a replaced flow are stale: start them over.
         for set in store
             .trial_sets_with_prefix(&format!("{model}.eval."))
@@ -221,13 +264,64 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
             }
         }
         ctx.step(&format!("train the flow of {model} on {trials}"));
-        train_flow(ctx, &model, &trials, p.flow_schedule, p.model_seed)?;
+        train_fm(ctx.data, ctx.progress(), &request)?;
     }
     Ok(model)
 }
 
-/// Trains (or resumes) `model`'s flow on `trials` with a schedule's defaults (the
+/// How a reproduction trains `model`'s flow on `trials`: a schedule's defaults (the
 /// preset's `flow_epochs` when set).
+pub fn flow_request(
+    ctx: &Ctx,
+    model: &str,
+    trials: &str,
+    schedule: dammp_shared::vocab::Preset,
+    seed: u64,
+) -> TrainFmRequest {
+    TrainFmRequest {
+        model: model.into(),
+        trials: trials.into(),
+        preset: schedule,
+        seed,
+        guidance: SamplerConfig::default().guidance_weight,
+        step_size: SamplerConfig::default().step_size,
+        noise_scale: SamplerConfig::default().noise_scale,
+        max_epochs: ctx.preset.flow_epochs,
+        stop_after: None,
+        condition_scale: None,
+        fill_batch: None,
+        cosine_final: None,
+    }
+}
+
+/// Whether the model of `request` has a finished flow trained on its trials with the
+/// settings `train-fm` would train it with now.
+pub fn flow_current(ctx: &Ctx, request: &TrainFmRequest) -> Result<bool, AppError> {
+    let store = ctx.store()?;
+    let Some(model) = store.model(&request.model).map_err(AppError::from)? else {
+        return Ok(false);
+    };
+    let latent_dim = model.config["settings"]["autoencoder"]["latent_dim"]
+        .as_u64()
+        .ok_or_else(|| {
+            AppError::new(
+                ErrorKind::Storage,
+                format!("model {} has no latent size", request.model),
+            )
+        })?;
+    let want =
+        serde_json::to_value(flow_settings(request, latent_dim as usize)?).expect("plain data");
+    Ok(store
+        .flow(&request.model)
+        .map_err(AppError::from)?
+        .is_some_and(|f| {
+            f.status == "ready"
+                && f.trials == request.trials
+                && f.config.get("settings") == Some(&want)
+        }))
+}
+
+/// Trains (or resumes) `model`'s flow on `trials` as [`flow_request`] says.
 pub fn train_flow(
     ctx: &mut Ctx,
     model: &str,
@@ -235,32 +329,29 @@ pub fn train_flow(
     schedule: dammp_shared::vocab::Preset,
     seed: u64,
 ) -> Result<(), AppError> {
-    train_fm(
-        ctx.data,
-        ctx.progress(),
-        &TrainFmRequest {
-            model: model.into(),
-            trials: trials.into(),
-            preset: schedule,
-            seed,
-            guidance: SamplerConfig::default().guidance_weight,
-            step_size: SamplerConfig::default().step_size,
-            noise_scale: SamplerConfig::default().noise_scale,
-            max_epochs: ctx.preset.flow_epochs,
-            stop_after: None,
-            condition_scale: None,
-            fill_batch: None,
-            cosine_final: None,
-        },
-    )?;
+    let request = flow_request(ctx, model, trials, schedule, seed);
+    train_fm(ctx.data, ctx.progress(), &request)?;
     Ok(())
 }
 
 /// Makes `model` a copy of the trained autoencoder `ae` (its record and weights), once.
 pub fn copy_autoencoder(ctx: &mut Ctx, ae: &str, model: &str) -> Result<(), AppError> {
     let store = ctx.store()?;
-    if store.model(model).map_err(AppError::from)?.is_some() {
-        return Ok(());
+    if let Some(copy) = store.model(model).map_err(AppError::from)? {
+        let source = store.model(ae).map_err(AppError::from)?.ok_or_else(|| {
+            AppError::new(ErrorKind::NotFound, format!("no autoencoder {ae} to copy"))
+        })?;
+        // Timestamps are RFC 3339 UTC of one width: their text order is time order.
+        let current = copy.config == source.config
+            && copy.normalization == source.normalization
+            && copy.created_at >= source.created_at;
+        if current {
+            return Ok(());
+        }
+        ctx.step(&format!(
+            "discard {model}: the autoencoder {ae} it copied was trained again"
+        ));
+        discard_model(ctx, model)?;
     }
     ctx.step(&format!("copy autoencoder {ae} to {model}"));
     let src = dammp_app::models::model_dir(ctx.data, ae).join("autoencoder.safetensors");
