@@ -374,8 +374,32 @@ pub struct Latents {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub success: Vec<bool>,
     /// The projection (mean and two principal axes).
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub projection: Value,
+    pub projection: LatentProjection,
+}
+
+/// A projection of latent codes to 2-D: their mean and two leading principal axes.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct LatentProjection {
+    pub mean: Vec<f64>,
+    /// Unit directions, the larger variance first.
+    pub axes: [Vec<f64>; 2],
+    /// Variance along each axis.
+    pub variance: [f64; 2],
+}
+
+impl LatentProjection {
+    /// The code's coordinates along the two axes.
+    pub fn project(&self, code: &[f64]) -> [f64; 2] {
+        let dot = |a: &[f64]| -> f64 {
+            code.iter()
+                .zip(&self.mean)
+                .zip(a)
+                .map(|((v, m), w)| (v - m) * w)
+                .sum()
+        };
+        [dot(&self.axes[0]), dot(&self.axes[1])]
+    }
 }
 
 /// `GET /api/models/{name}/samples`: flow samples for a target, projected like the

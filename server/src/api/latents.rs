@@ -5,12 +5,11 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
-use dammp_shared::api::{Latents, Samples};
+use dammp_shared::api::{LatentProjection, Latents, Samples};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
-use serde_json::{json, Value};
 use utoipa::IntoParams;
 
 use super::error::ApiQuery;
@@ -25,76 +24,41 @@ use dammp_store::StorePool;
 /// Rows encoded per batch (bounds memory for 90 000-throw datasets).
 const ENCODE_BATCH: usize = 4096;
 
-/// Principal axes of a set of points: mean and the two leading unit directions.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Projection {
-    pub mean: Vec<f64>,
-    pub axes: [Vec<f64>; 2],
-    /// Variance along each axis.
-    pub variance: [f64; 2],
-}
-
-impl Projection {
-    /// PCA of `rows` (all the same width, at least one row).
-    pub fn fit(rows: &[Vec<f64>]) -> Projection {
-        let d = rows[0].len();
-        let n = rows.len() as f64;
-        let mut mean = vec![0.0; d];
-        for r in rows {
-            for (m, v) in mean.iter_mut().zip(r) {
-                *m += v / n;
-            }
-        }
-        let mut cov = DMatrix::<f64>::zeros(d, d);
-        for r in rows {
-            let c = DVector::from_iterator(d, r.iter().zip(&mean).map(|(v, m)| v - m));
-            cov.ger(1.0 / n, &c, &c, 1.0);
-        }
-        let eig = SymmetricEigen::new(cov);
-        let mut order: Vec<usize> = (0..d).collect();
-        order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-        let axis = |k: usize| -> Vec<f64> {
-            let i = order[k.min(d - 1)];
-            let col = eig.eigenvectors.column(i);
-            // A fixed sign: the largest component positive.
-            let big = col
-                .iter()
-                .copied()
-                .fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
-            let s = if big < 0.0 { -1.0 } else { 1.0 };
-            col.iter().map(|v| v * s).collect()
-        };
-        let var = |k: usize| eig.eigenvalues[order[k.min(d - 1)]].max(0.0);
-        Projection {
-            mean,
-            axes: [axis(0), axis(1)],
-            variance: [var(0), var(1)],
+/// Principal axes of `rows` (all the same width, at least one row): mean and the two
+/// leading unit directions, each with its largest component positive.
+pub fn fit_projection(rows: &[Vec<f64>]) -> LatentProjection {
+    let d = rows[0].len();
+    let n = rows.len() as f64;
+    let mut mean = vec![0.0; d];
+    for r in rows {
+        for (m, v) in mean.iter_mut().zip(r) {
+            *m += v / n;
         }
     }
-
-    pub fn project(&self, row: &[f64]) -> [f64; 2] {
-        let dot = |a: &[f64]| -> f64 {
-            row.iter()
-                .zip(&self.mean)
-                .zip(a)
-                .map(|((v, m), w)| (v - m) * w)
-                .sum()
-        };
-        [dot(&self.axes[0]), dot(&self.axes[1])]
+    let mut cov = DMatrix::<f64>::zeros(d, d);
+    for r in rows {
+        let c = DVector::from_iterator(d, r.iter().zip(&mean).map(|(v, m)| v - m));
+        cov.ger(1.0 / n, &c, &c, 1.0);
     }
-
-    fn to_json(&self) -> Value {
-        json!({"mean": self.mean, "axes": self.axes, "variance": self.variance})
-    }
-
-    fn from_json(v: &Value) -> Option<Projection> {
-        let vec =
-            |v: &Value| -> Option<Vec<f64>> { v.as_array()?.iter().map(|x| x.as_f64()).collect() };
-        Some(Projection {
-            mean: vec(&v["mean"])?,
-            axes: [vec(&v["axes"][0])?, vec(&v["axes"][1])?],
-            variance: [v["variance"][0].as_f64()?, v["variance"][1].as_f64()?],
-        })
+    let eig = SymmetricEigen::new(cov);
+    let mut order: Vec<usize> = (0..d).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+    let axis = |k: usize| -> Vec<f64> {
+        let i = order[k.min(d - 1)];
+        let col = eig.eigenvectors.column(i);
+        // A fixed sign: the largest component positive.
+        let big = col
+            .iter()
+            .copied()
+            .fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
+        let s = if big < 0.0 { -1.0 } else { 1.0 };
+        col.iter().map(|v| v * s).collect()
+    };
+    let var = |k: usize| eig.eigenvalues[order[k.min(d - 1)]].max(0.0);
+    LatentProjection {
+        mean,
+        axes: [axis(0), axis(1)],
+        variance: [var(0), var(1)],
     }
 }
 
@@ -117,14 +81,15 @@ fn projection_of(
     stores: &StorePool,
     model: &str,
     dataset: Option<String>,
-) -> Result<Value, ApiError> {
+) -> Result<Latents, ApiError> {
     let store = stores.get()?;
     let rec = store
         .model(model)?
         .ok_or_else(|| ApiError::not_found(format!("no model named `{model}`")))?;
     let dataset = dataset.unwrap_or(rec.dataset.clone());
     if let Some(cached) = store.latent_projection(model, &dataset)? {
-        return Ok(cached);
+        return serde_json::from_value(cached)
+            .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")));
     }
     let (_, ae, p_norm) =
         load_autoencoder(stores.dir(), &store, model).map_err(|e| match e.kind {
@@ -145,18 +110,29 @@ fn projection_of(
             encode_latents(&ae, &p_norm, &params).map_err(|e| ApiError::internal(e.to_string()))?,
         );
     }
-    let proj = Projection::fit(&latents);
-    let xy: Vec<[f64; 2]> = latents.iter().map(|z| proj.project(z)).collect();
-    let out = json!({
-        "model": model, "dataset": dataset, "count": rows.len(),
-        "x": xy.iter().map(|p| round5(p[0])).collect::<Vec<_>>(),
-        "y": xy.iter().map(|p| round5(p[1])).collect::<Vec<_>>(),
-        "r": rows.iter().map(|r| round5(r.1[0].hypot(r.1[1]))).collect::<Vec<_>>(),
-        "index": rows.iter().map(|r| r.0).collect::<Vec<_>>(),
-        "steps": rows.iter().map(|r| r.2.get(STEPS_OFFSET).copied().unwrap_or(f64::NAN).round()).collect::<Vec<_>>(),
-        "projection": proj.to_json(),
-    });
-    store.put_latent_projection(model, &dataset, &out)?;
+    let projection = fit_projection(&latents);
+    let xy: Vec<[f64; 2]> = latents.iter().map(|z| projection.project(z)).collect();
+    let out = Latents {
+        model: model.to_string(),
+        dataset: dataset.clone(),
+        count: rows.len(),
+        x: xy.iter().map(|p| round5(p[0])).collect(),
+        y: xy.iter().map(|p| round5(p[1])).collect(),
+        r: rows.iter().map(|r| round5(r.1[0].hypot(r.1[1]))).collect(),
+        index: rows.iter().map(|r| r.0 as i64).collect(),
+        steps: rows
+            .iter()
+            .map(|r| r.2.get(STEPS_OFFSET).copied().unwrap_or(f64::NAN).round())
+            .collect(),
+        trials: None,
+        success: Vec::new(),
+        projection,
+    };
+    store.put_latent_projection(
+        model,
+        &dataset,
+        &serde_json::to_value(&out).expect("plain data"),
+    )?;
     Ok(out)
 }
 
@@ -179,9 +155,7 @@ pub async fn latents(
             if let Some(set) = q.trials {
                 return trial_latents(&stores, &name, &set, &cached).map(Json);
             }
-            serde_json::from_value(cached)
-                .map(Json)
-                .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")))
+            Ok(Json(cached))
         })
         .await
 }
@@ -192,10 +166,9 @@ fn trial_latents(
     stores: &StorePool,
     model: &str,
     set: &str,
-    base: &Value,
+    base: &Latents,
 ) -> Result<Latents, ApiError> {
-    let proj = Projection::from_json(&base["projection"])
-        .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
+    let proj = &base.projection;
     let store = stores.get()?;
     let trials = store
         .trials(set)?
@@ -210,7 +183,7 @@ fn trial_latents(
     }
     Ok(Latents {
         model: model.to_string(),
-        dataset: base["dataset"].as_str().unwrap_or_default().to_string(),
+        dataset: base.dataset.clone(),
         count: trials.len(),
         x: xy.iter().map(|p| round5(p[0])).collect(),
         y: xy.iter().map(|p| round5(p[1])).collect(),
@@ -222,7 +195,7 @@ fn trial_latents(
         steps: trials.iter().map(|t| t.steps as f64).collect(),
         trials: Some(set.to_string()),
         success: trials.iter().map(|t| t.success).collect(),
-        projection: base["projection"].clone(),
+        projection: base.projection.clone(),
     })
 }
 
@@ -261,8 +234,7 @@ pub async fn samples(
     state
         .cpu(move || {
             let base = projection_of(&stores, &name, None)?;
-            let proj = Projection::from_json(&base["projection"])
-                .ok_or_else(|| ApiError::internal("cached projection is malformed"))?;
+            let proj = &base.projection;
             let store = stores.get()?;
             let generator = thrower.generator(&store, &name)?;
             let policy = &generator.policy;
@@ -312,7 +284,7 @@ mod tests {
                     .collect()
             })
             .collect();
-        let p = Projection::fit(&rows);
+        let p = fit_projection(&rows);
         let dot: f64 = p.axes[0].iter().zip(dir).map(|(a, b)| a * b).sum();
         assert!((dot.abs() - 1.0).abs() < 1e-9, "{:?}", p.axes[0]);
         let dot2: f64 = p.axes[1].iter().zip(across).map(|(a, b)| a * b).sum();
@@ -322,7 +294,8 @@ mod tests {
         assert!(p.project(&p.mean).iter().all(|v| v.abs() < 1e-12));
         let one: Vec<f64> = (0..3).map(|k| p.mean[k] + dir[k]).collect();
         assert!((p.project(&one)[0].abs() - 1.0).abs() < 1e-9);
-        let back = Projection::from_json(&p.to_json()).unwrap();
-        assert_eq!(back, p);
+        // What the cache stores reads back as the same projection.
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<LatentProjection>(&text).unwrap(), p);
     }
 }
