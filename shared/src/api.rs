@@ -465,6 +465,54 @@ impl JobStatus {
     }
 }
 
+/// How far a job has come, as far as known.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(default)]
+pub struct JobProgress {
+    /// The running stage's name.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stage: Option<String>,
+    /// The stage's place among the job's stages (from 1) and their count.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steps: Option<usize>,
+    /// Units the stage has done (throws, epochs) and their total, when known.
+    pub done: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub total: Option<u64>,
+    /// Fraction of the whole job done, 0-1.
+    pub fraction: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+}
+
+impl JobProgress {
+    /// Seconds left at the rate seen since `first` (a moment `(t_s, fraction)` of this
+    /// job's progress seen earlier, `now_s` on the same clock); None before any
+    /// progress was made since.
+    pub fn eta_s(&self, first: (f64, f64), now_s: f64) -> Option<f64> {
+        let gained = self.fraction - first.1;
+        let elapsed = now_s - first.0;
+        (gained > 1e-6 && elapsed > 0.0 && self.fraction < 1.0)
+            .then(|| elapsed / gained * (1.0 - self.fraction).max(0.0))
+    }
+}
+
+/// One training epoch of a job's stage.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct LossPoint {
+    /// What was trained (`autoencoder`, `flow`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage: Option<String>,
+    pub epoch: u64,
+    pub train_loss: f64,
+    #[serde(default)]
+    pub val_loss: Option<f64>,
+}
+
 /// A job: its kind and parameters, status, last progress, loss history, error, result
 /// and times (`POST /api/jobs`, `GET /api/jobs/{id}`, the `job` events).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -478,12 +526,9 @@ pub struct Job {
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub params: Value,
     pub status: JobStatus,
-    /// `{done, total, fraction, message, stage}` as far as known.
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub progress: Value,
-    /// `[{epoch, train_loss, val_loss, stage}]`.
-    #[cfg_attr(feature = "openapi", schema(value_type = Vec<Object>))]
-    pub losses: Value,
+    pub progress: JobProgress,
+    /// Training epochs of its stages, thinned to at most a few thousand points.
+    pub losses: Vec<LossPoint>,
     pub error: Option<String>,
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub result: Option<Value>,

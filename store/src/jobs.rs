@@ -10,6 +10,7 @@ use super::{Store, StoreError};
 /// One job as stored: the API's job ([`dammp_shared::api::Job`]).
 pub use dammp_shared::api::Job as JobRecord;
 pub use dammp_shared::api::JobStatus;
+use dammp_shared::api::{JobProgress, LossPoint};
 
 fn parse_status(text: &str) -> Result<JobStatus, StoreError> {
     JobStatus::from_name(text).ok_or_else(|| StoreError::Corrupt(format!("job status `{text}`")))
@@ -24,6 +25,20 @@ fn parse_json(text: &str) -> rusqlite::Result<Value> {
     })
 }
 
+/// A stored progress object: what of it reads (an unreadable one reads as none yet).
+fn parse_progress(text: &str) -> JobProgress {
+    serde_json::from_str(text).unwrap_or_default()
+}
+
+/// A stored loss history: its readable points (one that does not parse is skipped).
+fn parse_losses(text: &str) -> Vec<LossPoint> {
+    serde_json::from_str::<Vec<Value>>(text)
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|p| serde_json::from_value(p).ok())
+        .collect()
+}
+
 fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
     let status: String = r.get(3)?;
     let result: Option<String> = r.get(7)?;
@@ -33,8 +48,8 @@ fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
             kind: r.get(1)?,
             params: parse_json(&r.get::<_, String>(2)?)?,
             status: JobStatus::Queued,
-            progress: parse_json(&r.get::<_, String>(4)?)?,
-            losses: parse_json(&r.get::<_, String>(5)?)?,
+            progress: parse_progress(&r.get::<_, String>(4)?),
+            losses: parse_losses(&r.get::<_, String>(5)?),
             error: r.get(6)?,
             result: result.as_deref().map(parse_json).transpose()?,
             created_at: r.get(8)?,
@@ -130,12 +145,16 @@ impl Store {
     pub fn set_job_progress(
         &self,
         id: i64,
-        progress: &Value,
-        losses: &Value,
+        progress: &JobProgress,
+        losses: &[LossPoint],
     ) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE jobs SET progress_json = ?1, losses_json = ?2 WHERE id = ?3",
-            params![progress.to_string(), losses.to_string(), id],
+            params![
+                serde_json::to_string(progress).expect("plain data"),
+                serde_json::to_string(losses).expect("plain data"),
+                id
+            ],
         )?;
         Ok(())
     }
@@ -180,12 +199,30 @@ mod tests {
             .set_job_status(job.id, JobStatus::Running, None)
             .unwrap();
         store
-            .set_job_progress(job.id, &json!({"done": 2}), &json!([1.0]))
+            .set_job_progress(
+                job.id,
+                &JobProgress {
+                    done: 2,
+                    ..JobProgress::default()
+                },
+                &[LossPoint {
+                    epoch: 1,
+                    train_loss: 0.5,
+                    ..LossPoint::default()
+                }],
+            )
             .unwrap();
         let running = store.job(job.id).unwrap().unwrap();
         assert_eq!(running.status, JobStatus::Running);
         assert!(running.started_at.is_some());
-        assert_eq!(running.progress, json!({"done": 2}));
+        assert_eq!(running.progress.done, 2);
+        assert_eq!(running.losses.len(), 1);
+        // A stored history with a point that does not parse reads without it.
+        assert_eq!(
+            parse_losses(r#"[{"epoch":1,"train_loss":0.5},{"epoch":"bad"}]"#).len(),
+            1
+        );
+        assert_eq!(parse_progress("not json"), JobProgress::default());
         assert_eq!(store.interrupt_unfinished_jobs().unwrap(), 1);
         let after = store.job(job.id).unwrap().unwrap();
         assert_eq!(after.status, JobStatus::Interrupted);

@@ -1,42 +1,14 @@
 //! The workbench REST API as the page reads it: the response bodies are the shared
 //! crate's [`dammp_shared::api`] types (the same the server serializes and documents),
-//! plus the page's reading of a job's progress and losses, which the server keeps as
-//! open JSON objects.
+//! plus the page's words for durations and times and its reading of job results.
 
 use serde::Deserialize;
 
 pub use dammp_shared::api::{
-    DatasetInfo, DatasetList, DatasetThrow, Job, JobList, JobStatus, Latents, ModelList,
-    ModelSummary, ReportList, RobotDescription, Samples, ThrowPage, ThrowRequest, Trajectory,
-    Trial, TrialPage, TrialSummary,
+    DatasetInfo, DatasetList, DatasetThrow, Job, JobList, JobProgress, JobStatus, Latents,
+    LossPoint, ModelList, ModelSummary, ReportList, RobotDescription, Samples, ThrowPage,
+    ThrowRequest, Trajectory, Trial, TrialPage, TrialSummary,
 };
-
-/// A job's last progress (`Job::progress`) as the page shows it.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Progress {
-    #[serde(default)]
-    pub done: f64,
-    #[serde(default)]
-    pub total: f64,
-    #[serde(default)]
-    pub fraction: f64,
-    #[serde(default)]
-    pub message: Option<String>,
-    #[serde(default)]
-    pub stage: Option<String>,
-}
-
-impl Progress {
-    /// Seconds left at the rate seen since `first` (a moment `(t_s, fraction)` of this
-    /// job's progress seen earlier, `now_s` on the same clock); None before any
-    /// progress was made since.
-    pub fn eta_s(&self, first: (f64, f64), now_s: f64) -> Option<f64> {
-        let gained = self.fraction - first.1;
-        let elapsed = now_s - first.0;
-        (gained > 1e-6 && elapsed > 0.0 && self.fraction < 1.0)
-            .then(|| elapsed / gained * (1.0 - self.fraction).max(0.0))
-    }
-}
 
 /// Short words for a duration in seconds ("42 s", "3 min 5 s", "1 h 2 min").
 pub fn duration_text(s: f64) -> String {
@@ -55,32 +27,6 @@ pub fn clock_time(stamp: &str) -> &str {
         Some((_, t)) => t.get(..8).unwrap_or(t),
         None => stamp,
     }
-}
-
-/// One point of a job's loss history (`Job::losses`).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct LossPoint {
-    pub epoch: f64,
-    pub train_loss: f64,
-    #[serde(default)]
-    pub val_loss: Option<f64>,
-}
-
-/// A job's progress, read from its open JSON object (missing parts are zero).
-pub fn progress(job: &Job) -> Progress {
-    serde_json::from_value(job.progress.clone()).unwrap_or_default()
-}
-
-/// A job's loss history (points that do not parse are skipped).
-pub fn losses(job: &Job) -> Vec<LossPoint> {
-    job.losses
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|p| serde_json::from_value(p.clone()).ok())
-                .collect()
-        })
-        .unwrap_or_default()
 }
 
 /// What an adapt job's result says (`dammp adapt`'s answer, the job's one stage).
@@ -212,30 +158,29 @@ mod tests {
         let job: Job = serde_json::from_str(
             r#"{"id":3,"kind":"plan","params":{},"status":"running",
                 "progress":{"stage":"plan","done":5,"total":20,"fraction":0.25},
-                "losses":[{"stage":"ae","epoch":1,"train_loss":0.5,"val_loss":0.6},{"epoch":"bad"}],
+                "losses":[{"stage":"ae","epoch":1,"train_loss":0.5,"val_loss":0.6}],
                 "error":null,"result":null,"created_at":"t","started_at":null,"finished_at":null}"#,
         )
         .unwrap();
         assert_eq!(job.status, JobStatus::Running);
-        let p = progress(&job);
-        assert_eq!((p.done, p.total, p.fraction), (5.0, 20.0, 0.25));
+        let p = &job.progress;
+        assert_eq!((p.done, p.total, p.fraction), (5, Some(20), 0.25));
         assert_eq!(p.stage.as_deref(), Some("plan"));
-        let l = losses(&job);
-        assert_eq!(l.len(), 1, "the malformed point is skipped");
-        assert_eq!(l[0].val_loss, Some(0.6));
-        assert_eq!(progress(&Job::default()), Progress::default());
+        assert_eq!(job.losses.len(), 1);
+        assert_eq!(job.losses[0].val_loss, Some(0.6));
+        assert_eq!(Job::default().progress, JobProgress::default());
     }
 
     #[test]
     fn eta_follows_the_rate_since_first_seen() {
-        let p = Progress {
+        let p = JobProgress {
             fraction: 0.5,
             ..Default::default()
         };
         // 0.25 -> 0.5 in 10 s: 0.5 left takes 20 s.
         assert!((p.eta_s((0.0, 0.25), 10.0).unwrap() - 20.0).abs() < 1e-9);
         assert_eq!(p.eta_s((0.0, 0.5), 10.0), None, "no progress since");
-        let done = Progress {
+        let done = JobProgress {
             fraction: 1.0,
             ..Default::default()
         };

@@ -12,6 +12,7 @@ use tokio::sync::{watch, Notify, Semaphore};
 
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
+use dammp_shared::api::{JobProgress, LossPoint};
 use dammp_store::{JobRecord, JobStatus, Store};
 
 pub(super) struct RunContext {
@@ -73,9 +74,9 @@ impl Tracker {
             Some("progress") => {
                 let done = line["done"].as_u64().unwrap_or(0);
                 let total = line["total"].as_u64().or(stage.total.map(|t| t as u64));
-                p["done"] = json!(done);
-                set_total(p, total);
-                p["message"] = json!(format!(
+                p.done = done;
+                p.total = total;
+                p.message = Some(format!(
                     "{}: {done}{}",
                     stage.name,
                     total.map(|t| format!(" of {t}")).unwrap_or_default()
@@ -86,33 +87,35 @@ impl Tracker {
                 let total = line["max_epochs"]
                     .as_u64()
                     .or(stage.total.map(|t| t as u64));
-                p["done"] = json!(epoch);
-                set_total(p, total);
-                p["message"] = json!(format!(
-                    "{}: epoch {epoch}, loss {:.5}",
-                    stage.name,
-                    line["train_loss"].as_f64().unwrap_or(f64::NAN)
+                let train_loss = line["train_loss"].as_f64().unwrap_or(f64::NAN);
+                p.done = epoch;
+                p.total = total;
+                p.message = Some(format!(
+                    "{}: epoch {epoch}, loss {train_loss:.5}",
+                    stage.name
                 ));
-                let losses = self.job.losses.as_array_mut();
-                if let Some(losses) = losses {
-                    losses.push(json!({"stage": line["stage"], "epoch": epoch,
-                        "train_loss": line["train_loss"], "val_loss": line["val_loss"]}));
-                    if losses.len() > MAX_LOSSES {
-                        let thinned: Vec<Value> = losses
-                            .iter()
-                            .enumerate()
-                            .filter(|(i, _)| i % 2 == 0 || *i + 1 == losses.len())
-                            .map(|(_, v)| v.clone())
-                            .collect();
-                        *losses = thinned;
-                    }
+                let losses = &mut self.job.losses;
+                losses.push(LossPoint {
+                    stage: line["stage"].as_str().map(str::to_string),
+                    epoch,
+                    train_loss,
+                    val_loss: line["val_loss"].as_f64(),
+                });
+                if losses.len() > MAX_LOSSES {
+                    let last = losses.len() - 1;
+                    let mut i = 0;
+                    losses.retain(|_| {
+                        let keep = i % 2 == 0 || i == last;
+                        i += 1;
+                        keep
+                    });
                 }
             }
             Some("stage") => {
                 // A new step of a multi-step command: its own progress follows.
-                p["done"] = json!(0);
-                set_total(p, None);
-                p["message"] = json!(format!(
+                p.done = 0;
+                p.total = None;
+                p.message = Some(format!(
                     "{}: {}",
                     stage.name,
                     line["message"].as_str().unwrap_or("")
@@ -120,24 +123,11 @@ impl Tracker {
             }
             _ => return,
         }
-        let within = match (p["done"].as_f64(), p["total"].as_f64()) {
-            (Some(d), Some(t)) if t > 0.0 => (d / t).min(1.0),
+        let within = match p.total {
+            Some(t) if t > 0 => (p.done as f64 / t as f64).min(1.0),
             _ => 0.0,
         };
-        p["fraction"] = json!((index as f64 + within) / count as f64);
-    }
-}
-
-/// Sets the progress total, leaving the key out while it is unknown (never `null`).
-fn set_total(p: &mut Value, total: Option<u64>) {
-    match (total, p.as_object_mut()) {
-        (Some(t), Some(o)) => {
-            o.insert("total".into(), json!(t));
-        }
-        (None, Some(o)) => {
-            o.remove("total");
-        }
-        _ => {}
+        p.fraction = (index as f64 + within) / count as f64;
     }
 }
 
@@ -156,15 +146,20 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
             return t.set_status(JobStatus::Cancelled, None);
         }
     };
-    t.job.losses = json!([]);
+    t.job.losses = Vec::new();
     t.set_status(JobStatus::Running, None)?;
     let stages = spec.stages();
     let mut results = Vec::new();
     for (i, stage) in stages.iter().enumerate() {
-        t.job.progress = json!({"stage": stage.name, "step": i + 1, "steps": stages.len(),
-            "done": 0, "fraction": i as f64 / stages.len() as f64,
-            "message": format!("{}: starting", stage.name)});
-        set_total(&mut t.job.progress, stage.total.map(|n| n as u64));
+        t.job.progress = JobProgress {
+            stage: Some(stage.name.to_string()),
+            step: Some(i + 1),
+            steps: Some(stages.len()),
+            done: 0,
+            total: stage.total.map(|n| n as u64),
+            fraction: i as f64 / stages.len() as f64,
+            message: Some(format!("{}: starting", stage.name)),
+        };
         t.publish(true)?;
         match run_stage(&ctx, &mut t, stage, i, stages.len()).await? {
             StageEnd::Done(v) => results.push(json!({"stage": stage.name, "result": v})),
@@ -178,8 +173,8 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
             }
         }
     }
-    t.job.progress["fraction"] = json!(1.0);
-    t.job.progress["message"] = json!("done");
+    t.job.progress.fraction = 1.0;
+    t.job.progress.message = Some("done".into());
     t.store.set_job_result(t.job.id, &json!(results))?;
     drop(permit);
     t.set_status(JobStatus::Done, None)

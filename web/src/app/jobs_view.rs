@@ -52,9 +52,11 @@ impl JobsView {
         };
         // A log scale shows positive losses only.
         let positive = |v: &f64| v.is_finite() && *v > 0.0;
-        let losses: Vec<_> = crate::api::losses(job)
-            .into_iter()
+        let losses: Vec<_> = job
+            .losses
+            .iter()
             .filter(|l| positive(&l.train_loss))
+            .cloned()
             .map(|mut l| {
                 l.val_loss = l.val_loss.filter(positive);
                 l
@@ -64,7 +66,8 @@ impl JobsView {
             return Vec::new();
         }
         let lg = |v: f64| v.log10();
-        let xs = Range::of(losses.iter().map(|l| l.epoch)).unwrap_or(Range { lo: 0.0, hi: 1.0 });
+        let xs =
+            Range::of(losses.iter().map(|l| l.epoch as f64)).unwrap_or(Range { lo: 0.0, hi: 1.0 });
         let ys = Range::of(
             losses
                 .iter()
@@ -89,11 +92,11 @@ impl JobsView {
         );
         let train: Vec<[f64; 3]> = losses
             .iter()
-            .map(|l| panel.point(l.epoch, lg(l.train_loss)))
+            .map(|l| panel.point(l.epoch as f64, lg(l.train_loss)))
             .collect();
         let val: Vec<[f64; 3]> = losses
             .iter()
-            .filter_map(|l| l.val_loss.map(|v| panel.point(l.epoch, lg(v))))
+            .filter_map(|l| l.val_loss.map(|v| panel.point(l.epoch as f64, lg(v))))
             .collect();
         m.polyline(&train, [0.35, 0.65, 1.0, 1.0]);
         m.polyline(&val, [1.0, 0.55, 0.2, 1.0]);
@@ -111,7 +114,7 @@ impl JobsView {
 }
 
 fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
-    let progress = crate::api::progress(j);
+    let progress = &j.progress;
     let eta = first_seen
         .filter(|_| !j.status.is_final())
         .and_then(|f| progress.eta_s(f, now_s()))
@@ -151,7 +154,7 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
             .map(|o| format!("by {}", escape(o)))
             .unwrap_or_default(),
         done = progress.done,
-        total = progress.total,
+        total = progress.total.map_or("?".to_string(), |t| t.to_string()),
         msg = escape(&msg),
     )
 }
@@ -175,12 +178,9 @@ fn render_list() {
         },
     );
     let sel = with(|a| {
-        a.jobs.selected.and_then(|id| {
-            a.jobs
-                .jobs
-                .get(&id)
-                .map(|j| (id, crate::api::losses(j).len()))
-        })
+        a.jobs
+            .selected
+            .and_then(|id| a.jobs.jobs.get(&id).map(|j| (id, j.losses.len())))
     })
     .flatten();
     dom::set_text(
@@ -199,7 +199,7 @@ fn update(job: Job) {
     let finished = job.status.is_final();
     with(|a| {
         if job.status.as_str() == "running" && !a.jobs.first_seen.contains_key(&id) {
-            let f = crate::api::progress(&job).fraction;
+            let f = job.progress.fraction;
             a.jobs.first_seen.insert(id, (now_s(), f));
         }
         a.jobs.jobs.insert(id, job);
