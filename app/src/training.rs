@@ -222,12 +222,6 @@ pub fn ae_settings(args: &TrainAeRequest) -> Result<AeSettings, AppError> {
     Ok(settings)
 }
 
-/// The configuration a model trained by `args` is stored with, less its row count (the
-/// dataset's first `rows` throws, which its name and request fix).
-pub fn ae_config(args: &TrainAeRequest) -> Result<Value, AppError> {
-    Ok(json!({"preset": args.preset, "settings": ae_settings(args)?}))
-}
-
 /// Trains (or resumes) a model's autoencoder (`dammp train-ae`).
 pub fn train_ae(
     data: &Path,

@@ -20,8 +20,9 @@ use dammp_app::dataset::{plan, PlanRequest};
 use dammp_app::evaluation::{self, EvaluateRequest, SeedResult};
 use dammp_app::models::GeneratorOptions;
 use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
+use dammp_app::settings::{AeSettings, FlowSettings};
 use dammp_app::training::{
-    ae_config, flow_settings, train_ae, train_fm, TrainAeRequest, TrainFmRequest,
+    ae_settings, flow_settings, train_ae, train_fm, TrainAeRequest, TrainFmRequest,
 };
 use dammp_app::{AppError, ErrorKind, Progress};
 use dammp_learn::{Parameterization, SamplerConfig};
@@ -166,13 +167,14 @@ pub fn autoencoder(
 }
 
 /// Whether a stored model is the autoencoder `request` trains: same dataset, seed,
-/// preset and settings (the row count is in its name).
+/// preset and settings (the row count is in its name). The stored settings are read as
+/// settings, so a setting added since, stored without it, reads as its default.
 fn same_autoencoder(rec: &ModelRecord, request: &TrainAeRequest) -> Result<bool, AppError> {
-    let want = ae_config(request)?;
+    let stored = serde_json::from_value::<AeSettings>(rec.config["settings"].clone()).ok();
     Ok(rec.dataset == request.dataset
         && rec.seed == request.seed
-        && rec.config.get("preset") == want.get("preset")
-        && rec.config.get("settings") == want.get("settings"))
+        && rec.config.get("preset") == Some(&serde_json::json!(request.preset))
+        && stored == Some(ae_settings(request)?))
 }
 
 /// Deletes a model (its record, flow, loss curves and files) and the trial sets of its
@@ -309,15 +311,15 @@ pub fn flow_current(ctx: &Ctx, request: &TrainFmRequest) -> Result<bool, AppErro
                 format!("model {} has no latent size", request.model),
             )
         })?;
-    let want =
-        serde_json::to_value(flow_settings(request, latent_dim as usize)?).expect("plain data");
+    let want = flow_settings(request, latent_dim as usize)?;
     Ok(store
         .flow(&request.model)
         .map_err(AppError::from)?
         .is_some_and(|f| {
             f.status == "ready"
                 && f.trials == request.trials
-                && f.config.get("settings") == Some(&want)
+                && serde_json::from_value::<FlowSettings>(f.config["settings"].clone())
+                    .is_ok_and(|stored| stored == want)
         }))
 }
 
