@@ -177,18 +177,25 @@ fn same_autoencoder(rec: &ModelRecord, request: &TrainAeRequest) -> Result<bool,
         && stored == Some(ae_settings(request)?))
 }
 
-/// Deletes a model (its record, flow, loss curves and files) and the trial sets of its
-/// DA-MMP evaluations, which it made.
-fn discard_model(ctx: &Ctx, name: &str) -> Result<(), AppError> {
-    let store = ctx.store()?;
+/// Deletes the trial sets of `model`'s DA-MMP evaluations (its planning baselines,
+/// which do not depend on the model, stay).
+fn discard_dammp_evaluations(store: &Store, model: &str) -> Result<(), AppError> {
     for set in store
-        .trial_sets_with_prefix(&format!("{name}.eval."))
+        .trial_sets_with_prefix(&format!("{model}.eval."))
         .map_err(AppError::from)?
     {
         if set.contains(".dammp.") {
             store.delete_trial_set(&set).map_err(AppError::from)?;
         }
     }
+    Ok(())
+}
+
+/// Deletes a model (its record, flow, loss curves and files) and the trial sets of its
+/// DA-MMP evaluations, which it made.
+fn discard_model(ctx: &Ctx, name: &str) -> Result<(), AppError> {
+    let store = ctx.store()?;
+    discard_dammp_evaluations(&store, name)?;
     store.delete_model(name).map_err(AppError::from)?;
     let dir = dammp_app::models::model_dir(ctx.data, name);
     match std::fs::remove_dir_all(&dir) {
@@ -257,14 +264,7 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let request = flow_request(ctx, &model, &trials, p.flow_schedule, p.model_seed);
     if !flow_current(ctx, &request)? {
         // Evaluations of a replaced flow are stale: start them over.
-        for set in store
-            .trial_sets_with_prefix(&format!("{model}.eval."))
-            .map_err(AppError::from)?
-        {
-            if set.contains(".dammp.") {
-                store.delete_trial_set(&set).map_err(AppError::from)?;
-            }
-        }
+        discard_dammp_evaluations(&store, &model)?;
         ctx.step(&format!("train the flow of {model} on {trials}"));
         train_fm(ctx.data, ctx.progress(), &request)?;
     }
