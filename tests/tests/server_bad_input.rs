@@ -492,6 +492,23 @@ fn bad_input_gets_4xx_in_the_error_shape_and_changes_nothing() {
             assert_eq!(next.status, 200, "GET after {what}: {}", next.text());
         }
     }
+    // A handler that answers without reading the body (a job's cancel and resume take
+    // none) leaves nothing on the connection either.
+    for path in ["/api/jobs/999999/cancel", "/api/jobs/999999/resume"] {
+        let lines = vec![host_line.clone(), json_line.clone(), auth_line.clone()];
+        for _ in 0..5 {
+            let answers = s.on_one_connection(&[
+                ("POST", path, lines.clone(), big.clone()),
+                ("GET", "/api/health", lines.clone(), Vec::new()),
+            ]);
+            let first = answers[0].as_ref().expect("an answer to the POST");
+            assert_eq!(first.status, 404, "POST {path}: {}", first.text());
+            let next = answers[1]
+                .as_ref()
+                .unwrap_or_else(|| panic!("the connection closed after POST {path}"));
+            assert_eq!(next.status, 200, "GET after POST {path}: {}", next.text());
+        }
+    }
     // Loopback names, the allowed host and the page's own origin pass the guard (a bad
     // body then gets the ordinary 400).
     for host in [

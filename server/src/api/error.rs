@@ -51,6 +51,27 @@ pub async fn refuse(req: Request, refusal: Response) -> Response {
     refusal
 }
 
+/// Reads a request's whole body (at most [`super::BODY_LIMIT_BYTES`]) before its
+/// handler runs. A handler that answers without reading the body (a job's cancel or
+/// resume, a refused path) would otherwise leave it on a kept-alive connection, which
+/// the server then closes under the client's next request. A longer body is answered
+/// 413 with the error shape.
+pub async fn read_body(req: Request, next: Next) -> Response {
+    let (parts, body) = req.into_parts();
+    match axum::body::to_bytes(body, super::BODY_LIMIT_BYTES).await {
+        Ok(bytes) => next.run(Request::from_parts(parts, bytes.into())).await,
+        Err(_) => ApiError::new(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "payload_too_large",
+            format!(
+                "the request body is longer than {} bytes",
+                super::BODY_LIMIT_BYTES
+            ),
+        )
+        .into_response(),
+    }
+}
+
 /// Absolute prefixes no answer shows: the data directory as given and as resolved.
 static HIDDEN: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
 

@@ -184,6 +184,7 @@ pub fn app(state: SharedState) -> Router {
         .route("/api", axum::routing::any(statics::api_fallback))
         .route("/api/{*rest}", axum::routing::any(statics::api_fallback))
         .fallback(statics::web_bundle)
+        .layer(axum::middleware::from_fn(error::read_body))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
             auth::authorize,
