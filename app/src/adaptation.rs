@@ -23,8 +23,8 @@
 use std::path::Path;
 
 use candle_core::DType;
-use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::json;
 
 use super::models::{learn_err, load_autoencoder, model_dir, model_files_err, require_vmp};
 use super::request::check_name;
@@ -73,33 +73,8 @@ pub struct AdaptRequest {
     pub stop_after: Option<usize>,
 }
 
-/// One adaptation's record in the flow's metrics (`adaptation.runs`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AdaptationRun {
-    /// Trials before and after.
-    pub trials_before: usize,
-    pub trials_after: usize,
-    /// Fine-tuning epochs (0: the landing model only).
-    pub epochs: usize,
-    /// Flow epoch the fine-tune continued from.
-    pub start_epoch: usize,
-    /// Seconds of fine-tuning.
-    #[serde(default)]
-    pub seconds: f64,
-    /// Landing distances the trials cover after it, m.
-    pub landing_range_m: (f64, f64),
-}
-
-/// The adaptation state stored in the flow's metrics under `adaptation`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct AdaptationState {
-    /// The trial set the flow was trained on before its first adaptation.
-    pub base_trials: String,
-    /// Finished adaptations, oldest first.
-    pub runs: Vec<AdaptationRun>,
-    /// An adaptation whose fine-tune has not finished.
-    pub pending: Option<AdaptationRun>,
-}
+pub use dammp_shared::training::{AdaptationRun, AdaptationState};
+use dammp_shared::training::{FlowMetrics, LandingModelFit};
 
 /// What an adaptation did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -118,7 +93,7 @@ pub struct Adapted {
     pub status: &'static str,
     pub seconds: f64,
     /// The landing model's leave-one-out figures on the trials now.
-    pub landing_model: Value,
+    pub landing_model: Option<LandingModelFit>,
     pub landing_range_m: (f64, f64),
 }
 
@@ -214,11 +189,10 @@ fn unfit(setup: &Setup, t: &StoredTrial, kinds: &[(String, String)]) -> Option<S
     })
 }
 
-fn adaptation_state(metrics: &Option<Value>) -> AdaptationState {
+fn adaptation_state(metrics: &Option<FlowMetrics>) -> AdaptationState {
     metrics
         .as_ref()
-        .and_then(|m| m.get("adaptation"))
-        .and_then(|a| serde_json::from_value(a.clone()).ok())
+        .and_then(|m| m.adaptation.clone())
         .unwrap_or_default()
 }
 
@@ -393,7 +367,7 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
             .update_flow(
                 &args.model,
                 &merged_name,
-                &with_state(&flow.metrics, &state, &landing_fit(&setup, &all), all.len()),
+                &with_state(&flow.metrics, &state, landing_fit(&setup, &all), all.len()),
             )
             .map_err(AppError::from)?;
         progress.stage(
@@ -462,15 +436,12 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
                 .flow(&args.model)
                 .map_err(AppError::from)?
                 .expect("the flow exists");
-            let fit = flow_now
-                .metrics
-                .as_ref()
-                .map_or(Value::Null, |m| m["landing_model"].clone());
+            let fit = flow_now.metrics.as_ref().and_then(|m| m.landing_model);
             store
                 .update_flow(
                     &args.model,
                     &flow_now.trials,
-                    &with_state(&flow_now.metrics, &state, &fit, all.len()),
+                    &with_state(&flow_now.metrics, &state, fit, all.len()),
                 )
                 .map_err(AppError::from)?;
             if adapt_dir.0.exists() {
@@ -484,7 +455,7 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
         .flow(&args.model)
         .map_err(AppError::from)?
         .and_then(|f| f.metrics)
-        .map_or(Value::Null, |m| m["landing_model"].clone());
+        .and_then(|m| m.landing_model);
     Ok(Adapted {
         model: args.model.clone(),
         trial_set,
@@ -499,33 +470,29 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
     })
 }
 
-fn landing_fit(setup: &Setup, trials: &[StoredTrial]) -> Value {
+fn landing_fit(setup: &Setup, trials: &[StoredTrial]) -> Option<LandingModelFit> {
     let pairs: Vec<(Vec<f64>, [f64; 2])> = trials
         .iter()
         .map(|t| (t.params.clone(), t.landing))
         .collect();
-    LandingModel::fit(setup, &pairs)
-        .ok()
-        .map_or(Value::Null, |m| json!(m.fit))
+    LandingModel::fit(setup, &pairs).ok().map(|m| m.fit)
 }
 
 /// The flow's metrics with the adaptation state, the number of trials and the landing
 /// model's figures on them (the generator cache keys on the metrics, so a change
 /// reloads it).
 fn with_state(
-    metrics: &Option<Value>,
+    metrics: &Option<FlowMetrics>,
     state: &AdaptationState,
-    landing_model: &Value,
+    landing_model: Option<LandingModelFit>,
     trials: usize,
-) -> Value {
-    let mut m = metrics.clone().unwrap_or_else(|| json!({}));
-    if !m.is_object() {
-        m = json!({});
+) -> FlowMetrics {
+    FlowMetrics {
+        adaptation: Some(state.clone()),
+        trials,
+        landing_model,
+        ..metrics.clone().unwrap_or_default()
     }
-    m["adaptation"] = json!(state);
-    m["trials"] = json!(trials);
-    m["landing_model"] = landing_model.clone();
-    m
 }
 
 #[cfg(test)]

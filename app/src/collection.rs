@@ -125,13 +125,10 @@ pub fn collect(
         // was fitted to: the trial's label then belongs to its parameters exactly.
         let (request, _) =
             dammp_core::motion::request_from_params(setup, &plan.params, plan.state.target_xy);
-        parts
-            .check(&request)
-            .map_err(|e| AppError::new(e.kind, format!("trial {i}: {}", e.message)))?;
         let seed = dammp_core::protocol::execution_seed(args.seed, i);
-        let e = exec
-            .execute(&request, seed, args.drag)
-            .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
+        let e = parts
+            .execute(exec.as_ref(), &request, seed, args.drag)
+            .map_err(|e| AppError::new(e.kind, format!("trial {i}: {}", e.message)))?;
         successes += usize::from(e.success);
         store
             .insert_trials(

@@ -27,7 +27,8 @@ use serde_json::{json, Value};
 use super::models::GeneratorOptions;
 use super::request::check_name;
 use super::{AppError, ErrorKind, MotionSource, Progress, ThrowService};
-use dammp_core::protocol::{attempt_rng, execution_seed, residual_aim};
+use dammp_core::execution::second_aim;
+use dammp_core::protocol::{attempt_rng, execution_seed};
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method};
 use dammp_store::{Store, StoredTrial};
@@ -327,8 +328,10 @@ pub fn evaluate(
                 let first = stored.iter().find(|t| t.index == i).cloned();
                 let mut prev = first;
                 for a in attempt..method.attempts() {
-                    let aim = match (&prev, method) {
-                        (Some(t), Method::Residual) if a == 1 => residual_aim(target, t.landing),
+                    let aim = match &prev {
+                        Some(t) if a == 1 => {
+                            second_aim(method, target, t.landing).expect("a two-attempt method")
+                        }
                         _ => target,
                     };
                     let mut rng = attempt_rng(seed, a * n + i);
@@ -350,9 +353,7 @@ pub fn evaluate(
                     };
                     let index = a * n + i;
                     let exec_seed = execution_seed(seed, index);
-                    let e = exec
-                        .execute(&thrown.request, exec_seed, args.drag)
-                        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
+                    let e = parts.execute(exec, &thrown.request, exec_seed, args.drag)?;
                     let trial = StoredTrial {
                         index,
                         backend: e.backend.name().to_string(),
@@ -498,6 +499,7 @@ pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use dammp_core::protocol::residual_aim;
 
     fn trial(index: usize, success: bool, error_m: f64) -> StoredTrial {
         StoredTrial {

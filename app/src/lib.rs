@@ -34,4 +34,4 @@ pub mod training;
 pub use error::{AppError, ErrorKind};
 pub use progress::{write_line, Progress};
 pub use service::{build_backend, Motion, MotionSource, PlannerParts, ThrowService, MAX_SAMPLES};
-pub use throwing::{ThrowOutcome, ThrowSpec};
+pub use throwing::{ThrowOutcome, ThrowSpec, Thrown};

@@ -13,9 +13,11 @@ use rand_chacha::ChaCha8Rng;
 
 use super::models::load_generator;
 use super::{AppError, ErrorKind};
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
+use dammp_core::execution::{ExecuteError, Executor};
 use dammp_core::generator::{GeneratedThrow, Generator, GeneratorConfig, GeneratorError};
-use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner};
+use dammp_core::planning::{PipelineConfig, Planner};
 use dammp_core::simulation::{
     Drag, Execution, ExecutionBackend, KinematicBackend, RealityBackend, SimBackend, SimConfig,
     ThrowRequest,
@@ -64,16 +66,33 @@ impl PlannerParts {
         self.planner(PipelineConfig::default())
     }
 
-    /// The safety check every motion passes right before execution
-    /// ([`dammp_core::safety::check_motion`]); a failure is `UnsafeTrajectory`.
+    /// The safety check in front of every backend ([`Executor`]).
+    pub fn executor(&self) -> Executor<'_> {
+        Executor::new(&self.setup, &self.collision)
+    }
+
+    /// The safety check alone; a failure is `UnsafeTrajectory`.
     pub fn check(&self, request: &ThrowRequest) -> Result<(), AppError> {
-        dammp_core::safety::check_motion(
-            &self.setup,
-            &self.collision,
-            request.release_step,
-            &request.trajectory,
-        )
-        .map_err(|v| AppError::from_source(ErrorKind::UnsafeTrajectory, v))
+        self.executor()
+            .check(request)
+            .map_err(|v| AppError::from_source(ErrorKind::UnsafeTrajectory, v))
+    }
+
+    /// Checks `request` and executes it on `backend` ([`Executor::execute`]): a refused
+    /// motion is `UnsafeTrajectory`, a backend failure `Execution`.
+    pub fn execute(
+        &self,
+        backend: &dyn ExecutionBackend,
+        request: &ThrowRequest,
+        seed: u64,
+        drag: Drag,
+    ) -> Result<Execution, AppError> {
+        self.executor()
+            .execute(backend, request, seed, drag)
+            .map_err(|e| match e {
+                ExecuteError::Unsafe(v) => AppError::from_source(ErrorKind::UnsafeTrajectory, v),
+                ExecuteError::Backend(b) => AppError::from_source(ErrorKind::Execution, b),
+            })
     }
 
     /// A motion for `target` from `source`: planned for `aim` (the target itself, or
@@ -269,9 +288,11 @@ impl ThrowService {
         drag: Drag,
         seed: u64,
     ) -> Result<Execution, AppError> {
-        self.parts.check(request)?;
-        self.backend(backend)
-            .execute(request, seed, drag)
-            .map_err(|e| AppError::invalid(format!("execution: {e}")))
+        self.parts
+            .execute(self.backend(backend), request, seed, drag)
+            .map_err(|e| match e.kind {
+                ErrorKind::Execution => AppError::invalid(format!("execution: {}", e.message)),
+                _ => e,
+            })
     }
 }

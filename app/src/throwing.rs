@@ -22,6 +22,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::service::{MotionSource, ThrowService};
 use super::{AppError, ErrorKind};
+use dammp_core::execution::second_aim;
+use dammp_core::generator::Generator;
 use dammp_core::simulation::{Drag, Execution, ExecutionBackend, ThrowRequest};
 use dammp_shared::target::Target;
 use dammp_shared::vocab::{Backend, Method};
@@ -49,6 +51,26 @@ pub struct ThrowOutcome {
     pub execution: Execution,
 }
 
+/// A throw executed and not stored: the last attempt's motion and execution, every
+/// attempt, and for DA-MMP the model and the generator's report.
+#[derive(Debug, Clone)]
+pub struct Thrown {
+    pub request: ThrowRequest,
+    pub execution: Execution,
+    pub attempts: Vec<Attempt>,
+    pub model: Option<String>,
+    pub generator: Option<GeneratorReport>,
+    /// The safety check's reasons for every refused generator candidate.
+    pub refusals: Vec<String>,
+}
+
+impl Thrown {
+    /// Generator candidates refused before the executed one.
+    pub fn resamples(&self) -> usize {
+        self.generator.as_ref().map_or(0, |g| g.refused)
+    }
+}
+
 /// The message of a throw that did not happen says why in the answer's words: a refused
 /// motion was "refused before execution", a missing plan "no throw found".
 fn refusal(e: AppError) -> AppError {
@@ -61,72 +83,111 @@ fn refusal(e: AppError) -> AppError {
 }
 
 impl ThrowService {
-    /// Runs `spec`: chooses the motion, checks it, executes it and stores the trial.
+    /// Runs `spec` and stores the trial with its trajectories and ring flight.
     pub fn throw(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
-        self.throw_inner(spec).map_err(refusal)
+        self.throw_and_store(spec).map_err(refusal)
     }
 
-    fn throw_inner(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
-        let store = self.stores().get()?;
+    /// Runs `spec` without storing it: chooses each attempt's motion, checks it and
+    /// executes it. A DA-MMP throw uses `generator` when given (other choices than the
+    /// defaults; `spec.model` names its model), else the model's cached default one.
+    pub fn run(&self, spec: &ThrowSpec, generator: Option<&Generator>) -> Result<Thrown, AppError> {
+        self.run_attempts(spec, generator).map_err(refusal)
+    }
+
+    fn run_attempts(
+        &self,
+        spec: &ThrowSpec,
+        given: Option<&Generator>,
+    ) -> Result<Thrown, AppError> {
         let exec = self.backend(spec.backend);
         let parts = self.parts();
+        let target = spec.target.xy();
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut attempts = Vec::new();
-        let mut resamples = 0;
-        let mut refusals = Vec::new();
-        let mut generated = None;
-        let mut model = None;
-        let (request, execution) = match spec.method {
+        match spec.method {
             Method::Dammp => {
-                let name = match &spec.model {
-                    Some(m) => m.clone(),
-                    None => store.newest_model_with_flow()?.ok_or_else(|| {
-                        AppError::new(
-                            ErrorKind::Unavailable,
-                            "no model with a trained flow yet (run the pipeline job)",
-                        )
-                    })?,
+                let (name, cached);
+                let generator = match given {
+                    Some(g) => {
+                        name = spec.model.clone().ok_or_else(|| {
+                            AppError::invalid(
+                                "a DA-MMP throw with its own generator names its model",
+                            )
+                        })?;
+                        g
+                    }
+                    None => {
+                        let store = self.stores().get()?;
+                        name = match &spec.model {
+                            Some(m) => m.clone(),
+                            None => store.newest_model_with_flow()?.ok_or_else(|| {
+                                AppError::new(
+                                    ErrorKind::Unavailable,
+                                    "no model with a trained flow yet (run the pipeline job)",
+                                )
+                            })?,
+                        };
+                        cached = self.generator(&store, &name)?;
+                        cached.as_ref()
+                    }
                 };
-                let generator = self.generator(&store, &name)?;
-                model = Some(name);
-                let s = parts.generate(&generator, spec.target.xy(), &mut rng)?;
-                resamples = s.refused;
-                refusals = s.refusals;
-                generated = Some(GeneratorReport {
+                let s = parts.generate(generator, target, &mut rng)?;
+                let report = GeneratorReport {
                     drawn: s.drawn,
                     refused: s.refused,
                     turn_rad: s.turn_rad,
                     predicted_landing: s.predicted,
                     aim: generator.config.aim,
                     selection: generator.config.selection,
-                });
-                self.attempt(exec, s.request, spec, spec.target.xy(), 0, &mut attempts)?
+                };
+                let (request, execution) =
+                    self.attempt(exec, s.request, spec, target, 0, &mut attempts)?;
+                Ok(Thrown {
+                    request,
+                    execution,
+                    attempts,
+                    model: Some(name),
+                    generator: Some(report),
+                    refusals: s.refusals,
+                })
             }
             Method::Planning | Method::Planning2 | Method::Residual => {
                 let planner = parts.default_planner()?;
                 let source = MotionSource::Plan(&planner);
-                let first = parts.motion(&source, spec.target.xy(), spec.target.xy(), &mut rng)?;
-                let first = self.attempt(
-                    exec,
-                    first.request,
-                    spec,
-                    spec.target.xy(),
-                    0,
-                    &mut attempts,
-                )?;
-                if spec.method == Method::Planning || first.1.success {
-                    first
-                } else {
-                    let aim = if spec.method == Method::Residual {
-                        dammp_core::protocol::residual_aim(spec.target.xy(), first.1.landing.xy)
-                    } else {
-                        spec.target.xy()
-                    };
-                    let second = parts.motion(&source, spec.target.xy(), aim, &mut rng)?;
-                    self.attempt(exec, second.request, spec, aim, 1, &mut attempts)?
-                }
+                let first = parts.motion(&source, target, target, &mut rng)?;
+                let first = self.attempt(exec, first.request, spec, target, 0, &mut attempts)?;
+                let (request, execution) = match second_aim(spec.method, target, first.1.landing.xy)
+                {
+                    Some(aim) if !first.1.success => {
+                        let second = parts.motion(&source, target, aim, &mut rng)?;
+                        self.attempt(exec, second.request, spec, aim, 1, &mut attempts)?
+                    }
+                    _ => first,
+                };
+                Ok(Thrown {
+                    request,
+                    execution,
+                    attempts,
+                    model: None,
+                    generator: None,
+                    refusals: Vec::new(),
+                })
             }
-        };
+        }
+    }
+
+    fn throw_and_store(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
+        let thrown = self.run_attempts(spec, None)?;
+        let resamples = thrown.resamples();
+        let Thrown {
+            request,
+            execution,
+            attempts,
+            model,
+            generator,
+            refusals,
+        } = thrown;
         let e = &execution;
         let detail = TrialDetail {
             planned: Some(trajectory_body(
@@ -141,9 +202,9 @@ impl ThrowService {
             landing_kind: Some(e.landing.kind),
             max_tracking_error_rad: Some(e.max_tracking_error_rad),
             refusals,
-            generator: generated,
+            generator,
         };
-        let id = store.insert_throw_trial(&NewThrowTrial {
+        let id = self.stores().get()?.insert_throw_trial(&NewThrowTrial {
             method: spec.method,
             backend: e.backend,
             drag: spec.drag,
@@ -172,11 +233,8 @@ impl ThrowService {
         attempt: u64,
         attempts: &mut Vec<Attempt>,
     ) -> Result<(ThrowRequest, Execution), AppError> {
-        self.parts().check(&request)?;
         let seed = spec.seed.wrapping_add(attempt);
-        let e = exec
-            .execute(&request, seed, spec.drag)
-            .map_err(|e| AppError::new(ErrorKind::Execution, format!("execution: {e}")))?;
+        let e = self.parts().execute(exec, &request, seed, spec.drag)?;
         attempts.push(Attempt {
             aim,
             landing: e.landing.xy,

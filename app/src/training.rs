@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use candle_core::DType;
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::json;
 
 use super::models::{dataset_rows, learn_err, load_autoencoder, model_dir, require_vmp};
 use super::request::check_name;
@@ -23,25 +23,26 @@ use dammp_learn::{
     split_rows, train, AeObjective, Autoencoder, CheckpointDir, FlowObjective, LearningError,
     Normalizer, Parameterization, ReconstructionMetrics, SamplerConfig, TrainConfig, VelocityNet,
 };
+use dammp_shared::training::{AutoencoderMetrics, FlowMetrics, Reconstruction};
 use dammp_shared::vocab::Preset;
 use dammp_store::{EpochRow, FlowRecord, ModelRecord, Store};
 
 /// A training run's end: finished (the model or flow is ready) or interrupted
-/// (`stop_after`), with the stored metrics.
+/// (`stop_after`), with the stored metrics (an autoencoder's or a flow's).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Trained {
+pub struct Trained<M> {
     pub model: String,
     /// The epoch budget is spent or early stopping ended the run.
     #[serde(skip)]
     pub finished: bool,
     /// Epochs, best epoch, losses and quality figures (as stored with the model).
-    pub metrics: Value,
+    pub metrics: M,
     /// Epochs this run trained (a resumed run counts only its own).
     #[serde(skip)]
     pub epochs_run: usize,
 }
 
-impl Trained {
+impl<M> Trained<M> {
     /// `ready` or `interrupted`.
     pub fn status(&self) -> &'static str {
         if self.finished {
@@ -222,12 +223,22 @@ pub fn ae_settings(args: &TrainAeRequest) -> Result<AeSettings, AppError> {
     Ok(settings)
 }
 
+/// The figures of a measured reconstruction as stored with the model.
+pub fn reconstruction(m: &ReconstructionMetrics) -> Reconstruction {
+    Reconstruction {
+        rows: m.rows,
+        rmse_normalized: m.rmse_normalized,
+        lre_percent: m.lre_percent,
+        max_length_error_steps: m.max_length_error_steps,
+    }
+}
+
 /// Trains (or resumes) a model's autoencoder (`dammp train-ae`).
 pub fn train_ae(
     data: &Path,
     progress: Progress,
     args: &TrainAeRequest,
-) -> Result<Trained, AppError> {
+) -> Result<Trained<AutoencoderMetrics>, AppError> {
     check_name("model", &args.model)?;
     let settings = ae_settings(args)?;
     let mut store = Store::open(data).map_err(AppError::from)?;
@@ -289,12 +300,16 @@ pub fn train_ae(
     let finished = out.state.stopped_early || out.state.epochs_done >= settings.training.max_epochs;
     let held_out = ReconstructionMetrics::measure(&ae, &norm, &val_rows).map_err(learn_err)?;
     let training = ReconstructionMetrics::measure(&ae, &norm, &train_rows).map_err(learn_err)?;
-    let metrics = json!({
-        "held_out": held_out, "training": training, "train_rows": train_rows.len(),
-        "epochs": out.state.epochs_done, "best_epoch": out.state.best_epoch,
-        "best_val_loss": out.state.best_val, "stopped_early": out.state.stopped_early,
-        "seconds_this_run": out.seconds,
-    });
+    let metrics = AutoencoderMetrics {
+        epochs: out.state.epochs_done,
+        best_epoch: out.state.best_epoch,
+        best_val_loss: out.state.best_val,
+        stopped_early: out.state.stopped_early,
+        seconds_this_run: out.seconds,
+        train_rows: train_rows.len(),
+        held_out: Some(reconstruction(&held_out)),
+        training: Some(reconstruction(&training)),
+    };
     if finished {
         ae.params
             .save(&model_dir(data, &args.model).join("autoencoder.safetensors"))
@@ -341,7 +356,7 @@ pub fn train_fm(
     data: &Path,
     progress: Progress,
     args: &TrainFmRequest,
-) -> Result<Trained, AppError> {
+) -> Result<Trained<FlowMetrics>, AppError> {
     check_name("model", &args.model)?;
     let mut store = Store::open(data).map_err(AppError::from)?;
     let (rec, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
@@ -417,9 +432,14 @@ pub fn train_fm(
     let landing_fit = dammp_core::landing_model::LandingModel::fit(&setup, &pairs)
         .ok()
         .map(|m| m.fit);
-    let metrics = json!({"epochs": out.state.epochs_done, "final_loss_mean_last_50": final_loss,
-                         "trials": trials.len(), "seconds_this_run": out.seconds,
-                         "landing_model": landing_fit});
+    let metrics = FlowMetrics {
+        epochs: out.state.epochs_done,
+        final_loss_mean_last_50: Some(final_loss),
+        trials: trials.len(),
+        seconds_this_run: out.seconds,
+        landing_model: landing_fit,
+        adaptation: None,
+    };
     if finished {
         net.params
             .save(&model_dir(data, &args.model).join("flow.safetensors"))

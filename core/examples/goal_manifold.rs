@@ -9,12 +9,10 @@
 
 use std::time::Instant;
 
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
 use dammp_core::kinematics::{polish_config, AnalyticIk, IkConfig, IkSolver};
-use dammp_core::planning::{
-    CollisionConfig, CollisionModel, GoalManifold, GoalManifoldConfig, QuickRejectConfig,
-    SamplingStats,
-};
+use dammp_core::planning::{GoalManifold, GoalManifoldConfig, QuickRejectConfig, SamplingStats};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

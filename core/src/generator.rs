@@ -33,9 +33,10 @@ use dammp_shared::vmp::{Basis, VmpParams};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::collision::CollisionModel;
 use crate::config::Setup;
 use crate::landing_model::{ballistic, wrap_angle, LandingModel};
-use crate::planning::{with_tail, CollisionModel};
+use crate::planning::with_tail;
 use crate::simulation::ThrowRequest;
 use dammp_learn::{LatentPolicy, LearningError};
 

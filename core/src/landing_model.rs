@@ -85,21 +85,7 @@ pub struct PredictedLanding {
     pub azimuth_rad: f64,
 }
 
-/// How well the model predicts the trials it was fitted on (leave-one-out).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct LandingModelFit {
-    pub trials: usize,
-    /// RMS of the leave-one-out distance residuals, m.
-    pub loo_radial_rms_m: f64,
-    /// RMS of the leave-one-out sideways residuals (azimuth error times distance), m.
-    pub loo_lateral_rms_m: f64,
-    /// RMS of the drag-free prediction's distance error, m (what the fit corrects).
-    pub ballistic_radial_rms_m: f64,
-    /// Mean executed-minus-planned azimuth, rad.
-    pub mean_azimuth_offset_rad: f64,
-    /// Distances the trials landed at, m (min, max).
-    pub landing_range_m: (f64, f64),
-}
+pub use dammp_shared::training::LandingModelFit;
 
 /// The fitted model.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -1,11 +1,13 @@
 //! The throwing domain of the DA-MMP workbench: what a throw is and how it is planned,
 //! checked, simulated and generated, with no storage, command line or HTTP.
 //!
-//! Layers, bottom up: `config` and `kinematics`; `safety`; `planning`; `simulation`
-//! (and `protocol`, the evaluation's fixed targets); `motion`, `landing_model`,
-//! `generator` and `reality_calibration` on top.
+//! Layers, bottom up: `config` and `kinematics`; `collision`; `safety`; `planning`; `simulation`
+//! (and `protocol`, the evaluation's fixed targets); `execution` (the safety check in front of
+//! every backend); `motion`, `landing_model`, `generator` and `reality_calibration` on top.
 
+pub mod collision;
 pub mod config;
+pub mod execution;
 pub mod generator;
 pub mod kinematics;
 pub mod landing_model;

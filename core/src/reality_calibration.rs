@@ -12,11 +12,13 @@
 //! (6.7 % in the paper) no better than two attempts; [`baselines`] measures them with
 //! exactly the Table I protocol ([`crate::protocol`]).
 
+use dammp_shared::vocab::Method;
 use serde::Serialize;
 
 use crate::config::Setup;
+use crate::execution::{second_aim, Executor};
 use crate::planning::{with_tail, Planner};
-use crate::protocol::{attempt_rng, evaluation_targets, execution_seed, residual_aim};
+use crate::protocol::{attempt_rng, evaluation_targets, execution_seed};
 use crate::simulation::test_throws::bias_and_spread;
 use crate::simulation::{Drag, ExecutionBackend, ThrowRequest};
 
@@ -155,14 +157,16 @@ fn planned(
     })
 }
 
-/// The landing, its error from the target and whether it hit.
+/// The landing, its error from the target and whether it hit, after the safety check
+/// against the planner's collision model.
 fn execute(
+    planner: &Planner,
     backend: &dyn ExecutionBackend,
     request: &ThrowRequest,
     seed: u64,
 ) -> Result<([f64; 2], [f64; 2], bool), String> {
-    let e = backend
-        .execute(request, seed, Drag::On)
+    let e = Executor::new(planner.setup(), planner.collision())
+        .execute(backend, request, seed, Drag::On)
         .map_err(|e| e.to_string())?;
     let error = [e.landing.xy[0] - e.target[0], e.landing.xy[1] - e.target[1]];
     Ok((e.landing.xy, error, e.success))
@@ -187,7 +191,7 @@ pub fn spreads(
             progress();
             continue;
         };
-        let (_, e, _) = execute(backend, &request, execution_seed(config.seed, i))?;
+        let (_, e, _) = execute(planner, backend, &request, execution_seed(config.seed, i))?;
         plan_errors.push(e);
         first.get_or_insert(request);
         progress();
@@ -196,7 +200,7 @@ pub fn spreads(
     let mut repeat_errors = Vec::new();
     for j in 0..config.repeats {
         let seed = execution_seed(config.seed, REPEAT_INDEX + j);
-        repeat_errors.push(execute(backend, &first, seed)?.1);
+        repeat_errors.push(execute(planner, backend, &first, seed)?.1);
         progress();
     }
     let (bias, plan_spread) = bias_and_spread(&plan_errors);
@@ -236,7 +240,7 @@ pub fn baselines(
                 progress();
                 continue;
             };
-            let (landing, _, hit) = execute(backend, &request, execution_seed(seed, i))?;
+            let (landing, _, hit) = execute(planner, backend, &request, execution_seed(seed, i))?;
             if hit {
                 (one, two, res) = (one + 1, two + 1, res + 1);
                 progress();
@@ -245,15 +249,17 @@ pub fn baselines(
             let index = n + i;
             let mut second = |aim: [f64; 2]| -> Result<bool, String> {
                 match planned(setup, planner, target, aim, seed, index) {
-                    Some(r) => Ok(execute(backend, &r, execution_seed(seed, index))?.2),
+                    Some(r) => Ok(execute(planner, backend, &r, execution_seed(seed, index))?.2),
                     None => {
                         no_plan += 1;
                         Ok(false)
                     }
                 }
             };
-            two += usize::from(second(target)?);
-            res += usize::from(second(residual_aim(target, landing))?);
+            for (count, method) in [(&mut two, Method::Planning2), (&mut res, Method::Residual)] {
+                let aim = second_aim(method, target, landing).expect("a two-attempt method");
+                *count += usize::from(second(aim)?);
+            }
             progress();
         }
     }

@@ -7,7 +7,7 @@
 use dammp_shared::{JointTrajectory, Robot, SceneConfig, DOF};
 use serde::Serialize;
 
-use crate::planning::CollisionModel;
+use crate::collision::CollisionModel;
 
 /// Relative slack on velocity and acceleration limits (numerical round-off of exact
 /// profiles sampled at the control rate).

@@ -2,11 +2,10 @@
 //! exactly (the `kinematic` model), land on their targets; in `sim` without drag they
 //! land within the success radius; with drag they land short.
 
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
 use dammp_core::motion::request_from_params;
-use dammp_core::planning::{
-    CollisionConfig, CollisionModel, PipelineConfig, PlannedThrow, Planner, TargetRange,
-};
+use dammp_core::planning::{PipelineConfig, PlannedThrow, Planner, TargetRange};
 use dammp_core::safety::check_trajectory;
 use dammp_core::simulation::{Drag, ExecutionBackend, KinematicBackend, SimBackend};
 use dammp_shared::task::{ballistic_crossing, landing_error};

@@ -4,8 +4,9 @@
 //! measurement `dammp calibrate-reality` prints). Fails when a figure leaves its range:
 //! bias 5-15 cm, spread across plans 12-15 cm, the same plan repeated 2-4 cm.
 
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
-use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner};
+use dammp_core::planning::{PipelineConfig, Planner};
 use dammp_core::reality_calibration::{spreads, SpreadConfig, RANGES};
 use dammp_core::simulation::{RealityBackend, SimBackend, SimConfig};
 

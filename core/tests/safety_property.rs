@@ -13,9 +13,10 @@
 //!
 //! `DAMMP_FUZZ_SCALE=K` runs K times as many corruptions (`scripts/fuzz-parsers.sh`).
 
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
 use dammp_core::motion::request_from_params;
-use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange};
+use dammp_core::planning::{PipelineConfig, Planner, TargetRange};
 use dammp_core::safety::{check_motion, collision_stride, SafetyViolation};
 use dammp_shared::{JointTrajectory, JointVector, DOF};
 use proptest::prelude::*;

@@ -5,7 +5,7 @@
 use std::sync::OnceLock;
 
 use dammp_core::config::Setup;
-use dammp_core::simulation::ExportedThrow;
+use dammp_core::simulation::read_document;
 use libfuzzer_sys::fuzz_target;
 
 fn setup() -> &'static Setup {
@@ -18,10 +18,10 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let s = setup();
-    match ExportedThrow::from_json(text, &s.robot, &s.scene) {
+    match read_document(text, &s.robot, &s.scene) {
         Err(e) => assert!(!e.to_string().is_empty()),
         Ok(read) => {
-            let again = ExportedThrow::from_json(&read.to_json_pretty(), &s.robot, &s.scene)
+            let again = read_document(&read.to_json_pretty(), &s.robot, &s.scene)
                 .expect("a written document reads back");
             assert_eq!(again, read);
         }

@@ -11,10 +11,11 @@
 
 use std::cell::Cell;
 
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::{default_assets_dir, load_scene, Setup};
 use dammp_core::motion::request_from_params;
-use dammp_core::planning::{CollisionConfig, CollisionModel, PipelineConfig, Planner, TargetRange};
-use dammp_core::simulation::ExportedThrow;
+use dammp_core::planning::{PipelineConfig, Planner, TargetRange};
+use dammp_core::simulation::{export_document, read_document};
 use dammp_server::jobs::{JobPlan, JobSpec};
 use dammp_shared::Robot;
 use nalgebra::Isometry3;
@@ -115,10 +116,9 @@ fn the_trajectory_reader_refuses_corrupted_documents_with_an_error_and_never_pan
         .plan(3, 0, &TargetRange::new(1.5, 2.0, 0.0).unwrap())
         .unwrap();
     let (request, planned) = request_from_params(&setup, &t.params, t.state.target_xy);
-    let text = ExportedThrow::new(&setup.robot, &setup.scene, &request, &planned).to_json_pretty();
+    let text = export_document(&setup.robot, &setup.scene, &request, &planned).to_json_pretty();
     let valid: Value = serde_json::from_str(&text).unwrap();
-    ExportedThrow::from_json(&text, &setup.robot, &setup.scene)
-        .expect("the exported throw reads back");
+    read_document(&text, &setup.robot, &setup.scene).expect("the exported throw reads back");
     let (refused, accepted) = (Cell::new(0), Cell::new(0));
     let cases = (
         prop::collection::vec(
@@ -145,7 +145,7 @@ fn the_trajectory_reader_refuses_corrupted_documents_with_an_error_and_never_pan
                 }
                 text.truncate(at);
             }
-            match ExportedThrow::from_json(&text, &setup.robot, &setup.scene) {
+            match read_document(&text, &setup.robot, &setup.scene) {
                 Err(e) => {
                     prop_assert!(!e.to_string().is_empty());
                     refused.set(refused.get() + 1);
@@ -153,11 +153,7 @@ fn the_trajectory_reader_refuses_corrupted_documents_with_an_error_and_never_pan
                 Ok(read) => {
                     // What the reader accepts writes back to a document it reads
                     // identically.
-                    let again = ExportedThrow::from_json(
-                        &read.to_json_pretty(),
-                        &setup.robot,
-                        &setup.scene,
-                    );
+                    let again = read_document(&read.to_json_pretty(), &setup.robot, &setup.scene);
                     prop_assert_eq!(again.as_ref().ok(), Some(&read));
                     accepted.set(accepted.get() + 1);
                 }

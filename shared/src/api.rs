@@ -15,6 +15,7 @@ use serde_json::Value;
 use crate::planning::{PlanStats, ThrowState};
 use crate::robot::JointVector;
 use crate::scene::SceneConfig;
+use crate::training::{AutoencoderMetrics, FlowMetrics};
 use crate::vocab::{Aim, Backend, Drag, LandingKind, Method, Selection};
 
 /// A constant derived in floating point (a difference of two configured lengths, say)
@@ -264,8 +265,7 @@ pub struct FlowSummary {
     pub trials: String,
     /// `training` or `ready`.
     pub status: String,
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub metrics: Option<Value>,
+    pub metrics: Option<FlowMetrics>,
     pub seed: u64,
     /// Its settings (`GET /api/models/{name}` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -309,8 +309,7 @@ pub struct ModelSummary {
     pub seed: u64,
     /// `training` or `ready`.
     pub status: String,
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub metrics: Option<Value>,
+    pub metrics: Option<AutoencoderMetrics>,
     pub flow: Option<FlowSummary>,
     /// Its settings (`GET /api/models/{name}` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -731,8 +730,7 @@ impl ThrowRequest {
 #[serde(deny_unknown_fields)]
 pub struct ExecuteRequest {
     /// A `dammp.joint_trajectory.v1` document.
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub trajectory: Value,
+    pub trajectory: crate::exchange::ExportedThrow,
     pub backend: Backend,
     /// Air drag, `on` (default) or `off`.
     #[serde(default, skip_serializing_if = "Option::is_none")]

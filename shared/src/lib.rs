@@ -9,6 +9,7 @@
 pub mod access;
 pub mod api;
 pub mod calendar;
+pub mod exchange;
 pub mod jobs;
 pub mod metrics;
 pub mod planning;
@@ -17,6 +18,7 @@ pub mod scene;
 pub mod stats;
 pub mod target;
 pub mod task;
+pub mod training;
 pub mod trajectory;
 pub mod vmp;
 pub mod vocab;

@@ -191,6 +191,48 @@ vocabulary! {
 }
 
 vocabulary! {
+    /// A part of `dammp reproduce` (its `--only` list, the reproduce job's `only`), in the
+    /// order a reproduction runs them: the autoencoder tables first, whose models the
+    /// rest use.
+    ReproducePart, "reproduce part" {
+        /// Table II: reconstruction of the autoencoders by training-set size.
+        Table2 => "table2",
+        /// Table III: the smoothness ablation (VMP vs waypoints).
+        Table3 => "table3",
+        /// Table I: success rates of DA-MMP and the motion-planning baselines.
+        Table1 => "table1",
+        /// The raw-parameter flow against the latent flow.
+        Ablation => "ablation",
+        /// Landings against targets.
+        Scatter => "scatter",
+        /// Targets outside the trials' band.
+        Generalization => "generalization",
+        /// Success against the number of trials the flow learned from.
+        Efficiency => "efficiency",
+        /// Learning from executed throws.
+        Adaptation => "adaptation",
+    }
+}
+
+impl ReproducePart {
+    /// Parses a comma-separated list of parts (`--only`, the job's `only`), each part
+    /// once in the order given; `None` is every part.
+    pub fn parse_list(text: Option<&str>) -> Result<Vec<Self>, String> {
+        let Some(text) = text else {
+            return Ok(Self::ALL.to_vec());
+        };
+        let mut parts = Vec::new();
+        for key in text.split(',').map(str::trim) {
+            let part = key.parse::<Self>().map_err(|e| e.to_string())?;
+            if !parts.contains(&part) {
+                parts.push(part);
+            }
+        }
+        Ok(parts)
+    }
+}
+
+vocabulary! {
     /// What a caller of a shared server may do ([`crate::access`]); each role may do
     /// everything the roles before it may.
     Role, "role" {

@@ -3,8 +3,11 @@
 //! the loss curve of every training stage by epoch.
 
 use rusqlite::{params, OptionalExtension};
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 use serde_json::Value;
+
+use dammp_shared::training::{AutoencoderMetrics, FlowMetrics};
 
 use super::{Store, StoreError};
 
@@ -19,7 +22,7 @@ pub struct ModelRecord {
     pub config: Value,
     pub normalization: Value,
     /// None until training finished.
-    pub metrics: Option<Value>,
+    pub metrics: Option<AutoencoderMetrics>,
     /// `training` or `ready`.
     pub status: String,
     /// Checkpoint directory, relative to the data directory.
@@ -35,7 +38,7 @@ pub struct FlowRecord {
     pub config: Value,
     /// Latent and landing normalizers.
     pub normalization: Value,
-    pub metrics: Option<Value>,
+    pub metrics: Option<FlowMetrics>,
     pub status: String,
 }
 
@@ -43,6 +46,17 @@ pub use dammp_shared::api::EpochRow;
 
 fn parse(text: &str) -> Result<Value, StoreError> {
     serde_json::from_str(text).map_err(|e| StoreError::Corrupt(e.to_string()))
+}
+
+/// Stored metrics: text that is no JSON is a damaged row; JSON of another shape (a
+/// record older than its type) reads as none.
+fn parse_metrics<M: DeserializeOwned>(text: Option<&str>) -> Result<Option<M>, StoreError> {
+    let Some(text) = text else { return Ok(None) };
+    Ok(serde_json::from_value(parse(text)?).ok())
+}
+
+fn metrics_text(metrics: &impl Serialize) -> String {
+    serde_json::to_string(metrics).expect("plain data serializes")
 }
 
 impl Store {
@@ -107,7 +121,7 @@ impl Store {
             seed: r.3 as u64,
             config: parse(&r.4)?,
             normalization: parse(&r.5)?,
-            metrics: r.6.as_deref().map(parse).transpose()?,
+            metrics: parse_metrics(r.6.as_deref())?,
             status: r.7,
             dir: r.8,
         }))
@@ -142,10 +156,10 @@ impl Store {
     }
 
     /// Marks a model ready with its metrics.
-    pub fn finish_model(&self, name: &str, metrics: &Value) -> Result<(), StoreError> {
+    pub fn finish_model(&self, name: &str, metrics: &AutoencoderMetrics) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE models SET metrics_json = ?1, status = 'ready' WHERE name = ?2",
-            params![metrics.to_string(), name],
+            params![metrics_text(metrics), name],
         )?;
         Ok(())
     }
@@ -210,16 +224,16 @@ impl Store {
             seed: r.2 as u64,
             config: parse(&r.3)?,
             normalization: parse(&r.4)?,
-            metrics: r.5.as_deref().map(parse).transpose()?,
+            metrics: parse_metrics(r.5.as_deref())?,
             status: r.6,
         }))
     }
 
     /// Marks a model's flow ready with its metrics.
-    pub fn finish_flow(&self, model: &str, metrics: &Value) -> Result<(), StoreError> {
+    pub fn finish_flow(&self, model: &str, metrics: &FlowMetrics) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE model_flows SET metrics_json = ?1, status = 'ready' WHERE model = ?2",
-            params![metrics.to_string(), model],
+            params![metrics_text(metrics), model],
         )?;
         Ok(())
     }
@@ -231,11 +245,11 @@ impl Store {
         &self,
         model: &str,
         trials: &str,
-        metrics: &Value,
+        metrics: &FlowMetrics,
     ) -> Result<bool, StoreError> {
         let n = self.conn().execute(
             "UPDATE model_flows SET trials = ?1, metrics_json = ?2 WHERE model = ?3",
-            params![trials, metrics.to_string(), model],
+            params![trials, metrics_text(metrics), model],
         )?;
         Ok(n == 1)
     }

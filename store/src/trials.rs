@@ -305,7 +305,7 @@ mod tests {
         changed.seed = 2;
         assert!(store.create_or_resume_model(&changed).is_err());
         store
-            .finish_model("m", &serde_json::json!({"rmse": 0.01}))
+            .finish_model("m", &dammp_shared::training::AutoencoderMetrics::default())
             .unwrap();
         assert_eq!(store.model("m").unwrap().unwrap().status, "ready");
         // A copy has everything but the name and directory of the original.

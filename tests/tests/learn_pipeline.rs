@@ -246,6 +246,47 @@ fn quick_pipeline_runs_end_to_end() {
         planned["error_m"].as_f64().unwrap() < 0.01,
         "kinematic planned throws land on target: {planned}"
     );
+    assert_eq!(
+        planned["attempts"].as_array().unwrap().len(),
+        1,
+        "{planned}"
+    );
+    // A two-attempt baseline from the command line runs the API's protocol: after a
+    // miss, a second plan for the target moved against the first error.
+    let residual = dammp(
+        data,
+        &[
+            "throw",
+            "--method",
+            "residual",
+            "--r",
+            "1.9",
+            "--angle",
+            "10",
+            "--backend",
+            "reality",
+            "--seed",
+            "5",
+        ],
+    );
+    assert_eq!(residual["method"], "residual", "{residual}");
+    let attempts = residual["attempts"].as_array().unwrap();
+    let xy = |v: &serde_json::Value| [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()];
+    let target = xy(&residual["target"]);
+    assert_eq!(xy(&attempts[0]["aim"]), target, "{residual}");
+    if attempts[0]["success"] == true {
+        assert_eq!(attempts.len(), 1, "no second throw after a hit: {residual}");
+    } else {
+        assert_eq!(attempts.len(), 2, "{residual}");
+        let (aim, first) = (xy(&attempts[1]["aim"]), xy(&attempts[0]["landing"]));
+        for k in 0..2 {
+            assert!(
+                (aim[k] - (2.0 * target[k] - first[k])).abs() < 1e-9,
+                "{residual}"
+            );
+        }
+        assert_eq!(xy(&attempts[1]["landing"]), xy(&residual["landing"]));
+    }
 
     let bad = dammp(
         data,

@@ -46,8 +46,10 @@ use parry3d::query::intersection_test;
 use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
-use super::collision_fk::LinkChain;
+mod fk;
+
 use crate::config::Setup;
+use fk::LinkChain;
 
 /// Tunables of the collision model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -632,5 +634,4 @@ fn place_parts(body: &Body, world_from_link: &Pose) -> Vec<Placed> {
 }
 
 #[cfg(test)]
-#[path = "collision_tests.rs"]
 mod tests;

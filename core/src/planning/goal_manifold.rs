@@ -34,9 +34,9 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::collision::CollisionModel;
 use super::quick_reject::{quick_reject, QuickRejectConfig, Rejection};
 use super::sampling_stats::{SamplingStats, FILTER_ORDER};
+use crate::collision::CollisionModel;
 use crate::config::Setup;
 use crate::kinematics::{
     joint_velocities_for_twist, polish_config, AnalyticIk, AnalyticIkError, IkConfig, IkSolver,

@@ -3,7 +3,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::*;
-use crate::planning::collision::CollisionConfig;
+use crate::collision::CollisionConfig;
 
 fn fixture() -> (Setup, CollisionModel) {
     let setup = Setup::load_default().unwrap();

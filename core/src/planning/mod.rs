@@ -1,16 +1,14 @@
 //! Throw planning (the paper's section III-B): goal-manifold sampling of release
-//! states, quick rejection of infeasible ones, the collision model every stage checks
-//! against, DIMT steering, DIMT-RRT in (q, q̇) space and bounded-acceleration shortcut
+//! states, quick rejection of infeasible ones (every stage checks against
+//! [`crate::collision`]), DIMT steering, DIMT-RRT in (q, q̇) space and bounded-acceleration shortcut
 //! smoothing.
 //!
 //! Layers: [`steering`](steer) knows only the double integrator; [`JointLimits`],
 //! [`ConfigurationValidity`] and [`EdgeChecker`] say what a motion must satisfy;
 //! [`plan_dimt_rrt`] and [`shortcut`] build and shorten [`PiecewiseTrajectory`]s from
 //! steering pieces. Collision checking comes in through [`ConfigurationValidity`],
-//! implemented by [`CollisionModel`].
+//! implemented by [`crate::collision::CollisionModel`].
 
-mod collision;
-mod collision_fk;
 mod goal_manifold;
 mod path;
 mod pipeline;
@@ -21,9 +19,6 @@ mod shortcut;
 mod steering;
 mod validity;
 
-pub use collision::{
-    CollisionConfig, CollisionError, CollisionModel, ExcludedPair, ExclusionReason, RING_BODY,
-};
 pub use goal_manifold::{
     Aim, CandidateRejection, GoalManifold, GoalManifoldConfig, GoalManifoldError, ThrowState,
 };

@@ -23,10 +23,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    plan_dimt_rrt, shortcut, CollisionModel, GoalManifold, GoalManifoldConfig, GoalManifoldError,
-    JointLimits, JointSpaceState, PiecewiseTrajectory, QuickRejectConfig, RrtConfig, SamplingStats,
+    plan_dimt_rrt, shortcut, GoalManifold, GoalManifoldConfig, GoalManifoldError, JointLimits,
+    JointSpaceState, PiecewiseTrajectory, QuickRejectConfig, RrtConfig, SamplingStats,
     ShortcutConfig, ThrowState,
 };
+use crate::collision::CollisionModel;
 use crate::config::Setup;
 use crate::safety::{check_trajectory, peak_acceleration_ratio};
 
@@ -218,6 +219,15 @@ impl<'a> Planner<'a> {
             config,
             stability,
         })
+    }
+
+    /// The setup and collision model it plans against.
+    pub fn setup(&self) -> &'a Setup {
+        self.setup
+    }
+
+    pub fn collision(&self) -> &'a CollisionModel {
+        self.collision
     }
 
     pub fn config(&self) -> &PipelineConfig {

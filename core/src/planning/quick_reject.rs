@@ -25,7 +25,7 @@ use dammp_shared::trajectory::release_tail;
 use dammp_shared::{JointVector, DOF};
 use serde::{Deserialize, Serialize};
 
-use super::collision::CollisionModel;
+use crate::collision::CollisionModel;
 use crate::config::Setup;
 
 /// Tunables of the quick rejection.

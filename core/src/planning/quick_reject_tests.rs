@@ -1,5 +1,5 @@
 use super::*;
-use crate::planning::collision::CollisionConfig;
+use crate::collision::CollisionConfig;
 
 fn fixture() -> (Setup, CollisionModel) {
     let setup = Setup::load_default().unwrap();

@@ -28,7 +28,8 @@ mod stability;
 pub mod test_throws;
 
 pub use export::{
-    ExportError, ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
+    document_request, export_document, read_document, validate_document, ExportError,
+    ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
 };
 pub use kinematic::{ring_state_in_grasp, KinematicBackend};
 pub use reality::{RealityBackend, RealityConfigError};

@@ -307,7 +307,7 @@ fn reality_departs_from_sim_by_the_motion_and_little_by_the_seed() {
 
 fn exported(t: &BuiltThrow) -> ExportedThrow {
     let s = setup();
-    ExportedThrow::new(&s.robot, &s.scene, &t.request, &t.planned_release)
+    export_document(&s.robot, &s.scene, &t.request, &t.planned_release)
 }
 
 #[test]
@@ -316,10 +316,10 @@ fn export_round_trips_and_has_exactly_the_format_keys() {
     let t = &throws_18()[2];
     let e = exported(t);
     let text = e.to_json_pretty();
-    let back = ExportedThrow::from_json(&text, &s.robot, &s.scene).unwrap();
+    let back = read_document(&text, &s.robot, &s.scene).unwrap();
     // Bit-exact: serde_json's `float_roundtrip` parses the shortest representation back.
     assert!(back == e, "round trip changed the throw");
-    assert!(back.to_request() == t.request);
+    assert!(document_request(&back) == t.request);
     let value: serde_json::Value = serde_json::from_str(&text).unwrap();
     let mut keys: Vec<&str> = value
         .as_object()
@@ -360,7 +360,7 @@ fn export_round_trips_and_has_exactly_the_format_keys() {
 fn refused(e: &ExportedThrow) -> ExportError {
     let s = setup();
     let text = serde_json::to_string(e).unwrap();
-    ExportedThrow::from_json(&text, &s.robot, &s.scene).unwrap_err()
+    read_document(&text, &s.robot, &s.scene).unwrap_err()
 }
 
 #[test]
@@ -418,12 +418,12 @@ fn export_refuses_bad_files_with_the_reason() {
     // Unknown keys and malformed rows are refused by the parser.
     let mut v = serde_json::to_value(&good).unwrap();
     v["extra"] = serde_json::json!(1);
-    let err = ExportedThrow::from_json(&v.to_string(), &s.robot, &s.scene).unwrap_err();
+    let err = read_document(&v.to_string(), &s.robot, &s.scene).unwrap_err();
     assert!(matches!(err, ExportError::Json { .. }));
     let mut v = serde_json::to_value(&good).unwrap();
     v["positions"][3] = serde_json::json!([0.0, 1.0]);
-    assert!(ExportedThrow::from_json(&v.to_string(), &s.robot, &s.scene).is_err());
-    assert!(ExportedThrow::from_json("{", &s.robot, &s.scene).is_err());
+    assert!(read_document(&v.to_string(), &s.robot, &s.scene).is_err());
+    assert!(read_document("{", &s.robot, &s.scene).is_err());
 }
 
 #[test]

@@ -14,7 +14,7 @@ use super::npz::{self, Array};
 use super::{ApiError, SharedState};
 use dammp_app::throwing::trajectory_body;
 use dammp_core::motion::request_from_vector;
-use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use dammp_core::simulation::{export_document, ExportedThrow, ReleaseState, ThrowRequest};
 use dammp_store::StorePool;
 
 /// List all datasets.
@@ -171,7 +171,7 @@ pub async fn export_throw(
         .blocking(move || {
             let setup = thrower.setup();
             let (_, request, release) = stored_motion(&stores, setup, &name, index)?;
-            Ok(Json(ExportedThrow::new(
+            Ok(Json(export_document(
                 &setup.robot,
                 &setup.scene,
                 &request,

@@ -11,6 +11,7 @@ use utoipa::IntoParams;
 use super::auth::Caller;
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
+use dammp_shared::training::FlowMetrics;
 use dammp_store::{ModelRecord, Store};
 
 /// A model as the API shows it; `full` adds the model's and the flow's settings.
@@ -18,12 +19,10 @@ fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary
     let flow = store.flow(&m.name)?.map(|f| {
         let metrics = f.metrics.as_ref();
         let range = metrics
-            .and_then(|m| m["landing_model"]["landing_range_m"].as_array())
-            .and_then(|r| Some([r.first()?.as_f64()?, r.get(1)?.as_f64()?]))
+            .and_then(|m| m.landing_model)
+            .map(|fit| [fit.landing_range_m.0, fit.landing_range_m.1])
             .map(|r| r.map(|v| (v * 1e3).round() / 1e3));
-        let adaptations = metrics
-            .and_then(|m| m["adaptation"]["runs"].as_array())
-            .map_or(0, Vec::len);
+        let adaptations = metrics.map_or(0, FlowMetrics::adaptations);
         FlowSummary {
             trials: f.trials,
             status: f.status,

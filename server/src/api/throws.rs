@@ -12,7 +12,7 @@ use super::auth::Caller;
 use super::error::ApiJson;
 use super::{ApiError, SharedState};
 use dammp_app::ThrowSpec;
-use dammp_core::simulation::{Drag, ExportedThrow};
+use dammp_core::simulation::{document_request, validate_document, Drag, ExportError};
 
 /// The target of a throw request, given either as r (and angle_deg) or as x and y.
 fn target_of(b: &ThrowRequest) -> Result<Target, ApiError> {
@@ -104,21 +104,18 @@ pub async fn post_execute(
     state
         .cpu(move || {
             let setup = thrower.setup();
-            let text = body.trajectory.to_string();
-            let doc =
-                ExportedThrow::from_json(&text, &setup.robot, &setup.scene).map_err(
-                    |e| match e {
-                        dammp_core::simulation::ExportError::Limit(_)
-                        | dammp_core::simulation::ExportError::NotAtRest { .. }
-                        | dammp_core::simulation::ExportError::NotFinite { .. } => ApiError::new(
-                            StatusCode::UNPROCESSABLE_ENTITY,
-                            "unsafe_trajectory",
-                            e.to_string(),
-                        ),
-                        _ => ApiError::invalid(e.to_string()),
-                    },
-                )?;
-            let request = doc.to_request();
+            let doc = &body.trajectory;
+            validate_document(doc, &setup.robot, &setup.scene).map_err(|e| match e {
+                ExportError::Limit(_)
+                | ExportError::NotAtRest { .. }
+                | ExportError::NotFinite { .. } => ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "unsafe_trajectory",
+                    e.to_string(),
+                ),
+                _ => ApiError::invalid(e.to_string()),
+            })?;
+            let request = document_request(doc);
             let e = thrower.execute_checked(&request, body.backend, drag, body.seed)?;
             Ok(Json(e.result()))
         })

@@ -9,7 +9,7 @@ use utoipa::IntoParams;
 
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
-use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use dammp_core::simulation::{export_document, ExportedThrow, ReleaseState, ThrowRequest};
 use dammp_shared::vocab::{Backend, Method, Vocabulary};
 use dammp_store::{StorePool, ThrowTrialFilter, ThrowTrialRecord};
 
@@ -151,7 +151,7 @@ pub async fn export_trial(
                 target: t.target,
             };
             let setup = thrower.setup();
-            Ok(Json(ExportedThrow::new(
+            Ok(Json(export_document(
                 &setup.robot,
                 &setup.scene,
                 &request,

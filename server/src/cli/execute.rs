@@ -14,8 +14,8 @@ use dammp_app::{build_backend, ErrorKind};
 use dammp_core::config::Setup;
 use dammp_core::simulation::test_throws::{build_throws, BuiltThrow};
 use dammp_core::simulation::{
-    fly_ring_only, Drag, ExecutionBackend, ExportedThrow, RingState, SimBackend, SimConfig,
-    ThrowRequest,
+    document_request, export_document, fly_ring_only, read_document, Drag, ExecutionBackend,
+    ExportedThrow, RingState, SimBackend, SimConfig, ThrowRequest,
 };
 
 #[derive(Debug, Subcommand)]
@@ -46,7 +46,7 @@ pub enum BenchCommand {
 pub fn read_throw(setup: &Setup, path: &Path) -> Result<ExportedThrow, AppError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| AppError::invalid(format!("cannot read {}: {e}", path.display())))?;
-    ExportedThrow::from_json(&text, &setup.robot, &setup.scene)
+    read_document(&text, &setup.robot, &setup.scene)
         .map_err(|e| AppError::invalid(format!("{}: {e}", path.display())))
 }
 
@@ -59,14 +59,11 @@ pub fn execute(
 ) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     let throw = read_throw(&setup, trajectory)?;
-    let backend = build_backend(&setup, which)?;
     // The reader checked the limits; the full safety check (collisions included, the
     // one every backend's motion passes) runs before anything moves.
-    let request = throw.to_request();
-    dammp_app::PlannerParts::new(setup)?.check(&request)?;
-    let e = backend
-        .execute(&request, seed, drag)
-        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
+    let parts = dammp_app::PlannerParts::new(setup)?;
+    let backend = build_backend(&parts.setup, which)?;
+    let e = parts.execute(backend.as_ref(), &document_request(&throw), seed, drag)?;
     let json = serde_json::to_value(e.result()).expect("plain data");
     let text = format!(
         "{} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {}\nmax tracking error {:.5} rad",
@@ -102,7 +99,7 @@ pub fn test_throw(
     let t = throws.get(index).ok_or_else(|| {
         AppError::new(ErrorKind::NoSolution, "not enough feasible release states")
     })?;
-    let exported = ExportedThrow::new(&setup.robot, &setup.scene, &t.request, &t.planned_release);
+    let exported = export_document(&setup.robot, &setup.scene, &t.request, &t.planned_release);
     let text = exported.to_json_pretty();
     match out {
         Some(path) => {

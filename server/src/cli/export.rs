@@ -10,7 +10,7 @@ use super::output::{AppError, Report};
 use dammp_app::ErrorKind;
 use dammp_core::config::Setup;
 use dammp_core::motion::request_from_vector;
-use dammp_core::simulation::{ExportedThrow, ReleaseState, ThrowRequest};
+use dammp_core::simulation::{export_document, validate_document, ReleaseState, ThrowRequest};
 use dammp_store::{Store, StoredThrow};
 
 #[derive(Debug, Args)]
@@ -38,8 +38,8 @@ pub fn run(data: &Path, args: ExportArgs) -> Result<Report, AppError> {
     let store = Store::open(data)?;
     let throw = store.throw(&args.dataset, args.index)?;
     let (request, release) = stored_request(&setup, &throw)?;
-    let exported = ExportedThrow::new(&setup.robot, &setup.scene, &request, &release);
-    exported.validate(&setup.robot, &setup.scene).map_err(|e| {
+    let exported = export_document(&setup.robot, &setup.scene, &request, &release);
+    validate_document(&exported, &setup.robot, &setup.scene).map_err(|e| {
         AppError::new(
             ErrorKind::UnsafeTrajectory,
             format!("stored throw fails the checks: {e}"),

@@ -10,23 +10,19 @@ use dammp_app::adaptation::{self, AdaptRequest};
 use dammp_app::training::{self, TrainAeRequest, TrainFmRequest, Trained};
 use dammp_app::Progress;
 
-fn done_json(t: &Trained) -> Value {
+fn done_json<M: serde::Serialize>(t: &Trained<M>) -> Value {
     json!({"event": "done", "model": t.model, "status": t.status(), "metrics": t.metrics})
-}
-
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
 }
 
 /// `dammp train-ae`.
 pub fn train_ae(data: &Path, as_json: bool, args: TrainAeRequest) -> Result<Report, AppError> {
     let t = training::train_ae(data, Progress::for_json(as_json), &args)?;
-    let (m, h) = (&t.metrics, &t.metrics["held_out"]);
+    let (m, h) = (&t.metrics, t.metrics.held_out.unwrap_or_default());
     Ok(Report {
         text: format!(
             "model {} ({}): {} epochs ({} this run, {:.1} s), best epoch {}; held-out ({} rows) normalized RMSE {:.4}, LRE {:.2} %",
-            t.model, t.status(), m["epochs"], t.epochs_run, f(&m["seconds_this_run"]), m["best_epoch"],
-            h["rows"], f(&h["rmse_normalized"]), f(&h["lre_percent"])
+            t.model, t.status(), m.epochs, t.epochs_run, m.seconds_this_run, m.best_epoch,
+            h.rows, h.rmse_normalized, h.lre_percent
         ),
         json: done_json(&t),
     })
@@ -35,15 +31,15 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeRequest) -> Result<Repo
 /// `dammp train-fm`.
 pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Report, AppError> {
     let t = training::train_fm(data, Progress::for_json(as_json), &args)?;
-    let (m, fit) = (&t.metrics, &t.metrics["landing_model"]);
+    let m = &t.metrics;
     Ok(Report {
         text: format!(
             "flow of model {} on trials {} ({}): {} epochs ({} this run, {:.1} s), loss {:.4} (mean of the last 50 epochs){}",
-            t.model, args.trials, t.status(), m["epochs"], t.epochs_run, f(&m["seconds_this_run"]),
-            f(&m["final_loss_mean_last_50"]),
-            if fit.is_null() { String::new() } else { format!(
+            t.model, args.trials, t.status(), m.epochs, t.epochs_run, m.seconds_this_run,
+            m.final_loss_mean_last_50.unwrap_or(f64::NAN),
+            m.landing_model.map_or(String::new(), |fit| format!(
                 "; landing model on the trials (leave-one-out RMS): distance {:.1} cm, sideways {:.1} cm (drag-free prediction {:.1} cm)",
-                100.0 * f(&fit["loo_radial_rms_m"]), 100.0 * f(&fit["loo_lateral_rms_m"]), 100.0 * f(&fit["ballistic_radial_rms_m"])) }
+                100.0 * fit.loo_radial_rms_m, 100.0 * fit.loo_lateral_rms_m, 100.0 * fit.ballistic_radial_rms_m))
         ),
         json: done_json(&t),
     })
@@ -52,17 +48,17 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Repo
 /// `dammp adapt`.
 pub fn adapt(data: &Path, as_json: bool, args: AdaptRequest) -> Result<Report, AppError> {
     let a = adaptation::adapt(data, Progress::for_json(as_json), &args)?;
-    let fit = &a.landing_model;
+    let fit = a.landing_model;
     let mut text = format!(
         "model {} ({}): {} trials added, {} in `{}` (landings {:.2}-{:.2} m); {} fine-tuning epochs this run, {:.1} s",
         a.model, a.status, a.added, a.trials, a.trial_set, a.landing_range_m.0, a.landing_range_m.1,
         a.epochs_run, a.seconds
     );
-    if !fit.is_null() {
+    if let Some(fit) = fit {
         text.push_str(&format!(
             "; landing model (leave-one-out RMS): distance {:.1} cm, sideways {:.1} cm",
-            100.0 * f(&fit["loo_radial_rms_m"]),
-            100.0 * f(&fit["loo_lateral_rms_m"])
+            100.0 * fit.loo_radial_rms_m,
+            100.0 * fit.loo_lateral_rms_m
         ));
     }
     // Skipped trials grouped by reason, the first few sources named.

@@ -124,7 +124,7 @@ pub enum Command {
     /// Learn from executed throws: they join the flow's trials, the landing model refits
     /// and the flow fine-tunes on old and new trials together (resumes).
     Adapt(dammp_app::adaptation::AdaptRequest),
-    /// Throw at a target with DA-MMP or the motion-planning baseline.
+    /// Throw at a target with DA-MMP or a motion-planning baseline (executed, not stored).
     Throw(throw::ThrowArgs),
     /// Reconstruction RMSE, LRE and MSSD of a trained autoencoder on a dataset.
     EvalAe(dammp_app::reconstruction::EvalAeRequest),

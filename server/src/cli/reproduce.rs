@@ -33,7 +33,8 @@ pub struct ReproduceArgs {
 
 /// `dammp reproduce`.
 pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, AppError> {
-    let parts = Part::parse_list(args.only.as_deref())?;
+    let parts = Part::parse_list(args.only.as_deref())
+        .map_err(|e| AppError::invalid(format!("--only: {e}")))?;
     let mut preset = ReproducePreset::by_name(args.preset);
     if let Some(e) = args.flow_epochs {
         if e == 0 || e > 1_000_000 {
@@ -93,7 +94,7 @@ pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, Ap
     Ok(Report {
         json: json!({"event": "done", "report": out.join("report.md").display().to_string(),
                      "out": out.display().to_string(), "computed_steps": steps,
-                     "parts": parts.iter().map(|p| p.key()).collect::<Vec<_>>(), "results": results}),
+                     "parts": parts.iter().map(|p| p.name()).collect::<Vec<_>>(), "results": results}),
         text,
     })
 }

@@ -136,7 +136,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         .build()
         .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     runtime.block_on(async move {
-        let jobs = JobManager::new(data.clone(), exe, args.workers, args.job_nice)
+        let jobs = JobManager::new(thrower.stores().clone(), exe, args.workers, args.job_nice)
             .map_err(|e| AppError::from_source(ErrorKind::Jobs, e))?;
         if args.bootstrap == Switch::On {
             bootstrap(&jobs, &data)?;

@@ -1,5 +1,6 @@
-//! `dammp throw`: one throw by DA-MMP or by the motion-planning baseline, executed on a
-//! backend, through the throw service of [`dammp_app`].
+//! `dammp throw`: one throw by a method (DA-MMP or a motion-planning baseline), executed
+//! on a backend and not stored, through the throw service of [`dammp_app`]: the same
+//! attempts and safety check as `POST /api/throws`.
 //!
 //! DA-MMP throws come from [`dammp_core::generator`]: candidates from the flow, a joint-1
 //! turn onto the target, a selection, the safety check. The choices are selectable
@@ -9,25 +10,22 @@
 use std::path::Path;
 
 use clap::Args;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use serde_json::json;
 
 use super::output::{AppError, Report};
 use dammp_app::models::GeneratorOptions;
-use dammp_app::{ErrorKind, MotionSource, ThrowService};
-use dammp_core::simulation::Execution;
+use dammp_app::{ThrowService, ThrowSpec};
 use dammp_shared::target::Target;
 use dammp_shared::vocab::{Backend, Drag, Method};
-use dammp_store::Store;
 
 #[derive(Debug, Args)]
 pub struct ThrowArgs {
     /// Model with a trained flow (needed for `--method dammp`).
     #[arg(long)]
     pub model: Option<String>,
-    /// `dammp` or `planning` (the two-attempt methods run in `dammp evaluate` and
-    /// `POST /api/throws`, which store both attempts).
+    /// `dammp`, `planning`, or a two-attempt baseline (`planning2`: a second plan for
+    /// the target after a miss; `residual`: a second plan for the target moved against
+    /// the first error). Every attempt passes the full safety check before it runs.
     #[arg(long, value_parser = super::vocab::<Method>(), default_value = "dammp")]
     pub method: Method,
     /// Target distance from the base axis, m.
@@ -51,64 +49,51 @@ pub struct ThrowArgs {
     pub generator: GeneratorOptions,
 }
 
-/// The execution's answer with the method and its refused candidates.
-fn execution_json(e: &Execution, method: &str, resamples: usize) -> serde_json::Value {
-    let mut json = serde_json::to_value(e.result()).expect("plain data");
-    json["method"] = json!(method);
-    json["resamples"] = json!(resamples);
-    json
-}
-
 /// `dammp throw`.
 pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
     let target = Target::from_polar_deg(args.r, args.angle)
-        .map_err(|e| AppError::invalid(format!("--r/--angle: {e}")))?
-        .xy();
+        .map_err(|e| AppError::invalid(format!("--r/--angle: {e}")))?;
     if args.max_samples == 0 || args.max_samples > 1000 {
         return Err(AppError::invalid("--max-samples must be in 1..=1000"));
     }
     let service = ThrowService::new(data)?;
-    let parts = service.parts();
-    let exec = service.backend(args.backend);
-    let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-    let mut refusals = Vec::new();
-    let (request, resamples, method) = match args.method {
+    let spec = ThrowSpec {
+        target,
+        method: args.method,
+        backend: args.backend,
+        drag: args.drag,
+        seed: args.seed,
+        model: args.model.clone(),
+        made_by: None,
+    };
+    let generator = match args.method {
         Method::Dammp => {
             let model = args
                 .model
                 .as_deref()
                 .ok_or_else(|| AppError::invalid("--method dammp needs --model"))?;
-            let store = Store::open(data).map_err(AppError::from)?;
+            let store = service.stores().get()?;
             let mut generator =
                 service.load_generator(&store, model, args.generator.config(args.max_samples))?;
             args.generator.apply(&mut generator.policy)?;
-            let s = parts.generate(&generator, target, &mut rng)?;
-            refusals = s.refusals;
-            (s.request, s.refused, "dammp")
+            Some(generator)
         }
-        Method::Planning2 | Method::Residual => {
-            return Err(AppError::invalid(format!(
-                "dammp throw runs dammp or planning; {} takes two attempts: use dammp evaluate or POST /api/throws",
-                args.method
-            )))
-        }
-        Method::Planning => {
-            let planner = parts.default_planner()?;
-            let motion = parts.motion(&MotionSource::Plan(&planner), target, target, &mut rng)?;
-            (motion.request, 0, "planning")
-        }
+        _ => None,
     };
-    let drag = args.drag;
-    let e = exec
-        .execute(&request, args.seed, drag)
-        .map_err(|e| AppError::from_source(ErrorKind::Execution, e))?;
-    let mut json = execution_json(&e, method, resamples);
-    json["refusals"] = json!(refusals);
+    let thrown = service.run(&spec, generator.as_ref())?;
+    let e = &thrown.execution;
+    let resamples = thrown.resamples();
+    let mut json = serde_json::to_value(e.result()).expect("plain data");
+    json["method"] = json!(args.method);
+    json["resamples"] = json!(resamples);
+    json["refusals"] = json!(thrown.refusals);
+    json["attempts"] = json!(thrown.attempts);
+    let method = args.method;
     Ok(Report {
         text: format!(
-            "{method} on {} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {} ({} resamples)",
+            "{method} on {} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {} ({} attempts, {} resamples)",
             e.backend, args.drag.name(), e.seed, e.landing.xy[0], e.landing.xy[1], e.target[0], e.target[1], e.error_m,
-            if e.success { "success" } else { "miss" }, resamples
+            if e.success { "success" } else { "miss" }, thrown.attempts.len(), resamples
         ),
         json,
     })

@@ -30,7 +30,7 @@ use tokio::sync::{watch, Semaphore};
 use dammp_shared::access::may_control_job;
 use dammp_shared::vocab::Role;
 
-use dammp_store::{JobRecord, JobStatus, Store, StoreError};
+use dammp_store::{JobRecord, JobStatus, PooledStore, StoreError, StorePool};
 pub use spec::{JobPlan, JobSpec};
 
 /// Errors of job control.
@@ -178,7 +178,8 @@ struct LiveJob {
 
 /// Starts, tracks and cancels jobs.
 pub struct JobManager {
-    data_dir: PathBuf,
+    /// The data directory's open databases (shared with the API's handlers).
+    stores: StorePool,
     exe: PathBuf,
     workers: Arc<Semaphore>,
     live: Mutex<HashMap<i64, LiveJob>>,
@@ -189,14 +190,15 @@ pub struct JobManager {
 }
 
 impl JobManager {
-    /// `exe` is the `dammp` binary the stages run, at CPU priority `nice`.
+    /// Jobs on the databases of `stores`; `exe` is the `dammp` binary the stages run,
+    /// at CPU priority `nice`.
     pub fn new(
-        data_dir: PathBuf,
+        stores: StorePool,
         exe: PathBuf,
         workers: usize,
         nice: u8,
     ) -> Result<Arc<Self>, JobError> {
-        let store = Store::open(&data_dir)?;
+        let store = stores.get()?;
         if store.read_only() {
             tracing::warn!("the data directory is read-only: jobs cannot start");
         } else {
@@ -205,8 +207,9 @@ impl JobManager {
                 tracing::warn!(jobs = n, "marked jobs of a previous run as interrupted");
             }
         }
+        drop(store);
         Ok(Arc::new(Self {
-            data_dir,
+            stores,
             exe,
             workers: Arc::new(Semaphore::new(workers.max(1))),
             live: Mutex::new(HashMap::new()),
@@ -215,8 +218,8 @@ impl JobManager {
         }))
     }
 
-    fn store(&self) -> Result<Store, JobError> {
-        Ok(Store::open(&self.data_dir)?)
+    fn store(&self) -> Result<PooledStore, JobError> {
+        Ok(self.stores.get()?)
     }
 
     /// Validates a job, checks it against the submitter's quota and queues it; it
@@ -327,7 +330,7 @@ impl JobManager {
         tokio::spawn(async move {
             let id = job.id;
             let ctx = runner::RunContext {
-                data_dir: this.data_dir.clone(),
+                stores: this.stores.clone(),
                 exe: this.exe.clone(),
                 updates,
                 cancel,

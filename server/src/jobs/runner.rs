@@ -13,10 +13,10 @@ use tokio::sync::{watch, Notify, Semaphore};
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
 use dammp_shared::api::{JobProgress, LossPoint};
-use dammp_store::{JobRecord, JobStatus, Store};
+use dammp_store::{JobRecord, JobStatus, PooledStore, StorePool};
 
 pub(super) struct RunContext {
-    pub data_dir: PathBuf,
+    pub stores: StorePool,
     pub exe: PathBuf,
     pub updates: watch::Sender<JobRecord>,
     pub cancel: Arc<Notify>,
@@ -39,7 +39,7 @@ const STORE_EVERY: Duration = Duration::from_millis(500);
 
 struct Tracker {
     job: JobRecord,
-    store: Store,
+    store: PooledStore,
     updates: watch::Sender<JobRecord>,
     last_store: Instant,
 }
@@ -132,7 +132,7 @@ impl Tracker {
 }
 
 pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Result<(), JobError> {
-    let store = Store::open(&ctx.data_dir)?;
+    let store = ctx.stores.get()?;
     let mut t = Tracker {
         job,
         store,
@@ -189,7 +189,7 @@ async fn run_stage(
 ) -> Result<StageEnd, JobError> {
     let mut child = match Command::new(&ctx.exe)
         .arg("--data")
-        .arg(&ctx.data_dir)
+        .arg(ctx.stores.dir())
         .arg("--json")
         .arg("--lifeline")
         .arg("--nice")

@@ -81,7 +81,7 @@ impl JobPlan for JobSpec {
             }
             JobSpec::Reproduce(p) => {
                 if let Some(only) = &p.only {
-                    crate::reproduce::Part::parse_list(Some(only)).map_err(|e| e.message)?;
+                    vocab::ReproducePart::parse_list(Some(only))?;
                 }
                 check_epochs(p.flow_epochs)?;
                 match p.max_train_rows {

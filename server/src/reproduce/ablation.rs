@@ -21,8 +21,9 @@ use dammp_app::models::{learn_err, load_policy, model_dir};
 use dammp_app::settings::FlowSettings;
 use dammp_app::AppError;
 use dammp_app::ErrorKind;
+use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
-use dammp_core::planning::{with_tail, CollisionConfig, CollisionModel};
+use dammp_core::planning::with_tail;
 use dammp_learn::{
     CheckpointDir, FlowObjective, GuidedSampler, Normalizer, SamplerConfig, VelocityNet,
 };

@@ -52,7 +52,7 @@ fn copy_with_flow(ctx: &mut Ctx, src: &str, dst: &str) -> Result<(), AppError> {
         })
         .map_err(AppError::from)?;
     store
-        .finish_flow(dst, &flow.metrics.unwrap_or_else(|| json!({})))
+        .finish_flow(dst, &flow.metrics.unwrap_or_default())
         .map_err(AppError::from)?;
     Ok(())
 }
@@ -93,7 +93,7 @@ fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
             f.trials == adapted_set_name(&adapted)
                 && f.metrics
                     .as_ref()
-                    .is_some_and(|m| m["adaptation"]["pending"].is_null())
+                    .is_some_and(|m| m.adaptation.as_ref().is_none_or(|a| a.pending.is_none()))
         });
     if !learned {
         ctx.step(&format!("adapt {adapted} to the throws of {source}"));
@@ -186,8 +186,8 @@ pub fn report(md: &mut String, r: &Value) {
                 md,
                 "| {} | {b} | {} | {} | {} |",
                 row["targets"].as_str().unwrap_or("?"),
-                super::report::rate_cell(&row["before"]),
-                super::report::rate_cell(&row["after"]),
+                super::cells::rate_cell(&row["before"]),
+                super::cells::rate_cell(&row["after"]),
                 e["trials"]
             );
         }

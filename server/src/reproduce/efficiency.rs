@@ -13,7 +13,7 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::report::rate_of;
+use super::cells::rate_of;
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, plots, DAMMP_TAG};
 use dammp_app::collection::{collect, CollectRequest};
@@ -242,7 +242,7 @@ pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
         &intervals,
         100.0,
     )
-    .map_err(super::report::plot_err)?;
+    .map_err(plots::plot_err)?;
     let _ = writeln!(md, "![success vs trials](figures/efficiency.png)\n");
     Ok(())
 }

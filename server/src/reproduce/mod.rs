@@ -15,6 +15,7 @@
 
 pub mod ablation;
 pub mod adaptation;
+mod cells;
 pub mod efficiency;
 pub mod plots;
 pub mod preset;
@@ -37,66 +38,8 @@ use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::Preset;
 use dammp_shared::vocab::{Backend, Method};
 
-/// A part of the reproduction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Part {
-    Table1,
-    Table2,
-    Table3,
-    Ablation,
-    Scatter,
-    Generalization,
-    Efficiency,
-    Adaptation,
-}
-
-impl Part {
-    pub const ALL: [Part; 8] = [
-        Part::Table2,
-        Part::Table3,
-        Part::Table1,
-        Part::Ablation,
-        Part::Scatter,
-        Part::Generalization,
-        Part::Efficiency,
-        Part::Adaptation,
-    ];
-
-    pub fn key(self) -> &'static str {
-        match self {
-            Part::Table1 => "table1",
-            Part::Table2 => "table2",
-            Part::Table3 => "table3",
-            Part::Ablation => "ablation",
-            Part::Scatter => "scatter",
-            Part::Generalization => "generalization",
-            Part::Efficiency => "efficiency",
-            Part::Adaptation => "adaptation",
-        }
-    }
-
-    /// Parses `--only` (comma-separated keys); `None` means every part.
-    pub fn parse_list(text: Option<&str>) -> Result<Vec<Part>, AppError> {
-        let Some(text) = text else {
-            return Ok(Self::ALL.to_vec());
-        };
-        let mut parts = Vec::new();
-        for key in text.split(',').map(str::trim) {
-            let p = Self::ALL.into_iter().find(|p| p.key() == key).ok_or_else(|| {
-                AppError::invalid(format!(
-                    "unknown part `{key}` (table1, table2, table3, ablation, scatter, generalization, efficiency, adaptation)"
-                ))
-            })?;
-            if !parts.contains(&p) {
-                parts.push(p);
-            }
-        }
-        if parts.is_empty() {
-            return Err(AppError::invalid("--only names no part"));
-        }
-        Ok(parts)
-    }
-}
+/// A part of the reproduction ([`ReproducePart`](dammp_shared::vocab::ReproducePart)).
+pub use dammp_shared::vocab::ReproducePart as Part;
 
 /// The UTC time as `YYYY-MM-DDTHH:MM:SSZ`.
 fn utc_now() -> String {
@@ -259,10 +202,7 @@ fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value,
     let m = stages::eval_ae(ctx, &model)?;
     let store = ctx.store()?;
     let rec = store.model(&model).map_err(AppError::from)?;
-    let metrics = rec
-        .as_ref()
-        .and_then(|r| r.metrics.clone())
-        .unwrap_or(Value::Null);
+    let metrics = rec.as_ref().and_then(|r| r.metrics.clone());
     let spec = ctx.preset.ae_spec(rows).cloned();
     Ok(json!({
         "rows": rows, "model": model, "dataset": ctx.preset.dataset(),
@@ -272,8 +212,9 @@ fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value,
         "rmse_normalized": m["rmse_normalized"], "lre_percent": m["lre_percent"],
         "mssd_reconstructed": m["mssd_reconstructed"], "mssd_dataset": m["mssd_dataset"],
         "mssd_reconstructed_per_throw": m["mssd_reconstructed_per_throw"],
-        "epochs": metrics["epochs"], "best_epoch": metrics["best_epoch"],
-        "training_seconds": metrics["seconds_this_run"],
+        "epochs": metrics.as_ref().map(|m| m.epochs),
+        "best_epoch": metrics.as_ref().map(|m| m.best_epoch),
+        "training_seconds": metrics.as_ref().map(|m| m.seconds_this_run),
     }))
 }
 
@@ -506,6 +447,7 @@ pub fn run(
     results["reality_version"] = json!(reality_version);
     let mut ctx = Ctx {
         data,
+        stores: dammp_store::StorePool::new(data),
         json: as_json,
         preset,
         computed: 0,
@@ -530,11 +472,11 @@ pub fn run(
                 v
             }
         };
-        results[part.key()] = value;
+        results[part.name()] = value;
         if part == Part::Table2 || part == Part::Table3 {
             results["heldout_rows"] = json!(preset.heldout_n);
         }
-        let key = part.key();
+        let key = part.name();
         if ctx.computed > before || results["parts"][key].is_null() {
             results["parts"][key] = json!({"computed_at": utc_now(),
                 "seconds": start.elapsed().as_secs_f64()});

@@ -657,6 +657,11 @@ fn format_value(v: f64) -> String {
     }
 }
 
+/// A figure that could not be written, as the application's I/O error.
+pub(super) fn plot_err(e: PlotError) -> dammp_app::AppError {
+    dammp_app::AppError::from_source(dammp_app::ErrorKind::Io, e)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

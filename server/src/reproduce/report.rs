@@ -7,7 +7,8 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use super::plots::{self, Panel, Series};
+use super::cells::{rate_cell, rate_of};
+use super::plots::{self, plot_err, Panel, Series};
 use dammp_app::AppError;
 use dammp_app::ErrorKind;
 use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
@@ -55,10 +56,6 @@ const METHOD_LABELS: [(&str, &str); 5] = [
     ("dammp_paper", "DA-MMP, the paper's generator"),
 ];
 
-pub(super) fn plot_err(e: plots::PlotError) -> AppError {
-    AppError::from_source(ErrorKind::Io, e)
-}
-
 fn pct(v: Option<f64>) -> String {
     v.map_or("–".into(), |v| format!("{:.1} %", 100.0 * v))
 }
@@ -97,32 +94,6 @@ fn per_seed(summary: &Value) -> String {
 /// The mean success rate of a method on a backend in `results["table1"]`.
 fn t1_mean(results: &Value, backend: &str, method: &str) -> Option<f64> {
     results["table1"][backend]["methods"][method]["mean_success_rate"].as_f64()
-}
-
-/// A method summary's pooled count over its seeds (from `successes`/`targets`, or
-/// summed over `per_seed` in a results file written before those keys existed).
-pub(super) fn rate_of(summary: &Value) -> Option<Rate> {
-    if let (Some(k), Some(n)) = (summary["successes"].as_u64(), summary["targets"].as_u64()) {
-        return Some(Rate::new(k as usize, n as usize));
-    }
-    let seeds = summary["per_seed"].as_array()?;
-    let count = |k: &str| seeds.iter().filter_map(|s| s[k].as_u64()).sum::<u64>() as usize;
-    (!seeds.is_empty()).then(|| Rate::new(count("successes"), count("targets")))
-}
-
-/// A method's rate over the seeds, with its count and interval: "30.0 % (9/30, 95 % CI
-/// 16.7-47.9 %)".
-pub(super) fn rate_cell(summary: &Value) -> String {
-    rate_of(summary).map_or("–".into(), |r| {
-        format!(
-            "{:.1} % ({}/{}, 95 % CI {:.1}-{:.1} %)",
-            100.0 * r.rate,
-            r.successes,
-            r.targets,
-            100.0 * r.ci95[0],
-            100.0 * r.ci95[1]
-        )
-    })
 }
 
 /// Per-target outcomes of a method (every seed's targets in order), if recorded.

@@ -27,11 +27,13 @@ use dammp_app::training::{
 use dammp_app::{AppError, ErrorKind, Progress};
 use dammp_learn::{Parameterization, SamplerConfig};
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
-use dammp_store::{ModelRecord, Store, StoreError};
+use dammp_store::{ModelRecord, PooledStore, Store, StoreError, StorePool};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
     pub data: &'a Path,
+    /// Its open databases, reused between steps.
+    pub stores: StorePool,
     pub json: bool,
     pub preset: &'a ReproducePreset,
     /// Steps that computed something (a rerun with nothing new reports 0).
@@ -60,8 +62,8 @@ impl Ctx<'_> {
         self.progress().stage("reproduce", what);
     }
 
-    pub fn store(&self) -> Result<Store, AppError> {
-        Store::open(self.data).map_err(AppError::from)
+    pub fn store(&self) -> Result<PooledStore, AppError> {
+        self.stores.get().map_err(AppError::from)
     }
 }
 
@@ -157,7 +159,7 @@ pub fn autoencoder(
         spec.latent_dim
     ));
     train_ae(ctx.data, ctx.progress(), &request)?;
-    if !model_ready(&ctx.store()?, &name)? {
+    if !model_ready(&*ctx.store()?, &name)? {
         return Err(AppError::new(
             ErrorKind::Learning,
             format!("autoencoder {name} did not finish training"),
