@@ -12,7 +12,7 @@
 //! (6.7 % in the paper) no better than two attempts; [`baselines`] measures them with
 //! exactly the Table I protocol ([`crate::protocol`]).
 
-use dammp_shared::vocab::Method;
+use dammp_shared::vocab::{Method, EVALUATION_RANGE_M};
 use serde::Serialize;
 
 use crate::config::Setup;
@@ -230,9 +230,10 @@ pub fn baselines(
 ) -> Result<Baselines, String> {
     let (mut one, mut two, mut res, mut no_plan) = (0, 0, 0, 0);
     for &seed in seeds {
-        for (i, &target) in evaluation_targets(seed, n, 1.5, 2.0, 0.0)
-            .iter()
-            .enumerate()
+        for (i, &target) in
+            evaluation_targets(seed, n, EVALUATION_RANGE_M.0, EVALUATION_RANGE_M.1, 0.0)
+                .iter()
+                .enumerate()
         {
             // No first plan: a miss for every method (evaluate stops there too).
             let Some(request) = planned(setup, planner, target, target, seed, i) else {

@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::jobs::JobSpec;
 use crate::planning::{PlanStats, ThrowState};
 use crate::robot::JointVector;
 use crate::scene::SceneConfig;
@@ -514,25 +515,32 @@ pub struct LossPoint {
 
 /// A job: its kind and parameters, status, last progress, loss history, error, result
 /// and times (`POST /api/jobs`, `GET /api/jobs/{id}`, the `job` events).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(default)]
 pub struct Job {
     pub id: i64,
-    /// `plan`, `train-ae`, `collect`, `train-fm`, `pipeline`, `reproduce`, `evaluate` or
-    /// `adapt`.
-    pub kind: String,
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub params: Value,
+    /// What it runs, as submitted with the defaults filled in: `kind` (`plan`,
+    /// `train-ae`, `collect`, `train-fm`, `pipeline`, `reproduce`, `evaluate` or
+    /// `adapt`) and its `params`.
+    #[serde(flatten)]
+    pub spec: JobSpec,
+    #[serde(default)]
     pub status: JobStatus,
+    #[serde(default)]
     pub progress: JobProgress,
     /// Training epochs of its stages, thinned to at most a few thousand points.
+    #[serde(default)]
     pub losses: Vec<LossPoint>,
+    #[serde(default)]
     pub error: Option<String>,
+    #[serde(default)]
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub result: Option<Value>,
+    #[serde(default)]
     pub created_at: String,
+    #[serde(default)]
     pub started_at: Option<String>,
+    #[serde(default)]
     pub finished_at: Option<String>,
     /// Who started it: a user of the token file, `admin` for the server's one token,
     /// `local` on a server without tokens, `server` for its own bootstrap job.

@@ -11,6 +11,7 @@ use super::{Store, StoreError};
 pub use dammp_shared::api::Job as JobRecord;
 pub use dammp_shared::api::JobStatus;
 use dammp_shared::api::{JobProgress, LossPoint};
+use dammp_shared::jobs::JobSpec;
 
 fn parse_status(text: &str) -> Result<JobStatus, StoreError> {
     JobStatus::from_name(text).ok_or_else(|| StoreError::Corrupt(format!("job status `{text}`")))
@@ -22,6 +23,17 @@ const COLUMNS: &str = "id, kind, params_json, status, progress_json, losses_json
 fn parse_json(text: &str) -> rusqlite::Result<Value> {
     serde_json::from_str(text).map_err(|e| {
         rusqlite::Error::FromSqlConversionFailure(0, rusqlite::types::Type::Text, Box::new(e))
+    })
+}
+
+/// A stored job's kind and parameters (a row that no longer reads as a job is damaged).
+fn parse_spec(kind: &str, params: &str) -> rusqlite::Result<JobSpec> {
+    JobSpec::from_stored(kind, &parse_json(params)?).map_err(|e| {
+        rusqlite::Error::FromSqlConversionFailure(
+            2,
+            rusqlite::types::Type::Text,
+            format!("job `{kind}`: {e}").into(),
+        )
     })
 }
 
@@ -45,8 +57,7 @@ fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
     Ok((
         JobRecord {
             id: r.get(0)?,
-            kind: r.get(1)?,
-            params: parse_json(&r.get::<_, String>(2)?)?,
+            spec: parse_spec(&r.get::<_, String>(1)?, &r.get::<_, String>(2)?)?,
             status: JobStatus::Queued,
             progress: parse_progress(&r.get::<_, String>(4)?),
             losses: parse_losses(&r.get::<_, String>(5)?),
@@ -69,18 +80,17 @@ fn finish_row(row: (JobRecord, String)) -> Result<JobRecord, StoreError> {
 }
 
 impl Store {
-    /// Records a new job as queued and returns it: its kind, parameters, who started
-    /// it and whether it is heavy.
+    /// Records a new job as queued and returns it: what it runs, who started it and
+    /// whether it is heavy.
     pub fn insert_job(
         &self,
-        kind: &str,
-        params: &Value,
+        spec: &JobSpec,
         owner: &str,
         heavy: bool,
     ) -> Result<JobRecord, StoreError> {
         self.conn().execute(
             "INSERT INTO jobs (kind, params_json, status, owner, heavy) VALUES (?1, ?2, 'queued', ?3, ?4)",
-            params![kind, params.to_string(), owner, heavy],
+            params![spec.kind(), spec.params().to_string(), owner, heavy],
         )?;
         let id = self.conn().last_insert_rowid();
         self.job(id)?
@@ -183,18 +193,20 @@ mod tests {
     use super::*;
     use serde_json::json;
 
+    fn plan_job() -> JobSpec {
+        serde_json::from_value(json!({"kind": "plan", "params": {"dataset": "d", "n": 5}})).unwrap()
+    }
+
     #[test]
     fn job_lifecycle_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let job = store
-            .insert_job("plan", &json!({"n": 5}), "ann", true)
-            .unwrap();
+        let job = store.insert_job(&plan_job(), "ann", true).unwrap();
         assert_eq!(job.status, JobStatus::Queued);
         assert_eq!(job.owner.as_deref(), Some("ann"));
         assert!(job.heavy);
         assert_eq!(store.active_jobs().unwrap().len(), 1);
-        assert_eq!(job.params, json!({"n": 5}));
+        assert_eq!(job.spec, plan_job());
         store
             .set_job_status(job.id, JobStatus::Running, None)
             .unwrap();

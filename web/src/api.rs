@@ -118,7 +118,7 @@ mod tests {
     #[test]
     fn an_adapt_job_is_summed_up_with_its_skips_grouped() {
         let job: Job = serde_json::from_value(serde_json::json!({
-            "id": 7, "kind": "adapt", "status": "done",
+            "id": 7, "kind": "adapt", "params": {"model": "m", "throws": [4, 5, 9]}, "status": "done",
             "result": [{"stage": "adapt", "result": {
                 "model": "m", "trial_set": "m.adapted", "added": 3, "trials": 63,
                 "epochs_run": 1500,
@@ -136,7 +136,8 @@ mod tests {
              the flow learned from sim, drag on"
         );
         let failed: Job = serde_json::from_value(serde_json::json!({
-            "id": 8, "kind": "adapt", "status": "failed", "error": "no throw with id 3"
+            "id": 8, "kind": "adapt", "params": {"model": "m", "throws": [3]},
+            "status": "failed", "error": "no throw with id 3"
         }))
         .unwrap();
         assert_eq!(adapt_summary(&failed), "job #8 failed: no throw with id 3");
@@ -156,7 +157,7 @@ mod tests {
     #[test]
     fn job_progress_and_losses_read_from_their_objects() {
         let job: Job = serde_json::from_str(
-            r#"{"id":3,"kind":"plan","params":{},"status":"running",
+            r#"{"id":3,"kind":"plan","params":{"dataset":"d","n":20},"status":"running",
                 "progress":{"stage":"plan","done":5,"total":20,"fraction":0.25},
                 "losses":[{"stage":"ae","epoch":1,"train_loss":0.5,"val_loss":0.6}],
                 "error":null,"result":null,"created_at":"t","started_at":null,"finished_at":null}"#,
@@ -168,7 +169,11 @@ mod tests {
         assert_eq!(p.stage.as_deref(), Some("plan"));
         assert_eq!(job.losses.len(), 1);
         assert_eq!(job.losses[0].val_loss, Some(0.6));
-        assert_eq!(Job::default().progress, JobProgress::default());
+        assert_eq!(job.spec.kind(), "plan");
+        let bare: Job =
+            serde_json::from_str(r#"{"id":4,"kind":"plan","params":{"dataset":"d","n":1}}"#)
+                .unwrap();
+        assert_eq!(bare.progress, JobProgress::default());
     }
 
     #[test]

@@ -97,7 +97,7 @@ fn listing(jobs: &[&JobRecord]) -> String {
             format!(
                 "#{} {} by {} ({})",
                 j.id,
-                j.kind,
+                j.spec.kind(),
                 j.owner.as_deref().unwrap_or("unknown"),
                 j.status.as_str()
             )
@@ -231,7 +231,7 @@ impl JobManager {
             let _admission = self.admission.lock().expect("jobs");
             let store = self.store()?;
             check_quota(by, heavy, &store.active_jobs()?)?;
-            store.insert_job(spec.kind(), &spec.params(), &by.name, heavy)?
+            store.insert_job(&spec, &by.name, heavy)?
         };
         self.launch(job.clone(), spec);
         Ok(job)
@@ -270,7 +270,7 @@ impl JobManager {
                 needs: "interrupted, cancelled or failed",
             });
         }
-        let spec = JobSpec::from_stored(&job.kind, &job.params).map_err(JobError::Invalid)?;
+        let spec = job.spec.clone();
         check_quota(by, job.heavy, &store.active_jobs()?)?;
         store.set_job_status(id, JobStatus::Queued, None)?;
         let job = store.job(id)?.ok_or(JobError::NotFound(id))?;
@@ -355,13 +355,11 @@ mod tests {
     use super::*;
 
     fn job(id: i64, owner: &str, heavy: bool) -> JobRecord {
-        JobRecord {
-            id,
-            kind: "plan".into(),
-            owner: Some(owner.into()),
-            heavy,
-            ..Default::default()
-        }
+        serde_json::from_value(serde_json::json!({
+            "id": id, "kind": "plan", "params": {"dataset": "d", "n": 5},
+            "owner": owner, "heavy": heavy,
+        }))
+        .expect("a job")
     }
 
     fn researcher(name: &str) -> Submitter {

@@ -20,12 +20,19 @@ use dammp_app::collection::{collect, CollectRequest};
 use dammp_app::AppError;
 use dammp_learn::Parameterization;
 use dammp_shared::stats::Rate;
-use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M};
+use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M, PLAN_RANGE_M};
 use dammp_store::StoredTrial;
 
-/// The bands DA-MMP is measured in: the trials' band and the two sides outside it.
-pub const BANDS: [(&str, f64, f64); 3] =
-    [("in", 1.5, 2.0), ("below", 1.0, 1.45), ("above", 2.05, 2.5)];
+/// Gap between the trials' band and the bands beside it, m.
+const BAND_GAP_M: f64 = 0.05;
+
+/// The bands DA-MMP is measured in: the trials' band (the evaluation range) and the
+/// two sides of the planning range outside it.
+pub const BANDS: [(&str, f64, f64); 3] = [
+    ("in", EVALUATION_RANGE_M.0, EVALUATION_RANGE_M.1),
+    ("below", PLAN_RANGE_M.0, EVALUATION_RANGE_M.0 - BAND_GAP_M),
+    ("above", EVALUATION_RANGE_M.1 + BAND_GAP_M, PLAN_RANGE_M.1),
+];
 
 /// Seed of the collection of study seed `s` (apart from the policy's trials).
 fn collect_seed(s: u64) -> u64 {

@@ -12,6 +12,7 @@ use super::plots::{self, plot_err, Panel, Series};
 use dammp_app::AppError;
 use dammp_app::ErrorKind;
 use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
+use dammp_shared::vocab::EVALUATION_RANGE_M;
 
 /// The paper's Table I (success rates, %), by backend and method.
 pub const PAPER_TABLE1: [(&str, [(&str, f64); 4]); 2] = [
@@ -317,8 +318,8 @@ fn table1(
     let first = backends.first().map_or(&Value::Null, |b| &r["table1"][*b]);
     let _ = writeln!(
         md,
-        "## Table I: success rate, {} random targets in [1.5, 2.0] m per seed, seeds {}\n",
-        first["targets_per_seed"], first["seeds"]
+        "## Table I: success rate, {} random targets in [{:.1}, {:.1}] m per seed, seeds {}\n",
+        first["targets_per_seed"], EVALUATION_RANGE_M.0, EVALUATION_RANGE_M.1, first["seeds"]
     );
     let mut head = "| method |".to_string();
     let mut rule = "|---|".to_string();

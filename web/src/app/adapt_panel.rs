@@ -23,7 +23,7 @@ async fn flow_models() -> Result<Vec<(String, Option<[f64; 2]>)>, String> {
 
 /// Fills the model choice and draws the band of the model DA-MMP throws with (the
 /// newest one with a flow, as the throw panel uses).
-pub fn refresh_models() {
+fn refresh_models() {
     wasm_bindgen_futures::spawn_local(async {
         let models = match flow_models().await {
             Ok(m) => m,
@@ -87,13 +87,23 @@ fn learn() {
 }
 
 /// An adapt job ended: what it did, and the models' bands again.
-pub fn finished(job: &Job) {
+fn finished(job: &Job) {
     let text = crate::api::adapt_summary(job);
     dom::set_text("adapt-text", &text);
     refresh_models();
 }
 
+/// A job ended: an adaptation's summary, or a new flow's model choices and band.
+fn job_ended(job: &Job) {
+    match job.spec.kind() {
+        "adapt" => finished(job),
+        "train-fm" | "pipeline" | "reproduce" => refresh_models(),
+        _ => {}
+    }
+}
+
 pub fn install() {
+    jobs_view::on_finished(job_ended);
     dom::on_id("adapt-btn", "click", |_: web_sys::Event| learn());
     refresh_models();
 }

@@ -28,7 +28,7 @@ async fn send_status(
         req.headers().set("Content-Type", "application/json").ok();
     }
     // The tab's token goes with every request (a server with users needs it for reads).
-    if let Some(t) = super::session::token() {
+    if let Some(t) = super::token::token() {
         req.headers()
             .set("Authorization", &format!("Bearer {t}"))
             .ok();

@@ -4,6 +4,7 @@
 //! words), cancel or resume it, and the selected job's loss curves on a log scale with
 //! axes.
 
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 use wasm_bindgen::prelude::*;
@@ -146,7 +147,7 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
         "<div class=\"job {status}\" data-job=\"{id}\" id=\"job-{id}\"><b>#{id} {kind}</b> <span class=\"job-status\">{status}</span> <span class=\"job-owner muted\">{owner}</span> {action}\
          <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}{eta}</small>{err}</div>",
         id = j.id,
-        kind = escape(&j.kind),
+        kind = escape(j.spec.kind()),
         status = escape(j.status.as_str()),
         owner = j
             .owner
@@ -215,12 +216,19 @@ fn update(job: Job) {
     let Some(job) = with(|a| a.jobs.jobs.get(&id).cloned()).flatten() else {
         return;
     };
-    match job.kind.as_str() {
-        "adapt" => super::adapt_panel::finished(&job),
-        // A new flow: the model choices and the trials' band follow.
-        "train-fm" | "pipeline" | "reproduce" => super::adapt_panel::refresh_models(),
-        _ => {}
+    for then in ON_FINISHED.with(|h| h.borrow().clone()) {
+        then(&job);
     }
+}
+
+thread_local! {
+    /// What other panels do when a job ends.
+    static ON_FINISHED: RefCell<Vec<fn(&Job)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Registers what to do when a job the page follows ends.
+pub fn on_finished(then: fn(&Job)) {
+    ON_FINISHED.with(|h| h.borrow_mut().push(then));
 }
 
 /// Follows a job the page started elsewhere (the adapt panel) until it ends.
@@ -266,7 +274,7 @@ fn stream(id: i64) {
     if with(|a| a.jobs.streaming.contains(&id)).unwrap_or(true) {
         return;
     }
-    if super::session::token().is_some() {
+    if super::token::token().is_some() {
         return poll(id);
     }
     let Ok(es) = web_sys::EventSource::new(&format!("/api/jobs/{id}/events")) else {

@@ -19,6 +19,7 @@ mod reports_view;
 mod scene_view;
 mod session;
 mod throw_panel;
+mod token;
 
 use std::cell::RefCell;
 

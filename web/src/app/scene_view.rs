@@ -3,6 +3,8 @@
 //! landing marker and success circle), the orbit camera on the mouse, and picking a
 //! target by clicking the floor (the throw panel, `throw_panel`, sends the throws).
 
+use std::cell::Cell;
+
 use dammp_shared::{Robot, SceneConfig};
 use nalgebra::Vector3;
 use wasm_bindgen::JsCast;
@@ -435,7 +437,9 @@ fn pick_at(x: f64, y: f64, w: f64, h: f64) {
             );
             dom::toggle_class(&dom::by_id("pick-text"), "error", false);
             if dom::input("throw-on-click").checked() {
-                super::throw_panel::throw();
+                if let Some(then) = ON_PICK.with(Cell::get) {
+                    then();
+                }
             }
         }
         Some(Err(reason)) => {
@@ -448,6 +452,17 @@ fn pick_at(x: f64, y: f64, w: f64, h: f64) {
 
 fn in_scene() -> bool {
     with(|a| a.route.view() == "scene" && !a.bench).unwrap_or(false)
+}
+
+thread_local! {
+    /// What a pick starts when "throw on click" is set (the throw panel registers its
+    /// throw).
+    static ON_PICK: Cell<Option<fn()>> = const { Cell::new(None) };
+}
+
+/// Registers what a pick on the floor starts when "throw on click" is set.
+pub fn on_pick(then: fn()) {
+    ON_PICK.with(|h| h.set(Some(then)));
 }
 
 /// Mouse camera and picking on the canvas, and the timeline.

@@ -13,35 +13,10 @@ use wasm_bindgen::JsCast;
 
 use super::dom;
 use super::http;
-
-/// The `sessionStorage` key of the token.
-const KEY: &str = "dammp-token";
+use super::token::{forget_token, set_token, token};
 
 thread_local! {
     static SESSION: RefCell<Session> = RefCell::new(Session::default());
-}
-
-fn storage() -> Option<web_sys::Storage> {
-    dom::window().session_storage().ok().flatten()
-}
-
-/// The token this tab signed in with.
-pub fn token() -> Option<String> {
-    storage()
-        .and_then(|s| s.get_item(KEY).ok().flatten())
-        .filter(|t| !t.is_empty())
-}
-
-fn set_token(t: &str) {
-    if let Some(s) = storage() {
-        let _ = s.set_item(KEY, t);
-    }
-}
-
-fn forget_token() {
-    if let Some(s) = storage() {
-        let _ = s.remove_item(KEY);
-    }
 }
 
 /// A `?token=...` in the address (a link a server prints) becomes the tab's token.

@@ -173,6 +173,7 @@ pub fn batch() {
 
 /// The panel's buttons.
 pub fn install() {
+    super::scene_view::on_pick(throw);
     dom::on_id("throw-btn", "click", |_: web_sys::Event| throw());
     dom::on_id("repeat-btn", "click", |_: web_sys::Event| repeat());
     dom::on_id("batch-btn", "click", |_: web_sys::Event| batch());
