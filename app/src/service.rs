@@ -71,13 +71,6 @@ impl PlannerParts {
         Executor::new(&self.setup, &self.collision)
     }
 
-    /// The safety check alone; a failure is `UnsafeTrajectory`.
-    pub fn check(&self, request: &ThrowRequest) -> Result<(), AppError> {
-        self.executor()
-            .check(request)
-            .map_err(|v| AppError::from_source(ErrorKind::UnsafeTrajectory, v))
-    }
-
     /// Checks `request` and executes it on `backend` ([`Executor::execute`]): a refused
     /// motion is `UnsafeTrajectory`, a backend failure `Execution`.
     pub fn execute(
