@@ -22,26 +22,8 @@ use crate::protocol::{attempt_rng, evaluation_targets, execution_seed};
 use crate::simulation::test_throws::bias_and_spread;
 use crate::simulation::{Drag, ExecutionBackend, ThrowRequest};
 
-/// An accepted interval, metres.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Range {
-    pub min: f64,
-    pub max: f64,
-}
-
-impl Range {
-    pub fn contains(&self, v: f64) -> bool {
-        (self.min..=self.max).contains(&v)
-    }
-}
-
-/// The calibration targets.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Ranges {
-    pub bias_m: Range,
-    pub plan_spread_m: Range,
-    pub repeat_spread_m: Range,
-}
+/// An accepted interval, metres, and the calibration targets.
+pub use dammp_shared::reproduce::{CalibrationRanges as Ranges, Interval as Range};
 
 pub const RANGES: Ranges = Ranges {
     bias_m: Range {

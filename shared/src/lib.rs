@@ -13,6 +13,7 @@ pub mod exchange;
 pub mod jobs;
 pub mod metrics;
 pub mod planning;
+pub mod reproduce;
 pub mod robot;
 pub mod scene;
 pub mod stats;

@@ -274,7 +274,11 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     let t0 = Instant::now();
     let done = s.wait_job(id, JOB_TIMEOUT);
     let wall = t0.elapsed();
-    assert_eq!(done["status"], "done", "{case}: {done}");
+    assert_eq!(
+        done["status"], "done",
+        "{case}: error {}; {done}",
+        done["error"]
+    );
     s.kill();
     let want = fingerprint(&straight);
 
@@ -287,7 +291,9 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     let before = s.get(&format!("/api/jobs/{id}")).json();
     assert_eq!(
         before["status"], "running",
-        "{case}: the job ended before the kill at {fraction:.2} x {wall:?}: {before}"
+        "{case}: the job ended ({}) before the kill at {fraction:.2} x {wall:?}; error: {}; \
+         progress: {}",
+        before["status"], before["error"], before["progress"]
     );
     let stage_pids = children(s.pid());
     sigkill(&[vec![s.pid()], stage_pids.clone()].concat());
@@ -316,7 +322,11 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
         resumed.text()
     );
     let done = s.wait_job(id, JOB_TIMEOUT);
-    assert_eq!(done["status"], "done", "{case}: {done}");
+    assert_eq!(
+        done["status"], "done",
+        "{case}: error {}; {done}",
+        done["error"]
+    );
     s.kill();
     let got = fingerprint(&killed);
 

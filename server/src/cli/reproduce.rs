@@ -9,7 +9,8 @@ use serde_json::json;
 
 use super::output::{AppError, Report};
 use crate::reproduce::{self, Part, ReproducePreset};
-use dammp_shared::vocab::Preset;
+use dammp_shared::reproduce::Table1Row;
+use dammp_shared::vocab::{Method, Preset};
 
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
@@ -54,7 +55,7 @@ pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, Ap
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| data.join("reports").join(preset.name));
+        .unwrap_or_else(|| data.join("reports").join(&preset.name));
     let mut command = format!("dammp reproduce --preset {}", preset.name);
     if let Some(o) = &args.only {
         command += &format!(" --only {o}");
@@ -66,26 +67,20 @@ pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, Ap
         command += &format!(" --max-train-rows {m}");
     }
     let results = reproduce::run(data, as_json, &preset, &parts, &out, &command)?;
-    let steps = results["computed_steps"].as_u64().unwrap_or(0);
+    let steps = results.computed_steps.unwrap_or(0);
     let mut text = format!(
         "report written to {} ({} parts, {} steps computed)",
         out.join("report.md").display(),
         parts.len(),
         steps
     );
-    if let Some(t1) = results["table1"].as_object() {
-        for (backend, v) in t1 {
-            let rates: Vec<String> = ["planning", "planning2", "residual", "dammp"]
+    if let Some(t1) = &results.table1 {
+        for (backend, v) in [("reality", &t1.reality), ("sim", &t1.sim)] {
+            let rates: Vec<String> = Method::ALL
                 .iter()
-                .map(|m| {
-                    let e = &v["methods"][m];
-                    match (e["successes"].as_u64(), e["targets"].as_u64()) {
-                        (Some(k), Some(n)) => format!(
-                            "{m} {}",
-                            dammp_shared::stats::Rate::new(k as usize, n as usize).label()
-                        ),
-                        _ => format!("{m} –"),
-                    }
+                .map(|&m| {
+                    let e = v.methods.get(Table1Row::Method(m));
+                    format!("{m} {}", e.rate().label())
                 })
                 .collect();
             text += &format!("\nTable I {backend}: {}", rates.join(", "));

@@ -14,7 +14,6 @@ use dammp_shared::vmp::{Basis, VmpParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
 
 use super::stages::Ctx;
 use dammp_app::models::{learn_err, load_policy, model_dir};
@@ -45,22 +44,8 @@ pub struct AblationSamples {
     pub latent: Vec<Vec<f64>>,
 }
 
-/// One flow's samples, scored.
-#[derive(Debug, Clone, Serialize)]
-pub struct SampleScore {
-    pub samples: usize,
-    /// Vectors that form a valid VMP vector (finite, a usable length L).
-    pub valid: usize,
-    /// Motions that pass the safety check.
-    pub safe: usize,
-    pub safe_fraction: f64,
-    /// `safe` of `samples` with its 95 % Wilson interval.
-    pub safe_rate: dammp_shared::stats::Rate,
-    /// Mean MSSD over the valid samples.
-    pub mssd_mean: Option<f64>,
-    /// The first refusal reasons (at most 5).
-    pub refusals: Vec<String>,
-}
+use dammp_shared::reproduce::Ablation;
+pub use dammp_shared::reproduce::SampleScore;
 
 /// One sample's joint path: (t, q, q̇) of every step.
 pub type Path6 = Vec<(f64, [f64; 6], [f64; 6])>;
@@ -261,7 +246,7 @@ pub fn run(
     model: &str,
     trials: &str,
     keep: usize,
-) -> Result<(Value, Paths), AppError> {
+) -> Result<(Ablation, Paths), AppError> {
     let s = samples(ctx, model, trials)?;
     let setup = Setup::load_default()?;
     let collision = CollisionModel::new(&setup, &CollisionConfig::default())
@@ -269,11 +254,21 @@ pub fn run(
     let (raw, raw_paths) = score(&setup, &collision, &s.raw, keep)?;
     let (latent, latent_paths) = score(&setup, &collision, &s.latent, keep)?;
     Ok((
-        json!({"model": model, "trials": trials, "raw": raw, "latent": latent,
-               // Relative to the data directory: the report names no local paths.
-               "samples_file": Path::new("models").join(model)
-                   .join(format!("ablation-{}-s{}.json", ctx.preset.ablation_samples, ctx.preset.model_seed))
-                   .display().to_string()}),
+        Ablation {
+            model: model.to_string(),
+            trials: trials.to_string(),
+            raw,
+            latent,
+            // Relative to the data directory: the report names no local paths.
+            samples_file: Path::new("models")
+                .join(model)
+                .join(format!(
+                    "ablation-{}-s{}.json",
+                    ctx.preset.ablation_samples, ctx.preset.model_seed
+                ))
+                .display()
+                .to_string(),
+        },
         Paths {
             raw: raw_paths,
             latent: latent_paths,

@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 
-use serde_json::{json, Value};
+use dammp_shared::reproduce::{Adaptation, AdaptationBackend, AdaptationRow};
 
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, DAMMP_TAG, GENERALIZATION_R};
@@ -66,7 +66,7 @@ struct Targets {
 }
 
 /// One backend: the model's throws, what it learned, and DA-MMP before and after.
-fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
+fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<AdaptationBackend, AppError> {
     let p = ctx.preset;
     let model = stages::policy(ctx, backend)?;
     let adapted = format!("{model}-adapted");
@@ -128,8 +128,11 @@ fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
         tag: DAMMP_TAG.to_string(),
     });
     for t in points {
-        let mut row = json!({"targets": t.label});
-        for (key, m) in [("before", &model), ("after", &adapted)] {
+        let mut row = AdaptationRow {
+            targets: t.label.clone(),
+            ..Default::default()
+        };
+        for (after, m) in [(false, &model), (true, &adapted)] {
             let results = stages::evaluate(
                 ctx,
                 &Evaluation {
@@ -143,32 +146,42 @@ fn backend_part(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
                     paper_generator: false,
                 },
             )?;
-            row[key] = method_summary(&results, Method::Dammp);
+            let summary = method_summary(&results, Method::Dammp);
+            if after {
+                row.after = summary;
+            } else {
+                row.before = summary;
+            }
         }
         rows.push(row);
     }
-    Ok(json!({
-        "model": model, "adapted_model": adapted, "throws": source,
-        "throws_hit": throws[0].successes, "throws_made": throws[0].targets,
-        "trials": done.trials, "trial_set": done.trial_set,
-        "landing_range_m": done.landing_range_m, "landing_model": done.landing_model,
-        "rows": rows,
-    }))
+    Ok(AdaptationBackend {
+        model,
+        adapted_model: adapted,
+        throws: source,
+        throws_hit: throws[0].successes,
+        throws_made: throws[0].targets,
+        trials: done.trials,
+        trial_set: done.trial_set,
+        landing_range_m: [done.landing_range_m.0, done.landing_range_m.1],
+        landing_model: done.landing_model,
+        rows,
+    })
 }
 
 /// The study on both backends (`reproduce --only adaptation`).
-pub fn run(ctx: &mut Ctx) -> Result<Value, AppError> {
-    let mut out = json!({"throws": ctx.preset.adaptation_throws, "seed": ADAPTATION_SEED,
-                         "r": PLAN_RANGE_M});
-    for backend in [Backend::Sim, Backend::Reality] {
-        out[backend.name()] = backend_part(ctx, backend)?;
-    }
-    Ok(out)
+pub fn run(ctx: &mut Ctx) -> Result<Adaptation, AppError> {
+    Ok(Adaptation {
+        throws: ctx.preset.adaptation_throws,
+        seed: ADAPTATION_SEED,
+        r: [PLAN_RANGE_M.0, PLAN_RANGE_M.1],
+        sim: backend_part(ctx, Backend::Sim)?,
+        reality: backend_part(ctx, Backend::Reality)?,
+    })
 }
 
 /// The report's section.
-pub fn report(md: &mut String, r: &Value) {
-    let a = &r["adaptation"];
+pub fn report(md: &mut String, a: &Adaptation) {
     let _ = writeln!(
         md,
         "## Learning from throws: DA-MMP before and after {} of its own throws\n\n\
@@ -177,20 +190,28 @@ pub fn report(md: &mut String, r: &Value) {
          model refits, the flow fine-tunes on old and new trials), and is measured again on the \
          generalization study's and Table I's targets.\n\n\
          | targets | backend | before | after | trials after |\n|---|---|---|---|---|",
-        a["throws"], a["throws"], a["r"][0], a["r"][1], a["seed"]
+        a.throws,
+        a.throws,
+        js(&a.r[0]),
+        js(&a.r[1]),
+        a.seed
     );
-    for b in ["sim", "reality"] {
-        let e = &a[b];
-        for row in e["rows"].as_array().into_iter().flatten() {
+    for (b, e) in [("sim", &a.sim), ("reality", &a.reality)] {
+        for row in &e.rows {
             let _ = writeln!(
                 md,
                 "| {} | {b} | {} | {} | {} |",
-                row["targets"].as_str().unwrap_or("?"),
-                super::cells::rate_cell(&row["before"]),
-                super::cells::rate_cell(&row["after"]),
-                e["trials"]
+                row.targets,
+                super::cells::rate_cell(&row.before),
+                super::cells::rate_cell(&row.after),
+                e.trials
             );
         }
     }
     md.push('\n');
+}
+
+/// A value as JSON writes it (`1.0`, `[1,2]`).
+fn js<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_string(v).unwrap_or_default()
 }

@@ -11,7 +11,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use serde_json::{json, Value};
+use serde_json::json;
 
 use super::cells::rate_of;
 use super::stages::{self, Ctx, Evaluation};
@@ -19,6 +19,9 @@ use super::{method_summary, plots, DAMMP_TAG};
 use dammp_app::collection::{collect, CollectRequest};
 use dammp_app::AppError;
 use dammp_learn::Parameterization;
+use dammp_shared::reproduce::{
+    BandRange, Efficiency, EfficiencyBackend, EfficiencyRow, MethodSummary,
+};
 use dammp_shared::stats::Rate;
 use dammp_shared::vocab::{Backend, Drag, Method, Preset, EVALUATION_RANGE_M, PLAN_RANGE_M};
 use dammp_store::StoredTrial;
@@ -40,7 +43,7 @@ fn collect_seed(s: u64) -> u64 {
 }
 
 /// The study on one backend: per trial count, the DA-MMP summaries per band.
-fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
+fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<EfficiencyBackend, AppError> {
     let p = ctx.preset;
     let ae = stages::autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
     let label = ctx.label(backend.name());
@@ -103,7 +106,6 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
         }
     }
     for (k, &n) in p.efficiency_sizes.iter().enumerate() {
-        let mut row = json!({"trials": n});
         let of = |bands: &[&str]| -> Vec<dammp_app::evaluation::SeedResult> {
             per_size[k]
                 .iter()
@@ -111,13 +113,19 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<Value, AppError> {
                 .flat_map(|(_, r)| r.iter().cloned())
                 .collect()
         };
-        for (band, _, _) in BANDS {
-            row[band] = method_summary(&of(&[band]), Method::Dammp);
-        }
-        row["outside"] = method_summary(&of(&["below", "above"]), Method::Dammp);
-        rows.push(row);
+        let band = |b: &str| method_summary(&of(&[b]), Method::Dammp);
+        rows.push(EfficiencyRow {
+            trials: n,
+            inside: band(BANDS[0].0),
+            below: band(BANDS[1].0),
+            above: band(BANDS[2].0),
+            outside: method_summary(&of(&[BANDS[1].0, BANDS[2].0]), Method::Dammp),
+        });
     }
-    Ok(json!({"autoencoder": ae, "rows": rows}))
+    Ok(EfficiencyBackend {
+        autoencoder: ae,
+        rows,
+    })
 }
 
 /// Makes the trial set `name` hold the first `n` trials of `full` (once).
@@ -147,41 +155,42 @@ fn subset(ctx: &mut Ctx, full: &str, name: &str, n: usize) -> Result<(), AppErro
 }
 
 /// The study on both backends (`reproduce --only efficiency`).
-pub fn run(ctx: &mut Ctx) -> Result<Value, AppError> {
+pub fn run(ctx: &mut Ctx) -> Result<Efficiency, AppError> {
     let p = ctx.preset;
-    let mut out = json!({
-        "sizes": p.efficiency_sizes, "seeds": p.efficiency_seeds,
-        "targets_per_band_and_seed": p.efficiency_targets,
-        "bands": BANDS.iter().map(|(b, lo, hi)| json!({"band": b, "r": [lo, hi]})).collect::<Vec<_>>(),
-        "flow_schedule": "quick", "flow_epochs": p.flow_epochs,
-    });
-    for backend in [Backend::Sim, Backend::Reality] {
-        out[backend.name()] = backend_rows(ctx, backend)?;
-    }
-    Ok(out)
-}
-
-fn cell(summary: &Value) -> String {
-    rate_of(summary).map_or("–".into(), |r| {
-        format!(
-            "{}/{} ({:.0} %, {:.0}-{:.0} %)",
-            r.successes,
-            r.targets,
-            100.0 * r.rate,
-            100.0 * r.ci95[0],
-            100.0 * r.ci95[1]
-        )
+    Ok(Efficiency {
+        sizes: p.efficiency_sizes.clone(),
+        seeds: p.efficiency_seeds.clone(),
+        targets_per_band_and_seed: p.efficiency_targets,
+        bands: BANDS
+            .iter()
+            .map(|&(band, lo, hi)| BandRange {
+                band: band.to_string(),
+                r: [lo, hi],
+            })
+            .collect(),
+        flow_schedule: Preset::Quick,
+        flow_epochs: p.flow_epochs,
+        sim: backend_rows(ctx, Backend::Sim)?,
+        reality: backend_rows(ctx, Backend::Reality)?,
     })
 }
 
+fn cell(summary: &MethodSummary) -> String {
+    let r = rate_of(summary);
+    format!(
+        "{}/{} ({:.0} %, {:.0}-{:.0} %)",
+        r.successes,
+        r.targets,
+        100.0 * r.rate,
+        100.0 * r.ci95[0],
+        100.0 * r.ci95[1]
+    )
+}
+
 /// The report's section: the table and the figure.
-pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
-    let e = &r["efficiency"];
-    let sizes: Vec<u64> = e["sizes"]
-        .as_array()
-        .map(|a| a.iter().filter_map(Value::as_u64).collect())
-        .unwrap_or_default();
-    let seeds = e["seeds"].as_array().map_or(0, Vec::len);
+pub fn report(md: &mut String, e: &Efficiency, fig: &Path) -> Result<(), AppError> {
+    let sizes = &e.sizes;
+    let seeds = e.seeds.len();
     let _ = writeln!(
         md,
         "## How many trials does DA-MMP need? Success vs executed trials\n\n\
@@ -191,16 +200,22 @@ pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
          and seed, {seeds} seed(s), pooled. In band: 1.5-2.0 m (where the trials land); outside: \
          1.0-1.45 m and 2.05-2.5 m.\n\n\
          | trials | sim, in band | sim, outside | reality, in band | reality, outside |\n|---|---|---|---|---|",
-        e["targets_per_band_and_seed"]
+        e.targets_per_band_and_seed
     );
-    let row = |backend: &str, n: u64| -> Option<&Value> {
-        e[backend]["rows"]
-            .as_array()?
-            .iter()
-            .find(|r| r["trials"].as_u64() == Some(n))
+    let row = |backend: &str, n: usize| -> Option<&EfficiencyRow> {
+        let b = if backend == "reality" {
+            &e.reality
+        } else {
+            &e.sim
+        };
+        b.rows.iter().find(|r| r.trials == n)
     };
-    for &n in &sizes {
-        let c = |b: &str, band: &str| row(b, n).map_or("–".into(), |r| cell(&r[band]));
+    for &n in sizes {
+        let c = |b: &str, band: &str| {
+            row(b, n)
+                .and_then(|r| r.band(band))
+                .map_or("–".into(), cell)
+        };
         let _ = writeln!(
             md,
             "| {n} | {} | {} | {} | {} |",
@@ -223,7 +238,7 @@ pub fn report(md: &mut String, r: &Value, fig: &Path) -> Result<(), AppError> {
     for (b, band, _) in series {
         let rates: Vec<Option<Rate>> = sizes
             .iter()
-            .map(|&n| row(b, n).and_then(|r| rate_of(&r[band])))
+            .map(|&n| row(b, n).and_then(|r| r.band(band)).map(rate_of))
             .collect();
         values.push(
             rates

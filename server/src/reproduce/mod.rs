@@ -18,16 +18,20 @@ pub mod adaptation;
 mod cells;
 pub mod efficiency;
 pub mod plots;
-pub mod preset;
 pub mod report;
 pub mod stages;
 
 use std::path::Path;
 use std::time::Instant;
 
-use serde_json::{json, Value};
+use serde_json::Value;
 
-pub use preset::ReproducePreset;
+pub use dammp_shared::reproduce::ReproducePreset;
+use dammp_shared::reproduce::{
+    AeRow, Generalization, GeneralizationAt, Hardware, MethodSummary, NotRun, PartRun, RangeCount,
+    RealityCalibration, ReproduceResults, Scatter, ScatterBackend, SeedSummary, Smoother, Table1,
+    Table1Backend, Table1Methods, Table2Row, Table3Compared, Table3Row,
+};
 use stages::{Ctx, Evaluation};
 
 use dammp_app::evaluation::{self as evaluate, SeedResult};
@@ -53,7 +57,7 @@ fn utc_now() -> String {
     )
 }
 
-fn hardware() -> Value {
+fn hardware() -> Hardware {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let model = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -64,13 +68,14 @@ fn hardware() -> Value {
                 .map(|s| s.trim().to_string())
         })
         .unwrap_or_else(|| "unknown CPU".into());
-    json!({"cores": cores, "description": format!("{model}, {cores} cores, no GPU used")})
+    Hardware {
+        cores,
+        description: format!("{model}, {cores} cores, no GPU used"),
+    }
 }
 
 /// Tag of the evaluations of DA-MMP with the paper's generator.
 pub const PAPER_GENERATOR_TAG: &str = "paper-generator";
-/// Key of that method in Table I's results.
-pub const DAMMP_PAPER_KEY: &str = "dammp_paper";
 /// Tag of the evaluations of DA-MMP with the default generator (`--selection search`),
 /// so that trial sets stored by an earlier default are not reused.
 pub const DAMMP_TAG: &str = "search";
@@ -84,7 +89,7 @@ pub const GENERALIZATION_R: [f64; 2] = [1.2, 2.3];
 /// of targets, so the pooled rate is the seeds' mean rate); `target_hits` lists every
 /// target's outcome, seed after seed, for paired comparisons; `landing_errors` has
 /// bootstrap intervals over the pooled targets.
-fn method_summary(results: &[SeedResult], method: Method) -> Value {
+fn method_summary(results: &[SeedResult], method: Method) -> MethodSummary {
     let of: Vec<&SeedResult> = results.iter().filter(|r| r.method == method).collect();
     let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len().max(1) as f64;
     let count = Rate::pooled(of.iter().map(|r| Rate::new(r.successes, r.targets)));
@@ -102,39 +107,51 @@ fn method_summary(results: &[SeedResult], method: Method) -> Value {
     let sum = |f: &dyn Fn(&[f64; 2]) -> f64| polar.iter().map(f).sum::<f64>() / k;
     let split = |f: &dyn Fn(&SeedResult) -> Option<evaluate::RangeSplit>| {
         let parts: Vec<evaluate::RangeSplit> = of.iter().filter_map(|r| f(r)).collect();
-        (!parts.is_empty()).then(|| {
-            json!({"targets": parts.iter().map(|p| p.targets).sum::<usize>(),
-                   "successes": parts.iter().map(|p| p.successes).sum::<usize>()})
+        (!parts.is_empty()).then(|| RangeCount {
+            targets: parts.iter().map(|p| p.targets).sum(),
+            successes: parts.iter().map(|p| p.successes).sum(),
         })
     };
-    json!({
-        "mean_success_rate": mean,
-        "successes": count.successes,
-        "targets": count.targets,
-        "ci95": count.ci95,
-        "target_hits": of.iter().flat_map(|r| r.target_hits.iter().copied()).collect::<Vec<_>>(),
-        "landing_errors": ErrorSummary::of(&pooled),
-        "mean_error_m": err,
-        "median_error_m": evaluate::median(&pooled),
-        "radial_error_mean_m": (!polar.is_empty()).then(|| sum(&|p| p[0])),
-        "radial_error_rms_m": (!polar.is_empty()).then(|| sum(&|p| p[0] * p[0]).sqrt()),
-        "lateral_error_rms_m": (!polar.is_empty()).then(|| sum(&|p| p[1] * p[1]).sqrt()),
-        "candidates_drawn": of.iter().map(|r| r.candidates_drawn).sum::<usize>(),
-        "candidates_refused": of.iter().map(|r| r.candidates_refused).sum::<usize>(),
-        "inside_range": split(&|r| r.inside_range),
-        "outside_range": split(&|r| r.outside_range),
-        "per_seed": of.iter().map(|r| json!({
-            "seed": r.seed, "trial_set": r.trial_set, "successes": r.successes,
-            "targets": r.targets, "success_rate": r.success_rate, "ci95": r.ci95,
-            "executed": r.executed,
-            "second_attempts": r.second_attempts, "no_throw": r.no_throw.len(),
-        })).collect::<Vec<_>>(),
-    })
+    MethodSummary {
+        mean_success_rate: mean,
+        successes: count.successes,
+        targets: count.targets,
+        ci95: count.ci95,
+        target_hits: of
+            .iter()
+            .flat_map(|r| r.target_hits.iter().copied())
+            .collect(),
+        landing_errors: ErrorSummary::of(&pooled),
+        mean_error_m: err,
+        median_error_m: evaluate::median(&pooled),
+        radial_error_mean_m: (!polar.is_empty()).then(|| sum(&|p| p[0])),
+        radial_error_rms_m: (!polar.is_empty()).then(|| sum(&|p| p[0] * p[0]).sqrt()),
+        lateral_error_rms_m: (!polar.is_empty()).then(|| sum(&|p| p[1] * p[1]).sqrt()),
+        candidates_drawn: of.iter().map(|r| r.candidates_drawn).sum(),
+        candidates_refused: of.iter().map(|r| r.candidates_refused).sum(),
+        inside_range: split(&|r| r.inside_range),
+        outside_range: split(&|r| r.outside_range),
+        per_seed: of
+            .iter()
+            .map(|r| SeedSummary {
+                seed: r.seed,
+                trial_set: r.trial_set.clone(),
+                successes: r.successes,
+                targets: r.targets,
+                success_rate: r.success_rate,
+                ci95: r.ci95,
+                executed: r.executed,
+                second_attempts: r.second_attempts,
+                no_throw: r.no_throw.len(),
+            })
+            .collect(),
+        model: None,
+    }
 }
 
-fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
+fn table1(ctx: &mut Ctx) -> Result<Table1, AppError> {
     let p = ctx.preset;
-    let mut out = json!({});
+    let mut out = Table1::default();
     for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
         // Every evaluation of Table I: the same seeds, targets and range.
@@ -161,21 +178,34 @@ fn table1(ctx: &mut Ctx) -> Result<Value, AppError> {
         )?;
         results.extend(run(ctx, &[Method::Dammp], Some(DAMMP_TAG), false)?);
         let paper = run(ctx, &[Method::Dammp], Some(PAPER_GENERATOR_TAG), true)?;
-        let mut methods = json!({});
-        for &m in Method::ALL {
-            methods[m.name()] = method_summary(&results, m);
+        let methods = Table1Methods {
+            planning: method_summary(&results, Method::Planning),
+            planning2: method_summary(&results, Method::Planning2),
+            residual: method_summary(&results, Method::Residual),
+            dammp: method_summary(&results, Method::Dammp),
+            dammp_paper: method_summary(&paper, Method::Dammp),
+        };
+        let row = Table1Backend {
+            trials: p.trials(&ctx.label(backend.name())),
+            model,
+            drag: dammp_shared::vocab::Drag::EXECUTED,
+            targets_per_seed: p.targets,
+            seeds: p.seeds.clone(),
+            methods,
+            calibration: None,
+        };
+        match backend {
+            Backend::Reality => out.reality = row,
+            _ => out.sim = row,
         }
-        methods[DAMMP_PAPER_KEY] = method_summary(&paper, Method::Dammp);
-        out[backend.name()] = json!({"model": model, "trials": p.trials(&ctx.label(backend.name())), "drag": "on",
-                              "targets_per_seed": p.targets, "seeds": p.seeds, "methods": methods});
     }
-    out["reality"]["calibration"] = reality_calibration(ctx.reality_version)?;
+    out.reality.calibration = Some(reality_calibration(ctx.reality_version)?);
     Ok(out)
 }
 
 /// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
 /// about a second, deterministic, so not a step).
-fn reality_calibration(version: u32) -> Result<Value, AppError> {
+fn reality_calibration(version: u32) -> Result<RealityCalibration, AppError> {
     let parts = dammp_app::PlannerParts::load()?;
     let setup = &parts.setup;
     let planner = parts.default_planner()?;
@@ -190,100 +220,113 @@ fn reality_calibration(version: u32) -> Result<Value, AppError> {
         &mut || {},
     )
     .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
-    Ok(
-        json!({"version": version, "bias_m": s.bias_m, "plan_spread_m": s.plan_spread_m,
-              "repeat_spread_m": s.repeat_spread_m, "r_m": s.config.r_m, "plans": s.config.plans,
-              "repeats": s.config.repeats, "ranges": dammp_core::reality_calibration::RANGES}),
-    )
+    Ok(RealityCalibration {
+        version,
+        bias_m: s.bias_m,
+        plan_spread_m: s.plan_spread_m,
+        repeat_spread_m: s.repeat_spread_m,
+        r_m: s.config.r_m,
+        plans: s.config.plans,
+        repeats: s.config.repeats,
+        ranges: dammp_core::reality_calibration::RANGES,
+    })
 }
 
-fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<Value, AppError> {
+fn ae_row(ctx: &mut Ctx, rows: usize, layout: Parameterization) -> Result<AeRow, AppError> {
     let model = stages::autoencoder(ctx, rows, layout)?;
     let m = stages::eval_ae(ctx, &model)?;
     let store = ctx.store()?;
     let rec = store.model(&model).map_err(AppError::from)?;
     let metrics = rec.as_ref().and_then(|r| r.metrics.clone());
     let spec = ctx.preset.ae_spec(rows).cloned();
-    Ok(json!({
-        "rows": rows, "model": model, "dataset": ctx.preset.dataset(),
-        "heldout": ctx.preset.heldout(), "parameterization": layout.name(),
-        "hidden": spec.as_ref().map(|s| s.hidden.clone()),
-        "latent_dim": spec.as_ref().map(|s| s.latent_dim),
-        "rmse_normalized": m["rmse_normalized"], "lre_percent": m["lre_percent"],
-        "mssd_reconstructed": m["mssd_reconstructed"], "mssd_dataset": m["mssd_dataset"],
-        "mssd_reconstructed_per_throw": m["mssd_reconstructed_per_throw"],
-        "epochs": metrics.as_ref().map(|m| m.epochs),
-        "best_epoch": metrics.as_ref().map(|m| m.best_epoch),
-        "training_seconds": metrics.as_ref().map(|m| m.seconds_this_run),
-    }))
+    Ok(AeRow {
+        rows,
+        model,
+        dataset: ctx.preset.dataset(),
+        heldout: ctx.preset.heldout(),
+        parameterization: layout.name().to_string(),
+        hidden: spec.as_ref().map(|s| s.hidden.clone()),
+        latent_dim: spec.as_ref().map(|s| s.latent_dim),
+        rmse_normalized: m.rmse_normalized,
+        lre_percent: m.lre_percent,
+        mssd_reconstructed: m.mssd_reconstructed,
+        mssd_dataset: m.mssd_dataset,
+        mssd_reconstructed_per_throw: Some(m.mssd_reconstructed_per_throw),
+        epochs: metrics.as_ref().map(|m| m.epochs),
+        best_epoch: metrics.as_ref().map(|m| m.best_epoch),
+        training_seconds: metrics.as_ref().map(|m| m.seconds_this_run),
+    })
 }
 
 /// A Table II / III row left out by `--max-train-rows`.
-fn not_run(rows: usize) -> Value {
-    json!({"rows": rows, "status": "not run (over --max-train-rows)"})
+fn not_run(rows: usize) -> NotRun {
+    NotRun {
+        rows,
+        status: "not run (over --max-train-rows)".into(),
+    }
 }
 
-fn table2(ctx: &mut Ctx) -> Result<Value, AppError> {
+fn table2(ctx: &mut Ctx) -> Result<Vec<Table2Row>, AppError> {
     let sizes: Vec<usize> = ctx.preset.table2.iter().map(|a| a.rows).collect();
     let mut rows = Vec::new();
     for n in sizes {
         if !ctx.preset.trains(n) {
-            rows.push(not_run(n));
+            rows.push(Table2Row::NotRun(not_run(n)));
             continue;
         }
         let mut row = ae_row(ctx, n, Parameterization::Vmp)?;
         // Table III reads the per-throw figures; Table II does not keep them.
-        if let Some(o) = row.as_object_mut() {
-            o.remove("mssd_reconstructed_per_throw");
-        }
-        rows.push(row);
+        row.mssd_reconstructed_per_throw = None;
+        rows.push(Table2Row::Trained(Box::new(row)));
     }
-    Ok(Value::Array(rows))
+    Ok(rows)
 }
 
-fn table3(ctx: &mut Ctx) -> Result<Value, AppError> {
+fn table3(ctx: &mut Ctx) -> Result<Vec<Table3Row>, AppError> {
     let sizes = ctx.preset.table3_rows.clone();
     let mut rows = Vec::new();
     for n in sizes {
         if !ctx.preset.trains(n) {
-            rows.push(not_run(n));
+            rows.push(Table3Row::NotRun(not_run(n)));
             continue;
         }
         let rbf = ae_row(ctx, n, Parameterization::Vmp)?;
         let wp = ae_row(ctx, n, Parameterization::Waypoints)?;
-        rows.push(json!({
-            "rows": n, "rbf_model": rbf["model"], "waypoint_model": wp["model"],
-            "rbf_mssd": rbf["mssd_reconstructed"], "waypoint_mssd": wp["mssd_reconstructed"],
-            "heldout_rbf_mssd": rbf["mssd_dataset"], "heldout_waypoint_mssd": wp["mssd_dataset"],
-            "rbf_rmse_normalized": rbf["rmse_normalized"], "waypoint_rmse_normalized": wp["rmse_normalized"],
-            "rbf_smoother_throws": smoother_throws(&rbf, &wp),
+        rows.push(Table3Row::Compared(Table3Compared {
+            rows: n,
+            rbf_smoother_throws: smoother_throws(&rbf, &wp),
+            rbf_model: rbf.model,
+            waypoint_model: wp.model,
+            rbf_mssd: rbf.mssd_reconstructed,
+            waypoint_mssd: wp.mssd_reconstructed,
+            heldout_rbf_mssd: rbf.mssd_dataset,
+            heldout_waypoint_mssd: wp.mssd_dataset,
+            rbf_rmse_normalized: rbf.rmse_normalized,
+            waypoint_rmse_normalized: wp.rmse_normalized,
         }));
     }
-    Ok(Value::Array(rows))
+    Ok(rows)
 }
 
 /// Held-out throws whose RBF reconstruction is smoother than the waypoint one, of
-/// those both layouts measured: `{"smoother": k, "throws": n}` (null without per-throw
-/// figures).
-fn smoother_throws(rbf: &Value, wp: &Value) -> Value {
-    let each = |v: &Value| -> Vec<f64> {
-        v["mssd_reconstructed_per_throw"]
-            .as_array()
-            .map(|a| a.iter().filter_map(Value::as_f64).collect())
-            .unwrap_or_default()
-    };
+/// those both layouts measured (none without per-throw figures).
+fn smoother_throws(rbf: &AeRow, wp: &AeRow) -> Option<Smoother> {
+    let each = |r: &AeRow| r.mssd_reconstructed_per_throw.clone().unwrap_or_default();
     let (a, b) = (each(rbf), each(wp));
     if a.is_empty() || a.len() != b.len() {
-        return Value::Null;
+        return None;
     }
-    let k = a.iter().zip(&b).filter(|(x, y)| x < y).count();
-    json!({"smoother": k, "throws": a.len()})
+    let smoother = a.iter().zip(&b).filter(|(x, y)| x < y).count();
+    Some(Smoother {
+        smoother,
+        throws: a.len(),
+    })
 }
 
-fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
+fn scatter(ctx: &mut Ctx) -> Result<Scatter, AppError> {
     let p = ctx.preset;
     let setup = dammp_core::config::Setup::load_default()?;
-    let mut out = json!({"success_radius_m": setup.scene.success_radius_m(), "r": 1.8});
+    let mut each = Vec::new();
     for backend in [Backend::Sim, Backend::Reality] {
         let model = p.policy_model(&ctx.label(backend.name()));
         let results = stages::evaluate(
@@ -317,21 +360,35 @@ fn scatter(ctx: &mut Ctx) -> Result<Value, AppError> {
             .sum::<f64>()
             / k)
             .sqrt();
-        out[backend.name()] = json!({
-            "trial_set": set, "landings": pts, "mean": mean,
-            "bias_m": mean[0].hypot(mean[1]) - 1.8, "spread_m": spread,
-            "successes": trials.iter().filter(|t| t.success).count(),
-            "success": Rate::new(trials.iter().filter(|t| t.success).count(), trials.len()),
+        let successes = trials.iter().filter(|t| t.success).count();
+        each.push(ScatterBackend {
+            trial_set: set.clone(),
+            landings: pts,
+            mean,
+            bias_m: mean[0].hypot(mean[1]) - 1.8,
+            spread_m: spread,
+            successes,
+            success: Rate::new(successes, trials.len()),
         });
     }
-    Ok(out)
+    let reality = each.pop().expect("two backends");
+    let sim = each.pop().expect("two backends");
+    Ok(Scatter {
+        success_radius_m: setup.scene.success_radius_m(),
+        r: 1.8,
+        sim,
+        reality,
+    })
 }
 
-fn generalization(ctx: &mut Ctx) -> Result<Value, AppError> {
+fn generalization(ctx: &mut Ctx) -> Result<Generalization, AppError> {
     let p = ctx.preset;
     let mut distances = Vec::new();
     for r in GENERALIZATION_R {
-        let mut at = json!({"r": r});
+        let mut at = GeneralizationAt {
+            r,
+            ..Default::default()
+        };
         let tag = format!("r{r}.{DAMMP_TAG}");
         for backend in [Backend::Sim, Backend::Reality] {
             let model = stages::policy(ctx, backend)?;
@@ -348,16 +405,22 @@ fn generalization(ctx: &mut Ctx) -> Result<Value, AppError> {
                     paper_generator: false,
                 },
             )?;
-            let mut s = method_summary(&results, Method::Dammp);
-            s["model"] = json!(model);
-            at[backend.name()] = s;
+            let s = MethodSummary {
+                model: Some(model),
+                ..method_summary(&results, Method::Dammp)
+            };
+            match backend {
+                Backend::Reality => at.reality = s,
+                _ => at.sim = s,
+            }
         }
         distances.push(at);
     }
     // The first distance also at the top level, where earlier results kept it.
-    let mut out = distances[0].clone();
-    out["distances"] = json!(distances);
-    Ok(out)
+    Ok(Generalization {
+        first: distances[0].clone(),
+        distances,
+    })
 }
 
 /// What the preset's numbers mean beside the paper's, said in the report.
@@ -423,28 +486,28 @@ pub fn run(
     parts: &[Part],
     out: &Path,
     command: &str,
-) -> Result<Value, AppError> {
+) -> Result<ReproduceResults, AppError> {
     std::fs::create_dir_all(out)
         .map_err(|e| AppError::new(ErrorKind::Io, format!("{}: {e}", out.display())))?;
     let results_path = out.join("results.json");
-    let mut results: Value = std::fs::read_to_string(&results_path)
+    // The parts an earlier run computed (an older report's unknown keys, such as a
+    // local data directory, are dropped: the report names no local paths).
+    let mut results = std::fs::read_to_string(&results_path)
         .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .filter(|v: &Value| v["preset"] == preset.name)
-        .unwrap_or_else(|| json!({}));
-    results["preset"] = json!(preset.name);
-    results["settings"] = serde_json::to_value(preset).expect("plain data");
-    results["command"] = json!(command);
-    results["hardware"] = hardware();
-    // The report names no local file-system paths (an older report's key is dropped).
-    if let Some(o) = results.as_object_mut() {
-        o.remove("data_dir");
-    }
-    results["notes"] = json!(notes(preset));
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+        .map(|v| ReproduceResults::from_value_lenient(&v))
+        .filter(|r| r.preset == preset.name)
+        .unwrap_or_default();
+    results.preset = preset.name.clone();
+    results.settings = Some(preset.clone());
+    results.command = command.to_string();
+    results.hardware = Some(hardware());
+    results.computed_steps = None;
+    results.notes = notes(preset);
     let setup = dammp_core::config::Setup::load_default()?;
     let reality_version = dammp_core::simulation::RealityBackend::config_version(&setup.assets_dir)
         .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
-    results["reality_version"] = json!(reality_version);
+    results.reality_version = Some(reality_version);
     let mut ctx = Ctx {
         data,
         stores: dammp_store::StorePool::new(data),
@@ -457,29 +520,33 @@ pub fn run(
     for &part in parts {
         let before = ctx.computed;
         let start = Instant::now();
-        let value = match part {
-            Part::Table1 => table1(&mut ctx)?,
-            Part::Table2 => table2(&mut ctx)?,
-            Part::Table3 => table3(&mut ctx)?,
-            Part::Scatter => scatter(&mut ctx)?,
-            Part::Generalization => generalization(&mut ctx)?,
-            Part::Efficiency => efficiency::run(&mut ctx)?,
-            Part::Adaptation => adaptation::run(&mut ctx)?,
+        match part {
+            Part::Table1 => results.table1 = Some(table1(&mut ctx)?),
+            Part::Table2 => results.table2 = Some(table2(&mut ctx)?),
+            Part::Table3 => results.table3 = Some(table3(&mut ctx)?),
+            Part::Scatter => results.scatter = Some(scatter(&mut ctx)?),
+            Part::Generalization => results.generalization = Some(generalization(&mut ctx)?),
+            Part::Efficiency => results.efficiency = Some(efficiency::run(&mut ctx)?),
+            Part::Adaptation => results.adaptation = Some(adaptation::run(&mut ctx)?),
             Part::Ablation => {
                 let model = stages::policy(&mut ctx, Backend::Sim)?;
                 let (v, paths) = ablation::run(&mut ctx, &model, &preset.trials("sim"), 10)?;
                 figure_paths = Some(paths);
-                v
+                results.ablation = Some(v);
             }
-        };
-        results[part.name()] = value;
+        }
         if part == Part::Table2 || part == Part::Table3 {
-            results["heldout_rows"] = json!(preset.heldout_n);
+            results.heldout_rows = Some(preset.heldout_n);
         }
         let key = part.name();
-        if ctx.computed > before || results["parts"][key].is_null() {
-            results["parts"][key] = json!({"computed_at": utc_now(),
-                "seconds": start.elapsed().as_secs_f64()});
+        if ctx.computed > before || !results.parts.contains_key(key) {
+            results.parts.insert(
+                key.to_string(),
+                PartRun {
+                    computed_at: utc_now(),
+                    seconds: start.elapsed().as_secs_f64(),
+                },
+            );
         }
         // Every finished part is on disk before the next starts.
         std::fs::write(
@@ -493,6 +560,6 @@ pub fn run(
         report::fig7(out, paths, [1, 2], (lo, hi, setup.robot.velocity_limits()))?;
     }
     report::write(out, &results)?;
-    results["computed_steps"] = json!(ctx.computed);
+    results.computed_steps = Some(ctx.computed);
     Ok(results)
 }

@@ -12,20 +12,18 @@
 
 use std::path::Path;
 
-use serde_json::Value;
-
-use super::preset::ReproducePreset;
 use dammp_app::collection::{collect, CollectRequest};
 use dammp_app::dataset::{plan, PlanRequest};
 use dammp_app::evaluation::{self, EvaluateRequest, SeedResult};
 use dammp_app::models::GeneratorOptions;
-use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest};
+use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest, Reconstruction};
 use dammp_app::settings::{AeSettings, FlowSettings};
 use dammp_app::training::{
     ae_settings, flow_settings, train_ae, train_fm, TrainAeRequest, TrainFmRequest,
 };
 use dammp_app::{AppError, ErrorKind, Progress};
 use dammp_learn::{Parameterization, SamplerConfig};
+use dammp_shared::reproduce::ReproducePreset;
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
 use dammp_store::{ModelRecord, PooledStore, Store, StoreError, StorePool};
 
@@ -218,7 +216,7 @@ pub fn heldout(ctx: &mut Ctx) -> Result<String, AppError> {
 }
 
 /// Metrics of `model` on the held-out throws (`dammp eval-ae`'s JSON).
-pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, AppError> {
+pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Reconstruction, AppError> {
     let heldout = heldout(ctx)?;
     let r = reconstruct(
         ctx.data,
@@ -228,7 +226,7 @@ pub fn eval_ae(ctx: &mut Ctx, model: &str) -> Result<Value, AppError> {
             rows: None,
         },
     )?;
-    Ok(serde_json::to_value(r).expect("plain data"))
+    Ok(r)
 }
 
 /// The DA-MMP model of one backend: a copy of the policy autoencoder with a flow

@@ -1,13 +1,14 @@
 //! The scales of a reproduction: every size, seed and name a preset uses. Names carry
 //! the preset as a prefix, so a quick and a paper run share one data directory.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use dammp_shared::vocab::Preset;
+use crate::vocab::Preset;
 
 /// An autoencoder of Table II / III: trained on the first `rows` throws of the
 /// preset's dataset, with the given capacity.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct AeSpec {
     pub rows: usize,
     pub hidden: Vec<usize>,
@@ -15,9 +16,11 @@ pub struct AeSpec {
 }
 
 /// Everything one preset runs.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct ReproducePreset {
-    pub name: &'static str,
+    /// `quick` or `paper`: the prefix of every name the preset makes.
+    pub name: String,
     /// Dataset planned with `dataset_seed` (targets in 1.0-2.5 m); smaller training sets
     /// are its first rows (every throw has its own random stream, so the first N
     /// throws of a larger dataset are the N-throw dataset).
@@ -76,7 +79,7 @@ impl ReproducePreset {
             latent_dim: 64,
         };
         Self {
-            name: "paper",
+            name: "paper".into(),
             dataset_seed: 1,
             heldout_n: 100,
             heldout_seed: 1001,
@@ -119,7 +122,7 @@ impl ReproducePreset {
     /// Small sizes that run end to end in a few minutes (the test's scale).
     pub fn quick() -> Self {
         Self {
-            name: "quick",
+            name: "quick".into(),
             dataset_seed: 1,
             heldout_n: 20,
             heldout_seed: 1001,
@@ -166,7 +169,7 @@ impl ReproducePreset {
 
     /// The dataset all training sets are drawn from.
     pub fn dataset(&self) -> String {
-        self.name.to_string()
+        self.name.clone()
     }
 
     /// Whether the autoencoder on `rows` throws is within `max_train_rows`.
@@ -194,7 +197,7 @@ impl ReproducePreset {
     }
 
     /// The model (a copy of the policy autoencoder) whose flow is trained on one
-    /// backend's trials. `label` is the backend's [`super::stages::Ctx::label`]: its
+    /// backend's trials. `label` is the backend's label: its
     /// name, and for `reality` the config version too (`reality-v2`), so that a
     /// recalibrated stand-in collects, trains and evaluates afresh.
     pub fn policy_model(&self, label: &str) -> String {
@@ -227,8 +230,11 @@ mod tests {
                 assert!(p.ae_spec(*r).is_some(), "{} table 3 row {r}", p.name);
             }
             assert_ne!(p.heldout_seed, p.dataset_seed);
-            assert!(dammp_store::is_valid_name(&p.ae_model(90_000, true)));
-            assert!(dammp_store::is_valid_name(&p.trials("reality-v2")));
+            assert!(crate::vocab::is_valid_name(&p.ae_model(90_000, true)));
+            assert!(crate::vocab::is_valid_name(&p.trials("reality-v2")));
+            // The settings a report records read back as the same preset.
+            let text = serde_json::to_string(&p).unwrap();
+            assert_eq!(serde_json::from_str::<ReproducePreset>(&text).unwrap(), p);
         }
         assert_eq!(size_label(9000), "9k");
         assert_eq!(size_label(900), "900");
