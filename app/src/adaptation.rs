@@ -23,7 +23,6 @@
 use std::path::Path;
 
 use candle_core::DType;
-use serde::Serialize;
 use serde_json::json;
 
 use super::models::{learn_err, load_autoencoder, model_dir, model_files_err, require_vmp};
@@ -76,34 +75,7 @@ pub struct AdaptRequest {
 pub use dammp_shared::training::{AdaptationRun, AdaptationState};
 use dammp_shared::training::{FlowMetrics, LandingModelFit};
 
-/// What an adaptation did.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Adapted {
-    pub model: String,
-    /// The trial set the flow learns from now.
-    pub trial_set: String,
-    /// Trials added by this run.
-    pub added: usize,
-    /// Offered trials left out, with the reason for each.
-    pub skipped: Vec<Skipped>,
-    pub trials: usize,
-    /// Fine-tuning epochs run now (a resumed run counts only its own).
-    pub epochs_run: usize,
-    /// `ready` (fine-tune finished, or nothing to do) or `interrupted`.
-    pub status: &'static str,
-    pub seconds: f64,
-    /// The landing model's leave-one-out figures on the trials now.
-    pub landing_model: Option<LandingModelFit>,
-    pub landing_range_m: (f64, f64),
-}
-
-/// An offered trial that was not added.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Skipped {
-    /// `throw 12` or `trial 3 of SET`.
-    pub source: String,
-    pub reason: String,
-}
+pub use dammp_shared::outputs::{Adapted, Skipped};
 
 /// The name of a model's adapted trial set.
 pub fn adapted_set_name(model: &str) -> String {
@@ -463,7 +435,7 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
         skipped,
         trials: all.len(),
         epochs_run,
-        status: if finished { "ready" } else { "interrupted" },
+        status: if finished { "ready" } else { "interrupted" }.to_string(),
         seconds: started.elapsed().as_secs_f64(),
         landing_model: fit,
         landing_range_m: range_of(&all),

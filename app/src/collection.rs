@@ -17,7 +17,6 @@
 
 use std::path::Path;
 
-use serde::Serialize;
 use serde_json::json;
 
 use super::request::check_name;
@@ -55,20 +54,7 @@ pub struct CollectRequest {
     pub seed: u64,
 }
 
-/// What a collection holds when it ends.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CollectSummary {
-    /// The trial set.
-    pub trials: String,
-    /// Trials stored in it.
-    pub stored: usize,
-    /// Trials this run added.
-    pub added: usize,
-    pub successes: usize,
-    pub mean_error_m: f64,
-    pub backend: String,
-    pub coverage: Coverage,
-}
+pub use dammp_shared::outputs::CollectSummary;
 
 /// Runs what is missing of a collection (`dammp collect`).
 pub fn collect(
@@ -168,7 +154,7 @@ pub fn collect(
         added: todo.len(),
         successes: hits,
         mean_error_m: mean_err,
-        backend: exec.name().to_string(),
+        backend: args.backend,
         coverage: coverage(&all, args.r_min, args.r_max),
     })
 }
@@ -193,16 +179,7 @@ pub fn aim_range(pilots: &[StoredTrial], r_min: f64, r_max: f64) -> Result<Targe
     TargetRange::new(lo, hi, 0.0).map_err(|e| AppError::invalid(e.to_string()))
 }
 
-/// How well a trial set's landing distances cover [r_min, r_max].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Coverage {
-    pub landing_min_m: f64,
-    pub landing_max_m: f64,
-    /// Share of [r_min, r_max] between the nearest and the farthest landing.
-    pub covered_fraction: f64,
-    /// Largest distance interval inside [r_min, r_max] holding no landing, m.
-    pub largest_gap_m: f64,
-}
+pub use dammp_shared::outputs::Coverage;
 
 /// [`Coverage`] of `trials` over [r_min, r_max].
 pub fn coverage(trials: &[StoredTrial], r_min: f64, r_max: f64) -> Coverage {

@@ -11,13 +11,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde::Serialize;
 use serde_json::json;
 
 use super::request::check_name;
 use super::{AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, PlannedThrow, TargetRange};
-use dammp_store::{DatasetSummary, Store, StoredThrow};
+use dammp_store::{Store, StoredThrow};
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -76,15 +75,7 @@ fn stored(index: usize, t: PlannedThrow) -> StoredThrow {
     }
 }
 
-/// What a planning run leaves: the dataset's summary, the throws this run added and
-/// its wall time.
-#[derive(Debug, Clone, Serialize)]
-pub struct Planned {
-    #[serde(flatten)]
-    pub summary: DatasetSummary,
-    pub added: usize,
-    pub wall_s: f64,
-}
+pub use dammp_shared::outputs::Planned;
 
 /// Plans what is missing of a dataset (`dammp plan`).
 pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Planned, AppError> {

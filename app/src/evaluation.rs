@@ -21,8 +21,7 @@
 
 use std::path::Path;
 
-use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::json;
 
 use super::models::GeneratorOptions;
 use super::request::check_name;
@@ -75,56 +74,9 @@ pub struct EvaluateRequest {
     pub tag: Option<String>,
 }
 
-/// What one method scored with one seed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SeedResult {
-    pub method: Method,
-    pub seed: u64,
-    pub trial_set: String,
-    pub targets: usize,
-    pub successes: usize,
-    /// Executed throws (all attempts).
-    pub executed: usize,
-    pub second_attempts: usize,
-    pub success_rate: f64,
-    /// 95 % Wilson interval of `success_rate` (see [`dammp_shared::stats`]).
-    pub ci95: [f64; 2],
-    /// Per target (index order), whether any attempt hit: the outcomes a paired
-    /// comparison of two methods on the same targets reads.
-    pub target_hits: Vec<bool>,
-    /// Mean landing error of each target's last executed attempt (None: none executed).
-    pub mean_error_m: Option<f64>,
-    /// Median of the same errors.
-    pub median_error_m: Option<f64>,
-    /// Landing errors of the last attempts split along the target's direction: mean
-    /// signed distance error (positive: long) and RMS, and RMS sideways error, m.
-    pub radial_error_mean_m: Option<f64>,
-    pub radial_error_rms_m: Option<f64>,
-    pub lateral_error_rms_m: Option<f64>,
-    /// Learned-generator candidates drawn and refused by the safety check, summed over
-    /// the executed throws (0 for planned throws).
-    pub candidates_drawn: usize,
-    pub candidates_refused: usize,
-    /// Targets and hits inside and outside the distance range the model's training
-    /// trials landed in (None without a trained flow).
-    pub inside_range: Option<RangeSplit>,
-    pub outside_range: Option<RangeSplit>,
-    /// Attempts for which the method produced no throw, with the reason.
-    pub no_throw: Vec<Value>,
-    /// Landing error of every target's last executed attempt, m.
-    pub last_errors_m: Vec<f64>,
-    /// Mean, median and RMS of `last_errors_m` with bootstrap intervals over the targets.
-    pub landing_errors: Option<ErrorSummary>,
-    /// The same split into (signed distance, sideways) errors, m.
-    pub last_polar_errors_m: Vec<[f64; 2]>,
-}
-
+pub use dammp_shared::outputs::{NoThrow, SeedResult};
 /// Targets and successes of one part of an evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct RangeSplit {
-    pub targets: usize,
-    pub successes: usize,
-}
+pub use dammp_shared::reproduce::RangeCount as RangeSplit;
 
 /// (signed distance error, sideways error) of a landing relative to its target, m.
 pub fn polar_error(landing: [f64; 2], target: [f64; 2]) -> (f64, f64) {
@@ -365,8 +317,8 @@ pub fn evaluate(
                         success: e.success,
                         steps: thrown.request.release_step,
                         params: thrown.params,
-                        drawn: thrown.drawn,
-                        refused: thrown.refused,
+                        candidates_drawn: thrown.candidates_drawn,
+                        candidates_refused: thrown.candidates_refused,
                         predicted: thrown.predicted,
                     };
                     store
@@ -386,13 +338,15 @@ pub fn evaluate(
                 .trials(&set)
                 .map_err(AppError::from)?
                 .unwrap_or_default();
-            let no_throw: Vec<Value> = store
+            let no_throw: Vec<NoThrow> = store
                 .trial_gaps(&set)
                 .map_err(AppError::from)?
                 .into_iter()
-                .map(|(index, reason)| {
-                    json!({"index": index % n, "attempt": index / n,
-                    "r": radii[index % n], "reason": reason})
+                .map(|(index, reason)| NoThrow {
+                    index: index % n,
+                    attempt: index / n,
+                    r: radii[index % n],
+                    reason,
                 })
                 .collect();
             results.push(seed_result(
@@ -420,7 +374,7 @@ fn seed_result(
     trials: &[StoredTrial],
     radii: &[f64],
     landing_range: Option<(f64, f64)>,
-    no_throw: Vec<Value>,
+    no_throw: Vec<NoThrow>,
 ) -> SeedResult {
     let outcomes = target_outcomes(trials, n);
     let hits = outcomes.iter().filter(|o| o.is_some_and(|o| o.0)).count();
@@ -464,8 +418,8 @@ fn seed_result(
         radial_error_mean_m: mean(&radial),
         radial_error_rms_m: rms(radial.clone()),
         lateral_error_rms_m: rms(polar.iter().map(|p| p.1).collect()),
-        candidates_drawn: trials.iter().map(|t| t.drawn).sum(),
-        candidates_refused: trials.iter().map(|t| t.refused).sum(),
+        candidates_drawn: trials.iter().map(|t| t.candidates_drawn).sum(),
+        candidates_refused: trials.iter().map(|t| t.candidates_refused).sum(),
         inside_range: split(true),
         outside_range: split(false),
         no_throw,
@@ -607,8 +561,8 @@ mod tests {
         let mut other = trial(1, true, 0.02);
         other.landing = [1.22, 0.0];
         other.target = [1.2, 0.0];
-        other.drawn = 16;
-        other.refused = 2;
+        other.candidates_drawn = 16;
+        other.candidates_refused = 2;
         let trials = [first, second, other];
         let r = seed_result(
             Method::Residual,

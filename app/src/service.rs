@@ -106,8 +106,8 @@ impl PlannerParts {
                 Ok(Motion {
                     request: dammp_core::motion::request_from_plan(&self.setup, &plan, target),
                     params: plan.params.to_vec(),
-                    drawn: 0,
-                    refused: 0,
+                    candidates_drawn: 0,
+                    candidates_refused: 0,
                     predicted: None,
                 })
             }
@@ -116,8 +116,8 @@ impl PlannerParts {
                 Ok(Motion {
                     request: g.request,
                     params: g.params,
-                    drawn: g.drawn,
-                    refused: g.refused,
+                    candidates_drawn: g.candidates_drawn,
+                    candidates_refused: g.candidates_refused,
                     predicted: g.predicted,
                 })
             }
@@ -155,8 +155,8 @@ pub struct Motion {
     /// Its 193 VMP parameters (a generated motion's before the joint-1 turn).
     pub params: Vec<f64>,
     /// Generator candidates drawn, and refused before this one (0 for a planned motion).
-    pub drawn: usize,
-    pub refused: usize,
+    pub candidates_drawn: usize,
+    pub candidates_refused: usize,
     /// The landing model's prediction for a generated motion.
     pub predicted: Option<[f64; 2]>,
 }

@@ -66,8 +66,8 @@ pub struct Thrown {
 
 impl Thrown {
     /// Generator candidates refused before the executed one.
-    pub fn resamples(&self) -> usize {
-        self.generator.as_ref().map_or(0, |g| g.refused)
+    pub fn candidates_refused(&self) -> usize {
+        self.generator.as_ref().map_or(0, |g| g.candidates_refused)
     }
 }
 
@@ -134,8 +134,8 @@ impl ThrowService {
                 };
                 let s = parts.generate(generator, target, &mut rng)?;
                 let report = GeneratorReport {
-                    drawn: s.drawn,
-                    refused: s.refused,
+                    candidates_drawn: s.candidates_drawn,
+                    candidates_refused: s.candidates_refused,
                     turn_rad: s.turn_rad,
                     predicted_landing: s.predicted,
                     aim: generator.config.aim,
@@ -179,7 +179,7 @@ impl ThrowService {
 
     fn throw_and_store(&self, spec: &ThrowSpec) -> Result<ThrowOutcome, AppError> {
         let thrown = self.run_attempts(spec, None)?;
-        let resamples = thrown.resamples();
+        let candidates_refused = thrown.candidates_refused();
         let Thrown {
             request,
             execution,
@@ -214,7 +214,7 @@ impl ThrowService {
             landing: e.landing.xy,
             error_m: e.error_m,
             success: e.success,
-            resamples,
+            candidates_refused,
             attempts,
             detail,
             made_by: spec.made_by.clone(),

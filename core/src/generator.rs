@@ -112,9 +112,9 @@ pub struct GeneratedThrow {
     /// turn applied ([`VmpParams::turned`]), so they and the landing belong together.
     pub params: Vec<f64>,
     /// Candidates drawn from the flow.
-    pub drawn: usize,
+    pub candidates_drawn: usize,
     /// Candidates refused (safety check or undecodable) before the accepted one.
-    pub refused: usize,
+    pub candidates_refused: usize,
     /// The refusals' reasons, in order.
     pub refusals: Vec<String>,
     /// Joint-1 turn applied, rad.
@@ -245,7 +245,7 @@ impl Generator {
                 }
                 if let Some((c, request)) = best {
                     let mut g = accepted(c, request, drawn, refusals);
-                    g.refused += searched;
+                    g.candidates_refused += searched;
                     if searched > 0 {
                         g.refusals
                             .push(format!("latent search: {searched} candidates refused"));
@@ -431,8 +431,8 @@ fn accepted(
     GeneratedThrow {
         request,
         params: c.params.turned(c.turn_rad).to_vec(),
-        drawn,
-        refused: refusals.len(),
+        candidates_drawn: drawn,
+        candidates_refused: refusals.len(),
         refusals,
         turn_rad: c.turn_rad,
         predicted: c.predicted,

@@ -533,9 +533,10 @@ pub struct Job {
     pub losses: Vec<LossPoint>,
     #[serde(default)]
     pub error: Option<String>,
+    /// What each stage reported when the job is done: `[{"stage": "plan", "result":
+    /// {...}}, ...]`.
     #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub result: Option<Value>,
+    pub result: Option<Vec<crate::outputs::StageOutput>>,
     #[serde(default)]
     pub created_at: String,
     #[serde(default)]
@@ -579,7 +580,8 @@ pub struct TrialSummary {
     pub error_m: f64,
     pub success: bool,
     /// Learned-generator candidates refused before the executed one.
-    pub resamples: usize,
+    #[serde(alias = "resamples")]
+    pub candidates_refused: usize,
     /// Every executed attempt, in order.
     pub attempts: Vec<Attempt>,
     /// A landing measured outside the program (camera), when one was imported.
@@ -640,9 +642,11 @@ pub struct Attempt {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct GeneratorReport {
     /// Candidates drawn from the flow.
-    pub drawn: usize,
+    #[serde(alias = "drawn")]
+    pub candidates_drawn: usize,
     /// Candidates refused (safety check or undecodable) before the executed one.
-    pub refused: usize,
+    #[serde(alias = "refused")]
+    pub candidates_refused: usize,
     /// Joint-1 turn applied to the executed candidate, rad.
     pub turn_rad: f64,
     /// The landing model's prediction for the executed candidate, when there is one.
@@ -785,7 +789,7 @@ mod tests {
     fn a_trial_reads_its_summary_and_detail_from_one_object() {
         let body = r#"{"id":4,"created_at":"t","method":"dammp","backend":"sim","drag":"on","seed":1,
           "model":null,"target":[1.8,0],"r":1.8,"landing":[1.79,0.01],"error_m":0.014,"success":true,
-          "resamples":0,"attempts":[],"measured_landing":null,
+          "candidates_refused":0,"attempts":[],"measured_landing":null,
           "planned":{"rate_hz":240.0,"release_step":1,"q":[[0,0,0,0,0,0],[0,0,0,0,0,0.1],[0,0,0,0,0,0.2]],"qd":[[0,0,0,0,0,0],[0,0,0,0,0,1],[0,0,0,0,0,1]]},
           "flight_path":[[0,0,1],[1,0,0.5]],"release":{"position_m":[0,0,1],"velocity_m_per_s":[3,0,0],"angular_velocity_rad_per_s":[0,0,0],"time_s":0.5},
           "landing_kind":"peg_plane"}"#;

@@ -12,6 +12,7 @@ pub mod calendar;
 pub mod exchange;
 pub mod jobs;
 pub mod metrics;
+pub mod outputs;
 pub mod planning;
 pub mod reproduce;
 pub mod robot;

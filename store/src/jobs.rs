@@ -12,6 +12,7 @@ pub use dammp_shared::api::Job as JobRecord;
 pub use dammp_shared::api::JobStatus;
 use dammp_shared::api::{JobProgress, LossPoint};
 use dammp_shared::jobs::JobSpec;
+use dammp_shared::outputs::StageOutput;
 
 fn parse_status(text: &str) -> Result<JobStatus, StoreError> {
     JobStatus::from_name(text).ok_or_else(|| StoreError::Corrupt(format!("job status `{text}`")))
@@ -51,6 +52,16 @@ fn parse_losses(text: &str) -> Vec<LossPoint> {
         .collect()
 }
 
+/// A stored result: the stages' outputs that read (one written by an older version
+/// that no longer reads is left out).
+fn parse_result(text: &str) -> Vec<StageOutput> {
+    serde_json::from_str::<Vec<Value>>(text)
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|s| serde_json::from_value(s).ok())
+        .collect()
+}
+
 fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
     let status: String = r.get(3)?;
     let result: Option<String> = r.get(7)?;
@@ -62,7 +73,7 @@ fn job_from_row(r: &Row<'_>) -> rusqlite::Result<(JobRecord, String)> {
             progress: parse_progress(&r.get::<_, String>(4)?),
             losses: parse_losses(&r.get::<_, String>(5)?),
             error: r.get(6)?,
-            result: result.as_deref().map(parse_json).transpose()?,
+            result: result.as_deref().map(parse_result),
             created_at: r.get(8)?,
             started_at: r.get(9)?,
             finished_at: r.get(10)?,
@@ -169,10 +180,10 @@ impl Store {
         Ok(())
     }
 
-    pub fn set_job_result(&self, id: i64, result: &Value) -> Result<(), StoreError> {
+    pub fn set_job_result(&self, id: i64, result: &[StageOutput]) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE jobs SET result_json = ?1 WHERE id = ?2",
-            params![result.to_string(), id],
+            params![serde_json::to_string(result).expect("plain data"), id],
         )?;
         Ok(())
     }

@@ -24,7 +24,7 @@ pub struct NewThrowTrial {
     pub error_m: f64,
     pub success: bool,
     /// Flow samples refused by the safety check before the executed one.
-    pub resamples: usize,
+    pub candidates_refused: usize,
     /// Every attempt (one for most methods, two for residual correction).
     pub attempts: Vec<Attempt>,
     /// Trajectories, flight path and release of the last attempt.
@@ -71,7 +71,7 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
         landing: [r.get(9)?, r.get(10)?],
         error_m: r.get(11)?,
         success: r.get(12)?,
-        resamples: r.get::<_, i64>(13)? as usize,
+        candidates_refused: r.get::<_, i64>(13)? as usize,
         attempts: serde_json::from_str(&attempts).map_err(|e| {
             rusqlite::Error::FromSqlConversionFailure(14, rusqlite::types::Type::Text, Box::new(e))
         })?,
@@ -99,7 +99,7 @@ impl Store {
                 t.landing[1],
                 t.error_m,
                 t.success,
-                t.resamples as i64,
+                t.candidates_refused as i64,
                 serde_json::to_string(&t.attempts).expect("plain data"),
                 serde_json::to_string(&t.detail).expect("plain data"),
                 t.made_by
@@ -190,7 +190,7 @@ mod tests {
             landing: [1.75, 0.01],
             error_m: 0.051,
             success: false,
-            resamples: 0,
+            candidates_refused: 0,
             attempts: vec![Attempt {
                 landing: [1.75, 0.01],
                 ..Attempt::default()

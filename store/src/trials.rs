@@ -37,9 +37,9 @@ pub struct StoredTrial {
     /// The executed throw's 193 VMP parameters.
     pub params: Vec<f64>,
     /// Candidates a learned generator drew for this throw (0 for planned throws).
-    pub drawn: usize,
+    pub candidates_drawn: usize,
     /// Candidates it refused (safety check, undecodable) before the executed one.
-    pub refused: usize,
+    pub candidates_refused: usize,
     /// The landing its landing model predicted (world x, y, m), if it used one.
     pub predicted: Option<[f64; 2]>,
 }
@@ -174,8 +174,8 @@ impl Store {
                     t.success,
                     t.steps as i64,
                     encode_f64s(&t.params),
-                    t.drawn as i64,
-                    t.refused as i64,
+                    t.candidates_drawn as i64,
+                    t.candidates_refused as i64,
                     t.predicted.map(|p| p[0]),
                     t.predicted.map(|p| p[1]),
                 ])?;
@@ -238,8 +238,8 @@ impl Store {
                 success,
                 steps: steps as usize,
                 params: decode_f64s(&params)?,
-                drawn: drawn as usize,
-                refused: refused as usize,
+                candidates_drawn: drawn as usize,
+                candidates_refused: refused as usize,
                 predicted: px.zip(py).map(|(x, y)| [x, y]),
             });
         }
@@ -263,8 +263,8 @@ mod tests {
             success: true,
             steps: 210,
             params: (0..193).map(|i| i as f64 * 0.5 - 1.0 / 3.0).collect(),
-            drawn: index + 1,
-            refused: index,
+            candidates_drawn: index + 1,
+            candidates_refused: index,
             predicted: (index == 1).then_some([1.79, 0.01]),
         }
     }

@@ -281,6 +281,9 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     );
     s.kill();
     let want = fingerprint(&straight);
+    // The fingerprint is all that is compared: the directory's disk space is freed
+    // before the second run writes its own.
+    std::fs::remove_dir_all(&straight).unwrap();
 
     // The same job, killed (server and child together) at a random moment.
     let fraction = ChaCha8Rng::seed_from_u64(seed).random_range(0.15..0.6);

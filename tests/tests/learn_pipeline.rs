@@ -219,7 +219,7 @@ fn quick_pipeline_runs_end_to_end() {
             "backend",
             "seed",
             "method",
-            "resamples",
+            "candidates_refused",
         ] {
             assert!(throw.get(key).is_some(), "missing {key}: {throw}");
         }

@@ -30,27 +30,8 @@ pub fn clock_time(stamp: &str) -> &str {
 }
 
 /// What an adapt job's result says (`dammp adapt`'s answer, the job's one stage).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct Adapted {
-    #[serde(default)]
-    pub model: String,
-    #[serde(default)]
-    pub trial_set: String,
-    #[serde(default)]
-    pub added: usize,
-    #[serde(default)]
-    pub trials: usize,
-    #[serde(default)]
-    pub epochs_run: usize,
-    #[serde(default)]
-    pub skipped: Vec<SkippedTrial>,
-}
-
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-pub struct SkippedTrial {
-    pub source: String,
-    pub reason: String,
-}
+pub use dammp_shared::outputs::Adapted;
+use dammp_shared::outputs::StageOutput;
 
 /// One line on an adapt job that ended: what it added and skipped (grouped by
 /// reason), or why it failed.
@@ -65,9 +46,12 @@ pub fn adapt_summary(job: &Job) -> String {
     }
     let a: Adapted = job
         .result
-        .as_ref()
-        .and_then(|r| r.get(0))
-        .and_then(|r| serde_json::from_value(r["result"].clone()).ok())
+        .iter()
+        .flatten()
+        .find_map(|s| match s {
+            StageOutput::Adapt(a) => Some(a.clone()),
+            _ => None,
+        })
         .unwrap_or_default();
     let mut reasons: Vec<(String, usize)> = Vec::new();
     for s in &a.skipped {
@@ -121,7 +105,8 @@ mod tests {
             "id": 7, "kind": "adapt", "params": {"model": "m", "throws": [4, 5, 9]}, "status": "done",
             "result": [{"stage": "adapt", "result": {
                 "model": "m", "trial_set": "m.adapted", "added": 3, "trials": 63,
-                "epochs_run": 1500,
+                "epochs_run": 1500, "status": "ready", "seconds": 12.5,
+                "landing_model": null, "landing_range_m": [1.5, 2.0],
                 "skipped": [
                     {"source": "throw 4", "reason": "the flow has it already"},
                     {"source": "throw 5", "reason": "the flow has it already"},

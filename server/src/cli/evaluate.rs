@@ -2,11 +2,10 @@
 
 use std::path::Path;
 
-use serde_json::json;
-
 use super::output::{AppError, Report};
 use dammp_app::evaluation::{evaluate, EvaluateRequest, SeedResult};
 use dammp_app::Progress;
+use dammp_shared::outputs::{Comparison, EvaluationReport, EvaluationRow, MethodRate};
 use dammp_shared::stats::{Estimate, Paired, Rate};
 use dammp_shared::vocab::Method;
 
@@ -68,7 +67,7 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, 
                     format!(", {} attempts without a throw", r.no_throw.len())
                 }
             );
-            rows.push(serde_json::to_value(r).expect("plain data"));
+            rows.push(EvaluationRow::Seed(Box::new((*r).clone())));
         }
         let mean = of.iter().map(|r| r.success_rate).sum::<f64>() / of.len() as f64;
         let pooled = Rate::pooled(of.iter().map(|r| Rate::new(r.successes, r.targets)));
@@ -79,13 +78,16 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, 
             of.len(),
             100.0 * mean
         );
-        rows.push(
-            json!({"method": method.name(), "backend": args.backend.name(),
-                         "successes": pooled.successes, "targets": pooled.targets,
-                         "success_rate": pooled.rate, "ci95": pooled.ci95,
-                         "mean_success_rate": mean,
-                         "seeds": of.iter().map(|r| r.seed).collect::<Vec<_>>()}),
-        );
+        rows.push(EvaluationRow::Pooled(MethodRate {
+            method,
+            backend: args.backend,
+            successes: pooled.successes,
+            targets: pooled.targets,
+            success_rate: pooled.rate,
+            ci95: pooled.ci95,
+            mean_success_rate: mean,
+            seeds: of.iter().map(|r| r.seed).collect(),
+        }));
         hits.push((
             method,
             of.iter().flat_map(|r| r.target_hits.clone()).collect(),
@@ -106,12 +108,22 @@ pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, 
                 p.second_only,
                 p.p_value
             );
-            comparisons.push(json!({"first": a.name(), "second": b.name(), "paired": p}));
+            comparisons.push(Comparison {
+                first: *a,
+                second: *b,
+                paired: p,
+            });
         }
     }
     Ok(Report {
-        json: json!({"model": args.model, "backend": args.backend.name(),
-                     "drag": args.drag.name(), "results": rows, "comparisons": comparisons}),
+        json: serde_json::to_value(EvaluationReport {
+            model: args.model.clone(),
+            backend: args.backend,
+            drag: args.drag,
+            results: rows,
+            comparisons,
+        })
+        .expect("plain data"),
         text: text.trim_end().to_string(),
     })
 }

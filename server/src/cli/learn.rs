@@ -7,11 +7,15 @@ use serde_json::{json, Value};
 
 use super::output::{AppError, Report};
 use dammp_app::adaptation::{self, AdaptRequest};
-use dammp_app::training::{self, TrainAeRequest, TrainFmRequest, Trained};
+use dammp_app::training::{self, TrainAeRequest, TrainFmRequest};
 use dammp_app::Progress;
+use dammp_shared::outputs::{AutoencoderTrained, FlowTrained};
 
-fn done_json<M: serde::Serialize>(t: &Trained<M>) -> Value {
-    json!({"event": "done", "model": t.model, "status": t.status(), "metrics": t.metrics})
+/// The command's last line: the typed output with `"event": "done"`.
+fn done_json<T: serde::Serialize>(output: &T) -> Value {
+    let mut json = serde_json::to_value(output).expect("plain data");
+    json["event"] = json!("done");
+    json
 }
 
 /// `dammp train-ae`.
@@ -24,7 +28,11 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeRequest) -> Result<Repo
             t.model, t.status(), m.epochs, t.epochs_run, m.seconds_this_run, m.best_epoch,
             h.rows, h.rmse_normalized, h.lre_percent
         ),
-        json: done_json(&t),
+        json: done_json(&AutoencoderTrained {
+            model: t.model.clone(),
+            status: t.status().into(),
+            metrics: t.metrics.clone(),
+        }),
     })
 }
 
@@ -41,7 +49,11 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Repo
                 "; landing model on the trials (leave-one-out RMS): distance {:.1} cm, sideways {:.1} cm (drag-free prediction {:.1} cm)",
                 100.0 * fit.loo_radial_rms_m, 100.0 * fit.loo_lateral_rms_m, 100.0 * fit.ballistic_radial_rms_m))
         ),
-        json: done_json(&t),
+        json: done_json(&FlowTrained {
+            model: t.model.clone(),
+            status: t.status().into(),
+            metrics: t.metrics.clone(),
+        }),
     })
 }
 
@@ -82,7 +94,8 @@ pub fn adapt(data: &Path, as_json: bool, args: AdaptRequest) -> Result<Report, A
             }
         ));
     }
-    let mut json = serde_json::to_value(&a).expect("plain data");
-    json["event"] = json!("done");
-    Ok(Report { text, json })
+    Ok(Report {
+        text,
+        json: done_json(&a),
+    })
 }

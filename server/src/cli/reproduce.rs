@@ -9,6 +9,7 @@ use serde_json::json;
 
 use super::output::{AppError, Report};
 use crate::reproduce::{self, Part, ReproducePreset};
+use dammp_shared::outputs::ReproduceOutput;
 use dammp_shared::reproduce::Table1Row;
 use dammp_shared::vocab::{Method, Preset};
 
@@ -87,9 +88,18 @@ pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, Ap
         }
     }
     Ok(Report {
-        json: json!({"event": "done", "report": out.join("report.md").display().to_string(),
-                     "out": out.display().to_string(), "computed_steps": steps,
-                     "parts": parts.iter().map(|p| p.name()).collect::<Vec<_>>(), "results": results}),
+        json: {
+            let mut json = serde_json::to_value(ReproduceOutput {
+                report: out.join("report.md").display().to_string(),
+                out: out.display().to_string(),
+                computed_steps: steps,
+                parts,
+                results,
+            })
+            .expect("plain data");
+            json["event"] = json!("done");
+            json
+        },
         text,
     })
 }

@@ -82,18 +82,18 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
     };
     let thrown = service.run(&spec, generator.as_ref())?;
     let e = &thrown.execution;
-    let resamples = thrown.resamples();
+    let refused = thrown.candidates_refused();
     let mut json = serde_json::to_value(e.result()).expect("plain data");
     json["method"] = json!(args.method);
-    json["resamples"] = json!(resamples);
+    json["candidates_refused"] = json!(refused);
     json["refusals"] = json!(thrown.refusals);
     json["attempts"] = json!(thrown.attempts);
     let method = args.method;
     Ok(Report {
         text: format!(
-            "{method} on {} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {} ({} attempts, {} resamples)",
+            "{method} on {} (drag {}, seed {}): landed at [{:.4}, {:.4}] m, target [{:.4}, {:.4}] m, error {:.4} m: {} ({} attempts, {} candidates refused)",
             e.backend, args.drag.name(), e.seed, e.landing.xy[0], e.landing.xy[1], e.target[0], e.target[1], e.error_m,
-            if e.success { "success" } else { "miss" }, thrown.attempts.len(), resamples
+            if e.success { "success" } else { "miss" }, thrown.attempts.len(), refused
         ),
         json,
     })

@@ -5,7 +5,7 @@ use std::process::Stdio;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use serde_json::{json, Value};
+use serde_json::Value;
 use tokio::io::{AsyncBufReadExt, AsyncReadExt, BufReader};
 use tokio::process::Command;
 use tokio::sync::{watch, Notify, Semaphore};
@@ -13,6 +13,7 @@ use tokio::sync::{watch, Notify, Semaphore};
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
 use dammp_shared::api::{JobProgress, LossPoint};
+use dammp_shared::outputs::StageOutput;
 use dammp_store::{JobRecord, JobStatus, PooledStore, StorePool};
 
 pub(super) struct RunContext {
@@ -162,7 +163,16 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
         };
         t.publish(true)?;
         match run_stage(&ctx, &mut t, stage, i, stages.len()).await? {
-            StageEnd::Done(v) => results.push(json!({"stage": stage.name, "result": v})),
+            StageEnd::Done(v) => match StageOutput::read(stage.name, &v) {
+                Ok(out) => results.push(out),
+                Err(e) => {
+                    drop(permit);
+                    return t.set_status(
+                        JobStatus::Failed,
+                        Some(format!("{}: its result does not read: {e}", stage.name)),
+                    );
+                }
+            },
             StageEnd::Failed(msg) => {
                 drop(permit);
                 return t.set_status(JobStatus::Failed, Some(format!("{}: {msg}", stage.name)));
@@ -175,7 +185,7 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
     }
     t.job.progress.fraction = 1.0;
     t.job.progress.message = Some("done".into());
-    t.store.set_job_result(t.job.id, &json!(results))?;
+    t.store.set_job_result(t.job.id, &results)?;
     drop(permit);
     t.set_status(JobStatus::Done, None)
 }

@@ -4,7 +4,8 @@
 //! the store and writes `results.json`, `report.md` and the figures into the report
 //! directory. A second run with nothing new to compute only reads and redraws.
 //!
-//! - [`preset`]: sizes, seeds and names of the `quick` and `paper` scales.
+//! - [`ReproducePreset`] (in `dammp_shared::reproduce`, with the result types):
+//!   sizes, seeds and names of the `quick` and `paper` scales.
 //! - [`stages`]: datasets, autoencoders, per-backend flows and evaluations on demand.
 //! - [`ablation`]: raw-parameter flow vs latent flow, unconditional samples.
 //! - [`efficiency`]: DA-MMP's success vs the number of executed trials, in and outside

@@ -319,10 +319,10 @@ fn describe_trial(t: &Trial) -> String {
     if let Some(g) = &t.detail.generator {
         text.push_str(&format!(
             "\ncandidates: {} drawn, {} refused by the safety check",
-            g.drawn, g.refused
+            g.candidates_drawn, g.candidates_refused
         ));
-    } else if s.resamples > 0 {
-        text.push_str(&format!("\ncandidates refused: {}", s.resamples));
+    } else if s.candidates_refused > 0 {
+        text.push_str(&format!("\ncandidates refused: {}", s.candidates_refused));
     }
     if let Some(first) = t.detail.refusals.first() {
         text.push_str(&format!("\nfirst refusal: {first}"));
