@@ -22,6 +22,7 @@ use serde_json::json;
 use super::request::check_name;
 use super::{build_backend, AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, TargetRange};
+use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::vocab::{Backend, Drag, THROW_RANGE_M};
 use dammp_store::{Store, StoredTrial};
 
@@ -136,10 +137,12 @@ pub fn collect(
             .map_err(AppError::from)?;
         bar.inc(1);
         bar.set_message(format!("{successes} hits"));
-        progress.event(
-            json!({"event": "progress", "done": args.n - todo.len() + bar.position() as usize,
-                   "total": args.n, "successes": successes}),
-        );
+        progress.event(ProgressEvent::Progress(Advance {
+            done: args.n - todo.len() + bar.position() as usize,
+            total: Some(args.n),
+            successes: Some(successes),
+            ..Default::default()
+        }));
     }
     bar.finish_and_clear();
     let all = store

@@ -16,6 +16,7 @@ use serde_json::json;
 use super::request::check_name;
 use super::{AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, PlannedThrow, TargetRange};
+use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_store::{Store, StoredThrow};
 
 #[derive(Debug)]
@@ -131,10 +132,12 @@ pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Plann
                 .collect::<Vec<_>>()
                 .join(", ")
         ));
-        progress.event(
-            json!({"event": "progress", "done": done.len() + added, "total": args.n,
-                              "throws_per_s": added as f64 / start.elapsed().as_secs_f64()}),
-        );
+        progress.event(ProgressEvent::Progress(Advance {
+            done: done.len() + added,
+            total: Some(args.n),
+            throws_per_s: Some(added as f64 / start.elapsed().as_secs_f64()),
+            ..Default::default()
+        }));
     }
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();

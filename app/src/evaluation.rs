@@ -28,6 +28,7 @@ use super::request::check_name;
 use super::{AppError, ErrorKind, MotionSource, Progress, ThrowService};
 use dammp_core::execution::second_aim;
 use dammp_core::protocol::{attempt_rng, execution_seed};
+use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method};
 use dammp_store::{Store, StoredTrial};
@@ -331,8 +332,12 @@ pub fn evaluate(
                     }
                 }
                 bar.inc(1);
-                progress.event(json!({"event": "progress", "done": bar.position(),
-                    "total": total, "trial_set": set}));
+                progress.event(ProgressEvent::Progress(Advance {
+                    done: bar.position() as usize,
+                    total: Some(total),
+                    trial_set: Some(set.clone()),
+                    ..Default::default()
+                }));
             }
             let trials = store
                 .trials(&set)

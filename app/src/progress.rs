@@ -2,8 +2,8 @@
 //! object per line on standard output (`--json`; the job runner reads these lines as a
 //! job's progress and losses).
 
+use dammp_shared::events::ProgressEvent;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::Value;
 
 /// Where the progress of a command goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,9 +40,9 @@ impl Progress {
     }
 
     /// One event (`{"event": ...}`), written only with JSON lines.
-    pub fn event(self, event: Value) {
+    pub fn event(self, event: ProgressEvent) {
         if self.is_json() {
-            write_line(&event);
+            write_line(serde_json::to_string(&event).expect("plain data"));
         }
     }
 
@@ -50,7 +50,10 @@ impl Progress {
     /// lines, `PREFIX: what` on standard error otherwise.
     pub fn stage(self, prefix: &str, what: &str) {
         if self.is_json() {
-            write_line(serde_json::json!({"event": "stage", "message": what}));
+            let event = ProgressEvent::Stage {
+                message: what.to_string(),
+            };
+            write_line(serde_json::to_string(&event).expect("plain data"));
         } else {
             use std::io::Write;
             let _ = writeln!(std::io::stderr(), "{prefix}: {what}");

@@ -23,6 +23,7 @@ use dammp_learn::{
     split_rows, train, AeObjective, Autoencoder, CheckpointDir, FlowObjective, LearningError,
     Normalizer, Parameterization, ReconstructionMetrics, SamplerConfig, TrainConfig, VelocityNet,
 };
+use dammp_shared::events::{EpochDone, ProgressEvent};
 use dammp_shared::training::{AutoencoderMetrics, FlowMetrics, Reconstruction};
 use dammp_shared::vocab::Preset;
 use dammp_store::{EpochRow, FlowRecord, ModelRecord, Store};
@@ -177,11 +178,13 @@ pub fn run_loop(
             ),
             None => format!("loss {:.3e}", r.train_loss),
         });
-        progress.event(
-            json!({"event": "epoch", "stage": stage, "epoch": epoch_offset + r.epoch,
-                   "max_epochs": epoch_offset + config.max_epochs,
-                   "train_loss": r.train_loss, "val_loss": r.val_loss}),
-        );
+        progress.event(ProgressEvent::Epoch(EpochDone {
+            stage: stage.to_string(),
+            epoch: epoch_offset + r.epoch,
+            max_epochs: epoch_offset + config.max_epochs,
+            train_loss: r.train_loss,
+            val_loss: r.val_loss,
+        }));
         Ok(())
     };
     let out = train(objective, config, dir, stop_after, &mut on_epoch).map_err(learn_err)?;

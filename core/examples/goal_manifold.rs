@@ -13,6 +13,7 @@ use dammp_core::collision::{CollisionConfig, CollisionModel};
 use dammp_core::config::Setup;
 use dammp_core::kinematics::{polish_config, AnalyticIk, IkConfig, IkSolver};
 use dammp_core::planning::{GoalManifold, GoalManifoldConfig, QuickRejectConfig, SamplingStats};
+use dammp_shared::vocab::PLAN_RANGE_M;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -39,7 +40,7 @@ fn main() -> anyhow::Result<()> {
         n
     };
     for _ in 0..n {
-        let r = rng.random_range(1.0..2.5);
+        let r = rng.random_range(PLAN_RANGE_M.0..PLAN_RANGE_M.1);
         let state = sampler.sample(r, 0.0, &quick, 100_000, &mut rng, &mut stats)?;
         releases.push(state.q_release);
     }
@@ -121,7 +122,7 @@ fn bands(setup: &Setup, collision: &CollisionModel, quick: &QuickRejectConfig) {
             spin_rad_per_s: [w[0] * pi, w[1] * pi],
             ..GoalManifoldConfig::default()
         };
-        let pct = rate(config, [1.0, 2.5]);
+        let pct = rate(config, [PLAN_RANGE_M.0, PLAN_RANGE_M.1]);
         println!(
             "  w_z in [{:.2}, {:.2}] pi rad/s: {pct:.1}% accepted",
             w[0], w[1]

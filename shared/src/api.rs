@@ -7,8 +7,6 @@
 //! epochs, trials, jobs) is one of these types in the server's store too, so the stored
 //! record and the answer cannot drift apart.
 
-use std::collections::BTreeMap;
-
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -136,21 +134,7 @@ pub struct ReportList {
     pub reports: Vec<ReportEntry>,
 }
 
-/// A dataset's identity and progress.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(default)]
-pub struct DatasetInfo {
-    pub name: String,
-    pub created_at: String,
-    /// The settings it was generated with (command parameters and planner config).
-    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
-    pub settings: Value,
-    /// Number of throws the dataset is meant to hold.
-    pub target_count: usize,
-    /// Number of throws stored so far.
-    pub stored: usize,
-}
+pub use crate::datasets::{DatasetInfo, DatasetSummary};
 
 /// `GET /api/datasets`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -158,24 +142,6 @@ pub struct DatasetInfo {
 #[serde(default)]
 pub struct DatasetList {
     pub datasets: Vec<DatasetInfo>,
-}
-
-/// `GET /api/datasets/{name}`: aggregates over a dataset.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(default)]
-pub struct DatasetSummary {
-    #[serde(flatten)]
-    pub info: DatasetInfo,
-    /// Throws stored (each passed every filter).
-    pub accepted: usize,
-    /// Candidates rejected on the way, by reason.
-    pub rejected: BTreeMap<String, u64>,
-    /// Throws added per second of wall-clock time over all runs.
-    pub throws_per_s: Option<f64>,
-    pub steps_min: Option<usize>,
-    pub steps_mean: Option<f64>,
-    pub steps_max: Option<usize>,
 }
 
 /// A dataset throw without its parameter vector.

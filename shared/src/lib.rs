@@ -9,6 +9,8 @@
 pub mod access;
 pub mod api;
 pub mod calendar;
+pub mod datasets;
+pub mod events;
 pub mod exchange;
 pub mod jobs;
 pub mod metrics;

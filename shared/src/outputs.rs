@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::api::DatasetSummary;
+use crate::datasets::DatasetSummary;
 use crate::reproduce::{RangeCount, ReproduceResults};
 use crate::stats::{ErrorSummary, Paired};
 use crate::training::{AutoencoderMetrics, FlowMetrics, LandingModelFit};

@@ -13,6 +13,7 @@ use tokio::sync::{watch, Notify, Semaphore};
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
 use dammp_shared::api::{JobProgress, LossPoint};
+use dammp_shared::events::ProgressEvent;
 use dammp_shared::outputs::StageOutput;
 use dammp_store::{JobRecord, JobStatus, PooledStore, StorePool};
 
@@ -70,11 +71,15 @@ impl Tracker {
 
     /// Folds one output line of a stage into the job's progress.
     fn line(&mut self, stage: &Stage, index: usize, count: usize, line: &Value) {
+        let Some(event) = ProgressEvent::read(line) else {
+            return;
+        };
         let p = &mut self.job.progress;
-        match line["event"].as_str() {
-            Some("progress") => {
-                let done = line["done"].as_u64().unwrap_or(0);
-                let total = line["total"].as_u64().or(stage.total.map(|t| t as u64));
+        let fallback = stage.total.map(|t| t as u64);
+        match event {
+            ProgressEvent::Progress(a) => {
+                let done = a.done as u64;
+                let total = a.total.map(|t| t as u64).or(fallback);
                 p.done = done;
                 p.total = total;
                 p.message = Some(format!(
@@ -83,24 +88,20 @@ impl Tracker {
                     total.map(|t| format!(" of {t}")).unwrap_or_default()
                 ));
             }
-            Some("epoch") => {
-                let epoch = line["epoch"].as_u64().unwrap_or(0);
-                let total = line["max_epochs"]
-                    .as_u64()
-                    .or(stage.total.map(|t| t as u64));
-                let train_loss = line["train_loss"].as_f64().unwrap_or(f64::NAN);
+            ProgressEvent::Epoch(e) => {
+                let epoch = e.epoch as u64;
                 p.done = epoch;
-                p.total = total;
+                p.total = Some(e.max_epochs as u64);
                 p.message = Some(format!(
-                    "{}: epoch {epoch}, loss {train_loss:.5}",
-                    stage.name
+                    "{}: epoch {epoch}, loss {:.5}",
+                    stage.name, e.train_loss
                 ));
                 let losses = &mut self.job.losses;
                 losses.push(LossPoint {
-                    stage: line["stage"].as_str().map(str::to_string),
+                    stage: Some(e.stage),
                     epoch,
-                    train_loss,
-                    val_loss: line["val_loss"].as_f64(),
+                    train_loss: e.train_loss,
+                    val_loss: e.val_loss,
                 });
                 if losses.len() > MAX_LOSSES {
                     let last = losses.len() - 1;
@@ -112,17 +113,12 @@ impl Tracker {
                     });
                 }
             }
-            Some("stage") => {
+            ProgressEvent::Stage { message } => {
                 // A new step of a multi-step command: its own progress follows.
                 p.done = 0;
                 p.total = None;
-                p.message = Some(format!(
-                    "{}: {}",
-                    stage.name,
-                    line["message"].as_str().unwrap_or("")
-                ));
+                p.message = Some(format!("{}: {message}", stage.name));
             }
-            _ => return,
         }
         let within = match p.total {
             Some(t) if t > 0 => (p.done as f64 / t as f64).min(1.0),
