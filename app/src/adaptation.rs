@@ -40,7 +40,7 @@ use dammp_shared::vmp::{Basis, VmpParams, PARAM_LEN};
 use dammp_shared::vocab::{Backend, Drag, Method};
 use dammp_shared::vocab::{LandingKind, Preset};
 use dammp_shared::JointTrajectory;
-use dammp_store::{Store, StoredTrial, ThrowTrialRecord};
+use dammp_store::{StoredTrial, ThrowTrialRecord};
 
 /// Largest number of stored throws one adaptation takes.
 pub use dammp_shared::jobs::MAX_ADAPT_THROWS;
@@ -197,8 +197,8 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
     let merged_name = adapted_set_name(&args.model);
     check_name("model", &merged_name)
         .map_err(|_| AppError::invalid("--model: the name is too long to adapt"))?;
-    let mut store = Store::open(data).map_err(AppError::from)?;
-    let (rec, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
+    let mut store = dammp_store::open(data).map_err(AppError::from)?;
+    let (rec, ae, p_norm) = load_autoencoder(data, &*store, &args.model)?;
     require_vmp(&rec)?;
     let flow = store
         .flow(&args.model)
@@ -384,7 +384,7 @@ pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Ada
             training.cosine_final_fraction = Some(0.1);
             training.seed = flow.seed.wrapping_add(1 + state.runs.len() as u64);
             let out = run_loop(
-                &mut store,
+                &mut *store,
                 &args.model,
                 "flow",
                 run.start_epoch,

@@ -24,7 +24,7 @@ use super::{build_backend, AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, TargetRange};
 use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::vocab::{Backend, Drag, THROW_RANGE_M};
-use dammp_store::{Store, StoredTrial};
+use dammp_store::StoredTrial;
 
 /// Trials of a collection that aim inside the landing range and measure the ratio.
 pub const PILOT_TRIALS: usize = 10;
@@ -74,7 +74,7 @@ pub fn collect(
     let config = PipelineConfig::default();
     let planner = parts.planner(config.clone())?;
     let exec = build_backend(setup, args.backend)?;
-    let mut store = Store::open(data).map_err(AppError::from)?;
+    let mut store = dammp_store::open(data).map_err(AppError::from)?;
     let settings = json!({"backend": exec.name(), "drag": args.drag.name(), "seed": args.seed,
                           "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
                           "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,

@@ -17,7 +17,7 @@ use super::request::check_name;
 use super::{AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, PlannedThrow, TargetRange};
 use dammp_shared::events::{Advance, ProgressEvent};
-use dammp_store::{Store, StoredThrow};
+use dammp_store::StoredThrow;
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -92,7 +92,7 @@ pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Plann
         "angle_deg": args.angle,
         "pipeline": config,
     });
-    let mut store = Store::open(data)?;
+    let mut store = dammp_store::open(data)?;
     store.create_or_resume_dataset(&args.dataset, &settings, args.n)?;
     let done = store.stored_indices(&args.dataset)?;
     let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();

@@ -31,7 +31,8 @@ use dammp_core::protocol::{attempt_rng, execution_seed};
 use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method};
-use dammp_store::{Store, StoredTrial};
+use dammp_store::prelude::*;
+use dammp_store::StoredTrial;
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -154,7 +155,12 @@ pub fn next_attempt(
 }
 
 /// Whether every target of a stored evaluation set is finished.
-pub fn is_complete(store: &Store, set: &str, n: usize, method: Method) -> Result<bool, AppError> {
+pub fn is_complete(
+    store: &dyn Storage,
+    set: &str,
+    n: usize,
+    method: Method,
+) -> Result<bool, AppError> {
     let stored = store
         .trials(set)
         .map_err(AppError::from)?
@@ -217,16 +223,19 @@ pub fn evaluate(
     let service = ThrowService::new(data)?;
     let parts = service.parts();
     let planner = parts.default_planner()?;
-    let mut store = Store::open(data).map_err(AppError::from)?;
+    let mut store = dammp_store::open(data).map_err(AppError::from)?;
     let generator = if methods.contains(&Method::Dammp) {
-        let mut g =
-            service.load_generator(&store, &args.model, args.generator.config(args.max_samples))?;
+        let mut g = service.load_generator(
+            &*store,
+            &args.model,
+            args.generator.config(args.max_samples),
+        )?;
         args.generator.apply(&mut g.policy)?;
         Some(g)
     } else {
         None
     };
-    let landing_range = trials_landing_range(&store, &args.model)?;
+    let landing_range = trials_landing_range(&*store, &args.model)?;
     let exec = service.backend(args.backend);
     let drag = args.drag.name();
     let n = args.n;
@@ -435,7 +444,10 @@ fn seed_result(
 }
 
 /// Distances (min, max) the model's flow trials landed at, if it has a flow.
-pub fn trials_landing_range(store: &Store, model: &str) -> Result<Option<(f64, f64)>, AppError> {
+pub fn trials_landing_range(
+    store: &dyn Storage,
+    model: &str,
+) -> Result<Option<(f64, f64)>, AppError> {
     let Some(flow) = store.flow(model).map_err(AppError::from)? else {
         return Ok(None);
     };

@@ -12,7 +12,8 @@ use dammp_core::landing_model::LandingModel;
 use dammp_learn::{
     Autoencoder, LatentPolicy, LearningError, Normalizer, Parameterization, VelocityNet,
 };
-use dammp_store::{ModelRecord, Store};
+use dammp_store::prelude::*;
+use dammp_store::ModelRecord;
 
 /// A stored model whose weight file is missing or unreadable.
 pub fn model_files_err(model: &str, e: LearningError) -> AppError {
@@ -48,7 +49,7 @@ pub fn model_dir(data: &Path, model: &str) -> PathBuf {
 /// Loads a ready model's autoencoder and normalizer.
 pub fn load_autoencoder(
     data: &Path,
-    store: &Store,
+    store: &dyn Storage,
     model: &str,
 ) -> Result<(ModelRecord, Autoencoder, Normalizer), AppError> {
     let rec = store
@@ -87,7 +88,7 @@ pub fn model_parameterization(rec: &ModelRecord) -> Parameterization {
 /// (the stored VMP parameters, or waypoints sampled from their paths at the control
 /// rate `rate_hz`). An unknown dataset is not found.
 pub fn dataset_rows(
-    store: &Store,
+    store: &dyn Storage,
     dataset: &str,
     rows: Option<usize>,
     layout: Parameterization,
@@ -118,7 +119,7 @@ pub fn require_vmp(rec: &ModelRecord) -> Result<(), AppError> {
 /// A model's policy (autoencoder decoder + flow) ready for sampling.
 pub fn load_policy(
     data: &Path,
-    store: &Store,
+    store: &dyn Storage,
     model: &str,
 ) -> Result<(LatentPolicy, FlowSettings), AppError> {
     let (rec, ae, p_norm) = load_autoencoder(data, store, model)?;
@@ -158,7 +159,7 @@ pub fn load_policy(
 /// the choices `config`.
 pub fn load_generator(
     data: &Path,
-    store: &Store,
+    store: &dyn Storage,
     setup: &Setup,
     model: &str,
     config: GeneratorConfig,
@@ -197,7 +198,7 @@ pub const MAX_BANK_ROWS: usize = 20_000;
 /// dataset is gone.
 pub fn latent_bank(
     data: &Path,
-    store: &Store,
+    store: &dyn Storage,
     setup: &Setup,
     model: &str,
     landing: &LandingModel,

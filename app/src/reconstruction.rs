@@ -12,7 +12,6 @@ use super::models::{dataset_rows, learn_err, load_autoencoder, model_parameteriz
 use super::AppError;
 use dammp_learn::manifold::reconstruct_rows;
 use dammp_learn::ReconstructionMetrics;
-use dammp_store::Store;
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -52,14 +51,14 @@ pub struct Reconstruction {
 
 /// Reconstructs a dataset with a model's autoencoder (`dammp eval-ae`).
 pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppError> {
-    let store = Store::open(data).map_err(AppError::from)?;
-    let (record, ae, norm) = load_autoencoder(data, &store, &args.model)?;
+    let store = dammp_store::open(data).map_err(AppError::from)?;
+    let (record, ae, norm) = load_autoencoder(data, &*store, &args.model)?;
     let layout = model_parameterization(&record);
     let rate_hz = dammp_core::config::Setup::load_default()?
         .scene
         .control
         .rate_hz;
-    let rows = dataset_rows(&store, &args.dataset, args.rows, layout, rate_hz)?;
+    let rows = dataset_rows(&*store, &args.dataset, args.rows, layout, rate_hz)?;
     if rows.is_empty() {
         return Err(AppError::invalid(format!(
             "dataset `{}` holds no throws",

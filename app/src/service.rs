@@ -4,6 +4,7 @@
 //! `collect`, `throw`, `evaluate` and `calibrate-reality`, reproduce and the HTTP API all
 //! go through it.
 
+use dammp_store::prelude::*;
 use dammp_store::StorePool;
 use std::collections::HashMap;
 use std::path::Path;
@@ -23,7 +24,6 @@ use dammp_core::simulation::{
     ThrowRequest,
 };
 use dammp_shared::vocab::Backend;
-use dammp_store::Store;
 
 /// Flow candidates drawn at most for one DA-MMP throw of the API.
 pub const MAX_SAMPLES: usize = 16;
@@ -236,7 +236,7 @@ impl ThrowService {
     /// A model's generator with the choices `config`, loaded now (not cached).
     pub fn load_generator(
         &self,
-        store: &Store,
+        store: &dyn Storage,
         model: &str,
         config: GeneratorConfig,
     ) -> Result<Generator, AppError> {
@@ -245,7 +245,7 @@ impl ThrowService {
 
     /// The model's generator with the default choices and [`MAX_SAMPLES`] candidates,
     /// loaded once per model and flow. A model without a ready flow is `Unavailable`.
-    pub fn generator(&self, store: &Store, model: &str) -> Result<Arc<Generator>, AppError> {
+    pub fn generator(&self, store: &dyn Storage, model: &str) -> Result<Arc<Generator>, AppError> {
         let Some(flow) = store.flow(model)?.filter(|f| f.status == "ready") else {
             return Err(if store.model(model).ok().flatten().is_none() {
                 AppError::new(ErrorKind::NotFound, format!("no model named `{model}`"))

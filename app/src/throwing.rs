@@ -128,7 +128,7 @@ impl ThrowService {
                                 )
                             })?,
                         };
-                        cached = self.generator(&store, &name)?;
+                        cached = self.generator(&*store, &name)?;
                         cached.as_ref()
                     }
                 };

@@ -26,7 +26,8 @@ use dammp_learn::{
 use dammp_shared::events::{EpochDone, ProgressEvent};
 use dammp_shared::training::{AutoencoderMetrics, FlowMetrics, Reconstruction};
 use dammp_shared::vocab::Preset;
-use dammp_store::{EpochRow, FlowRecord, ModelRecord, Store};
+use dammp_store::prelude::*;
+use dammp_store::{EpochRow, FlowRecord, ModelRecord};
 
 /// A training run's end: finished (the model or flow is ready) or interrupted
 /// (`stop_after`), with the stored metrics (an autoencoder's or a flow's).
@@ -136,7 +137,7 @@ pub struct TrainFmRequest {
 /// (epochs numbered after `epoch_offset`: a fine-tune continues its stage's curve).
 #[allow(clippy::too_many_arguments)]
 pub fn run_loop(
-    store: &mut Store,
+    store: &mut dyn Storage,
     model: &str,
     stage: &str,
     epoch_offset: usize,
@@ -165,7 +166,7 @@ pub fn run_loop(
         store
             .record_epochs(model, stage, &[row])
             .map_err(|e| LearningError::Io {
-                path: PathBuf::from(store.path()),
+                path: PathBuf::from(store.location()),
                 reason: e.to_string(),
             })?;
         bar.set_position(r.epoch as u64);
@@ -244,13 +245,13 @@ pub fn train_ae(
 ) -> Result<Trained<AutoencoderMetrics>, AppError> {
     check_name("model", &args.model)?;
     let settings = ae_settings(args)?;
-    let mut store = Store::open(data).map_err(AppError::from)?;
+    let mut store = dammp_store::open(data).map_err(AppError::from)?;
     let rate_hz = dammp_core::config::Setup::load_default()?
         .scene
         .control
         .rate_hz;
     let rows = dataset_rows(
-        &store,
+        &*store,
         &args.dataset,
         args.rows,
         settings.parameterization,
@@ -290,7 +291,7 @@ pub fn train_ae(
     }
     let dir = CheckpointDir(model_dir(data, &args.model).join("autoencoder"));
     let out = run_loop(
-        &mut store,
+        &mut *store,
         &args.model,
         "autoencoder",
         0,
@@ -361,8 +362,8 @@ pub fn train_fm(
     args: &TrainFmRequest,
 ) -> Result<Trained<FlowMetrics>, AppError> {
     check_name("model", &args.model)?;
-    let mut store = Store::open(data).map_err(AppError::from)?;
-    let (rec, ae, p_norm) = load_autoencoder(data, &store, &args.model)?;
+    let mut store = dammp_store::open(data).map_err(AppError::from)?;
+    let (rec, ae, p_norm) = load_autoencoder(data, &*store, &args.model)?;
     require_vmp(&rec)?;
     let trials = store
         .trials(&args.trials)
@@ -410,7 +411,7 @@ pub fn train_fm(
     let objective =
         FlowObjective::new(&net, &z_norm, &c_norm, &latents, &landings).map_err(learn_err)?;
     let out = run_loop(
-        &mut store,
+        &mut *store,
         &args.model,
         "flow",
         0,

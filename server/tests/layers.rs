@@ -184,3 +184,63 @@ fn the_http_api_the_jobs_and_reproduce_never_import_the_command_line() {
         found.join("\n")
     );
 }
+
+/// The places in `text` (code, not comments) that name the SQLite store itself: its
+/// type, its constructor or the SQLite crate.
+fn sqlite_names(text: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        for name in ["dammp_store::Store", "Store::open", "rusqlite"] {
+            let hits = code.match_indices(name).any(|(i, _)| {
+                // `dammp_store::Store` must not match `dammp_store::StoreError`.
+                !code[i + name.len()..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
+            });
+            if hits {
+                found.push(format!("line {}: {name}", n + 1));
+            }
+        }
+        let grouped = code.contains("use dammp_store::{")
+            && code
+                .split(['{', '}', ',', ' '])
+                .any(|item| item.trim() == "Store");
+        if grouped {
+            found.push(format!("line {}: Store in an import list", n + 1));
+        }
+    }
+    found
+}
+
+#[test]
+fn the_store_detector_sees_the_type_and_not_its_neighbours() {
+    assert_eq!(sqlite_names("use dammp_store::Store;").len(), 1);
+    assert_eq!(sqlite_names("let s = Store::open(d)?;").len(), 1);
+    assert_eq!(sqlite_names("use dammp_store::{Storage, Store};").len(), 1);
+    assert!(sqlite_names("use dammp_store::{StoreError, Storage};").is_empty());
+    assert!(sqlite_names("use dammp_store::StoreError;").is_empty());
+    assert!(sqlite_names("// Store::open was here").is_empty());
+}
+
+#[test]
+fn the_app_and_the_binary_reach_records_through_the_storage_interface() {
+    let mut found = Vec::new();
+    let mut checked = 0;
+    for dir in ["app/src", "server/src"] {
+        let mut files = Vec::new();
+        rust_files(&workspace().join(dir), &mut files);
+        for f in files {
+            checked += 1;
+            let text = std::fs::read_to_string(&f).unwrap();
+            for hit in sqlite_names(&text) {
+                found.push(format!("{}: {hit}", f.display()));
+            }
+        }
+    }
+    assert!(checked >= 60, "only {checked} files checked");
+    assert!(
+        found.is_empty(),
+        "the SQLite store named outside dammp-store (use dammp_store::open and \
+         &dyn Storage):\n{}",
+        found.join("\n")
+    );
+}

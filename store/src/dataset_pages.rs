@@ -3,6 +3,7 @@
 
 use rusqlite::params;
 
+use super::prelude::DatasetStore;
 use super::{decode_f64s, Store, StoreError};
 
 pub use dammp_shared::api::ThrowSummary;
@@ -10,10 +11,26 @@ pub use dammp_shared::api::ThrowSummary;
 /// One throw of a dataset: index, target [x, y] and parameter vector.
 pub type ParamRow = (usize, [f64; 2], Vec<f64>);
 
-impl Store {
+/// Pages of a dataset's throws for browsers of large datasets.
+pub trait DatasetPageStore {
     /// Throws whose target distance lies in [r_min, r_max] (either bound optional), in
     /// index order, and the number that match in all.
-    pub fn throw_page(
+    fn throw_page(
+        &self,
+        name: &str,
+        offset: usize,
+        limit: usize,
+        r_min: Option<f64>,
+        r_max: Option<f64>,
+    ) -> Result<(usize, Vec<ThrowSummary>), StoreError>;
+
+    /// Every throw's index, target and parameter vector, in index order (for exports
+    /// and latent projections; 90 000 throws are about 140 MB as f64).
+    fn all_params(&self, name: &str) -> Result<Vec<ParamRow>, StoreError>;
+}
+
+impl DatasetPageStore for Store {
+    fn throw_page(
         &self,
         name: &str,
         offset: usize,
@@ -47,9 +64,7 @@ impl Store {
         Ok((total as usize, rows.collect::<rusqlite::Result<_>>()?))
     }
 
-    /// Every throw's index, target and parameter vector, in index order (for exports
-    /// and latent projections; 90 000 throws are about 140 MB as f64).
-    pub fn all_params(&self, name: &str) -> Result<Vec<ParamRow>, StoreError> {
+    fn all_params(&self, name: &str) -> Result<Vec<ParamRow>, StoreError> {
         self.dataset(name)?;
         let mut stmt = self.conn().prepare(
             "SELECT idx, target_x, target_y, params FROM throws WHERE dataset = ?1 ORDER BY idx",

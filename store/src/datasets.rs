@@ -28,9 +28,55 @@ pub struct StoredThrow {
     pub stable: bool,
 }
 
-impl Store {
+/// Datasets of planned throws: created or resumed under fixed settings, filled in
+/// batches, read back by index or page.
+pub trait DatasetStore {
     /// Creates a dataset, or returns the existing one if its settings are identical.
-    pub fn create_or_resume_dataset(
+    fn create_or_resume_dataset(
+        &mut self,
+        name: &str,
+        settings: &Value,
+        target_count: usize,
+    ) -> Result<DatasetInfo, StoreError>;
+
+    /// One dataset's identity and progress.
+    fn dataset(&self, name: &str) -> Result<DatasetInfo, StoreError>;
+
+    /// All datasets, by name.
+    fn datasets(&self) -> Result<Vec<DatasetInfo>, StoreError>;
+
+    /// Indices of the throws already stored.
+    fn stored_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError>;
+
+    /// Stores a batch of throws in one transaction (all or nothing).
+    fn insert_throws(&mut self, name: &str, throws: &[StoredThrow]) -> Result<(), StoreError>;
+
+    /// Records one run of the generator (for throughput figures).
+    fn record_dataset_run(
+        &self,
+        name: &str,
+        throws_added: usize,
+        wall_s: f64,
+        threads: usize,
+    ) -> Result<(), StoreError>;
+
+    /// Throws of a dataset in index order, `offset` and `limit` for paging.
+    fn throws(
+        &self,
+        name: &str,
+        offset: usize,
+        limit: usize,
+    ) -> Result<Vec<StoredThrow>, StoreError>;
+
+    /// One throw by index.
+    fn throw(&self, name: &str, index: usize) -> Result<StoredThrow, StoreError>;
+
+    /// Counts, rejection totals, lengths and throughput of a dataset.
+    fn dataset_summary(&self, name: &str) -> Result<DatasetSummary, StoreError>;
+}
+
+impl DatasetStore for Store {
+    fn create_or_resume_dataset(
         &mut self,
         name: &str,
         settings: &Value,
@@ -58,8 +104,7 @@ impl Store {
         self.dataset(name)
     }
 
-    /// One dataset's identity and progress.
-    pub fn dataset(&self, name: &str) -> Result<DatasetInfo, StoreError> {
+    fn dataset(&self, name: &str) -> Result<DatasetInfo, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -89,8 +134,7 @@ impl Store {
         })
     }
 
-    /// All datasets, by name.
-    pub fn datasets(&self) -> Result<Vec<DatasetInfo>, StoreError> {
+    fn datasets(&self) -> Result<Vec<DatasetInfo>, StoreError> {
         let mut stmt = self
             .conn()
             .prepare("SELECT name FROM datasets ORDER BY name")?;
@@ -100,8 +144,7 @@ impl Store {
         names.iter().map(|n| self.dataset(n)).collect()
     }
 
-    /// Indices of the throws already stored.
-    pub fn stored_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
+    fn stored_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
         let mut stmt = self
             .conn()
             .prepare("SELECT idx FROM throws WHERE dataset = ?1")?;
@@ -110,8 +153,7 @@ impl Store {
             .collect()
     }
 
-    /// Stores a batch of throws in one transaction (all or nothing).
-    pub fn insert_throws(&mut self, name: &str, throws: &[StoredThrow]) -> Result<(), StoreError> {
+    fn insert_throws(&mut self, name: &str, throws: &[StoredThrow]) -> Result<(), StoreError> {
         let tx = self.conn_mut().transaction()?;
         {
             let mut stmt = tx.prepare_cached(
@@ -137,8 +179,7 @@ impl Store {
         Ok(())
     }
 
-    /// Records one run of the generator (for throughput figures).
-    pub fn record_dataset_run(
+    fn record_dataset_run(
         &self,
         name: &str,
         throws_added: usize,
@@ -152,8 +193,7 @@ impl Store {
         Ok(())
     }
 
-    /// Throws of a dataset in index order, `offset` and `limit` for paging.
-    pub fn throws(
+    fn throws(
         &self,
         name: &str,
         offset: usize,
@@ -194,8 +234,7 @@ impl Store {
         Ok(out)
     }
 
-    /// One throw by index.
-    pub fn throw(&self, name: &str, index: usize) -> Result<StoredThrow, StoreError> {
+    fn throw(&self, name: &str, index: usize) -> Result<StoredThrow, StoreError> {
         let mut stmt = self
             .conn()
             .prepare("SELECT COUNT(*) FROM throws WHERE dataset = ?1 AND idx < ?2")?;
@@ -209,8 +248,7 @@ impl Store {
             })
     }
 
-    /// Counts, rejection totals, lengths and throughput of a dataset.
-    pub fn dataset_summary(&self, name: &str) -> Result<DatasetSummary, StoreError> {
+    fn dataset_summary(&self, name: &str) -> Result<DatasetSummary, StoreError> {
         let info = self.dataset(name)?;
         let mut rejected = BTreeMap::new();
         let mut stmt = self

@@ -90,10 +90,48 @@ fn finish_row(row: (JobRecord, String)) -> Result<JobRecord, StoreError> {
     Ok(job)
 }
 
-impl Store {
+/// The server's jobs: spec, status, progress, losses and results.
+pub trait JobStore {
     /// Records a new job as queued and returns it: what it runs, who started it and
     /// whether it is heavy.
-    pub fn insert_job(
+    fn insert_job(&self, spec: &JobSpec, owner: &str, heavy: bool)
+        -> Result<JobRecord, StoreError>;
+
+    /// Jobs that are queued or running, oldest first.
+    fn active_jobs(&self) -> Result<Vec<JobRecord>, StoreError>;
+
+    /// One job by id, if it exists.
+    fn job(&self, id: i64) -> Result<Option<JobRecord>, StoreError>;
+
+    /// Jobs, newest first.
+    fn jobs(&self, limit: usize) -> Result<Vec<JobRecord>, StoreError>;
+
+    /// Moves a job to `status`, stamping start or finish times as they apply.
+    fn set_job_status(
+        &self,
+        id: i64,
+        status: JobStatus,
+        error: Option<&str>,
+    ) -> Result<(), StoreError>;
+
+    /// Stores the latest progress and loss history of a running job.
+    fn set_job_progress(
+        &self,
+        id: i64,
+        progress: &JobProgress,
+        losses: &[LossPoint],
+    ) -> Result<(), StoreError>;
+
+    /// Stores what each of a finished job's stages printed as its result.
+    fn set_job_result(&self, id: i64, result: &[StageOutput]) -> Result<(), StoreError>;
+
+    /// Marks every job that was queued or running as interrupted (a server start after
+    /// a stop or crash) and returns how many there were.
+    fn interrupt_unfinished_jobs(&self) -> Result<usize, StoreError>;
+}
+
+impl JobStore for Store {
+    fn insert_job(
         &self,
         spec: &JobSpec,
         owner: &str,
@@ -108,8 +146,7 @@ impl Store {
             .ok_or_else(|| StoreError::Corrupt(format!("job {id} vanished after insert")))
     }
 
-    /// Jobs that are queued or running, oldest first.
-    pub fn active_jobs(&self) -> Result<Vec<JobRecord>, StoreError> {
+    fn active_jobs(&self) -> Result<Vec<JobRecord>, StoreError> {
         let mut stmt = self.conn().prepare(&format!(
             "SELECT {COLUMNS} FROM jobs WHERE status IN ('queued', 'running') ORDER BY id"
         ))?;
@@ -117,7 +154,7 @@ impl Store {
         rows.map(|r| finish_row(r?)).collect()
     }
 
-    pub fn job(&self, id: i64) -> Result<Option<JobRecord>, StoreError> {
+    fn job(&self, id: i64) -> Result<Option<JobRecord>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -129,8 +166,7 @@ impl Store {
         row.map(finish_row).transpose()
     }
 
-    /// Jobs, newest first.
-    pub fn jobs(&self, limit: usize) -> Result<Vec<JobRecord>, StoreError> {
+    fn jobs(&self, limit: usize) -> Result<Vec<JobRecord>, StoreError> {
         let mut stmt = self.conn().prepare(&format!(
             "SELECT {COLUMNS} FROM jobs ORDER BY id DESC LIMIT ?1"
         ))?;
@@ -138,8 +174,7 @@ impl Store {
         rows.map(|r| finish_row(r?)).collect()
     }
 
-    /// Moves a job to `status`, stamping start or finish times as they apply.
-    pub fn set_job_status(
+    fn set_job_status(
         &self,
         id: i64,
         status: JobStatus,
@@ -162,8 +197,7 @@ impl Store {
         Ok(())
     }
 
-    /// Stores the latest progress and loss history of a running job.
-    pub fn set_job_progress(
+    fn set_job_progress(
         &self,
         id: i64,
         progress: &JobProgress,
@@ -180,7 +214,7 @@ impl Store {
         Ok(())
     }
 
-    pub fn set_job_result(&self, id: i64, result: &[StageOutput]) -> Result<(), StoreError> {
+    fn set_job_result(&self, id: i64, result: &[StageOutput]) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE jobs SET result_json = ?1 WHERE id = ?2",
             params![serde_json::to_string(result).expect("plain data"), id],
@@ -188,9 +222,7 @@ impl Store {
         Ok(())
     }
 
-    /// Marks every job that was queued or running as interrupted (a server start after
-    /// a stop or crash) and returns how many there were.
-    pub fn interrupt_unfinished_jobs(&self) -> Result<usize, StoreError> {
+    fn interrupt_unfinished_jobs(&self) -> Result<usize, StoreError> {
         Ok(self.conn().execute(
             "UPDATE jobs SET status = 'interrupted', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now')
              WHERE status IN ('queued', 'running')",

@@ -1,6 +1,7 @@
-//! The project's storage: one SQLite database file `dammp.sqlite` in the data
-//! directory. Datasets of planned throws, models and their loss curves, trial sets, the
-//! server's single throws and jobs live here.
+//! The project's storage: datasets of planned throws, models and their loss curves,
+//! trial sets, the server's single throws and jobs. Callers see the [`Storage`]
+//! interface ([`storage`]); its implementation here is one SQLite database file
+//! `dammp.sqlite` in the data directory ([`Store`]).
 //!
 //! Writes go in batched transactions in WAL mode, so a crash loses at most the batch in
 //! flight and never leaves a half-written row.
@@ -12,6 +13,7 @@ mod models;
 mod pool;
 mod projections;
 mod schema;
+pub mod storage;
 mod throw_trials;
 mod trials;
 
@@ -22,6 +24,7 @@ pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
 pub use jobs::{JobRecord, JobStatus};
 pub use models::{EpochRow, FlowRecord, ModelRecord};
 pub use pool::{PooledStore, StorePool};
+pub use storage::{open, prelude, Storage};
 pub use throw_trials::{NewThrowTrial, ThrowTrialFilter, ThrowTrialRecord};
 pub use trials::{StoredTrial, TrialSetInfo};
 
@@ -111,7 +114,7 @@ impl StoreError {
     }
 }
 
-/// An open database.
+/// An open SQLite database: the [`Storage`] of a data directory.
 pub struct Store {
     conn: Connection,
     path: PathBuf,
@@ -178,7 +181,7 @@ impl Store {
 
     /// SQLite's `quick_check` over the whole file (a few seconds for a 400 MB
     /// database): a damaged page or index is an error naming what is wrong.
-    pub fn quick_check(&self) -> Result<(), StoreError> {
+    fn integrity_check(&self) -> Result<(), StoreError> {
         let mut stmt = self.conn.prepare("PRAGMA quick_check")?;
         let rows: Vec<String> = stmt
             .query_map([], |r| r.get::<_, String>(0))?
@@ -194,11 +197,6 @@ impl Store {
             "integrity check: {}",
             shown.join("; ")
         )))
-    }
-
-    /// Whether this handle can only read.
-    pub fn read_only(&self) -> bool {
-        self.read_only
     }
 
     /// Path of the database file.

@@ -59,10 +59,67 @@ fn metrics_text(metrics: &impl Serialize) -> String {
     serde_json::to_string(metrics).expect("plain data serializes")
 }
 
-impl Store {
+/// Trained models: the autoencoder's record, its flow and every stage's loss curve.
+pub trait ModelStore {
     /// Registers a model in `training` state, or returns the stored record if one with
     /// this name exists for the same dataset, seed and configuration (a resume).
-    pub fn create_or_resume_model(&self, rec: &ModelRecord) -> Result<ModelRecord, StoreError> {
+    fn create_or_resume_model(&self, rec: &ModelRecord) -> Result<ModelRecord, StoreError>;
+
+    /// A model by name.
+    fn model(&self, name: &str) -> Result<Option<ModelRecord>, StoreError>;
+
+    /// Deletes a model's record with its flow, loss curves and latent projections
+    /// (its files are the caller's); false when there is no such model.
+    fn delete_model(&self, name: &str) -> Result<bool, StoreError>;
+
+    /// Registers `dst` as a copy of the model `src` (same dataset, configuration,
+    /// normalization, metrics and status) with its files in `dir`; the caller copies
+    /// the files. Used to give one autoencoder several flows (one per backend).
+    fn copy_model(&self, src: &str, dst: &str, dir: &str) -> Result<ModelRecord, StoreError>;
+
+    /// Marks a model ready with its metrics.
+    fn finish_model(&self, name: &str, metrics: &AutoencoderMetrics) -> Result<(), StoreError>;
+
+    /// Registers (or replaces, when trials, seed or configuration differ) the flow of a
+    /// model; an identical one is returned as is (a resume).
+    fn create_or_resume_flow(&self, rec: &FlowRecord) -> Result<(FlowRecord, bool), StoreError>;
+
+    /// The flow of a model, if one was trained.
+    fn flow(&self, model: &str) -> Result<Option<FlowRecord>, StoreError>;
+
+    /// Marks a model's flow ready with its metrics.
+    fn finish_flow(&self, model: &str, metrics: &FlowMetrics) -> Result<(), StoreError>;
+
+    /// Points a model's flow at another trial set and replaces its metrics, keeping its
+    /// weights' status (an adaptation: the trials it learns from grew). False when the
+    /// model has no flow.
+    fn update_flow(
+        &self,
+        model: &str,
+        trials: &str,
+        metrics: &FlowMetrics,
+    ) -> Result<bool, StoreError>;
+
+    /// Writes epochs of a loss curve (replacing epochs replayed after a resume).
+    fn record_epochs(
+        &mut self,
+        model: &str,
+        stage: &str,
+        rows: &[EpochRow],
+    ) -> Result<(), StoreError>;
+
+    /// The loss curve of a model's stage (`autoencoder` or `flow`), by epoch.
+    fn loss_curve(&self, model: &str, stage: &str) -> Result<Vec<EpochRow>, StoreError>;
+
+    /// The most recently created model whose flow is trained.
+    fn newest_model_with_flow(&self) -> Result<Option<String>, StoreError>;
+
+    /// Names of all models, newest first.
+    fn model_names(&self) -> Result<Vec<String>, StoreError>;
+}
+
+impl ModelStore for Store {
+    fn create_or_resume_model(&self, rec: &ModelRecord) -> Result<ModelRecord, StoreError> {
         if let Some(old) = self.model(&rec.name)? {
             if old.dataset != rec.dataset || old.seed != rec.seed || old.config != rec.config {
                 return Err(StoreError::SettingsMismatch {
@@ -90,8 +147,7 @@ impl Store {
         Ok(self.model(&rec.name)?.expect("just inserted"))
     }
 
-    /// A model by name.
-    pub fn model(&self, name: &str) -> Result<Option<ModelRecord>, StoreError> {
+    fn model(&self, name: &str) -> Result<Option<ModelRecord>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -127,19 +183,14 @@ impl Store {
         }))
     }
 
-    /// Deletes a model's record with its flow, loss curves and latent projections
-    /// (its files are the caller's); false when there is no such model.
-    pub fn delete_model(&self, name: &str) -> Result<bool, StoreError> {
+    fn delete_model(&self, name: &str) -> Result<bool, StoreError> {
         let n = self
             .conn()
             .execute("DELETE FROM models WHERE name = ?1", [name])?;
         Ok(n == 1)
     }
 
-    /// Registers `dst` as a copy of the model `src` (same dataset, configuration,
-    /// normalization, metrics and status) with its files in `dir`; the caller copies
-    /// the files. Used to give one autoencoder several flows (one per backend).
-    pub fn copy_model(&self, src: &str, dst: &str, dir: &str) -> Result<ModelRecord, StoreError> {
+    fn copy_model(&self, src: &str, dst: &str, dir: &str) -> Result<ModelRecord, StoreError> {
         let n = self.conn().execute(
             "INSERT INTO models (name, dataset, seed, config_json, normalization_json,
                                  metrics_json, status, dir)
@@ -155,8 +206,7 @@ impl Store {
         Ok(self.model(dst)?.expect("just inserted"))
     }
 
-    /// Marks a model ready with its metrics.
-    pub fn finish_model(&self, name: &str, metrics: &AutoencoderMetrics) -> Result<(), StoreError> {
+    fn finish_model(&self, name: &str, metrics: &AutoencoderMetrics) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE models SET metrics_json = ?1, status = 'ready' WHERE name = ?2",
             params![metrics_text(metrics), name],
@@ -164,12 +214,7 @@ impl Store {
         Ok(())
     }
 
-    /// Registers (or replaces, when trials, seed or configuration differ) the flow of a
-    /// model; an identical one is returned as is (a resume).
-    pub fn create_or_resume_flow(
-        &self,
-        rec: &FlowRecord,
-    ) -> Result<(FlowRecord, bool), StoreError> {
+    fn create_or_resume_flow(&self, rec: &FlowRecord) -> Result<(FlowRecord, bool), StoreError> {
         if let Some(old) = self.flow(&rec.model)? {
             if old.trials == rec.trials && old.seed == rec.seed && old.config == rec.config {
                 return Ok((old, true));
@@ -196,8 +241,7 @@ impl Store {
         Ok((self.flow(&rec.model)?.expect("just inserted"), false))
     }
 
-    /// The flow of a model, if one was trained.
-    pub fn flow(&self, model: &str) -> Result<Option<FlowRecord>, StoreError> {
+    fn flow(&self, model: &str) -> Result<Option<FlowRecord>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -229,8 +273,7 @@ impl Store {
         }))
     }
 
-    /// Marks a model's flow ready with its metrics.
-    pub fn finish_flow(&self, model: &str, metrics: &FlowMetrics) -> Result<(), StoreError> {
+    fn finish_flow(&self, model: &str, metrics: &FlowMetrics) -> Result<(), StoreError> {
         self.conn().execute(
             "UPDATE model_flows SET metrics_json = ?1, status = 'ready' WHERE model = ?2",
             params![metrics_text(metrics), model],
@@ -238,10 +281,7 @@ impl Store {
         Ok(())
     }
 
-    /// Points a model's flow at another trial set and replaces its metrics, keeping its
-    /// weights' status (an adaptation: the trials it learns from grew). False when the
-    /// model has no flow.
-    pub fn update_flow(
+    fn update_flow(
         &self,
         model: &str,
         trials: &str,
@@ -254,8 +294,7 @@ impl Store {
         Ok(n == 1)
     }
 
-    /// Writes epochs of a loss curve (replacing epochs replayed after a resume).
-    pub fn record_epochs(
+    fn record_epochs(
         &mut self,
         model: &str,
         stage: &str,
@@ -282,8 +321,7 @@ impl Store {
         Ok(())
     }
 
-    /// The loss curve of a model's stage (`autoencoder` or `flow`), by epoch.
-    pub fn loss_curve(&self, model: &str, stage: &str) -> Result<Vec<EpochRow>, StoreError> {
+    fn loss_curve(&self, model: &str, stage: &str) -> Result<Vec<EpochRow>, StoreError> {
         let mut stmt = self.conn().prepare(
             "SELECT epoch, train_loss, val_loss, seconds FROM loss_curves
              WHERE model = ?1 AND stage = ?2 ORDER BY epoch",
@@ -297,5 +335,25 @@ impl Store {
             })
         })?;
         rows.map(|r| r.map_err(StoreError::from)).collect()
+    }
+
+    fn newest_model_with_flow(&self) -> Result<Option<String>, StoreError> {
+        Ok(self
+            .conn()
+            .query_row(
+                "SELECT m.name FROM models m JOIN model_flows f ON f.model = m.name
+                 WHERE f.status = 'ready' ORDER BY f.created_at DESC, m.name DESC LIMIT 1",
+                [],
+                |r| r.get(0),
+            )
+            .optional()?)
+    }
+
+    fn model_names(&self) -> Result<Vec<String>, StoreError> {
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT name FROM models ORDER BY created_at DESC, name")?;
+        let rows = stmt.query_map([], |r| r.get(0))?;
+        Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
 }

@@ -1,17 +1,17 @@
-//! Open databases kept for reuse: a server opens (and migrates) the database once per
+//! Open stores kept for reuse: a server opens (and migrates) the database once per
 //! concurrent request instead of once per request.
 
 use std::ops::{Deref, DerefMut};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use crate::{Store, StoreError};
+use crate::{Storage, StoreError};
 
 /// Idle connections kept at most; more concurrent requests open more, and the extra
 /// ones close when they are handed back.
 const MAX_IDLE: usize = 8;
 
-/// A pool of [`Store`]s on one data directory; clones share it.
+/// A pool of open [`Storage`]s on one data directory; clones share it.
 #[derive(Clone)]
 pub struct StorePool {
     inner: Arc<Inner>,
@@ -19,7 +19,7 @@ pub struct StorePool {
 
 struct Inner {
     dir: PathBuf,
-    idle: Mutex<Vec<Store>>,
+    idle: Mutex<Vec<Box<dyn Storage>>>,
 }
 
 impl StorePool {
@@ -38,8 +38,8 @@ impl StorePool {
         &self.inner.dir
     }
 
-    /// An open database: an idle one, or a newly opened one ([`Store::open`]). It
-    /// returns to the pool when dropped.
+    /// An open store: an idle one, or a newly opened one ([`crate::open`]). It returns
+    /// to the pool when dropped.
     pub fn get(&self) -> Result<PooledStore, StoreError> {
         let idle = self
             .inner
@@ -49,7 +49,7 @@ impl StorePool {
             .pop();
         let store = match idle {
             Some(s) => s,
-            None => Store::open(&self.inner.dir)?,
+            None => crate::open(&self.inner.dir)?,
         };
         Ok(PooledStore {
             store: Some(store),
@@ -68,22 +68,22 @@ impl StorePool {
     }
 }
 
-/// A [`Store`] borrowed from a [`StorePool`].
+/// A [`Storage`] borrowed from a [`StorePool`].
 pub struct PooledStore {
-    store: Option<Store>,
+    store: Option<Box<dyn Storage>>,
     pool: StorePool,
 }
 
 impl Deref for PooledStore {
-    type Target = Store;
-    fn deref(&self) -> &Store {
-        self.store.as_ref().expect("held until drop")
+    type Target = dyn Storage;
+    fn deref(&self) -> &(dyn Storage + 'static) {
+        self.store.as_deref().expect("held until drop")
     }
 }
 
 impl DerefMut for PooledStore {
-    fn deref_mut(&mut self) -> &mut Store {
-        self.store.as_mut().expect("held until drop")
+    fn deref_mut(&mut self) -> &mut (dyn Storage + 'static) {
+        self.store.as_deref_mut().expect("held until drop")
     }
 }
 
@@ -93,7 +93,7 @@ impl Drop for PooledStore {
             return;
         };
         // A connection inside a transaction (a panic mid-write) is not reused.
-        if !store.conn.is_autocommit() {
+        if !store.reusable() {
             return;
         }
         let mut idle = self
@@ -111,6 +111,8 @@ impl Drop for PooledStore {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::prelude::*;
+    use crate::Store;
 
     #[test]
     fn a_connection_is_reused_and_sees_what_another_wrote() {

@@ -6,12 +6,22 @@ use serde_json::Value;
 
 use super::{Store, StoreError};
 
-impl Store {
-    pub fn latent_projection(
+/// Cached 2-D projections of a model's latent codes.
+pub trait ProjectionStore {
+    /// The stored projection of `model`'s codes of `dataset`, if one was computed.
+    fn latent_projection(&self, model: &str, dataset: &str) -> Result<Option<Value>, StoreError>;
+
+    /// Stores (or replaces) the projection of `model`'s codes of `dataset`.
+    fn put_latent_projection(
         &self,
         model: &str,
         dataset: &str,
-    ) -> Result<Option<Value>, StoreError> {
+        projection: &Value,
+    ) -> Result<(), StoreError>;
+}
+
+impl ProjectionStore for Store {
+    fn latent_projection(&self, model: &str, dataset: &str) -> Result<Option<Value>, StoreError> {
         let text: Option<String> = self
             .conn()
             .query_row(
@@ -24,7 +34,7 @@ impl Store {
             .transpose()
     }
 
-    pub fn put_latent_projection(
+    fn put_latent_projection(
         &self,
         model: &str,
         dataset: &str,
@@ -35,29 +45,5 @@ impl Store {
             params![model, dataset, projection.to_string()],
         )?;
         Ok(())
-    }
-}
-
-impl Store {
-    /// The most recently created model whose flow is trained.
-    pub fn newest_model_with_flow(&self) -> Result<Option<String>, StoreError> {
-        Ok(self
-            .conn()
-            .query_row(
-                "SELECT m.name FROM models m JOIN model_flows f ON f.model = m.name
-                 WHERE f.status = 'ready' ORDER BY f.created_at DESC, m.name DESC LIMIT 1",
-                [],
-                |r| r.get(0),
-            )
-            .optional()?)
-    }
-
-    /// Names of all models, newest first.
-    pub fn model_names(&self) -> Result<Vec<String>, StoreError> {
-        let mut stmt = self
-            .conn()
-            .prepare("SELECT name FROM models ORDER BY created_at DESC, name")?;
-        let rows = stmt.query_map([], |r| r.get(0))?;
-        Ok(rows.collect::<rusqlite::Result<_>>()?)
     }
 }

@@ -80,9 +80,31 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
     })
 }
 
-impl Store {
+/// Single throws made through the API or the page, with their trials.
+pub trait ThrowTrialStore {
     /// Stores a throw and returns its id.
-    pub fn insert_throw_trial(&self, t: &NewThrowTrial) -> Result<i64, StoreError> {
+    fn insert_throw_trial(&self, t: &NewThrowTrial) -> Result<i64, StoreError>;
+
+    /// One throw with its detail (trajectories, flight, release).
+    fn throw_trial(&self, id: i64) -> Result<Option<(ThrowTrialRecord, TrialDetail)>, StoreError>;
+
+    /// Throws matching `filter`, newest first, and how many match in all.
+    fn throw_trials(
+        &self,
+        filter: &ThrowTrialFilter,
+        offset: usize,
+        limit: usize,
+    ) -> Result<(usize, Vec<ThrowTrialRecord>), StoreError>;
+
+    /// Deletes a stored throw; false when there is no such throw.
+    fn delete_throw_trial(&self, id: i64) -> Result<bool, StoreError>;
+
+    /// Attaches a measured landing to a throw; false when there is no such throw.
+    fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError>;
+}
+
+impl ThrowTrialStore for Store {
+    fn insert_throw_trial(&self, t: &NewThrowTrial) -> Result<i64, StoreError> {
         self.conn().execute(
             "INSERT INTO throw_trials (method, backend, drag, seed, model, target_x, target_y,
                  landing_x, landing_y, error_m, success, resamples, attempts_json, detail_json, made_by)
@@ -108,11 +130,7 @@ impl Store {
         Ok(self.conn().last_insert_rowid())
     }
 
-    /// One throw with its detail (trajectories, flight, release).
-    pub fn throw_trial(
-        &self,
-        id: i64,
-    ) -> Result<Option<(ThrowTrialRecord, TrialDetail)>, StoreError> {
+    fn throw_trial(&self, id: i64) -> Result<Option<(ThrowTrialRecord, TrialDetail)>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -129,8 +147,7 @@ impl Store {
         .transpose()
     }
 
-    /// Throws matching `filter`, newest first, and how many match in all.
-    pub fn throw_trials(
+    fn throw_trials(
         &self,
         filter: &ThrowTrialFilter,
         offset: usize,
@@ -157,16 +174,14 @@ impl Store {
         Ok((total as usize, list))
     }
 
-    /// Deletes a stored throw; false when there is no such throw.
-    pub fn delete_throw_trial(&self, id: i64) -> Result<bool, StoreError> {
+    fn delete_throw_trial(&self, id: i64) -> Result<bool, StoreError> {
         let n = self
             .conn()
             .execute("DELETE FROM throw_trials WHERE id = ?1", params![id])?;
         Ok(n == 1)
     }
 
-    /// Attaches a measured landing to a throw; false when there is no such throw.
-    pub fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
+    fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
         let n = self.conn().execute(
             "UPDATE throw_trials SET measured_x = ?1, measured_y = ?2 WHERE id = ?3",
             params![landing[0], landing[1], id],

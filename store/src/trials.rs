@@ -44,9 +44,44 @@ pub struct StoredTrial {
     pub predicted: Option<[f64; 2]>,
 }
 
-impl Store {
+/// Trial sets: executed throws (aim, landing, parameters) that a flow learns from,
+/// filled in batches, with the indices that could not be collected.
+pub trait TrialSetStore {
     /// Creates a trial set, or returns it if it exists with identical settings.
-    pub fn create_or_resume_trials(
+    fn create_or_resume_trials(
+        &self,
+        name: &str,
+        settings: &Value,
+        target_count: usize,
+    ) -> Result<TrialSetInfo, StoreError>;
+
+    /// A trial set by name.
+    fn trial_set(&self, name: &str) -> Result<Option<TrialSetInfo>, StoreError>;
+
+    /// Indices already stored in a trial set.
+    fn trial_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError>;
+
+    /// Names of the trial sets that start with `prefix`.
+    fn trial_sets_with_prefix(&self, prefix: &str) -> Result<Vec<String>, StoreError>;
+
+    /// Deletes a trial set with its trials and gaps (nothing if it does not exist).
+    fn delete_trial_set(&self, name: &str) -> Result<(), StoreError>;
+
+    /// Records that attempt `index` of a trial set produced no throw, and why.
+    fn record_trial_gap(&self, name: &str, index: usize, reason: &str) -> Result<(), StoreError>;
+
+    /// The attempts of a trial set that produced no throw: (index, reason), by index.
+    fn trial_gaps(&self, name: &str) -> Result<Vec<(usize, String)>, StoreError>;
+
+    /// Stores trials in one transaction (all or nothing).
+    fn insert_trials(&mut self, name: &str, trials: &[StoredTrial]) -> Result<(), StoreError>;
+
+    /// Every trial of a set in index order (None if the set does not exist).
+    fn trials(&self, name: &str) -> Result<Option<Vec<StoredTrial>>, StoreError>;
+}
+
+impl TrialSetStore for Store {
+    fn create_or_resume_trials(
         &self,
         name: &str,
         settings: &Value,
@@ -67,8 +102,7 @@ impl Store {
         Ok(self.trial_set(name)?.expect("exists"))
     }
 
-    /// A trial set by name.
-    pub fn trial_set(&self, name: &str) -> Result<Option<TrialSetInfo>, StoreError> {
+    fn trial_set(&self, name: &str) -> Result<Option<TrialSetInfo>, StoreError> {
         let row = self
             .conn()
             .query_row(
@@ -97,8 +131,7 @@ impl Store {
         }))
     }
 
-    /// Indices already stored in a trial set.
-    pub fn trial_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
+    fn trial_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError> {
         let mut stmt = self
             .conn()
             .prepare("SELECT idx FROM trials WHERE trial_set = ?1")?;
@@ -107,8 +140,7 @@ impl Store {
             .collect()
     }
 
-    /// Names of the trial sets that start with `prefix`.
-    pub fn trial_sets_with_prefix(&self, prefix: &str) -> Result<Vec<String>, StoreError> {
+    fn trial_sets_with_prefix(&self, prefix: &str) -> Result<Vec<String>, StoreError> {
         let mut stmt = self.conn().prepare(
             "SELECT name FROM trial_sets WHERE substr(name, 1, length(?1)) = ?1 ORDER BY name",
         )?;
@@ -116,20 +148,13 @@ impl Store {
         rows.map(|r| r.map_err(StoreError::from)).collect()
     }
 
-    /// Deletes a trial set with its trials and gaps (nothing if it does not exist).
-    pub fn delete_trial_set(&self, name: &str) -> Result<(), StoreError> {
+    fn delete_trial_set(&self, name: &str) -> Result<(), StoreError> {
         self.conn()
             .execute("DELETE FROM trial_sets WHERE name = ?1", [name])?;
         Ok(())
     }
 
-    /// Records that attempt `index` of a trial set produced no throw, and why.
-    pub fn record_trial_gap(
-        &self,
-        name: &str,
-        index: usize,
-        reason: &str,
-    ) -> Result<(), StoreError> {
+    fn record_trial_gap(&self, name: &str, index: usize, reason: &str) -> Result<(), StoreError> {
         self.conn().execute(
             "INSERT OR REPLACE INTO trial_gaps (trial_set, idx, reason) VALUES (?1, ?2, ?3)",
             params![name, index as i64, reason],
@@ -137,8 +162,7 @@ impl Store {
         Ok(())
     }
 
-    /// The attempts of a trial set that produced no throw: (index, reason), by index.
-    pub fn trial_gaps(&self, name: &str) -> Result<Vec<(usize, String)>, StoreError> {
+    fn trial_gaps(&self, name: &str) -> Result<Vec<(usize, String)>, StoreError> {
         let mut stmt = self
             .conn()
             .prepare("SELECT idx, reason FROM trial_gaps WHERE trial_set = ?1 ORDER BY idx")?;
@@ -148,8 +172,7 @@ impl Store {
         rows.map(|r| r.map_err(StoreError::from)).collect()
     }
 
-    /// Stores trials in one transaction (all or nothing).
-    pub fn insert_trials(&mut self, name: &str, trials: &[StoredTrial]) -> Result<(), StoreError> {
+    fn insert_trials(&mut self, name: &str, trials: &[StoredTrial]) -> Result<(), StoreError> {
         let tx = self.conn_mut().transaction()?;
         {
             let mut stmt = tx.prepare_cached(
@@ -185,8 +208,7 @@ impl Store {
         Ok(())
     }
 
-    /// Every trial of a set in index order (None if the set does not exist).
-    pub fn trials(&self, name: &str) -> Result<Option<Vec<StoredTrial>>, StoreError> {
+    fn trials(&self, name: &str) -> Result<Option<Vec<StoredTrial>>, StoreError> {
         if self.trial_set(name)?.is_none() {
             return Ok(None);
         }
@@ -250,6 +272,7 @@ impl Store {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::prelude::*;
 
     fn trial(index: usize) -> StoredTrial {
         StoredTrial {

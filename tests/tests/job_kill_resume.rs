@@ -275,9 +275,9 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     let done = s.wait_job(id, JOB_TIMEOUT);
     let wall = t0.elapsed();
     assert_eq!(
-        done["status"], "done",
-        "{case}: error {}; {done}",
-        done["error"]
+        (&done["status"], &done["error"]),
+        (&json!("done"), &Value::Null),
+        "{case}: {done}"
     );
     s.kill();
     let want = fingerprint(&straight);
@@ -292,11 +292,13 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     wait_running(&s, id);
     std::thread::sleep(wall.mul_f64(fraction));
     let before = s.get(&format!("/api/jobs/{id}")).json();
+    // The status and the error side by side in the comparison itself, which a
+    // shortened test log still shows.
     assert_eq!(
-        before["status"], "running",
-        "{case}: the job ended ({}) before the kill at {fraction:.2} x {wall:?}; error: {}; \
-         progress: {}",
-        before["status"], before["error"], before["progress"]
+        (&before["status"], &before["error"]),
+        (&json!("running"), &Value::Null),
+        "{case}: the job ended before the kill at {fraction:.2} x {wall:?}; progress: {}",
+        before["progress"]
     );
     let stage_pids = children(s.pid());
     sigkill(&[vec![s.pid()], stage_pids.clone()].concat());
@@ -326,9 +328,9 @@ fn kill_and_resume(case: &str, seed: u64, prepare: impl Fn(&Path), job: Value) {
     );
     let done = s.wait_job(id, JOB_TIMEOUT);
     assert_eq!(
-        done["status"], "done",
-        "{case}: error {}; {done}",
-        done["error"]
+        (&done["status"], &done["error"]),
+        (&json!("done"), &Value::Null),
+        "{case}: {done}"
     );
     s.kill();
     let got = fingerprint(&killed);

@@ -92,7 +92,7 @@ fn projection_of(
             .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")));
     }
     let (_, ae, p_norm) =
-        load_autoencoder(stores.dir(), &store, model).map_err(|e| match e.kind {
+        load_autoencoder(stores.dir(), &*store, model).map_err(|e| match e.kind {
             // A model without an autoencoder yet: the request is fine, the model is not ready.
             ErrorKind::InvalidInput => ApiError::conflict(e.message),
             _ => ApiError::from(e),
@@ -173,7 +173,7 @@ fn trial_latents(
     let trials = store
         .trials(set)?
         .ok_or_else(|| ApiError::not_found(format!("no trial set named `{set}`")))?;
-    let (_, ae, p_norm) = load_autoencoder(stores.dir(), &store, model)?;
+    let (_, ae, p_norm) = load_autoencoder(stores.dir(), &*store, model)?;
     let mut xy = Vec::with_capacity(trials.len());
     for chunk in trials.chunks(ENCODE_BATCH) {
         let params: Vec<Vec<f64>> = chunk.iter().map(|t| t.params.clone()).collect();
@@ -236,13 +236,13 @@ pub async fn samples(
             let base = projection_of(&stores, &name, None)?;
             let proj = &base.projection;
             let store = stores.get()?;
-            let generator = thrower.generator(&store, &name)?;
+            let generator = thrower.generator(&*store, &name)?;
             let policy = &generator.policy;
             let mut rng = ChaCha8Rng::seed_from_u64(q.seed.unwrap_or(0));
             let params = policy
                 .sample_params(policy.condition_at(r), n, &mut rng)
                 .map_err(|e| ApiError::internal(e.to_string()))?;
-            let (_, ae, p_norm) = load_autoencoder(&data, &store, &name)?;
+            let (_, ae, p_norm) = load_autoencoder(&data, &*store, &name)?;
             let z = encode_latents(&ae, &p_norm, &params)
                 .map_err(|e| ApiError::internal(e.to_string()))?;
             let xy: Vec<[f64; 2]> = z.iter().map(|z| proj.project(z)).collect();

@@ -12,10 +12,11 @@ use super::auth::Caller;
 use super::error::{ApiJson, ApiQuery};
 use super::{ApiError, SharedState};
 use dammp_shared::training::FlowMetrics;
-use dammp_store::{ModelRecord, Store};
+use dammp_store::prelude::*;
+use dammp_store::ModelRecord;
 
 /// A model as the API shows it; `full` adds the model's and the flow's settings.
-fn model_body(store: &Store, m: &ModelRecord, full: bool) -> Result<ModelSummary, ApiError> {
+fn model_body(store: &dyn Storage, m: &ModelRecord, full: bool) -> Result<ModelSummary, ApiError> {
     let flow = store.flow(&m.name)?.map(|f| {
         let metrics = f.metrics.as_ref();
         let range = metrics
@@ -56,7 +57,7 @@ pub async fn list_models(State(state): State<SharedState>) -> Result<Json<ModelL
             let mut out = Vec::new();
             for name in store.model_names()? {
                 if let Some(m) = store.model(&name)? {
-                    out.push(model_body(&store, &m, false)?);
+                    out.push(model_body(&*store, &m, false)?);
                 }
             }
             Ok(Json(ModelList { models: out }))
@@ -79,7 +80,7 @@ pub async fn get_model(
             let m = store
                 .model(&name)?
                 .ok_or_else(|| ApiError::not_found(format!("no model named `{name}`")))?;
-            Ok(Json(model_body(&store, &m, true)?))
+            Ok(Json(model_body(&*store, &m, true)?))
         })
         .await
 }

@@ -6,7 +6,7 @@ use clap::Subcommand;
 use serde_json::json;
 
 use super::output::{AppError, Report};
-use dammp_store::{DatasetSummary, Store};
+use dammp_store::DatasetSummary;
 
 #[derive(Debug, Subcommand)]
 pub enum DatasetCommand {
@@ -24,7 +24,7 @@ pub enum DatasetCommand {
 
 /// `dammp datasets`.
 pub fn list(data: &Path) -> Result<Report, AppError> {
-    let store = Store::open(data)?;
+    let store = dammp_store::open(data)?;
     let sets = store.datasets()?;
     let mut text = format!(
         "{:<24} {:>9} {:>9}  created\n",
@@ -37,7 +37,7 @@ pub fn list(data: &Path) -> Result<Report, AppError> {
         );
     }
     if sets.is_empty() {
-        text = format!("no datasets in {}\n", store.path().display());
+        text = format!("no datasets in {}\n", store.location());
     }
     Ok(Report {
         json: json!({ "datasets": sets }),
@@ -49,7 +49,7 @@ pub fn list(data: &Path) -> Result<Report, AppError> {
 pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, AppError> {
     match command {
         DatasetCommand::Show { name } => {
-            let store = Store::open(data)?;
+            let store = dammp_store::open(data)?;
             let summary = store.dataset_summary(&name)?;
             Ok(Report {
                 text: summary_text(&summary),
@@ -64,7 +64,7 @@ pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, AppError> {
             if limit == 0 || limit > 100_000 {
                 return Err(AppError::invalid("--limit must be in 1..=100000"));
             }
-            let store = Store::open(data)?;
+            let store = dammp_store::open(data)?;
             let throws = store.throws(&name, offset, limit)?;
             let mut text = format!(
                 "{:>7} {:>9} {:>9} {:>6} {:>7}\n",

@@ -11,7 +11,7 @@ use dammp_app::ErrorKind;
 use dammp_core::config::Setup;
 use dammp_core::motion::request_from_vector;
 use dammp_core::simulation::{export_document, validate_document, ReleaseState, ThrowRequest};
-use dammp_store::{Store, StoredThrow};
+use dammp_store::StoredThrow;
 
 #[derive(Debug, Args)]
 pub struct ExportArgs {
@@ -35,7 +35,7 @@ fn stored_request(
 
 pub fn run(data: &Path, args: ExportArgs) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
-    let store = Store::open(data)?;
+    let store = dammp_store::open(data)?;
     let throw = store.throw(&args.dataset, args.index)?;
     let (request, release) = stored_request(&setup, &throw)?;
     let exported = export_document(&setup.robot, &setup.scene, &request, &release);

@@ -11,7 +11,7 @@ use serde_json::json;
 use super::output::{parse_list, AppError, Report};
 use dammp_app::ErrorKind;
 use dammp_core::config::Setup;
-use dammp_store::{Store, StoredTrial};
+use dammp_store::StoredTrial;
 
 /// Backend name of imported trials.
 pub const HARDWARE_BACKEND: &str = "hardware";
@@ -47,7 +47,7 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, AppError> {
         return Err(AppError::invalid("--trials must be 1 to 128 characters"));
     }
     let setup = Setup::load_default()?;
-    let mut store = Store::open(data)?;
+    let mut store = dammp_store::open(data)?;
     let throw = store.throw(&args.dataset, args.index)?;
     let landing = [xy[0], xy[1]];
     let existing = store.trial_set(&args.trials)?;
@@ -113,7 +113,7 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, AppError> {
 
 /// `dammp trials NAME`: the stored trials of a set.
 pub fn list_trials(data: &Path, name: &str) -> Result<Report, AppError> {
-    let store = Store::open(data)?;
+    let store = dammp_store::open(data)?;
     let trials = store.trials(name)?.ok_or_else(|| {
         AppError::new(ErrorKind::NotFound, format!("no trial set named `{name}`"))
     })?;

@@ -18,7 +18,7 @@ use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec, Submitter};
 use dammp_app::ErrorKind;
 use dammp_app::ThrowService;
-use dammp_store::{StorageFault, Store, DB_FILE};
+use dammp_store::{StorageFault, DB_FILE};
 
 /// An on/off flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -62,7 +62,7 @@ pub struct ServeArgs {
 }
 
 fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
-    let store = Store::open(data)?;
+    let store = dammp_store::open(data)?;
     let trained = store
         .newest_model_with_flow()
         .map_err(|e| AppError::from_source(ErrorKind::Store, e))?
@@ -113,7 +113,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
     let data = std::path::absolute(data).map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     crate::api::error::hide_data_dir(&data);
     // A damaged database is refused before anything is served from it.
-    Store::open(&data)
+    dammp_store::open(&data)
         .and_then(|s| s.quick_check())
         .map_err(|e| match e.fault() {
             Some(StorageFault::Damaged) => AppError::new(
@@ -177,7 +177,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             .with_graceful_shutdown(shutdown_signal())
             .await
             .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
-        let interrupted = Store::open(&data)
+        let interrupted = dammp_store::open(&data)
             .and_then(|s| s.interrupt_unfinished_jobs())
             .unwrap_or(0);
         Ok(Report {

@@ -74,7 +74,7 @@ pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
                 .ok_or_else(|| AppError::invalid("--method dammp needs --model"))?;
             let store = service.stores().get()?;
             let mut generator =
-                service.load_generator(&store, model, args.generator.config(args.max_samples))?;
+                service.load_generator(&*store, model, args.generator.config(args.max_samples))?;
             args.generator.apply(&mut generator.policy)?;
             Some(generator)
         }

@@ -115,7 +115,7 @@ fn raw_flow(
     let objective = FlowObjective::new(&net, &record.params, &record.landing, &params, &landings)
         .map_err(learn_err)?;
     let out = dammp_app::training::run_loop(
-        &mut store,
+        &mut *store,
         model,
         "raw-flow",
         0,
@@ -150,7 +150,7 @@ pub fn samples(ctx: &mut Ctx, model: &str, trials: &str) -> Result<AblationSampl
     }
     ctx.step(&format!("draw {n} unconditional samples from each flow"));
     let store = ctx.store()?;
-    let (policy, _) = load_policy(ctx.data, &store, model)?;
+    let (policy, _) = load_policy(ctx.data, &*store, model)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let latent = policy
         .sample_unconditional(n, &mut rng)

@@ -25,7 +25,8 @@ use dammp_app::{AppError, ErrorKind, Progress};
 use dammp_learn::{Parameterization, SamplerConfig};
 use dammp_shared::reproduce::ReproducePreset;
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
-use dammp_store::{ModelRecord, PooledStore, Store, StoreError, StorePool};
+use dammp_store::prelude::*;
+use dammp_store::{ModelRecord, PooledStore, StoreError, StorePool};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
@@ -98,7 +99,7 @@ pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), App
     Ok(())
 }
 
-fn model_ready(store: &Store, name: &str) -> Result<bool, AppError> {
+fn model_ready(store: &dyn Storage, name: &str) -> Result<bool, AppError> {
     Ok(store
         .model(name)
         .map_err(AppError::from)?
@@ -179,7 +180,7 @@ fn same_autoencoder(rec: &ModelRecord, request: &TrainAeRequest) -> Result<bool,
 
 /// Deletes the trial sets of `model`'s DA-MMP evaluations (its planning baselines,
 /// which do not depend on the model, stay).
-fn discard_dammp_evaluations(store: &Store, model: &str) -> Result<(), AppError> {
+fn discard_dammp_evaluations(store: &dyn Storage, model: &str) -> Result<(), AppError> {
     for set in store
         .trial_sets_with_prefix(&format!("{model}.eval."))
         .map_err(AppError::from)?
@@ -195,7 +196,7 @@ fn discard_dammp_evaluations(store: &Store, model: &str) -> Result<(), AppError>
 /// DA-MMP evaluations, which it made.
 fn discard_model(ctx: &Ctx, name: &str) -> Result<(), AppError> {
     let store = ctx.store()?;
-    discard_dammp_evaluations(&store, name)?;
+    discard_dammp_evaluations(&*store, name)?;
     store.delete_model(name).map_err(AppError::from)?;
     let dir = dammp_app::models::model_dir(ctx.data, name);
     match std::fs::remove_dir_all(&dir) {
@@ -264,7 +265,7 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let request = flow_request(ctx, &model, &trials, p.flow_schedule, p.model_seed);
     if !flow_current(ctx, &request)? {
         // Evaluations of a replaced flow are stale: start them over.
-        discard_dammp_evaluations(&store, &model)?;
+        discard_dammp_evaluations(&*store, &model)?;
         ctx.step(&format!("train the flow of {model} on {trials}"));
         train_fm(ctx.data, ctx.progress(), &request)?;
     }
@@ -388,7 +389,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
     for &m in e.methods {
         for &s in e.seeds {
             let set = evaluation::trial_set_name(e.model, e.tag, m, s);
-            if !evaluation::is_complete(&store, &set, e.targets, m)? {
+            if !evaluation::is_complete(&*store, &set, e.targets, m)? {
                 incomplete = true;
             }
         }
