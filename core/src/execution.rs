@@ -51,7 +51,7 @@ impl<'a> Executor<'a> {
     }
 
     /// The check alone (a motion refused before anything else is done with it).
-    pub fn check(&self, request: &ThrowRequest) -> Result<(), SafetyViolation> {
+    fn check(&self, request: &ThrowRequest) -> Result<(), SafetyViolation> {
         check_motion(
             self.setup,
             self.collision,

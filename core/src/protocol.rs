@@ -74,13 +74,14 @@ mod tests {
 
     #[test]
     fn targets_lie_in_their_range_and_repeat_for_a_seed() {
-        let a = evaluation_targets(3, 10, 1.5, 2.0, 20.0);
-        assert_eq!(a, evaluation_targets(3, 10, 1.5, 2.0, 20.0));
+        let (lo, hi) = dammp_shared::vocab::EVALUATION_RANGE_M;
+        let a = evaluation_targets(3, 10, lo, hi, 20.0);
+        assert_eq!(a, evaluation_targets(3, 10, lo, hi, 20.0));
         for t in &a {
             let (r, phi) = (t[0].hypot(t[1]), t[1].atan2(t[0]).to_degrees());
-            assert!((1.5..=2.0).contains(&r) && phi.abs() <= 20.0 + 1e-9);
+            assert!((lo..=hi).contains(&r) && phi.abs() <= 20.0 + 1e-9);
         }
-        let b = evaluation_targets(3, 10, 1.5, 2.0, 0.0);
+        let b = evaluation_targets(3, 10, lo, hi, 0.0);
         assert!(b.iter().all(|t| t[1] == 0.0));
         assert_eq!(execution_seed(2, 5), 2_000_011);
     }

@@ -198,7 +198,7 @@ pub fn spreads(
     })
 }
 
-/// Table I's baselines on `backend`: `n` targets in [1.5, 2.0] m per seed, the first
+/// Table I's baselines on `backend`: `n` targets in [`EVALUATION_RANGE_M`] per seed, the first
 /// attempt shared, a second one after a miss planned for the target (`planning2`) or
 /// for the target moved against the first error (`residual`). The same streams and
 /// execution seeds as `dammp evaluate`, so the rates equal Table I's.

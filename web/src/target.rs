@@ -133,15 +133,16 @@ mod tests {
     #[test]
     fn batch_targets_stay_in_range_and_repeat_by_seed() {
         let cfg = TargetRangeConfig::default();
-        let a = batch_targets(200, 7, (1.5, 2.0), 0.5);
+        let band = dammp_shared::vocab::EVALUATION_RANGE_M;
+        let a = batch_targets(200, 7, band, 0.5);
         assert_eq!(a.len(), 200);
         for t in &a {
-            assert!((1.5..=2.0).contains(&t.r_m()), "{t:?}");
+            assert!((band.0..=band.1).contains(&t.r_m()), "{t:?}");
             assert!(t.angle_rad().abs() <= 0.5 + 1e-12);
             assert!(cfg.check(t.xy()).is_ok());
         }
-        assert_eq!(a, batch_targets(200, 7, (1.5, 2.0), 0.5));
-        assert_ne!(a[0], batch_targets(1, 8, (1.5, 2.0), 0.5)[0]);
+        assert_eq!(a, batch_targets(200, 7, band, 0.5));
+        assert_ne!(a[0], batch_targets(1, 8, band, 0.5)[0]);
         let spread = a.iter().map(|t| t.r_m()).fold(f64::INFINITY, f64::min);
         assert!(spread < 1.55, "distances cover the range");
     }
