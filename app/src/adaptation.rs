@@ -20,8 +20,6 @@
 //! `DATA/models/MODEL/flow-adapt/`); its epochs continue the flow's loss curve. Rerunning
 //! the same command adds nothing twice.
 
-use std::path::Path;
-
 use candle_core::DType;
 use serde_json::json;
 
@@ -40,7 +38,7 @@ use dammp_shared::vmp::{Basis, VmpParams, PARAM_LEN};
 use dammp_shared::vocab::{Backend, Drag, Method};
 use dammp_shared::vocab::{LandingKind, Preset};
 use dammp_shared::JointTrajectory;
-use dammp_store::{StoredTrial, ThrowTrialRecord};
+use dammp_store::{DataHome, StoredTrial, ThrowTrialRecord};
 
 /// Largest number of stored throws one adaptation takes.
 pub use dammp_shared::jobs::MAX_ADAPT_THROWS;
@@ -178,7 +176,11 @@ fn range_of(trials: &[StoredTrial]) -> (f64, f64) {
 }
 
 /// Adapts a model to new throws (`dammp adapt`, the `adapt` job).
-pub fn adapt(data: &Path, progress: Progress, args: &AdaptRequest) -> Result<Adapted, AppError> {
+pub fn adapt(
+    data: &DataHome,
+    progress: Progress,
+    args: &AdaptRequest,
+) -> Result<Adapted, AppError> {
     let started = std::time::Instant::now();
     check_name("model", &args.model)?;
     if args.trials.is_none() && args.throws.is_empty() {

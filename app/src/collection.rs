@@ -15,8 +15,6 @@
 //! the motion its stored parameters describe (the VMP evaluated at the control rate plus
 //! the settle-and-brake tail), so the flow learns labels of the motion it will emit.
 
-use std::path::Path;
-
 use serde_json::json;
 
 use super::request::check_name;
@@ -24,7 +22,7 @@ use super::{build_backend, AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, TargetRange};
 use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::vocab::{Backend, Drag, THROW_RANGE_M};
-use dammp_store::StoredTrial;
+use dammp_store::{DataHome, StoredTrial};
 
 /// Trials of a collection that aim inside the landing range and measure the ratio.
 pub const PILOT_TRIALS: usize = 10;
@@ -59,7 +57,7 @@ pub use dammp_shared::outputs::CollectSummary;
 
 /// Runs what is missing of a collection (`dammp collect`).
 pub fn collect(
-    data: &Path,
+    data: &DataHome,
     progress: Progress,
     args: &CollectRequest,
 ) -> Result<CollectSummary, AppError> {

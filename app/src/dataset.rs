@@ -4,20 +4,20 @@
 //! Throw `i` of a dataset depends only on the seed and `i` (its own random stream), so
 //! the dataset is identical whatever the thread count, and a run that was killed
 //! resumes by planning exactly the indices that are missing. Finished throws are
-//! committed in batches.
+//! committed in batches. A shard (`--shard K/N`) plans only its share of the indices.
 
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::time::Instant;
 
 use rayon::prelude::*;
 use serde_json::json;
 
 use super::request::check_name;
+use super::shard::Shard;
 use super::{AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, PlannedThrow, TargetRange};
 use dammp_shared::events::{Advance, ProgressEvent};
-use dammp_store::StoredThrow;
+use dammp_store::{DataHome, StoredThrow};
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -48,9 +48,19 @@ pub struct PlanRequest {
     /// Throws per committed batch.
     #[cfg_attr(feature = "cli", arg(long, default_value_t = 32))]
     pub batch: usize,
+    /// Plan only this share of the throws, `K/N`: the indices i with i mod N = K (K
+    /// from 0). N shards, run anywhere on one store, store exactly the rows of one
+    /// unsharded run.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = Shard::WHOLE))]
+    pub shard: Shard,
 }
 
 impl PlanRequest {
+    /// Refuses a request `plan` would refuse, before any work (a submitter's check).
+    pub fn check(&self) -> Result<(), AppError> {
+        self.validate().map(|_| ())
+    }
+
     fn validate(&self) -> Result<TargetRange, AppError> {
         check_name("dataset", &self.dataset)?;
         if self.n == 0 || self.n > 10_000_000 {
@@ -79,7 +89,7 @@ fn stored(index: usize, t: PlannedThrow) -> StoredThrow {
 pub use dammp_shared::outputs::Planned;
 
 /// Plans what is missing of a dataset (`dammp plan`).
-pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Planned, AppError> {
+pub fn plan(data: &DataHome, progress: Progress, args: &PlanRequest) -> Result<Planned, AppError> {
     let range = args.validate()?;
     let mut config = PipelineConfig::default();
     config.stability.enabled = !args.no_stability_filter;
@@ -95,7 +105,9 @@ pub fn plan(data: &Path, progress: Progress, args: &PlanRequest) -> Result<Plann
     let mut store = dammp_store::open(data)?;
     store.create_or_resume_dataset(&args.dataset, &settings, args.n)?;
     let done = store.stored_indices(&args.dataset)?;
-    let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
+    let todo: Vec<usize> = (0..args.n)
+        .filter(|&i| args.shard.contains(i) && !done.contains(&i))
+        .collect();
 
     let bar = progress.bar(
         todo.len(),

@@ -131,8 +131,8 @@ impl From<dammp_core::config::ConfigError> for AppError {
 impl From<StoreError> for AppError {
     /// The one mapping of store errors (the command line and the HTTP API both use
     /// it): storage faults keep their kind; an unknown dataset or throw is not found;
-    /// settings that differ from a stored run's are a conflict; anything else is the
-    /// database's.
+    /// settings that differ from a stored run's are a conflict; a malformed `--store`
+    /// address is the request's; anything else is the database's.
     fn from(e: StoreError) -> Self {
         let kind = match (&e, e.fault()) {
             (_, Some(fault)) => ErrorKind::Fault(fault),
@@ -140,6 +140,7 @@ impl From<StoreError> for AppError {
                 ErrorKind::NotFound
             }
             (StoreError::SettingsMismatch { .. }, None) => ErrorKind::Conflict,
+            (StoreError::BadAddress(_), None) => ErrorKind::InvalidInput,
             _ => ErrorKind::Store,
         };
         Self::from_source(kind, e)

@@ -19,8 +19,6 @@
 //! which a method produces no throw (planning finds no plan, or every DA-MMP candidate
 //! fails the safety check) counts as a miss and is reported as such.
 
-use std::path::Path;
-
 use serde_json::json;
 
 use super::models::GeneratorOptions;
@@ -32,7 +30,7 @@ use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method};
 use dammp_store::prelude::*;
-use dammp_store::StoredTrial;
+use dammp_store::{DataHome, StoredTrial};
 
 #[derive(Debug)]
 #[cfg_attr(feature = "cli", derive(clap::Args))]
@@ -215,7 +213,7 @@ fn parse_args(args: &EvaluateRequest) -> Result<(Vec<Method>, Vec<u64>), AppErro
 /// Runs what is missing of an evaluation and returns every (method, seed) result,
 /// recomputed from the stored trials.
 pub fn evaluate(
-    data: &Path,
+    data: &DataHome,
     progress: Progress,
     args: &EvaluateRequest,
 ) -> Result<Vec<SeedResult>, AppError> {

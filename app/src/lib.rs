@@ -11,7 +11,8 @@
 //! - stored models ([`models`]) and the trainings' settings ([`settings`]);
 //! - the commands' work with typed requests and results: [`dataset`] (plan),
 //!   [`training`] (train-ae, train-fm), [`collection`] (collect), [`evaluation`]
-//!   (evaluate), [`reconstruction`] (eval-ae); how long work reports ([`Progress`]).
+//!   (evaluate), [`reconstruction`] (eval-ae); how long work reports ([`Progress`]);
+//!   one share of indexed work ([`shard`]).
 //!   With the `cli` feature (the binary's) the requests derive clap's `Args`, so the
 //!   command line parses straight into them;
 //!   the jobs run the same commands as child processes, and reproduce builds the
@@ -28,6 +29,7 @@ pub mod reconstruction;
 pub mod request;
 mod service;
 pub mod settings;
+pub mod shard;
 pub mod throwing;
 pub mod training;
 

@@ -4,7 +4,7 @@
 //! smoothness (MSSD of the reconstructed joint paths, beside the MSSD of the stored
 //! throws themselves).
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use serde::Serialize;
 
@@ -50,7 +50,7 @@ pub struct Reconstruction {
 }
 
 /// Reconstructs a dataset with a model's autoencoder (`dammp eval-ae`).
-pub fn eval_ae(data: &Path, args: &EvalAeRequest) -> Result<Reconstruction, AppError> {
+pub fn eval_ae(data: &DataHome, args: &EvalAeRequest) -> Result<Reconstruction, AppError> {
     let store = dammp_store::open(data).map_err(AppError::from)?;
     let (record, ae, norm) = load_autoencoder(data, &*store, &args.model)?;
     let layout = model_parameterization(&record);

@@ -5,9 +5,8 @@
 //! go through it.
 
 use dammp_store::prelude::*;
-use dammp_store::StorePool;
+use dammp_store::{DataHome, StorePool};
 use std::collections::HashMap;
-use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use rand_chacha::ChaCha8Rng;
@@ -194,7 +193,7 @@ pub struct ThrowService {
 
 impl ThrowService {
     /// The service of the default scene and robot over the data directory `data_dir`.
-    pub fn new(data_dir: &Path) -> Result<Self, AppError> {
+    pub fn new(data_dir: &DataHome) -> Result<Self, AppError> {
         let parts = PlannerParts::load()?;
         let kinematic = build_backend(&parts.setup, Backend::Kinematic)?;
         let reality = build_backend(&parts.setup, Backend::Reality)?;
@@ -215,8 +214,8 @@ impl ThrowService {
         &self.parts
     }
 
-    pub fn data_dir(&self) -> &Path {
-        self.stores.dir()
+    pub fn data_dir(&self) -> &DataHome {
+        self.stores.home()
     }
 
     /// The pool of open databases on the data directory (shared with the server).

@@ -8,7 +8,7 @@
 //! epochs, as an interruption would). Every epoch's losses go to the `loss_curves`
 //! table.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use candle_core::DType;
 use serde::Serialize;
@@ -27,7 +27,7 @@ use dammp_shared::events::{EpochDone, ProgressEvent};
 use dammp_shared::training::{AutoencoderMetrics, FlowMetrics, Reconstruction};
 use dammp_shared::vocab::Preset;
 use dammp_store::prelude::*;
-use dammp_store::{EpochRow, FlowRecord, ModelRecord};
+use dammp_store::{DataHome, EpochRow, FlowRecord, ModelRecord};
 
 /// A training run's end: finished (the model or flow is ready) or interrupted
 /// (`stop_after`), with the stored metrics (an autoencoder's or a flow's).
@@ -239,7 +239,7 @@ pub fn reconstruction(m: &ReconstructionMetrics) -> Reconstruction {
 
 /// Trains (or resumes) a model's autoencoder (`dammp train-ae`).
 pub fn train_ae(
-    data: &Path,
+    data: &DataHome,
     progress: Progress,
     args: &TrainAeRequest,
 ) -> Result<Trained<AutoencoderMetrics>, AppError> {
@@ -357,7 +357,7 @@ pub fn flow_settings(args: &TrainFmRequest, latent_dim: usize) -> Result<FlowSet
 
 /// Trains (or resumes) a model's flow on a trial set (`dammp train-fm`).
 pub fn train_fm(
-    data: &Path,
+    data: &DataHome,
     progress: Progress,
     args: &TrainFmRequest,
 ) -> Result<Trained<FlowMetrics>, AppError> {

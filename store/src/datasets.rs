@@ -48,7 +48,10 @@ pub trait DatasetStore {
     /// Indices of the throws already stored.
     fn stored_indices(&self, name: &str) -> Result<HashSet<usize>, StoreError>;
 
-    /// Stores a batch of throws in one transaction (all or nothing).
+    /// Stores a batch of throws in one transaction (all or nothing). A throw is keyed by
+    /// its dataset and index: one already stored (by a concurrent writer, or a shard
+    /// run again) is kept as it is, so no index is ever stored twice. Throw `i` depends
+    /// only on the seed and `i`, so both writers hold the same row.
     fn insert_throws(&mut self, name: &str, throws: &[StoredThrow]) -> Result<(), StoreError>;
 
     /// Records one run of the generator (for throughput figures).
@@ -82,12 +85,15 @@ impl DatasetStore for Store {
         settings: &Value,
         target_count: usize,
     ) -> Result<DatasetInfo, StoreError> {
-        let existing = match self.dataset(name) {
-            Ok(info) => Some(info),
-            Err(StoreError::UnknownDataset(_)) => None,
-            Err(e) => return Err(e),
-        };
-        if let Some(info) = existing {
+        // Insert-if-absent first, so two processes creating one dataset at once both
+        // end up resuming the one row (and compare their settings with it).
+        let inserted = self.conn().execute(
+            "INSERT INTO datasets (name, settings_json, target_count) VALUES (?1, ?2, ?3)
+             ON CONFLICT (name) DO NOTHING",
+            params![name, settings.to_string(), target_count as i64],
+        )?;
+        if inserted == 0 {
+            let info = self.dataset(name)?;
             check_same_settings(name, &info.settings, settings)?;
             if info.target_count != target_count {
                 self.conn().execute(
@@ -95,12 +101,7 @@ impl DatasetStore for Store {
                     params![target_count as i64, name],
                 )?;
             }
-            return self.dataset(name);
         }
-        self.conn().execute(
-            "INSERT INTO datasets (name, settings_json, target_count) VALUES (?1, ?2, ?3)",
-            params![name, settings.to_string(), target_count as i64],
-        )?;
         self.dataset(name)
     }
 
@@ -159,7 +160,8 @@ impl DatasetStore for Store {
             let mut stmt = tx.prepare_cached(
                 "INSERT INTO throws (dataset, idx, target_x, target_y, steps, params,
                                      throw_state_json, stats_json, stable)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)
+                 ON CONFLICT (dataset, idx) DO NOTHING",
             )?;
             for t in throws {
                 stmt.execute(params![
@@ -329,20 +331,24 @@ mod tests {
             store.throw("a", 1),
             Err(StoreError::UnknownThrow { .. })
         ));
-        // A duplicate index is refused and the batch leaves nothing behind.
-        assert!(store.insert_throws("a", &[throw(1), throw(2)]).is_err());
-        assert_eq!(store.dataset("a").unwrap().stored, 2);
-        store.record_dataset_run("a", 2, 4.0, 2).unwrap();
+        // An index stored again keeps its first row; the rest of the batch is stored.
+        let mut other = throw(2);
+        other.steps = 999;
+        store.insert_throws("a", &[throw(1), other]).unwrap();
+        assert_eq!(store.dataset("a").unwrap().stored, 3);
+        assert_eq!(store.throw("a", 2).unwrap(), throw(2));
+        assert_eq!(store.throw("a", 1).unwrap(), throw(1));
+        store.record_dataset_run("a", 3, 4.0, 2).unwrap();
         let s = store.dataset_summary("a").unwrap();
-        assert_eq!(s.accepted, 2);
-        assert_eq!(s.rejected["ik"], 4);
-        assert_eq!(s.rejected["collision"], 2);
-        assert_eq!(s.throws_per_s, Some(0.5));
+        assert_eq!(s.accepted, 3);
+        assert_eq!(s.rejected["ik"], 6);
+        assert_eq!(s.rejected["collision"], 3);
+        assert_eq!(s.throws_per_s, Some(0.75));
         assert_eq!((s.steps_min, s.steps_max), (Some(200), Some(202)));
         // Reopening sees the same data; other settings under the same name are refused.
         drop(store);
         let mut store = Store::open(dir.path()).unwrap();
-        assert_eq!(store.throws("a", 0, 10).unwrap().len(), 2);
+        assert_eq!(store.throws("a", 0, 10).unwrap().len(), 3);
         assert!(store
             .create_or_resume_dataset("a", &json!({"seed": 2}), 3)
             .is_err());

@@ -39,12 +39,12 @@ fn parse_spec(kind: &str, params: &str) -> rusqlite::Result<JobSpec> {
 }
 
 /// A stored progress object: what of it reads (an unreadable one reads as none yet).
-fn parse_progress(text: &str) -> JobProgress {
+pub(crate) fn parse_progress(text: &str) -> JobProgress {
     serde_json::from_str(text).unwrap_or_default()
 }
 
 /// A stored loss history: its readable points (one that does not parse is skipped).
-fn parse_losses(text: &str) -> Vec<LossPoint> {
+pub(crate) fn parse_losses(text: &str) -> Vec<LossPoint> {
     serde_json::from_str::<Vec<Value>>(text)
         .unwrap_or_default()
         .into_iter()
@@ -54,7 +54,7 @@ fn parse_losses(text: &str) -> Vec<LossPoint> {
 
 /// A stored result: the stages' outputs that read (one written by an older version
 /// that no longer reads is left out).
-fn parse_result(text: &str) -> Vec<StageOutput> {
+pub(crate) fn parse_result(text: &str) -> Vec<StageOutput> {
     serde_json::from_str::<Vec<Value>>(text)
         .unwrap_or_default()
         .into_iter()

@@ -1,16 +1,21 @@
 //! The project's storage: datasets of planned throws, models and their loss curves,
 //! trial sets, the server's single throws and jobs. Callers see the [`Storage`]
-//! interface ([`storage`]); its implementation here is one SQLite database file
-//! `dammp.sqlite` in the data directory ([`Store`]).
+//! interface ([`storage`]), implemented twice: an SQLite database file, by default
+//! `dammp.sqlite` in the data directory ([`Store`]), and a PostgreSQL database that
+//! several processes and hosts share ([`PgStore`]). A [`DataHome`] names the data
+//! directory and its store; [`open`] opens it.
 //!
-//! Writes go in batched transactions in WAL mode, so a crash loses at most the batch in
-//! flight and never leaves a half-written row.
+//! Writes go in batched transactions (WAL mode in SQLite), so a crash loses at most the
+//! batch in flight and never leaves a half-written row; rows are keyed by what
+//! identifies them, so concurrent writers of one row store it once.
 
 mod dataset_pages;
 mod datasets;
+mod home;
 mod jobs;
 mod models;
 mod pool;
+pub mod postgres;
 mod projections;
 mod schema;
 pub mod storage;
@@ -19,8 +24,10 @@ mod trials;
 
 pub use dataset_pages::ThrowSummary;
 
+pub use self::postgres::PgStore;
 pub use dammp_shared::vocab::is_valid_name;
 pub use datasets::{DatasetInfo, DatasetSummary, StoredThrow};
+pub use home::{without_password, DataHome, StoreAddress};
 pub use jobs::{JobRecord, JobStatus};
 pub use models::{EpochRow, FlowRecord, ModelRecord};
 pub use pool::{PooledStore, StorePool};
@@ -53,6 +60,12 @@ pub enum StoreError {
     UnknownThrow { name: String, index: usize },
     #[error("stored data is corrupt: {0}")]
     Corrupt(String),
+    #[error("bad store address: {0}")]
+    BadAddress(String),
+    /// An error of a PostgreSQL store: the server's message, or what went wrong with
+    /// the connection.
+    #[error("database: {}", crate::postgres::describe(.0))]
+    Postgres(#[from] ::postgres::Error),
 }
 
 /// What kind of storage fault an error is, for callers that answer differently.
@@ -79,7 +92,13 @@ pub fn fault_kind(fault: StorageFault) -> &'static str {
 }
 
 impl StoreError {
-    /// The storage fault behind this error, if it is one.
+    /// The storage fault behind this error, if it is one. A PostgreSQL store's error
+    /// maps by its SQLSTATE: `53100` (disk full) is [`StorageFault::Full`]; `40001`,
+    /// `40P01`, `55P03` (serialization failure, deadlock, lock timeout), `53300` (too
+    /// many connections), `57P03` (server starting or stopping) and a connection that
+    /// is refused, lost or timed out are [`StorageFault::Busy`]; `25006` (read-only
+    /// transaction) is [`StorageFault::ReadOnly`]; `XX001`/`XX002` (corrupted data or
+    /// index) are [`StorageFault::Damaged`].
     pub fn fault(&self) -> Option<StorageFault> {
         use rusqlite::ErrorCode as C;
         let StoreError::Sql(rusqlite::Error::SqliteFailure(e, _)) = self else {
@@ -95,6 +114,7 @@ impl StoreError {
                 {
                     Some(StorageFault::Full)
                 }
+                StoreError::Postgres(e) => crate::postgres::fault(e),
                 StoreError::Corrupt(_) => Some(StorageFault::Damaged),
                 _ => None,
             };
@@ -142,15 +162,24 @@ impl Store {
     /// exists, it opens read-only instead: reads work and every write fails with
     /// SQLite's "readonly" error ([`StoreError::is_read_only`]).
     pub fn open(data_dir: &Path) -> Result<Self, StoreError> {
-        let path = data_dir.join(DB_FILE);
-        if path.is_file() && !writable(data_dir) {
-            return Self::open_read_only(data_dir);
+        Self::open_file(&data_dir.join(DB_FILE))
+    }
+
+    /// Opens (creating it and its directory if needed) the database file `path`, read-only
+    /// when its directory cannot be written and the file exists (as [`Store::open`]).
+    pub fn open_file(path: &Path) -> Result<Self, StoreError> {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if path.is_file() && !writable(dir) {
+            return Self::open_file_read_only(path);
         }
-        std::fs::create_dir_all(data_dir).map_err(|source| StoreError::CreateDir {
-            path: data_dir.to_path_buf(),
+        std::fs::create_dir_all(dir).map_err(|source| StoreError::CreateDir {
+            path: dir.to_path_buf(),
             source,
         })?;
-        let conn = Connection::open(&path)?;
+        let conn = Connection::open(path)?;
         conn.busy_timeout(BUSY_TIMEOUT)?;
         conn.execute_batch(
             "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;",
@@ -158,23 +187,27 @@ impl Store {
         schema::migrate(&conn)?;
         Ok(Self {
             conn,
-            path,
+            path: path.to_path_buf(),
             read_only: false,
         })
     }
 
     /// Opens an existing database for reading only (its schema must be current).
     pub fn open_read_only(data_dir: &Path) -> Result<Self, StoreError> {
-        let path = data_dir.join(DB_FILE);
+        Self::open_file_read_only(&data_dir.join(DB_FILE))
+    }
+
+    /// Opens an existing database file for reading only (its schema must be current).
+    pub fn open_file_read_only(path: &Path) -> Result<Self, StoreError> {
         let conn = Connection::open_with_flags(
-            &path,
+            path,
             OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
         )?;
         conn.busy_timeout(BUSY_TIMEOUT)?;
         schema::check_current(&conn)?;
         Ok(Self {
             conn,
-            path,
+            path: path.to_path_buf(),
             read_only: true,
         })
     }

@@ -50,12 +50,14 @@ fn parse(text: &str) -> Result<Value, StoreError> {
 
 /// Stored metrics: text that is no JSON is a damaged row; JSON of another shape (a
 /// record older than its type) reads as none.
-fn parse_metrics<M: DeserializeOwned>(text: Option<&str>) -> Result<Option<M>, StoreError> {
+pub(crate) fn parse_metrics<M: DeserializeOwned>(
+    text: Option<&str>,
+) -> Result<Option<M>, StoreError> {
     let Some(text) = text else { return Ok(None) };
     Ok(serde_json::from_value(parse(text)?).ok())
 }
 
-fn metrics_text(metrics: &impl Serialize) -> String {
+pub(crate) fn metrics_text(metrics: &impl Serialize) -> String {
     serde_json::to_string(metrics).expect("plain data serializes")
 }
 

@@ -2,40 +2,40 @@
 //! concurrent request instead of once per request.
 
 use std::ops::{Deref, DerefMut};
-use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use crate::{Storage, StoreError};
+use crate::{DataHome, Storage, StoreError};
 
 /// Idle connections kept at most; more concurrent requests open more, and the extra
 /// ones close when they are handed back.
 const MAX_IDLE: usize = 8;
 
-/// A pool of open [`Storage`]s on one data directory; clones share it.
+/// A pool of open [`Storage`]s on one data directory's store; clones share it.
 #[derive(Clone)]
 pub struct StorePool {
     inner: Arc<Inner>,
 }
 
 struct Inner {
-    dir: PathBuf,
+    home: DataHome,
     idle: Mutex<Vec<Box<dyn Storage>>>,
 }
 
 impl StorePool {
-    /// A pool on `data_dir`; the first [`StorePool::get`] opens the database.
-    pub fn new(data_dir: &Path) -> Self {
+    /// A pool on the store of `home` (a data directory, or a [`DataHome`] naming
+    /// another store); the first [`StorePool::get`] opens the database.
+    pub fn new(home: impl Into<DataHome>) -> Self {
         Self {
             inner: Arc::new(Inner {
-                dir: data_dir.to_path_buf(),
+                home: home.into(),
                 idle: Mutex::new(Vec::new()),
             }),
         }
     }
 
-    /// The data directory.
-    pub fn dir(&self) -> &Path {
-        &self.inner.dir
+    /// The data directory and its store.
+    pub fn home(&self) -> &DataHome {
+        &self.inner.home
     }
 
     /// An open store: an idle one, or a newly opened one ([`crate::open`]). It returns
@@ -49,7 +49,7 @@ impl StorePool {
             .pop();
         let store = match idle {
             Some(s) => s,
-            None => crate::open(&self.inner.dir)?,
+            None => crate::open(&self.inner.home)?,
         };
         Ok(PooledStore {
             store: Some(store),

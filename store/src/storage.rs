@@ -2,12 +2,12 @@
 //! no SQL in sight. Each concept has its trait (datasets, pages of a dataset, trial
 //! sets, models, latent projections, jobs, single throws); [`Storage`] is all of them
 //! together with the health checks a server needs. [`Store`], the embedded SQLite file
-//! of the data directory, implements every one; another database implements the same
-//! traits and plugs in at [`open`] and [`StorePool`](crate::StorePool).
+//! of the data directory, implements every one; [`PgStore`], a PostgreSQL database,
+//! implements them again. [`open`] picks the one a [`DataHome`] names, and
+//! [`StorePool`](crate::StorePool) pools either.
 
-use std::path::Path;
-
-use crate::{Store, StoreError};
+use crate::postgres::PgStore;
+use crate::{DataHome, Store, StoreAddress, StoreError};
 
 pub use crate::dataset_pages::DatasetPageStore;
 pub use crate::datasets::DatasetStore;
@@ -62,10 +62,15 @@ impl Storage for Store {
     }
 }
 
-/// The store of the data directory `data_dir`: its SQLite file, created and migrated
-/// if needed ([`Store::open`]).
-pub fn open(data_dir: &Path) -> Result<Box<dyn Storage>, StoreError> {
-    Ok(Box::new(Store::open(data_dir)?))
+/// Opens the store of `at`: a data directory (its own SQLite file, created and migrated
+/// if needed, [`Store::open`]) or a [`DataHome`] whose records may live in another
+/// SQLite file or in a PostgreSQL database ([`PgStore::connect`]).
+pub fn open(at: impl Into<DataHome>) -> Result<Box<dyn Storage>, StoreError> {
+    let home: DataHome = at.into();
+    Ok(match home.store() {
+        StoreAddress::Sqlite(path) => Box::new(Store::open_file(path)?),
+        StoreAddress::Postgres(url) => Box::new(PgStore::connect(url)?),
+    })
 }
 
 /// Every storage trait, for `use dammp_store::prelude::*` where records are read or

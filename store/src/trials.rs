@@ -73,7 +73,9 @@ pub trait TrialSetStore {
     /// The attempts of a trial set that produced no throw: (index, reason), by index.
     fn trial_gaps(&self, name: &str) -> Result<Vec<(usize, String)>, StoreError>;
 
-    /// Stores trials in one transaction (all or nothing).
+    /// Stores trials in one transaction (all or nothing). A trial is keyed by its set
+    /// and index: one already stored (by a concurrent writer, or a shard run again) is
+    /// kept as it is, so no index is ever stored twice.
     fn insert_trials(&mut self, name: &str, trials: &[StoredTrial]) -> Result<(), StoreError>;
 
     /// Every trial of a set in index order (None if the set does not exist).
@@ -87,16 +89,19 @@ impl TrialSetStore for Store {
         settings: &Value,
         target_count: usize,
     ) -> Result<TrialSetInfo, StoreError> {
-        if let Some(info) = self.trial_set(name)? {
+        // Insert-if-absent first: two processes creating one trial set at once both
+        // resume the one row.
+        let inserted = self.conn().execute(
+            "INSERT INTO trial_sets (name, settings_json, target_count) VALUES (?1, ?2, ?3)
+             ON CONFLICT (name) DO NOTHING",
+            params![name, settings.to_string(), target_count as i64],
+        )?;
+        if inserted == 0 {
+            let info = self.trial_set(name)?.expect("a row that conflicted exists");
             check_same_settings(name, &info.settings, settings)?;
             self.conn().execute(
                 "UPDATE trial_sets SET target_count = ?1 WHERE name = ?2",
                 params![target_count as i64, name],
-            )?;
-        } else {
-            self.conn().execute(
-                "INSERT INTO trial_sets (name, settings_json, target_count) VALUES (?1, ?2, ?3)",
-                params![name, settings.to_string(), target_count as i64],
             )?;
         }
         Ok(self.trial_set(name)?.expect("exists"))
@@ -180,7 +185,8 @@ impl TrialSetStore for Store {
                                      landing_x, landing_y, error_m, success, steps, params,
                                      drawn, refused, predicted_x, predicted_y)
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15,
-                         ?16, ?17)",
+                         ?16, ?17)
+                 ON CONFLICT (trial_set, idx) DO NOTHING",
             )?;
             for t in trials {
                 stmt.execute(params![

@@ -1,6 +1,7 @@
 //! Support for the end-to-end tests in `tests/`: the one way a test runs the real
 //! `dammp` binary that `cargo test --workspace` builds alongside the test executables
-//! ([`dammp`] -> [`Dammp`] -> [`Run`]), and the real server ([`server`]).
+//! ([`dammp`] -> [`Dammp`] -> [`Run`]), the real server ([`server`]), and a database of
+//! a test's own on a PostgreSQL server when one is given ([`postgres`]).
 //!
 //! Convention: unit tests live next to the code in `#[cfg(test)] mod tests`; tests of
 //! one crate's public API in that crate's `tests/`; anything that runs the binary or
@@ -34,6 +35,7 @@ pub fn dammp_bin() -> PathBuf {
 pub fn dammp() -> Dammp {
     Dammp {
         args: Vec::new(),
+        env: Vec::new(),
         stdin: None,
     }
 }
@@ -41,6 +43,7 @@ pub fn dammp() -> Dammp {
 /// A `dammp` command line being built.
 pub struct Dammp {
     args: Vec<OsString>,
+    env: Vec<(OsString, OsString)>,
     stdin: Option<String>,
 }
 
@@ -64,6 +67,12 @@ impl Dammp {
         self
     }
 
+    /// An environment variable of the run.
+    pub fn env(mut self, key: &str, value: impl Into<OsString>) -> Self {
+        self.env.push((key.into(), value.into()));
+        self
+    }
+
     /// Text written to standard input (which is then closed).
     pub fn stdin(mut self, text: &str) -> Self {
         self.stdin = Some(text.to_string());
@@ -74,6 +83,7 @@ impl Dammp {
     pub fn run(self) -> Run {
         let mut child = Command::new(dammp_bin())
             .args(&self.args)
+            .envs(self.env.iter().map(|(k, v)| (k, v)))
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -153,4 +163,25 @@ pub fn run_dammp(args: &[&str]) -> (i32, String) {
     (run.code, run.stdout)
 }
 
+/// Every stored throw of a dataset as `dammp dataset throws --json` prints it (index,
+/// target, parameters, throw state, statistics), without the planner's wall-clock stage
+/// times: what two runs of the same seed store alike, whichever store and shards.
+pub fn stored_throws(data: &Path, store: Option<&str>, dataset: &str) -> Vec<Value> {
+    let mut args = vec!["dataset", "throws", dataset, "--limit", "100000"];
+    if let Some(s) = store {
+        args.extend(["--store", s]);
+    }
+    let v = dammp().data(data).json().args(&args).run().success().json();
+    let mut rows = v["throws"].as_array().expect("a throws list").clone();
+    for row in &mut rows {
+        let timed = row["stats"]
+            .as_object_mut()
+            .expect("statistics")
+            .remove("seconds");
+        assert!(timed.is_some(), "no stage times in {row}");
+    }
+    rows
+}
+
+pub mod postgres;
 pub mod server;

@@ -41,11 +41,31 @@ fn all_throws(s: &Server, dataset: &str, page: usize) -> Vec<Value> {
 fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     let dir = tempfile::tempdir().unwrap();
     let s = Server::start(dir.path(), &[]);
+    pipeline_then_throws(&s);
+}
+
+/// The same exchange with the records in a PostgreSQL database (the model files stay in
+/// the data directory); skipped, saying so, when no test server is given.
+#[test]
+fn pipeline_jobs_then_throw_trial_export_import_and_paging_on_postgres() {
+    let Some(db) = dammp_tests::postgres::fresh_database("server_api") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let s = Server::start(dir.path(), &["--store", &db.url]);
+    pipeline_then_throws(&s);
+    assert!(
+        !dir.path().join("dammp.sqlite").exists(),
+        "the records went to the data directory's SQLite file"
+    );
+}
+
+fn pipeline_then_throws(s: &Server) {
     assert_eq!(s.get("/api/health").json()["status"], "ok");
 
     // The pipeline at toy scale, watched live.
     let (job, events) = run_job(
-        &s,
+        s,
         json!({"kind": "pipeline", "params": {"dataset": "d", "model": "m", "trials": "t",
                "n": 40, "collect_n": 4, "ae_max_epochs": 3, "fm_max_epochs": 3, "seed": 2}}),
     );
@@ -80,7 +100,7 @@ fn pipeline_jobs_then_throw_trial_export_import_and_paging() {
     let summary = s.get("/api/datasets/d").json();
     let accepted = summary["accepted"].as_u64().unwrap() as usize;
     assert_eq!(accepted, 40, "{summary}");
-    let throws = all_throws(&s, "d", 7);
+    let throws = all_throws(s, "d", 7);
     let indices: BTreeSet<u64> = throws
         .iter()
         .map(|t| t["index"].as_u64().unwrap())

@@ -92,7 +92,7 @@ fn projection_of(
             .map_err(|e| ApiError::internal(format!("cached projection is malformed: {e}")));
     }
     let (_, ae, p_norm) =
-        load_autoencoder(stores.dir(), &*store, model).map_err(|e| match e.kind {
+        load_autoencoder(stores.home(), &*store, model).map_err(|e| match e.kind {
             // A model without an autoencoder yet: the request is fine, the model is not ready.
             ErrorKind::InvalidInput => ApiError::conflict(e.message),
             _ => ApiError::from(e),
@@ -173,7 +173,7 @@ fn trial_latents(
     let trials = store
         .trials(set)?
         .ok_or_else(|| ApiError::not_found(format!("no trial set named `{set}`")))?;
-    let (_, ae, p_norm) = load_autoencoder(stores.dir(), &*store, model)?;
+    let (_, ae, p_norm) = load_autoencoder(stores.home(), &*store, model)?;
     let mut xy = Vec::with_capacity(trials.len());
     for chunk in trials.chunks(ENCODE_BATCH) {
         let params: Vec<Vec<f64>> = chunk.iter().map(|t| t.params.clone()).collect();

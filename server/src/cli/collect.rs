@@ -1,6 +1,6 @@
 //! `dammp collect`: the collection of [`dammp_app::collection`] with its report.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use serde_json::json;
 
@@ -9,7 +9,7 @@ use dammp_app::collection::{collect, CollectRequest};
 use dammp_app::Progress;
 
 /// `dammp collect`.
-pub fn run(data: &Path, as_json: bool, args: CollectRequest) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, as_json: bool, args: CollectRequest) -> Result<Report, AppError> {
     let s = collect(data, Progress::for_json(as_json), &args)?;
     let c = &s.coverage;
     let mut json = serde_json::to_value(&s).expect("plain data");

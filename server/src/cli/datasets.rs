@@ -1,6 +1,6 @@
 //! `dammp datasets` and `dammp dataset show NAME`.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use clap::Subcommand;
 use serde_json::json;
@@ -23,7 +23,7 @@ pub enum DatasetCommand {
 }
 
 /// `dammp datasets`.
-pub fn list(data: &Path) -> Result<Report, AppError> {
+pub fn list(data: &DataHome) -> Result<Report, AppError> {
     let store = dammp_store::open(data)?;
     let sets = store.datasets()?;
     let mut text = format!(
@@ -46,7 +46,7 @@ pub fn list(data: &Path) -> Result<Report, AppError> {
 }
 
 /// `dammp dataset ...`.
-pub fn run(data: &Path, command: DatasetCommand) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, command: DatasetCommand) -> Result<Report, AppError> {
     match command {
         DatasetCommand::Show { name } => {
             let store = dammp_store::open(data)?;

@@ -1,13 +1,13 @@
 //! `dammp eval-ae`: the reconstruction figures of [`dammp_app::reconstruction`] with
 //! their report.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use super::output::{AppError, Report};
 use dammp_app::reconstruction::{eval_ae, EvalAeRequest};
 
 /// `dammp eval-ae`.
-pub fn run(data: &Path, args: EvalAeRequest) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, args: EvalAeRequest) -> Result<Report, AppError> {
     let r = eval_ae(data, &args)?;
     let fmt = |v: Option<f64>| v.map_or("n/a (invalid L)".to_string(), |v| format!("{v:.1}"));
     let text = format!(

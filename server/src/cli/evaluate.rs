@@ -1,6 +1,6 @@
 //! `dammp evaluate`: the evaluation of [`dammp_app::evaluation`] with its report.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use super::output::{AppError, Report};
 use dammp_app::evaluation::{evaluate, EvaluateRequest, SeedResult};
@@ -10,7 +10,7 @@ use dammp_shared::stats::{Estimate, Paired, Rate};
 use dammp_shared::vocab::Method;
 
 /// `dammp evaluate`.
-pub fn run(data: &Path, as_json: bool, args: EvaluateRequest) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, as_json: bool, args: EvaluateRequest) -> Result<Report, AppError> {
     let results = evaluate(data, Progress::for_json(as_json), &args)?;
     let mut rows = Vec::new();
     let mut text = String::new();

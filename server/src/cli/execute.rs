@@ -17,6 +17,7 @@ use dammp_core::simulation::{
     document_request, export_document, fly_ring_only, read_document, Drag, ExecutionBackend,
     ExportedThrow, RingState, SimBackend, SimConfig, ThrowRequest,
 };
+use dammp_store::DataHome;
 
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
@@ -31,6 +32,9 @@ pub enum BenchCommand {
     /// reads, job starts and event streams; 5xx answers, lost trials, memory and open
     /// files over time, and request latency while hundreds of event streams are open.
     Soak(super::bench_soak::BenchSoakArgs),
+    /// Planning throughput of `dammp slurm plan` arrays of one and more tasks on the
+    /// cluster `SLURM_CONF` names, and the cost of a task beyond its work.
+    Slurm(super::bench_slurm::BenchSlurmArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -132,8 +136,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// `dammp bench sim`.
-pub fn bench(command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
+pub fn bench(home: &DataHome, command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     let (throws, seed) = match command {
+        BenchCommand::Slurm(args) => return super::bench_slurm::run(home, args),
         BenchCommand::Sim { throws, seed } => (throws, seed),
         BenchCommand::Plan(args) => return super::bench_plan::run(args),
         BenchCommand::Learn(args) => return super::bench_learn::run(args),

@@ -1,7 +1,8 @@
 //! `dammp export-trajectory`: one stored throw as a `dammp.joint_trajectory.v1` file for
 //! another controller (a lab's real A1, an independent simulator).
 
-use std::path::{Path, PathBuf};
+use dammp_store::DataHome;
+use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::json;
@@ -33,7 +34,7 @@ fn stored_request(
         .map_err(|e| AppError::new(ErrorKind::Storage, format!("stored parameters: {e}")))
 }
 
-pub fn run(data: &Path, args: ExportArgs) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, args: ExportArgs) -> Result<Report, AppError> {
     let setup = Setup::load_default()?;
     let store = dammp_store::open(data)?;
     let throw = store.throw(&args.dataset, args.index)?;

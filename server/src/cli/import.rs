@@ -2,7 +2,7 @@
 //! exported with `dammp export-trajectory` and played on a real arm, and stores it as
 //! a trial (backend `hardware`) that flow matching can train on like simulated ones.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use clap::Args;
 use dammp_shared::task::{is_success, landing_error};
@@ -36,7 +36,7 @@ pub struct ImportArgs {
     pub seed: u64,
 }
 
-pub fn run(data: &Path, args: ImportArgs) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, args: ImportArgs) -> Result<Report, AppError> {
     let xy = parse_list(&args.landing, 2, "--landing")?;
     if xy.iter().any(|v| v.abs() > 20.0) {
         return Err(AppError::invalid(
@@ -112,7 +112,7 @@ pub fn run(data: &Path, args: ImportArgs) -> Result<Report, AppError> {
 }
 
 /// `dammp trials NAME`: the stored trials of a set.
-pub fn list_trials(data: &Path, name: &str) -> Result<Report, AppError> {
+pub fn list_trials(data: &DataHome, name: &str) -> Result<Report, AppError> {
     let store = dammp_store::open(data)?;
     let trials = store.trials(name)?.ok_or_else(|| {
         AppError::new(ErrorKind::NotFound, format!("no trial set named `{name}`"))

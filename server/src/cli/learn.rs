@@ -1,7 +1,7 @@
 //! `dammp train-ae`, `dammp train-fm` and `dammp adapt`: the trainings of
 //! [`dammp_app::training`] and [`dammp_app::adaptation`] with their reports.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use serde_json::{json, Value};
 
@@ -19,7 +19,7 @@ fn done_json<T: serde::Serialize>(output: &T) -> Value {
 }
 
 /// `dammp train-ae`.
-pub fn train_ae(data: &Path, as_json: bool, args: TrainAeRequest) -> Result<Report, AppError> {
+pub fn train_ae(data: &DataHome, as_json: bool, args: TrainAeRequest) -> Result<Report, AppError> {
     let t = training::train_ae(data, Progress::for_json(as_json), &args)?;
     let (m, h) = (&t.metrics, t.metrics.held_out.unwrap_or_default());
     Ok(Report {
@@ -37,7 +37,7 @@ pub fn train_ae(data: &Path, as_json: bool, args: TrainAeRequest) -> Result<Repo
 }
 
 /// `dammp train-fm`.
-pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Report, AppError> {
+pub fn train_fm(data: &DataHome, as_json: bool, args: TrainFmRequest) -> Result<Report, AppError> {
     let t = training::train_fm(data, Progress::for_json(as_json), &args)?;
     let m = &t.metrics;
     Ok(Report {
@@ -58,7 +58,7 @@ pub fn train_fm(data: &Path, as_json: bool, args: TrainFmRequest) -> Result<Repo
 }
 
 /// `dammp adapt`.
-pub fn adapt(data: &Path, as_json: bool, args: AdaptRequest) -> Result<Report, AppError> {
+pub fn adapt(data: &DataHome, as_json: bool, args: AdaptRequest) -> Result<Report, AppError> {
     let a = adaptation::adapt(data, Progress::for_json(as_json), &args)?;
     let fit = a.landing_model;
     let mut text = format!(

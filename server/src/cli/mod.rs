@@ -1,9 +1,10 @@
-//! The `dammp` command line. Global flags (`--data`, `--json`) are accepted before or
+//! The `dammp` command line. Global flags (`--data`, `--store`, `--json`) are accepted before or
 //! after the subcommand.
 
 mod bench_learn;
 mod bench_plan;
 mod bench_serve;
+mod bench_slurm;
 mod bench_soak;
 mod calibrate;
 mod collect;
@@ -19,6 +20,7 @@ pub(crate) mod plan;
 mod reproduce;
 mod robot;
 mod serve;
+mod slurm;
 mod steer;
 pub(crate) mod throw;
 mod users;
@@ -28,6 +30,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use dammp_shared::vocab::{Backend, Drag};
+use dammp_store::DataHome;
 
 pub use output::{AppError, Report};
 
@@ -37,9 +40,15 @@ pub(crate) use dammp_app::request::vocab;
 #[derive(Debug, Parser)]
 #[command(name = "dammp", version, about)]
 pub struct Cli {
-    /// Data directory holding the SQLite database and artifacts.
+    /// Data directory holding the model files, reports and (by default) the SQLite
+    /// database.
     #[arg(long, global = true, env = "DAMMP_DATA", default_value = "data")]
     pub data: PathBuf,
+    /// Where the records live: a `postgres://user:password@host:port/database` URL (a
+    /// store that several processes and hosts share), or the path of an SQLite file.
+    /// Without it, `dammp.sqlite` in the data directory.
+    #[arg(long, global = true, env = "DAMMP_STORE")]
+    pub store: Option<String>,
     /// Print one JSON object (or JSON lines for streaming commands) on stdout.
     #[arg(long, global = true)]
     pub json: bool,
@@ -137,6 +146,12 @@ pub enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Serve the web app and the REST API (`/api`, OpenAPI at `/api/openapi.json`).
     Serve(serve::ServeArgs),
+    /// Run work as a Slurm job array on a cluster: each task does its shard of it
+    /// (`--shard K/N`) on the same store.
+    Slurm {
+        #[command(subcommand)]
+        command: slurm::SlurmCommand,
+    },
     /// Add a user with a role to a token file for `dammp serve --tokens` (or give an
     /// existing one a new role and token); prints the new token once.
     AddUser(users::AddUserArgs),
@@ -151,14 +166,18 @@ pub fn run(cli: Cli) -> i32 {
     if cli.lifeline {
         watch_lifeline();
     }
+    let home = match DataHome::new(&cli.data, cli.store.as_deref()) {
+        Ok(home) => home,
+        Err(e) => return output::emit(Err(e.into()), cli.json),
+    };
     let result = match cli.command {
         Command::Robot { command } => robot::run(command),
-        Command::ExportTrajectory(args) => export::run(&cli.data, args),
-        Command::ImportLanding(args) => import::run(&cli.data, args),
-        Command::Trials { name } => import::list_trials(&cli.data, &name),
-        Command::Plan(args) => plan::run(&cli.data, cli.json, args),
-        Command::Datasets => datasets::list(&cli.data),
-        Command::Dataset { command } => datasets::run(&cli.data, command),
+        Command::ExportTrajectory(args) => export::run(&home, args),
+        Command::ImportLanding(args) => import::run(&home, args),
+        Command::Trials { name } => import::list_trials(&home, &name),
+        Command::Plan(args) => plan::run(&home, cli.json, args),
+        Command::Datasets => datasets::list(&home),
+        Command::Dataset { command } => datasets::run(&home, command),
         Command::Steer => return steer::run(std::io::stdin().lock(), std::io::stdout().lock()),
         Command::Execute {
             trajectory,
@@ -172,17 +191,18 @@ pub fn run(cli: Cli) -> i32 {
             seed,
             out,
         } => execute::test_throw(r, index, seed, out.as_ref()),
-        Command::Bench { command } => execute::bench(command, cli.json),
-        Command::TrainAe(args) => learn::train_ae(&cli.data, cli.json, args),
-        Command::Collect(args) => collect::run(&cli.data, cli.json, args),
-        Command::TrainFm(args) => learn::train_fm(&cli.data, cli.json, args),
-        Command::Adapt(args) => learn::adapt(&cli.data, cli.json, args),
-        Command::Throw(args) => throw::throw(&cli.data, args),
-        Command::EvalAe(args) => eval_ae::run(&cli.data, args),
-        Command::Evaluate(args) => evaluate::run(&cli.data, cli.json, args),
+        Command::Bench { command } => execute::bench(&home, command, cli.json),
+        Command::TrainAe(args) => learn::train_ae(&home, cli.json, args),
+        Command::Collect(args) => collect::run(&home, cli.json, args),
+        Command::TrainFm(args) => learn::train_fm(&home, cli.json, args),
+        Command::Adapt(args) => learn::adapt(&home, cli.json, args),
+        Command::Throw(args) => throw::throw(&home, args),
+        Command::EvalAe(args) => eval_ae::run(&home, args),
+        Command::Evaluate(args) => evaluate::run(&home, cli.json, args),
         Command::CalibrateReality(args) => calibrate::run(cli.json, args),
-        Command::Reproduce(args) => reproduce::run(&cli.data, cli.json, args),
-        Command::Serve(args) => serve::run(&cli.data, cli.json, args),
+        Command::Reproduce(args) => reproduce::run(&home, cli.json, args),
+        Command::Serve(args) => serve::run(&home, cli.json, args),
+        Command::Slurm { command } => slurm::run(&home, cli.json, command),
         Command::AddUser(args) => users::add_user(args),
     };
     output::emit(result, cli.json)

@@ -1,6 +1,6 @@
 //! `dammp plan`: the dataset planning of [`dammp_app::dataset`] with its report.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use serde_json::json;
 
@@ -9,7 +9,7 @@ use dammp_app::dataset::{plan, PlanRequest};
 use dammp_app::Progress;
 
 /// `dammp plan`.
-pub fn run(data: &Path, as_json: bool, args: PlanRequest) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, as_json: bool, args: PlanRequest) -> Result<Report, AppError> {
     let p = plan(data, Progress::for_json(as_json), &args)?;
     let mut json = serde_json::to_value(&p).expect("summary serializes");
     json["event"] = json!("done");

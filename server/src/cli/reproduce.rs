@@ -2,7 +2,8 @@
 //! Tables I-III, the autoencoder ablation, the landing scatter and the generalization
 //! test, as a report directory (see [`crate::reproduce`]).
 
-use std::path::{Path, PathBuf};
+use dammp_store::DataHome;
+use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::json;
@@ -34,7 +35,7 @@ pub struct ReproduceArgs {
 }
 
 /// `dammp reproduce`.
-pub fn run(data: &Path, as_json: bool, args: ReproduceArgs) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, as_json: bool, args: ReproduceArgs) -> Result<Report, AppError> {
     let parts = Part::parse_list(args.only.as_deref())
         .map_err(|e| AppError::invalid(format!("--only: {e}")))?;
     let mut preset = ReproducePreset::by_name(args.preset);

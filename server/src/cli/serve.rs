@@ -5,8 +5,9 @@
 //! job, so DA-MMP throws become available a few minutes after the first start;
 //! motion-planning throws work at once.
 
+use dammp_store::DataHome;
 use std::net::SocketAddr;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use clap::Args;
@@ -18,7 +19,7 @@ use crate::jobs::spec::PipelineParams;
 use crate::jobs::{JobManager, JobSpec, Submitter};
 use dammp_app::ErrorKind;
 use dammp_app::ThrowService;
-use dammp_store::{StorageFault, DB_FILE};
+use dammp_store::StorageFault;
 
 /// An on/off flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -61,7 +62,7 @@ pub struct ServeArgs {
     pub web_dir: Option<PathBuf>,
 }
 
-fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
+fn bootstrap(jobs: &Arc<JobManager>, data: &DataHome) -> Result<(), AppError> {
     let store = dammp_store::open(data)?;
     let trained = store
         .newest_model_with_flow()
@@ -85,7 +86,7 @@ fn bootstrap(jobs: &Arc<JobManager>, data: &Path) -> Result<(), AppError> {
     Ok(())
 }
 
-pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppError> {
+pub fn run(data: &DataHome, as_json: bool, args: ServeArgs) -> Result<Report, AppError> {
     if args.workers == 0 || args.workers > 16 {
         return Err(AppError::invalid("--workers must be in 1..=16"));
     }
@@ -110,8 +111,10 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         )
         .with_writer(std::io::stderr)
         .try_init();
-    let data = std::path::absolute(data).map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
-    crate::api::error::hide_data_dir(&data);
+    let data = data
+        .absolute()
+        .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
+    crate::api::error::hide_data_dir(data.dir());
     // A damaged database is refused before anything is served from it.
     dammp_store::open(&data)
         .and_then(|s| s.quick_check())
@@ -119,9 +122,9 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             Some(StorageFault::Damaged) => AppError::new(
                 ErrorKind::Fault(StorageFault::Damaged),
                 format!(
-                    "{DB_FILE} in {} is damaged ({e}); restore it from a backup, or move it \
+                    "the store {} is damaged ({e}); restore it from a backup, or move it \
                      away to start with an empty database",
-                    data.display()
+                    data.store().shown()
                 ),
             ),
             _ => e.into(),
@@ -143,7 +146,7 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
         }
         let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
         let state = Arc::new(AppState {
-            data_dir: data.clone(),
+            data_dir: data.dir().to_path_buf(),
             stores: thrower.stores().clone(),
             thrower,
             jobs,
@@ -165,11 +168,22 @@ pub fn run(data: &Path, as_json: bool, args: ServeArgs) -> Result<Report, AppErr
             .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
         let url = format!("http://{addr}");
         if as_json {
-            print_line(json!({"event": "listening", "url": url, "data": data}));
-        } else {
+            print_line(json!({
+                "event": "listening",
+                "url": url,
+                "data": data.dir(),
+                "store": data.store().shown(),
+            }));
+        } else if data.is_local() {
             print_line(format!(
                 "DA-MMP workbench on {url} (data in {})",
                 data.display()
+            ));
+        } else {
+            print_line(format!(
+                "DA-MMP workbench on {url} (data in {}, records in {})",
+                data.display(),
+                data.store().shown()
             ));
         }
         tracing::info!(%url, "listening");

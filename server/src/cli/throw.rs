@@ -7,7 +7,7 @@
 //! (`--aim`, `--selection`); the paper's generator is `--aim condition --selection
 //! first`.
 
-use std::path::Path;
+use dammp_store::DataHome;
 
 use clap::Args;
 use serde_json::json;
@@ -50,7 +50,7 @@ pub struct ThrowArgs {
 }
 
 /// `dammp throw`.
-pub fn throw(data: &Path, args: ThrowArgs) -> Result<Report, AppError> {
+pub fn throw(data: &DataHome, args: ThrowArgs) -> Result<Report, AppError> {
     let target = Target::from_polar_deg(args.r, args.angle)
         .map_err(|e| AppError::invalid(format!("--r/--angle: {e}")))?;
     if args.max_samples == 0 || args.max_samples > 1000 {

@@ -194,8 +194,7 @@ async fn run_stage(
     count: usize,
 ) -> Result<StageEnd, JobError> {
     let mut child = match Command::new(&ctx.exe)
-        .arg("--data")
-        .arg(ctx.stores.dir())
+        .args(ctx.stores.home().args())
         .arg("--json")
         .arg("--lifeline")
         .arg("--nice")

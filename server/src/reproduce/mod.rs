@@ -42,6 +42,7 @@ use dammp_learn::Parameterization;
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::Preset;
 use dammp_shared::vocab::{Backend, Method};
+use dammp_store::DataHome;
 
 /// A part of the reproduction ([`ReproducePart`](dammp_shared::vocab::ReproducePart)).
 pub use dammp_shared::vocab::ReproducePart as Part;
@@ -481,7 +482,7 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
 
 /// Runs the parts and writes the report into `out`; returns the results object.
 pub fn run(
-    data: &Path,
+    data: &DataHome,
     as_json: bool,
     preset: &ReproducePreset,
     parts: &[Part],

@@ -10,14 +10,13 @@
 //! `train-fm`'s, is discarded and made again (with the evaluations of its DA-MMP
 //! throws), so a report always comes from the code that made it.
 
-use std::path::Path;
-
 use dammp_app::collection::{collect, CollectRequest};
 use dammp_app::dataset::{plan, PlanRequest};
 use dammp_app::evaluation::{self, EvaluateRequest, SeedResult};
 use dammp_app::models::GeneratorOptions;
 use dammp_app::reconstruction::{eval_ae as reconstruct, EvalAeRequest, Reconstruction};
 use dammp_app::settings::{AeSettings, FlowSettings};
+use dammp_app::shard::Shard;
 use dammp_app::training::{
     ae_settings, flow_settings, train_ae, train_fm, TrainAeRequest, TrainFmRequest,
 };
@@ -26,11 +25,11 @@ use dammp_learn::{Parameterization, SamplerConfig};
 use dammp_shared::reproduce::ReproducePreset;
 use dammp_shared::vocab::{Backend, Drag, Method, EVALUATION_RANGE_M};
 use dammp_store::prelude::*;
-use dammp_store::{ModelRecord, PooledStore, StoreError, StorePool};
+use dammp_store::{DataHome, ModelRecord, PooledStore, StoreError, StorePool};
 
 /// Where a reproduction runs and how it reports.
 pub struct Ctx<'a> {
-    pub data: &'a Path,
+    pub data: &'a DataHome,
     /// Its open databases, reused between steps.
     pub stores: StorePool,
     pub json: bool,
@@ -94,6 +93,7 @@ pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), App
             angle: 0.0,
             no_stability_filter: false,
             batch: 32,
+            shard: Shard::WHOLE,
         },
     )?;
     Ok(())

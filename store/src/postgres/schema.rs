@@ -1,0 +1,225 @@
+//! The PostgreSQL schema: the SQLite store's tables in PostgreSQL's types, versioned
+//! in a `schema_version` table (one row per applied step).
+//!
+//! Types: integers (indices, counts, seeds) are `BIGINT`; floats are `DOUBLE
+//! PRECISION`; parameter vectors are `BYTEA` holding the same little-endian bytes as
+//! the SQLite store's blobs; flags are `BOOLEAN`; JSON is `TEXT`, the same strings the
+//! SQLite store writes. Times are `TEXT` in the SQLite store's ISO format (UTC, to
+//! the second, or to the millisecond for jobs and single throws), written by the
+//! functions `stamp_seconds()` and `stamp_millis()`, so the API answers read the
+//! same. Text that names or orders rows uses the `"C"` collation: byte order, as
+//! SQLite compares text, whatever the server's default collation.
+
+use ::postgres::{Client, IsolationLevel};
+
+use crate::StoreError;
+
+/// Each entry upgrades the schema by one version. The first is the whole schema of
+/// the SQLite store's current version (there is no older PostgreSQL database to
+/// upgrade); later changes append a step.
+const MIGRATIONS: &[&str] = &[
+    // 1: every table of the SQLite store.
+    r#"
+    CREATE FUNCTION stamp_seconds() RETURNS TEXT LANGUAGE SQL STABLE AS
+        $$ SELECT to_char(now() AT TIME ZONE 'utc', 'YYYY-MM-DD"T"HH24:MI:SS"Z"') $$;
+    CREATE FUNCTION stamp_millis() RETURNS TEXT LANGUAGE SQL STABLE AS
+        $$ SELECT to_char(now() AT TIME ZONE 'utc', 'YYYY-MM-DD"T"HH24:MI:SS.MS"Z"') $$;
+
+    CREATE TABLE datasets (
+        name TEXT COLLATE "C" PRIMARY KEY,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_seconds(),
+        settings_json TEXT NOT NULL,
+        target_count BIGINT NOT NULL
+    );
+    CREATE TABLE throws (
+        dataset TEXT COLLATE "C" NOT NULL REFERENCES datasets(name) ON DELETE CASCADE,
+        idx BIGINT NOT NULL,
+        target_x DOUBLE PRECISION NOT NULL,
+        target_y DOUBLE PRECISION NOT NULL,
+        steps BIGINT NOT NULL,
+        params BYTEA NOT NULL,
+        throw_state_json TEXT NOT NULL,
+        stats_json TEXT NOT NULL,
+        stable BOOLEAN NOT NULL,
+        PRIMARY KEY (dataset, idx)
+    );
+    CREATE TABLE dataset_runs (
+        dataset TEXT COLLATE "C" NOT NULL REFERENCES datasets(name) ON DELETE CASCADE,
+        finished_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_seconds(),
+        throws_added BIGINT NOT NULL,
+        wall_s DOUBLE PRECISION NOT NULL,
+        threads BIGINT NOT NULL
+    );
+    CREATE INDEX dataset_runs_dataset ON dataset_runs (dataset);
+
+    CREATE TABLE models (
+        name TEXT COLLATE "C" PRIMARY KEY,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_seconds(),
+        dataset TEXT COLLATE "C" NOT NULL,
+        seed BIGINT NOT NULL,
+        config_json TEXT NOT NULL,
+        normalization_json TEXT NOT NULL,
+        metrics_json TEXT,
+        status TEXT COLLATE "C" NOT NULL,
+        dir TEXT NOT NULL
+    );
+    CREATE TABLE model_flows (
+        model TEXT COLLATE "C" PRIMARY KEY REFERENCES models(name) ON DELETE CASCADE,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_seconds(),
+        trials TEXT COLLATE "C" NOT NULL,
+        seed BIGINT NOT NULL,
+        config_json TEXT NOT NULL,
+        normalization_json TEXT NOT NULL,
+        metrics_json TEXT,
+        status TEXT COLLATE "C" NOT NULL
+    );
+    CREATE TABLE loss_curves (
+        model TEXT COLLATE "C" NOT NULL REFERENCES models(name) ON DELETE CASCADE,
+        stage TEXT COLLATE "C" NOT NULL,
+        epoch BIGINT NOT NULL,
+        train_loss DOUBLE PRECISION NOT NULL,
+        val_loss DOUBLE PRECISION,
+        seconds DOUBLE PRECISION NOT NULL,
+        PRIMARY KEY (model, stage, epoch)
+    );
+
+    CREATE TABLE trial_sets (
+        name TEXT COLLATE "C" PRIMARY KEY,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_seconds(),
+        settings_json TEXT NOT NULL,
+        target_count BIGINT NOT NULL
+    );
+    CREATE TABLE trials (
+        trial_set TEXT COLLATE "C" NOT NULL REFERENCES trial_sets(name) ON DELETE CASCADE,
+        idx BIGINT NOT NULL,
+        backend TEXT COLLATE "C" NOT NULL,
+        seed BIGINT NOT NULL,
+        drag TEXT COLLATE "C" NOT NULL,
+        target_x DOUBLE PRECISION NOT NULL,
+        target_y DOUBLE PRECISION NOT NULL,
+        landing_x DOUBLE PRECISION NOT NULL,
+        landing_y DOUBLE PRECISION NOT NULL,
+        error_m DOUBLE PRECISION NOT NULL,
+        success BOOLEAN NOT NULL,
+        steps BIGINT NOT NULL,
+        params BYTEA NOT NULL,
+        drawn BIGINT NOT NULL DEFAULT 0,
+        refused BIGINT NOT NULL DEFAULT 0,
+        predicted_x DOUBLE PRECISION,
+        predicted_y DOUBLE PRECISION,
+        PRIMARY KEY (trial_set, idx)
+    );
+    CREATE TABLE trial_gaps (
+        trial_set TEXT COLLATE "C" NOT NULL REFERENCES trial_sets(name) ON DELETE CASCADE,
+        idx BIGINT NOT NULL,
+        reason TEXT NOT NULL,
+        PRIMARY KEY (trial_set, idx)
+    );
+
+    CREATE TABLE jobs (
+        id BIGINT GENERATED BY DEFAULT AS IDENTITY PRIMARY KEY,
+        kind TEXT COLLATE "C" NOT NULL,
+        params_json TEXT NOT NULL,
+        status TEXT COLLATE "C" NOT NULL,
+        progress_json TEXT NOT NULL DEFAULT '{}',
+        losses_json TEXT NOT NULL DEFAULT '[]',
+        error TEXT,
+        result_json TEXT,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_millis(),
+        started_at TEXT COLLATE "C",
+        finished_at TEXT COLLATE "C",
+        owner TEXT COLLATE "C",
+        heavy BOOLEAN NOT NULL DEFAULT FALSE
+    );
+    CREATE INDEX jobs_status ON jobs (status);
+    CREATE TABLE throw_trials (
+        id BIGINT GENERATED BY DEFAULT AS IDENTITY PRIMARY KEY,
+        created_at TEXT COLLATE "C" NOT NULL DEFAULT stamp_millis(),
+        method TEXT COLLATE "C" NOT NULL,
+        backend TEXT COLLATE "C" NOT NULL,
+        drag TEXT COLLATE "C" NOT NULL,
+        seed BIGINT NOT NULL,
+        model TEXT COLLATE "C",
+        target_x DOUBLE PRECISION NOT NULL,
+        target_y DOUBLE PRECISION NOT NULL,
+        landing_x DOUBLE PRECISION NOT NULL,
+        landing_y DOUBLE PRECISION NOT NULL,
+        error_m DOUBLE PRECISION NOT NULL,
+        success BOOLEAN NOT NULL,
+        resamples BIGINT NOT NULL,
+        attempts_json TEXT NOT NULL,
+        detail_json TEXT NOT NULL,
+        measured_x DOUBLE PRECISION,
+        measured_y DOUBLE PRECISION,
+        made_by TEXT COLLATE "C"
+    );
+    CREATE INDEX throw_trials_method ON throw_trials (method, backend);
+    CREATE TABLE latent_projections (
+        model TEXT COLLATE "C" NOT NULL REFERENCES models(name) ON DELETE CASCADE,
+        dataset TEXT COLLATE "C" NOT NULL,
+        projection_json TEXT NOT NULL,
+        PRIMARY KEY (model, dataset)
+    );
+    "#,
+];
+
+/// The schema version this build writes and reads.
+pub const SCHEMA_VERSION: i64 = MIGRATIONS.len() as i64;
+
+/// Key of the advisory lock that serializes migrations of one database (advisory locks
+/// belong to a database, so stores on other databases of the server do not wait).
+const MIGRATION_LOCK: i64 = 0x6461_6d6d_7073; // "dammps"
+
+/// The table of applied versions. It records when each step ran.
+const VERSION_TABLE: &str = r#"
+    CREATE TABLE IF NOT EXISTS schema_version (
+        version BIGINT PRIMARY KEY,
+        applied_at TEXT NOT NULL
+            DEFAULT to_char(now() AT TIME ZONE 'utc', 'YYYY-MM-DD"T"HH24:MI:SS"Z"')
+    )"#;
+
+/// The schema version of the database (0 when it has never been migrated).
+pub fn version(client: &mut Client) -> Result<i64, StoreError> {
+    let exists: bool = client
+        .query_one("SELECT to_regclass('schema_version') IS NOT NULL", &[])?
+        .try_get(0)?;
+    if !exists {
+        return Ok(0);
+    }
+    Ok(client
+        .query_one("SELECT COALESCE(MAX(version), 0) FROM schema_version", &[])?
+        .try_get(0)?)
+}
+
+/// Brings the schema up to date. Safe when several processes open a new database at
+/// once: the whole upgrade is one transaction that first takes the database's
+/// migration lock (`pg_advisory_xact_lock`, released at commit) and re-reads the
+/// version under it, so each step runs exactly once and a reader never sees half a
+/// schema. A database that is already current is only read (a read-only standby
+/// opens).
+pub fn migrate(client: &mut Client) -> Result<(), StoreError> {
+    if version(client)? >= SCHEMA_VERSION {
+        return Ok(());
+    }
+    // Read committed whatever the role's default: the statements after the lock must
+    // see what a migration that held it before committed.
+    let mut tx = client
+        .build_transaction()
+        .isolation_level(IsolationLevel::ReadCommitted)
+        .start()?;
+    tx.execute("SELECT pg_advisory_xact_lock($1)", &[&MIGRATION_LOCK])?;
+    tx.batch_execute(VERSION_TABLE)?;
+    let current: i64 = tx
+        .query_one("SELECT COALESCE(MAX(version), 0) FROM schema_version", &[])?
+        .try_get(0)?;
+    for (i, sql) in MIGRATIONS.iter().enumerate() {
+        let step = i as i64 + 1;
+        if step <= current {
+            continue;
+        }
+        tx.batch_execute(sql)?;
+        tx.execute("INSERT INTO schema_version (version) VALUES ($1)", &[&step])?;
+    }
+    tx.commit()?;
+    Ok(())
+}
