@@ -77,9 +77,11 @@ MinJobAge=300
 $layout NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
-    if ! pgrep -x munged >/dev/null; then
+    # munged, unless one answers already (a stopped one may linger as a zombie, so ask
+    # it rather than the process list); --force takes over a stale socket.
+    if ! { munge -n | unmunge; } >/dev/null 2>&1; then
       install -d -o munge -g munge /run/munge
-      runuser -u munge -- /usr/sbin/munged
+      runuser -u munge -- /usr/sbin/munged --force
       touch "$dir/munged.ours"
     fi
     munge -n | unmunge >/dev/null || { echo "munge does not answer" >&2; exit 1; }
