@@ -18,6 +18,7 @@
 use serde_json::json;
 
 use super::request::check_name;
+use super::shard::Shard;
 use super::{build_backend, AppError, ErrorKind, PlannerParts, Progress};
 use dammp_core::planning::{PipelineConfig, TargetRange};
 use dammp_shared::events::{Advance, ProgressEvent};
@@ -51,6 +52,12 @@ pub struct CollectRequest {
     pub r_max: f64,
     #[cfg_attr(feature = "cli", arg(long, default_value_t = 0))]
     pub seed: u64,
+    /// Collect only this share of the trials, `K/N` (indices i with i mod N = K, K
+    /// from 0). Every shard also makes the pilot trials it finds missing (the later
+    /// trials aim by the pilots' landings; a pilot two shards make is stored once, the
+    /// same row), so N shards store exactly the trials of one unsharded run.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = Shard::WHOLE))]
+    pub shard: Shard,
 }
 
 pub use dammp_shared::outputs::CollectSummary;
@@ -82,7 +89,9 @@ pub fn collect(
         .create_or_resume_trials(&args.trials, &settings, args.n)
         .map_err(AppError::from)?;
     let done = store.trial_indices(&args.trials).map_err(AppError::from)?;
-    let todo: Vec<usize> = (0..args.n).filter(|i| !done.contains(i)).collect();
+    let todo: Vec<usize> = (0..args.n)
+        .filter(|&i| (i < PILOT_TRIALS || args.shard.contains(i)) && !done.contains(&i))
+        .collect();
     let bar = progress.bar(
         todo.len(),
         "collect {bar:30} {pos}/{len} trials  eta {eta}  {msg}",

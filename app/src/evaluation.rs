@@ -23,6 +23,7 @@ use serde_json::json;
 
 use super::models::GeneratorOptions;
 use super::request::check_name;
+use super::shard::Shard;
 use super::{AppError, ErrorKind, MotionSource, Progress, ThrowService};
 use dammp_core::execution::second_aim;
 use dammp_core::protocol::{attempt_rng, execution_seed};
@@ -72,6 +73,12 @@ pub struct EvaluateRequest {
     /// evaluations with other settings apart.
     #[cfg_attr(feature = "cli", arg(long))]
     pub tag: Option<String>,
+    /// Throw at only this share of each seed's targets, `K/N` (target indices i with
+    /// i mod N = K, K from 0): a target's attempts depend only on its seed and index,
+    /// so N shards store exactly the trials of one unsharded run. Each shard's result
+    /// is computed from what the store holds when it ends.
+    #[cfg_attr(feature = "cli", arg(long, default_value_t = Shard::WHOLE))]
+    pub shard: Shard,
 }
 
 pub use dammp_shared::outputs::{NoThrow, SeedResult};
@@ -172,6 +179,46 @@ pub fn is_complete(
     Ok((0..n).all(|i| next_attempt(&stored, &gaps, n, i, method.attempts()).is_none()))
 }
 
+/// The targets of an evaluation that are not finished yet, as (trial set, target
+/// index) over every method and seed, from what the store holds: a set that does not
+/// exist has every target to do. The work a sharded evaluation leaves undone.
+pub fn pending_targets(
+    store: &dyn Storage,
+    args: &EvaluateRequest,
+) -> Result<Vec<(String, usize)>, AppError> {
+    let (methods, seeds) = parse_args(args)?;
+    let mut pending = Vec::new();
+    for &method in &methods {
+        for &seed in &seeds {
+            let set = trial_set_name(&args.model, args.tag.as_deref(), method, seed);
+            let Some(stored) = store.trials(&set).map_err(AppError::from)? else {
+                pending.extend((0..args.n).map(|i| (set.clone(), i)));
+                continue;
+            };
+            let gaps: Vec<usize> = store
+                .trial_gaps(&set)
+                .map_err(AppError::from)?
+                .into_iter()
+                .map(|g| g.0)
+                .collect();
+            pending.extend(
+                (0..args.n)
+                    .filter(|&i| {
+                        next_attempt(&stored, &gaps, args.n, i, method.attempts()).is_some()
+                    })
+                    .map(|i| (set.clone(), i)),
+            );
+        }
+    }
+    Ok(pending)
+}
+
+/// Targets an evaluation throws at in all: methods x seeds x `n`.
+pub fn target_count(args: &EvaluateRequest) -> Result<usize, AppError> {
+    let (methods, seeds) = parse_args(args)?;
+    Ok(methods.len() * seeds.len() * args.n)
+}
+
 pub use dammp_core::protocol::evaluation_targets;
 
 /// The trial set of a method and seed.
@@ -237,7 +284,8 @@ pub fn evaluate(
     let exec = service.backend(args.backend);
     let drag = args.drag.name();
     let n = args.n;
-    let total = methods.len() * seeds.len() * n;
+    let mine = (0..n).filter(|&i| args.shard.contains(i)).count();
+    let total = methods.len() * seeds.len() * mine;
     let bar = progress.bar(
         total,
         "evaluate {bar:30} {pos}/{len} targets  eta {eta}  {msg}",
@@ -271,6 +319,9 @@ pub fn evaluate(
             let targets = evaluation_targets(seed, n, args.r_min, args.r_max, args.angle_max);
             let radii: Vec<f64> = targets.iter().map(|t| t[0].hypot(t[1])).collect();
             for (i, &target) in targets.iter().enumerate() {
+                if !args.shard.contains(i) {
+                    continue;
+                }
                 let stored = store
                     .trials(&set)
                     .map_err(AppError::from)?

@@ -452,6 +452,9 @@ pub struct JobProgress {
     pub fraction: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
+    /// A job run by Slurm (`"executor": "slurm"`): its array and the tasks' states.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub slurm: Option<crate::events::SlurmArray>,
 }
 
 impl JobProgress {

@@ -14,6 +14,57 @@ pub enum ProgressEvent {
     Epoch(EpochDone),
     /// A new step of a multi-step command starts; its own progress follows.
     Stage { message: String },
+    /// The Slurm job array a command submitted or follows, with its tasks' states
+    /// (`dammp slurm ... --wait`).
+    Slurm(SlurmArray),
+}
+
+/// A Slurm job array as its submitter sees it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SlurmArray {
+    /// Slurm's id of the array being followed (the latest, after a resubmission).
+    pub job_id: String,
+    /// Every array this work submitted, first to latest (cancelling cancels them all).
+    #[serde(default)]
+    pub job_ids: Vec<String>,
+    /// Tasks of the whole array.
+    pub tasks: usize,
+    /// The state of each task Slurm lists (`PENDING`, `RUNNING`, `COMPLETED`, ...),
+    /// by task index; a task missing here has not been listed yet or was forgotten.
+    #[serde(default)]
+    pub states: Vec<SlurmTask>,
+}
+
+/// One task of a [`SlurmArray`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SlurmTask {
+    pub task: usize,
+    pub state: String,
+}
+
+impl SlurmTask {
+    /// Whether a Slurm job state is one a task leaves by itself (pending, running,
+    /// requeued after a node failure, ...), as opposed to an end state.
+    pub fn is_active_state(state: &str) -> bool {
+        !matches!(
+            state,
+            "COMPLETED"
+                | "FAILED"
+                | "CANCELLED"
+                | "TIMEOUT"
+                | "NODE_FAIL"
+                | "PREEMPTED"
+                | "OUT_OF_MEMORY"
+                | "BOOT_FAIL"
+                | "DEADLINE"
+        ) && !state.starts_with("CANCELLED")
+    }
+
+    pub fn is_active(&self) -> bool {
+        Self::is_active_state(&self.state)
+    }
 }
 
 /// Items done so far.

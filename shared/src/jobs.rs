@@ -31,6 +31,37 @@ pub enum JobSpec {
     Adapt(AdaptParams),
 }
 
+/// Where a job's work runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "lowercase")]
+pub enum Executor {
+    /// Child processes of the server.
+    #[default]
+    Local,
+    /// A Slurm job array (`dammp slurm ... --wait`, followed by the server).
+    Slurm,
+}
+
+impl Executor {
+    pub fn is_local(&self) -> bool {
+        *self == Executor::Local
+    }
+}
+
+impl JobSpec {
+    /// Where the job runs and with how many Slurm tasks (plan, collect and evaluate
+    /// jobs can run on Slurm; the others run locally).
+    pub fn executor(&self) -> (Executor, Option<usize>) {
+        match self {
+            JobSpec::Plan(p) => (p.executor, p.tasks),
+            JobSpec::Collect(p) => (p.executor, p.tasks),
+            JobSpec::Evaluate(p) => (p.executor, p.tasks),
+            _ => (Executor::Local, None),
+        }
+    }
+}
+
 /// Stored throws one adaptation takes at most.
 pub const MAX_ADAPT_THROWS: usize = 1000;
 
@@ -92,6 +123,14 @@ pub struct EvaluateParams {
     pub max_samples: usize,
     #[serde(default)]
     pub tag: Option<String>,
+    /// Where the work runs: `local` (the server's own processes, the default) or
+    /// `slurm` (a job array of `tasks` tasks on the cluster the server's `SLURM_CONF`
+    /// names, each doing its shard on the server's store).
+    #[serde(default, skip_serializing_if = "Executor::is_local")]
+    pub executor: Executor,
+    /// Tasks of the Slurm array (1..=1000; with `"executor": "slurm"` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<usize>,
 }
 
 /// What `dammp adapt` runs: the throws (ids of `POST /api/throws`) and trial sets whose
@@ -143,6 +182,14 @@ pub struct PlanParams {
     pub r_min: f64,
     #[serde(default = "default_plan_r_max")]
     pub r_max: f64,
+    /// Where the work runs: `local` (the server's own processes, the default) or
+    /// `slurm` (a job array of `tasks` tasks on the cluster the server's `SLURM_CONF`
+    /// names, each doing its shard on the server's store).
+    #[serde(default, skip_serializing_if = "Executor::is_local")]
+    pub executor: Executor,
+    /// Tasks of the Slurm array (1..=1000; with `"executor": "slurm"` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -176,6 +223,14 @@ pub struct CollectParams {
     pub r_max: f64,
     #[serde(default)]
     pub seed: u64,
+    /// Where the work runs: `local` (the server's own processes, the default) or
+    /// `slurm` (a job array of `tasks` tasks on the cluster the server's `SLURM_CONF`
+    /// names, each doing its shard on the server's store).
+    #[serde(default, skip_serializing_if = "Executor::is_local")]
+    pub executor: Executor,
+    /// Tasks of the Slurm array (1..=1000; with `"executor": "slurm"` only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tasks: Option<usize>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -228,6 +228,52 @@ pub enum StageOutput {
     Evaluate(EvaluationReport),
     Adapt(Adapted),
     Reproduce(Box<ReproduceOutput>),
+    /// Work done by a Slurm job array (`dammp slurm ... --wait`).
+    Slurm(Box<SlurmOutput>),
+}
+
+/// What `dammp slurm <plan|collect|evaluate> ...` reports: the array and, with
+/// `--wait`, what is stored.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SlurmOutput {
+    /// The first array submitted (or the one followed with `--attach`).
+    pub slurm_job_id: String,
+    pub tasks: usize,
+    /// `plan`, `collect` or `evaluate`, and the dataset, trial set or model it fills.
+    pub kind: String,
+    pub name: String,
+    /// Items (throws, trials, targets) the work has in all.
+    pub total: usize,
+    /// The batch script (absent when following an array submitted earlier).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub script: Option<String>,
+    /// With waiting: every array submitted, items stored and missing, the tasks
+    /// submitted a second time and those still incomplete after it.
+    #[serde(default)]
+    pub job_ids: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resubmitted_job_id: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stored: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub missing: Option<usize>,
+    #[serde(default)]
+    pub resubmitted_tasks: Vec<usize>,
+    #[serde(default)]
+    pub incomplete_tasks: Vec<usize>,
+    /// A completed collection's summary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub summary: Option<CollectSummary>,
+    /// A completed evaluation's report, as `dammp evaluate` gives it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub results: Option<EvaluationReport>,
+    /// `dammp slurm reproduce`: the job that trains, evaluates and writes the report
+    /// after the array, and (with waiting) its result.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reproduce_job_id: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reproduce: Option<Box<ReproduceOutput>>,
 }
 
 impl StageOutput {
@@ -246,6 +292,7 @@ impl StageOutput {
             StageOutput::Evaluate(_) => "evaluate",
             StageOutput::Adapt(_) => "adapt",
             StageOutput::Reproduce(_) => "reproduce",
+            StageOutput::Slurm(_) => "slurm",
         }
     }
 }

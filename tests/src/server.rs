@@ -55,6 +55,21 @@ impl Server {
     /// As [`Server::start`], with the server's log (standard error) written to `log`
     /// when given.
     pub fn start_logged(data: &Path, extra: &[&str], log: Option<&Path>) -> Server {
+        Self::start_in(data, extra, log, &[])
+    }
+
+    /// As [`Server::start`], with `env` added to the server's environment (which its
+    /// jobs' processes inherit).
+    pub fn start_with_env(data: &Path, extra: &[&str], env: &[(&str, &std::ffi::OsStr)]) -> Server {
+        Self::start_in(data, extra, None, env)
+    }
+
+    fn start_in(
+        data: &Path,
+        extra: &[&str],
+        log: Option<&Path>,
+        env: &[(&str, &std::ffi::OsStr)],
+    ) -> Server {
         let stderr = match log {
             Some(p) => Stdio::from(std::fs::File::create(p).expect("log file")),
             None => Stdio::inherit(),
@@ -65,6 +80,7 @@ impl Server {
         }
         args.extend(extra);
         let mut cmd = Command::new(dammp_bin());
+        cmd.envs(env.iter().copied());
         if log.is_some() {
             // Every request's line, so a test can read what the server logs.
             cmd.env("RUST_LOG", "debug");

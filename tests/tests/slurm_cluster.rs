@@ -181,3 +181,245 @@ fn a_killed_task_and_a_stopped_node_end_in_a_complete_dataset() {
     let expected = reference(root.path(), &sample);
     assert_eq!(&stored[..40], &expected[..]);
 }
+
+/// `dammp trials NAME` of a data directory (and store) as JSON: every trial's target,
+/// landing, error and seed, and the set's counts.
+fn stored_trials(data: &Path, store: Option<&str>, name: &str) -> Value {
+    let mut args = vec!["trials", name];
+    if let Some(s) = store {
+        args.extend(["--store", s]);
+    }
+    dammp().data(data).json().args(&args).run().success().json()
+}
+
+/// `dammp slurm KIND ... --wait` on the cluster `conf`.
+fn slurm_run(conf: &Path, data: &Path, url: &str, kind: &str, args: &[&str], tasks: usize) -> Run {
+    let tasks = tasks.to_string();
+    dammp()
+        .env("SLURM_CONF", conf.as_os_str())
+        .data(data)
+        .json()
+        .args(&["--store", url, "slurm", kind])
+        .args(args)
+        .args(&["--tasks", &tasks, "--wait"])
+        .run()
+}
+
+#[test]
+fn collection_and_evaluation_arrays_store_the_trials_of_unsharded_runs() {
+    let Some((conf, db)) = cluster("slurm_collect_evaluate") else {
+        return;
+    };
+    let _node = NODE.lock().unwrap_or_else(|p| p.into_inner());
+    let root = tempfile::tempdir().unwrap();
+    let local = root.path().join("reference");
+    let data = root.path().join("shared");
+
+    // A collection: three tasks, each making the pilots it finds missing first.
+    let collect = [
+        "--trials",
+        "t",
+        "--backend",
+        "sim",
+        "--n",
+        "13",
+        "--seed",
+        "2",
+    ];
+    dammp()
+        .data(&local)
+        .json()
+        .args(&[&["collect"][..], &collect].concat())
+        .run()
+        .success();
+    let run = slurm_run(&conf, &data, &db.url, "collect", &collect, 3).success();
+    let v = run.json();
+    assert_eq!(
+        (v["missing"].clone(), v["total"].clone()),
+        (0.into(), 13.into()),
+        "{run}"
+    );
+    assert_eq!(v["summary"]["stored"], 13, "{run}");
+    let expected = stored_trials(&local, None, "t");
+    assert_eq!(expected["rows"].as_array().map(Vec::len), Some(13));
+    assert_eq!(stored_trials(&data, Some(&db.url), "t"), expected);
+
+    // An evaluation of two methods on two seeds, split over two tasks.
+    let evaluate = [
+        "--model",
+        "m",
+        "--methods",
+        "planning,planning2",
+        "--backend",
+        "sim",
+        "--n",
+        "3",
+        "--seeds",
+        "1,2",
+    ];
+    let unsharded = dammp()
+        .data(&local)
+        .json()
+        .args(&[&["evaluate"][..], &evaluate].concat())
+        .run()
+        .success();
+    let run = slurm_run(&conf, &data, &db.url, "evaluate", &evaluate, 2).success();
+    let v = run.json();
+    assert_eq!(
+        (v["missing"].clone(), v["total"].clone()),
+        (0.into(), 12.into()),
+        "{run}"
+    );
+    // The same report as `dammp evaluate` prints (less its `event` tag).
+    let mut report = unsharded.json();
+    report.as_object_mut().unwrap().remove("event");
+    assert_eq!(v["results"], report, "{run}");
+    for set in ["m.eval.planning.s1", "m.eval.planning2.s2"] {
+        assert_eq!(
+            stored_trials(&data, Some(&db.url), set),
+            stored_trials(&local, None, set),
+            "{set}"
+        );
+    }
+}
+
+/// A server on the database `url` whose jobs can reach the cluster `conf`.
+fn slurm_server(conf: &Path, data: &Path, url: &str) -> dammp_tests::server::Server {
+    dammp_tests::server::Server::start_with_env(
+        data,
+        &["--store", url],
+        &[("SLURM_CONF", conf.as_os_str())],
+    )
+}
+
+/// Polls a job until `ready` holds for it.
+fn job_until(
+    server: &dammp_tests::server::Server,
+    id: i64,
+    what: &str,
+    ready: impl Fn(&Value) -> bool,
+) -> Value {
+    let start = Instant::now();
+    loop {
+        let job = server.get(&format!("/api/jobs/{id}")).json();
+        if ready(&job) {
+            return job;
+        }
+        assert!(start.elapsed() < Duration::from_secs(120), "{what}: {job}");
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}
+
+/// Whether a job's Slurm tasks include a running one.
+fn a_task_runs(job: &Value) -> bool {
+    job["progress"]["slurm"]["states"]
+        .as_array()
+        .is_some_and(|s| s.iter().any(|t| t["state"] == "RUNNING"))
+}
+
+/// The states Slurm lists for the tasks of job `id`.
+fn slurm_states(conf: &Path, id: &str) -> Vec<String> {
+    let out = std::process::Command::new("squeue")
+        .env("SLURM_CONF", conf)
+        .args(["-h", "-r", "-t", "all", "-j", id, "-o", "%T"])
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn a_server_job_on_slurm_shows_its_tasks_and_a_restarted_server_follows_it() {
+    let Some((conf, db)) = cluster("slurm_server_job") else {
+        return;
+    };
+    let _node = NODE.lock().unwrap_or_else(|p| p.into_inner());
+    let root = tempfile::tempdir().unwrap();
+    let data = root.path().join("shared");
+    let server = slurm_server(&conf, &data, &db.url);
+    // Refused before anything is stored: tasks without Slurm, Slurm without tasks.
+    for params in [
+        serde_json::json!({"dataset": "d", "n": 10, "tasks": 2}),
+        serde_json::json!({"dataset": "d", "n": 10, "executor": "slurm"}),
+        serde_json::json!({"dataset": "d", "n": 10, "executor": "slurm", "tasks": 0}),
+    ] {
+        let refused = server.post(
+            "/api/jobs",
+            &serde_json::json!({"kind": "plan", "params": params}),
+        );
+        assert_eq!(refused.status, 400, "{}", refused.text());
+    }
+    assert_eq!(server.get("/api/jobs").json()["jobs"], Value::Array(vec![]));
+
+    let body = serde_json::json!({"kind": "plan",
+        "params": {"dataset": "d", "n": 3000, "seed": 4, "executor": "slurm", "tasks": 2}});
+    let job = server.post("/api/jobs", &body);
+    assert_eq!(job.status, 202, "{}", job.text());
+    let id = job.json()["id"].as_i64().unwrap();
+    let running = job_until(&server, id, "a task running", a_task_runs);
+    let array = running["progress"]["slurm"]["job_id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert_eq!(running["progress"]["slurm"]["tasks"], 2, "{running}");
+
+    // The server goes away mid-run; the array goes on; a new server follows it.
+    server.kill();
+    assert!(
+        slurm_states(&conf, &array)
+            .iter()
+            .any(|s| s == "RUNNING" || s == "PENDING"),
+        "the array ended with the server"
+    );
+    let server = slurm_server(&conf, &data, &db.url);
+    let done = server.wait_job(id, Duration::from_secs(600));
+    assert_eq!(done["status"], "done", "{done}");
+    let result = &done["result"][0];
+    assert_eq!(result["stage"], "slurm", "{done}");
+    assert_eq!(result["result"]["slurm_job_id"], array.as_str(), "{done}");
+    assert_eq!(result["result"]["missing"], 0, "{done}");
+    let shown = server.get("/api/datasets").json();
+    let d = shown["datasets"]
+        .as_array()
+        .and_then(|l| l.iter().find(|d| d["name"] == "d"))
+        .cloned()
+        .unwrap_or(Value::Null);
+    assert_eq!(d["stored"], 3000, "{shown}");
+}
+
+#[test]
+fn cancelling_a_server_job_on_slurm_cancels_its_array() {
+    let Some((conf, db)) = cluster("slurm_server_cancel") else {
+        return;
+    };
+    let _node = NODE.lock().unwrap_or_else(|p| p.into_inner());
+    let root = tempfile::tempdir().unwrap();
+    let data = root.path().join("shared");
+    let server = slurm_server(&conf, &data, &db.url);
+    let body = serde_json::json!({"kind": "plan",
+        "params": {"dataset": "d", "n": 20000, "executor": "slurm", "tasks": 2}});
+    let id = server.post("/api/jobs", &body).json()["id"]
+        .as_i64()
+        .unwrap();
+    let running = job_until(&server, id, "a task running", a_task_runs);
+    let array = running["progress"]["slurm"]["job_id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let cancel = server.post(&format!("/api/jobs/{id}/cancel"), &Value::Null);
+    assert_eq!(cancel.status, 200, "{}", cancel.text());
+    let job = server.wait_job(id, Duration::from_secs(60));
+    assert_eq!(job["status"], "cancelled", "{job}");
+    wait_until("the array's tasks to end", Duration::from_secs(60), || {
+        slurm_states(&conf, &array)
+            .iter()
+            .all(|s| s != "RUNNING" && s != "PENDING" && s != "COMPLETING")
+    });
+    let states = slurm_states(&conf, &array);
+    assert!(
+        states.iter().any(|s| s.starts_with("CANCELLED")) || states.is_empty(),
+        "{states:?}"
+    );
+}

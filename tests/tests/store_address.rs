@@ -2,7 +2,8 @@
 //! written; an SQLite file outside the data directory holds the records it is given;
 //! and, when a PostgreSQL test server is given (`DAMMP_TEST_POSTGRES`), one database
 //! is shared by concurrent shards of `dammp plan` (their rows bit for bit those of one
-//! unsharded SQLite run) and by two servers with separate data directories.
+//! unsharded SQLite run) and by two servers with separate data directories. Shards of
+//! `collect` and `evaluate` store the trials of one unsharded run.
 
 use dammp_tests::postgres::fresh_database;
 use dammp_tests::server::Server;
@@ -165,4 +166,98 @@ fn on_postgres_a_throw_through_one_server_is_seen_by_another() {
     let one = b.get(&format!("/api/trials/{id}"));
     assert_eq!(one.status, 200, "{}", one.text());
     assert_eq!(one.json()["method"], "planning");
+}
+
+/// `dammp trials NAME` of a data directory as JSON.
+fn trials_of(data: &std::path::Path, name: &str) -> Value {
+    let v = dammp()
+        .data(data)
+        .json()
+        .args(&["trials", name])
+        .run()
+        .success()
+        .json();
+    assert!(v["rows"].as_array().is_some_and(|r| !r.is_empty()), "{v}");
+    v
+}
+
+#[test]
+fn collection_and_evaluation_shards_store_the_trials_of_one_run() {
+    let root = tempfile::tempdir().unwrap();
+    let (whole, sharded) = (root.path().join("whole"), root.path().join("sharded"));
+    let collect = [
+        "collect",
+        "--trials",
+        "t",
+        "--backend",
+        "sim",
+        "--n",
+        "12",
+        "--seed",
+        "3",
+    ];
+    let evaluate = [
+        "evaluate",
+        "--model",
+        "m",
+        "--methods",
+        "planning2",
+        "--backend",
+        "sim",
+        "--n",
+        "4",
+        "--seeds",
+        "5",
+    ];
+    dammp().data(&whole).json().args(&collect).run().success();
+    let results = dammp()
+        .data(&whole)
+        .json()
+        .args(&evaluate)
+        .run()
+        .success()
+        .json();
+    let mut added = 0;
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let run = dammp()
+            .data(&sharded)
+            .json()
+            .args(&collect)
+            .args(&["--shard", &shard])
+            .run()
+            .success();
+        added += run.json()["added"].as_u64().unwrap();
+        dammp()
+            .data(&sharded)
+            .json()
+            .args(&evaluate)
+            .args(&["--shard", &shard])
+            .run()
+            .success();
+    }
+    // The first shard makes the ten pilots, the others find them stored.
+    assert_eq!(added, 12, "the shards' shares overlap or leave gaps");
+    assert_eq!(trials_of(&sharded, "t"), trials_of(&whole, "t"));
+    assert_eq!(
+        trials_of(&sharded, "m.eval.planning2.s5"),
+        trials_of(&whole, "m.eval.planning2.s5")
+    );
+    // Everything stored: an unsharded run computes nothing and reports the same.
+    let again = dammp()
+        .data(&sharded)
+        .json()
+        .args(&evaluate)
+        .run()
+        .success()
+        .json();
+    assert_eq!(again["results"], results["results"]);
+    let rerun = dammp()
+        .data(&sharded)
+        .json()
+        .args(&collect)
+        .args(&["--shard", "1/3"])
+        .run()
+        .success();
+    assert_eq!(rerun.json()["added"], 0, "{rerun}");
 }

@@ -82,6 +82,46 @@ pub struct ApiErrorBody {
     pub message: String,
 }
 
+/// A Slurm job's tasks as a row of chips, one per task, coloured by state (the
+/// `title` names the task and its state); empty for a job that runs locally.
+pub fn slurm_tasks_html(array: Option<&dammp_shared::events::SlurmArray>) -> String {
+    let Some(a) = array else {
+        return String::new();
+    };
+    let chips: String = (0..a.tasks)
+        .map(|k| {
+            let state = a
+                .states
+                .iter()
+                .find(|t| t.task == k)
+                .map_or("unlisted", |t| t.state.as_str());
+            let class = match state {
+                "RUNNING" | "COMPLETING" => "running",
+                "PENDING" | "REQUEUED" | "CONFIGURING" => "pending",
+                "COMPLETED" => "completed",
+                "unlisted" => "unlisted",
+                _ => "failed",
+            };
+            format!(
+                "<span class=\"task {class}\" title=\"task {k}: {}\">{k}</span>",
+                crate::markdown::escape(state)
+            )
+        })
+        .collect();
+    let arrays = if a.job_ids.len() > 1 {
+        format!(
+            " (after {})",
+            crate::markdown::escape(&a.job_ids[..a.job_ids.len() - 1].join(", "))
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "<div class=\"slurm-tasks\">Slurm job {}{arrays}: {chips}</div>",
+        crate::markdown::escape(&a.job_id)
+    )
+}
+
 /// Words for a failed request: the server's message if the body is an API error,
 /// else the status and body text.
 pub fn error_words(status: u16, body: &str) -> String {
@@ -159,6 +199,41 @@ mod tests {
             serde_json::from_str(r#"{"id":4,"kind":"plan","params":{"dataset":"d","n":1}}"#)
                 .unwrap();
         assert_eq!(bare.progress, JobProgress::default());
+    }
+
+    #[test]
+    fn a_slurm_jobs_tasks_show_as_chips_by_state() {
+        use dammp_shared::events::{SlurmArray, SlurmTask};
+        assert_eq!(slurm_tasks_html(None), "");
+        let a = SlurmArray {
+            job_id: "42".into(),
+            job_ids: vec!["41".into(), "42".into()],
+            tasks: 3,
+            states: vec![
+                SlurmTask {
+                    task: 0,
+                    state: "COMPLETED".into(),
+                },
+                SlurmTask {
+                    task: 2,
+                    state: "NODE_FAIL".into(),
+                },
+            ],
+        };
+        let html = slurm_tasks_html(Some(&a));
+        assert!(html.contains("Slurm job 42 (after 41)"), "{html}");
+        assert!(
+            html.contains("class=\"task completed\" title=\"task 0: COMPLETED\">0<"),
+            "{html}"
+        );
+        assert!(
+            html.contains("class=\"task unlisted\" title=\"task 1: unlisted\">1<"),
+            "{html}"
+        );
+        assert!(
+            html.contains("class=\"task failed\" title=\"task 2: NODE_FAIL\">2<"),
+            "{html}"
+        );
     }
 
     #[test]

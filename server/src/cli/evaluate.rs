@@ -12,6 +12,16 @@ use dammp_shared::vocab::Method;
 /// `dammp evaluate`.
 pub fn run(data: &DataHome, as_json: bool, args: EvaluateRequest) -> Result<Report, AppError> {
     let results = evaluate(data, Progress::for_json(as_json), &args)?;
+    let (report, text) = summarize(&args, &results);
+    Ok(Report {
+        json: serde_json::to_value(report).expect("plain data"),
+        text,
+    })
+}
+
+/// The report of an evaluation's results, and its text: each method's seeds, its
+/// pooled rate, and every pair of methods compared on the same targets.
+pub fn summarize(args: &EvaluateRequest, results: &[SeedResult]) -> (EvaluationReport, String) {
     let mut rows = Vec::new();
     let mut text = String::new();
     let mut hits: Vec<(Method, Vec<bool>)> = Vec::new();
@@ -115,15 +125,14 @@ pub fn run(data: &DataHome, as_json: bool, args: EvaluateRequest) -> Result<Repo
             });
         }
     }
-    Ok(Report {
-        json: serde_json::to_value(EvaluationReport {
+    (
+        EvaluationReport {
             model: args.model.clone(),
             backend: args.backend,
             drag: args.drag,
             results: rows,
             comparisons,
-        })
-        .expect("plain data"),
-        text: text.trim_end().to_string(),
-    })
+        },
+        text.trim_end().to_string(),
+    )
 }

@@ -35,6 +35,9 @@ pub enum BenchCommand {
     /// Planning throughput of `dammp slurm plan` arrays of one and more tasks on the
     /// cluster `SLURM_CONF` names, and the cost of a task beyond its work.
     Slurm(super::bench_slurm::BenchSlurmArgs),
+    /// Rows per second that N concurrent writers store into the store `--store`
+    /// names (SQLite or PostgreSQL), each with its own connection.
+    Store(super::bench_store::BenchStoreArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -139,6 +142,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 pub fn bench(home: &DataHome, command: BenchCommand, as_json: bool) -> Result<Report, AppError> {
     let (throws, seed) = match command {
         BenchCommand::Slurm(args) => return super::bench_slurm::run(home, args),
+        BenchCommand::Store(args) => return super::bench_store::run(home, args),
         BenchCommand::Sim { throws, seed } => (throws, seed),
         BenchCommand::Plan(args) => return super::bench_plan::run(args),
         BenchCommand::Learn(args) => return super::bench_learn::run(args),

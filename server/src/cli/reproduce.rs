@@ -34,26 +34,54 @@ pub struct ReproduceArgs {
     pub max_train_rows: Option<usize>,
 }
 
+impl ReproduceArgs {
+    /// The preset with the overrides applied, and the parts to run; refused with a
+    /// clear error before anything runs.
+    pub fn prepare(&self) -> Result<(ReproducePreset, Vec<Part>), AppError> {
+        let args = self;
+        let parts = Part::parse_list(args.only.as_deref())
+            .map_err(|e| AppError::invalid(format!("--only: {e}")))?;
+        let mut preset = ReproducePreset::by_name(args.preset);
+        if let Some(e) = args.flow_epochs {
+            if e == 0 || e > 1_000_000 {
+                return Err(AppError::invalid("--flow-epochs must be in 1..=1000000"));
+            }
+            preset.flow_epochs = Some(e);
+        }
+        if let Some(m) = args.max_train_rows {
+            if m < preset.policy_rows {
+                return Err(AppError::invalid(format!(
+                    "--max-train-rows {m} is below the {} throws the DA-MMP autoencoder needs",
+                    preset.policy_rows
+                )));
+            }
+            preset.max_train_rows = Some(m);
+        }
+        Ok((preset, parts))
+    }
+
+    /// The command-line words of these arguments after `dammp reproduce`.
+    pub fn words(&self) -> Vec<String> {
+        let mut w = vec!["--preset".to_string(), self.preset.name().to_string()];
+        if let Some(o) = &self.only {
+            w.extend(["--only".into(), o.clone()]);
+        }
+        if let Some(o) = &self.out {
+            w.extend(["--out".into(), o.display().to_string()]);
+        }
+        if let Some(e) = self.flow_epochs {
+            w.extend(["--flow-epochs".into(), e.to_string()]);
+        }
+        if let Some(m) = self.max_train_rows {
+            w.extend(["--max-train-rows".into(), m.to_string()]);
+        }
+        w
+    }
+}
+
 /// `dammp reproduce`.
 pub fn run(data: &DataHome, as_json: bool, args: ReproduceArgs) -> Result<Report, AppError> {
-    let parts = Part::parse_list(args.only.as_deref())
-        .map_err(|e| AppError::invalid(format!("--only: {e}")))?;
-    let mut preset = ReproducePreset::by_name(args.preset);
-    if let Some(e) = args.flow_epochs {
-        if e == 0 || e > 1_000_000 {
-            return Err(AppError::invalid("--flow-epochs must be in 1..=1000000"));
-        }
-        preset.flow_epochs = Some(e);
-    }
-    if let Some(m) = args.max_train_rows {
-        if m < preset.policy_rows {
-            return Err(AppError::invalid(format!(
-                "--max-train-rows {m} is below the {} throws the DA-MMP autoencoder needs",
-                preset.policy_rows
-            )));
-        }
-        preset.max_train_rows = Some(m);
-    }
+    let (preset, parts) = args.prepare()?;
     let out = args
         .out
         .clone()

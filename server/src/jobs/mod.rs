@@ -12,7 +12,10 @@
 //! others wait as `queued`. Children run at a lower CPU priority than the server
 //! (`nice`, 10 by default), so throws stay responsive while a job trains. The job row
 //! in the database is the record, with who started it: a server that starts finds jobs
-//! that were queued or running and marks them `interrupted`.
+//! that were queued or running and marks them `interrupted`, except those running as
+//! Slurm arrays (`"executor": "slurm"`), whose tasks go on without it: it follows
+//! their arrays again (`dammp slurm ... --attach JOB`). Cancelling such a job cancels
+//! its arrays (`scancel`).
 //!
 //! On a shared server every start is checked against its caller's [`Limits`] (jobs
 //! queued or running per user, heavy ones per user and on the whole server); a start
@@ -199,23 +202,45 @@ impl JobManager {
         nice: u8,
     ) -> Result<Arc<Self>, JobError> {
         let store = stores.get()?;
+        // Jobs whose Slurm arrays go on without this server: followed again.
+        let mut on_slurm = Vec::new();
         if store.read_only() {
             tracing::warn!("the data directory is read-only: jobs cannot start");
         } else {
+            on_slurm = store
+                .active_jobs()?
+                .into_iter()
+                .filter(|j| j.status == JobStatus::Running)
+                .filter_map(|j| {
+                    let array = j.progress.slurm.as_ref()?.job_id.clone();
+                    Some((j, array))
+                })
+                .collect::<Vec<_>>();
             let n = store.interrupt_unfinished_jobs()?;
-            if n > 0 {
-                tracing::warn!(jobs = n, "marked jobs of a previous run as interrupted");
+            if n > on_slurm.len() {
+                tracing::warn!(
+                    jobs = n - on_slurm.len(),
+                    "marked jobs of a previous run as interrupted"
+                );
             }
         }
-        drop(store);
-        Ok(Arc::new(Self {
+        let this = Arc::new(Self {
             stores,
             exe,
             workers: Arc::new(Semaphore::new(workers.max(1))),
             live: Mutex::new(HashMap::new()),
             admission: Mutex::new(()),
             nice,
-        }))
+        });
+        for (job, array) in on_slurm {
+            tracing::info!(job = job.id, slurm_job = %array, "following a Slurm array again");
+            store.set_job_status(job.id, JobStatus::Queued, None)?;
+            let job = store.job(job.id)?.ok_or(JobError::NotFound(job.id))?;
+            let spec = job.spec.clone();
+            this.launch(job, spec, Some(array));
+        }
+        drop(store);
+        Ok(this)
     }
 
     fn store(&self) -> Result<PooledStore, JobError> {
@@ -233,7 +258,7 @@ impl JobManager {
             check_quota(by, heavy, &store.active_jobs()?)?;
             store.insert_job(&spec, &by.name, heavy)?
         };
-        self.launch(job.clone(), spec);
+        self.launch(job.clone(), spec, None);
         Ok(job)
     }
 
@@ -274,7 +299,7 @@ impl JobManager {
         check_quota(by, job.heavy, &store.active_jobs()?)?;
         store.set_job_status(id, JobStatus::Queued, None)?;
         let job = store.job(id)?.ok_or(JobError::NotFound(id))?;
-        self.launch(job.clone(), spec);
+        self.launch(job.clone(), spec, None);
         Ok(job)
     }
 
@@ -316,7 +341,7 @@ impl JobManager {
             .map(|l| l.updates.subscribe())
     }
 
-    fn launch(self: &Arc<Self>, job: JobRecord, spec: JobSpec) {
+    fn launch(self: &Arc<Self>, job: JobRecord, spec: JobSpec, attach: Option<String>) {
         let (updates, _) = watch::channel(job.clone());
         let cancel = Arc::new(tokio::sync::Notify::new());
         self.live.lock().expect("jobs").insert(
@@ -337,7 +362,7 @@ impl JobManager {
                 workers: this.workers.clone(),
                 nice: this.nice,
             };
-            if let Err(e) = runner::run(ctx, job, spec).await {
+            if let Err(e) = runner::run(ctx, job, spec, attach).await {
                 tracing::error!(job = id, error = %e, "job bookkeeping failed");
             }
             this.live.lock().expect("jobs").remove(&id);

@@ -13,7 +13,7 @@ use tokio::sync::{watch, Notify, Semaphore};
 use super::spec::{JobPlan, JobSpec, Stage};
 use super::JobError;
 use dammp_shared::api::{JobProgress, LossPoint};
-use dammp_shared::events::ProgressEvent;
+use dammp_shared::events::{ProgressEvent, SlurmTask};
 use dammp_shared::outputs::StageOutput;
 use dammp_store::{JobRecord, JobStatus, PooledStore, StorePool};
 
@@ -113,6 +113,21 @@ impl Tracker {
                     });
                 }
             }
+            ProgressEvent::Slurm(array) => {
+                let count =
+                    |f: fn(&str) -> bool| array.states.iter().filter(|t| f(&t.state)).count();
+                p.message = Some(format!(
+                    "{}: Slurm job {}, {} tasks ({} running, {} pending, {} ended)",
+                    stage.name,
+                    array.job_id,
+                    array.tasks,
+                    count(|s| s == "RUNNING"),
+                    count(|s| s == "PENDING" || s == "REQUEUED"),
+                    count(|s| !SlurmTask::is_active_state(s)),
+                ));
+                p.slurm = Some(array);
+                return;
+            }
             ProgressEvent::Stage { message } => {
                 // A new step of a multi-step command: its own progress follows.
                 p.done = 0;
@@ -128,7 +143,14 @@ impl Tracker {
     }
 }
 
-pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Result<(), JobError> {
+/// Runs a job; `attach` is the Slurm array a job that was running on Slurm when the
+/// server stopped had submitted: its stage follows that array instead of submitting.
+pub(super) async fn run(
+    ctx: RunContext,
+    job: JobRecord,
+    spec: JobSpec,
+    attach: Option<String>,
+) -> Result<(), JobError> {
     let store = ctx.stores.get()?;
     let mut t = Tracker {
         job,
@@ -136,16 +158,27 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
         updates: ctx.updates.clone(),
         last_store: Instant::now(),
     };
-    // Wait for a worker (or a cancel while queued).
-    let permit = tokio::select! {
-        p = ctx.workers.clone().acquire_owned() => p.expect("semaphore open"),
-        _ = ctx.cancel.notified() => {
-            return t.set_status(JobStatus::Cancelled, None);
+    // Wait for a worker (or a cancel while queued). A job on Slurm needs none: its
+    // work runs on the cluster, and here only a follower waits for it.
+    let on_slurm = spec.executor().0 == dammp_shared::jobs::Executor::Slurm;
+    let permit = if on_slurm {
+        None
+    } else {
+        tokio::select! {
+            p = ctx.workers.clone().acquire_owned() => Some(p.expect("semaphore open")),
+            _ = ctx.cancel.notified() => {
+                return t.set_status(JobStatus::Cancelled, None);
+            }
         }
     };
     t.job.losses = Vec::new();
     t.set_status(JobStatus::Running, None)?;
-    let stages = spec.stages();
+    let mut stages = spec.stages();
+    if let Some(array) = attach {
+        for stage in stages.iter_mut().filter(|s| s.name == "slurm") {
+            stage.args.extend(["--attach".to_string(), array.clone()]);
+        }
+    }
     let mut results = Vec::new();
     for (i, stage) in stages.iter().enumerate() {
         t.job.progress = JobProgress {
@@ -156,6 +189,7 @@ pub(super) async fn run(ctx: RunContext, job: JobRecord, spec: JobSpec) -> Resul
             total: stage.total.map(|n| n as u64),
             fraction: i as f64 / stages.len() as f64,
             message: Some(format!("{}: starting", stage.name)),
+            slurm: None,
         };
         t.publish(true)?;
         match run_stage(&ctx, &mut t, stage, i, stages.len()).await? {
@@ -230,7 +264,10 @@ async fn run_stage(
                 Ok(Some(line)) => {
                     if let Ok(v) = serde_json::from_str::<Value>(&line) {
                         t.line(stage, index, count, &v);
-                        t.publish(false)?;
+                        // Where a Slurm array is, at once: a restarted server follows
+                        // it again from the record, and a cancel cancels it.
+                        let slurm = v["event"] == "slurm";
+                        t.publish(slurm)?;
                         last = Some(v);
                     }
                 }
@@ -238,6 +275,11 @@ async fn run_stage(
             },
             _ = ctx.cancel.notified() => {
                 let _ = child.kill().await;
+                if let Some(array) = &t.job.progress.slurm {
+                    if let Err(e) = scancel(&array.job_ids).await {
+                        return Ok(StageEnd::Failed(format!("cancelled here, but {e}")));
+                    }
+                }
                 return Ok(StageEnd::Cancelled);
             }
         }
@@ -272,5 +314,27 @@ async fn run_stage(
                 }
             )))
         }
+    }
+}
+
+/// Cancels the Slurm arrays `ids` with every task (`scancel`).
+async fn scancel(ids: &[String]) -> Result<(), String> {
+    if ids.is_empty() {
+        return Ok(());
+    }
+    let out = Command::new("scancel")
+        .args(ids)
+        .stdin(Stdio::null())
+        .output()
+        .await
+        .map_err(|e| format!("scancel could not run: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "scancel {}: {}",
+            ids.join(" "),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ))
     }
 }

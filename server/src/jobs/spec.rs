@@ -2,6 +2,7 @@
 //! `POST /api/jobs`), validated before anything is stored, and the `dammp` command lines
 //! that carry it out, one per stage.
 
+pub use dammp_shared::jobs::Executor;
 pub use dammp_shared::jobs::{
     AdaptParams, CollectParams, EvaluateParams, JobSpec, PipelineParams, PlanParams,
     ReproduceParams, TrainAeParams, TrainFmParams,
@@ -43,12 +44,50 @@ fn s(v: impl ToString) -> String {
 pub trait JobPlan {
     /// Every check of the parameters, first failure reported.
     fn validate(&self) -> Result<(), String>;
-    /// The stages, in order.
+    /// The stages, in order (on Slurm when the job says so).
     fn stages(&self) -> Vec<Stage>;
+}
+
+/// The stages as this server's own processes would run them.
+trait LocalStages {
+    fn local_stages(&self) -> Vec<Stage>;
+}
+
+/// The most tasks of a Slurm job's array.
+pub const MAX_SLURM_TASKS: usize = 1000;
+
+/// Checks where a job runs: `tasks` only with Slurm, and then in 1..=1000.
+fn check_executor(spec: &JobSpec) -> Result<(), String> {
+    match spec.executor() {
+        (Executor::Local, None) => Ok(()),
+        (Executor::Local, Some(_)) => Err("tasks needs \"executor\": \"slurm\"".into()),
+        (Executor::Slurm, Some(n)) if (1..=MAX_SLURM_TASKS).contains(&n) => Ok(()),
+        (Executor::Slurm, _) => Err(format!(
+            "\"executor\": \"slurm\" needs tasks in 1..={MAX_SLURM_TASKS}"
+        )),
+    }
+}
+
+/// A stage that runs on Slurm: `dammp slurm <stage's command> ... --tasks N --wait`,
+/// following the array to its end (`--attach JOB` when a restarted server follows an
+/// array it had submitted).
+pub fn on_slurm(stage: Stage, tasks: usize, attach: Option<&str>) -> Stage {
+    let mut args = vec![s("slurm")];
+    args.extend(stage.args);
+    args.extend([s("--tasks"), s(tasks), s("--wait")]);
+    if let Some(job) = attach {
+        args.extend([s("--attach"), s(job)]);
+    }
+    Stage {
+        name: "slurm",
+        args,
+        total: stage.total,
+    }
 }
 
 impl JobPlan for JobSpec {
     fn validate(&self) -> Result<(), String> {
+        check_executor(self)?;
         match self {
             JobSpec::Plan(p) => {
                 vocab::check_name("dataset", &p.dataset)?;
@@ -145,6 +184,19 @@ impl JobPlan for JobSpec {
     }
 
     fn stages(&self) -> Vec<Stage> {
+        let stages = self.local_stages();
+        match self.executor() {
+            (Executor::Slurm, Some(tasks)) => stages
+                .into_iter()
+                .map(|stage| on_slurm(stage, tasks, None))
+                .collect(),
+            _ => stages,
+        }
+    }
+}
+
+impl LocalStages for JobSpec {
+    fn local_stages(&self) -> Vec<Stage> {
         match self {
             JobSpec::Plan(p) => vec![plan_stage(p)],
             JobSpec::TrainAe(p) => vec![train_ae_stage(p)],
@@ -193,6 +245,8 @@ impl JobPlan for JobSpec {
                     seed: p.seed,
                     r_min: PLAN_RANGE_M.0,
                     r_max: PLAN_RANGE_M.1,
+                    executor: Executor::Local,
+                    tasks: None,
                 }),
                 train_ae_stage(&TrainAeParams {
                     dataset: p.dataset.clone(),
@@ -209,6 +263,8 @@ impl JobPlan for JobSpec {
                     r_min: EVALUATION_RANGE_M.0,
                     r_max: EVALUATION_RANGE_M.1,
                     seed: p.seed + 1,
+                    executor: Executor::Local,
+                    tasks: None,
                 }),
                 train_fm_stage(&TrainFmParams {
                     model: p.model.clone(),
@@ -391,6 +447,57 @@ mod tests {
         pipeline.validate().unwrap();
         let names: Vec<_> = pipeline.stages().iter().map(|s| s.name).collect();
         assert_eq!(names, ["plan", "train-ae", "collect", "train-fm"]);
+    }
+
+    #[test]
+    fn slurm_jobs_run_their_command_as_an_array_and_say_where_they_run() {
+        let spec: JobSpec = serde_json::from_value(json!({"kind": "collect",
+            "params": {"trials": "t", "backend": "sim", "n": 30, "executor": "slurm", "tasks": 6}}))
+        .unwrap();
+        spec.validate().unwrap();
+        let stages = spec.stages();
+        assert_eq!(stages.len(), 1);
+        let args = &stages[0].args;
+        assert_eq!(stages[0].name, "slurm");
+        assert_eq!(args[..4], [s("slurm"), s("collect"), s("--trials"), s("t")]);
+        assert_eq!(args[args.len() - 3..], [s("--tasks"), s("6"), s("--wait")]);
+        // The executor is kept with the job and read back from the store's params.
+        let again = JobSpec::from_stored(spec.kind(), &spec.params()).unwrap();
+        assert_eq!(again, spec);
+        assert_eq!(again.executor(), (Executor::Slurm, Some(6)));
+        // A local job's params do not mention it.
+        let local: JobSpec =
+            serde_json::from_value(json!({"kind": "plan", "params": {"dataset": "d", "n": 5}}))
+                .unwrap();
+        assert!(
+            local.params().get("executor").is_none(),
+            "{}",
+            local.params()
+        );
+        assert_eq!(local.stages()[0].args[0], "plan");
+        for (params, says) in [
+            (json!({"dataset": "d", "n": 5, "tasks": 2}), "tasks needs"),
+            (
+                json!({"dataset": "d", "n": 5, "executor": "slurm"}),
+                "needs tasks",
+            ),
+            (
+                json!({"dataset": "d", "n": 5, "executor": "slurm", "tasks": 1001}),
+                "needs tasks",
+            ),
+        ] {
+            let spec: JobSpec =
+                serde_json::from_value(json!({"kind": "plan", "params": params})).unwrap();
+            let e = spec.validate().unwrap_err();
+            assert!(e.contains(says), "{e}");
+        }
+        // Only plan, collect and evaluate run on Slurm; elsewhere the key is unknown.
+        assert!(serde_json::from_value::<JobSpec>(json!({"kind": "train-ae",
+            "params": {"dataset": "d", "model": "m", "executor": "slurm"}}))
+        .is_err());
+        assert!(serde_json::from_value::<JobSpec>(json!({"kind": "plan",
+            "params": {"dataset": "d", "n": 5, "executor": "kubernetes", "tasks": 2}}))
+        .is_err());
     }
 
     #[test]

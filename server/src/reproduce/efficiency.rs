@@ -74,6 +74,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<EfficiencyBackend, Ap
                     r_min: EVALUATION_RANGE_M.0,
                     r_max: EVALUATION_RANGE_M.1,
                     seed: collect_seed(seed),
+                    shard: dammp_app::shard::Shard::WHOLE,
                 },
             )?;
         }

@@ -81,22 +81,48 @@ pub fn dataset(ctx: &mut Ctx, name: &str, n: usize, seed: u64) -> Result<(), App
     ctx.step(&format!(
         "plan dataset {name}: {missing} of {n} throws missing"
     ));
-    plan(
-        ctx.data,
-        ctx.progress(),
-        &PlanRequest {
-            dataset: name.into(),
-            n,
-            seed,
-            r_min: 1.0,
-            r_max: 2.5,
-            angle: 0.0,
-            no_stability_filter: false,
-            batch: 32,
-            shard: Shard::WHOLE,
-        },
-    )?;
+    plan(ctx.data, ctx.progress(), &dataset_request(name, n, seed))?;
     Ok(())
+}
+
+/// How a reproduction plans its datasets: throws 0..n of `name` with `seed`, targets
+/// in 1.0-2.5 m on the x axis.
+pub fn dataset_request(name: &str, n: usize, seed: u64) -> PlanRequest {
+    PlanRequest {
+        dataset: name.into(),
+        n,
+        seed,
+        r_min: 1.0,
+        r_max: 2.5,
+        angle: 0.0,
+        no_stability_filter: false,
+        batch: 32,
+        shard: Shard::WHOLE,
+    }
+}
+
+/// The datasets the parts plan, at their largest: the preset's dataset up to the
+/// biggest autoencoder they train (the DA-MMP one at least) and, for Tables II and
+/// III, the held-out throws. Planning them is the part of a reproduction that splits
+/// into independent shards.
+pub fn datasets(p: &ReproducePreset, parts: &[crate::reproduce::Part]) -> Vec<PlanRequest> {
+    use crate::reproduce::Part;
+    let tables = parts
+        .iter()
+        .any(|&x| x == Part::Table2 || x == Part::Table3);
+    let rows = p
+        .table2
+        .iter()
+        .map(|a| a.rows)
+        .filter(|&r| tables && p.trains(r))
+        .chain([p.policy_rows])
+        .max()
+        .unwrap_or(p.policy_rows);
+    let mut out = vec![dataset_request(&p.dataset(), rows, p.dataset_seed)];
+    if tables {
+        out.push(dataset_request(&p.heldout(), p.heldout_n, p.heldout_seed));
+    }
+    out
 }
 
 fn model_ready(store: &dyn Storage, name: &str) -> Result<bool, AppError> {
@@ -259,6 +285,7 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
                 r_min: EVALUATION_RANGE_M.0,
                 r_max: EVALUATION_RANGE_M.1,
                 seed: p.collect_seed,
+                shard: Shard::WHOLE,
             },
         )?;
     }
@@ -442,6 +469,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
                 noise_scale: None,
             },
             tag: e.tag.map(str::to_string),
+            shard: Shard::WHOLE,
         },
     )
 }

@@ -145,7 +145,7 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
     };
     format!(
         "<div class=\"job {status}\" data-job=\"{id}\" id=\"job-{id}\"><b>#{id} {kind}</b> <span class=\"job-status\">{status}</span> <span class=\"job-owner muted\">{owner}</span> {action}\
-         <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}{eta}</small>{err}</div>",
+         <div class=\"bar\"><div style=\"width:{pct}%\"></div></div><small>{pct}% · {done}/{total} {msg}{eta}</small>{tasks}{err}</div>",
         id = j.id,
         kind = escape(j.spec.kind()),
         status = escape(j.status.as_str()),
@@ -157,6 +157,7 @@ fn row_html(j: &Job, first_seen: Option<(f64, f64)>) -> String {
         done = progress.done,
         total = progress.total.map_or("?".to_string(), |t| t.to_string()),
         msg = escape(&msg),
+        tasks = crate::api::slurm_tasks_html(progress.slurm.as_ref()),
     )
 }
 
