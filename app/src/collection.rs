@@ -62,18 +62,25 @@ pub struct CollectRequest {
 
 pub use dammp_shared::outputs::CollectSummary;
 
+impl CollectRequest {
+    /// Every check of the request before anything is opened: the set's name, the
+    /// trial count and the landing range.
+    pub fn check(&self) -> Result<TargetRange, AppError> {
+        check_name("trials", &self.trials)?;
+        if self.n == 0 || self.n > 100_000 {
+            return Err(AppError::invalid("--n must be in 1..=100000"));
+        }
+        TargetRange::new(self.r_min, self.r_max, 0.0).map_err(|e| AppError::invalid(e.to_string()))
+    }
+}
+
 /// Runs what is missing of a collection (`dammp collect`).
 pub fn collect(
     data: &DataHome,
     progress: Progress,
     args: &CollectRequest,
 ) -> Result<CollectSummary, AppError> {
-    check_name("trials", &args.trials)?;
-    if args.n == 0 || args.n > 100_000 {
-        return Err(AppError::invalid("--n must be in 1..=100000"));
-    }
-    let range = TargetRange::new(args.r_min, args.r_max, 0.0)
-        .map_err(|e| AppError::invalid(e.to_string()))?;
+    let range = args.check()?;
     let parts = PlannerParts::load()?;
     let setup = &parts.setup;
     let config = PipelineConfig::default();

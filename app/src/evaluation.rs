@@ -166,17 +166,26 @@ pub fn is_complete(
     n: usize,
     method: Method,
 ) -> Result<bool, AppError> {
-    let stored = store
-        .trials(set)
-        .map_err(AppError::from)?
-        .unwrap_or_default();
-    let gaps: Vec<usize> = store
+    let (stored, gaps) = attempts_made(store, set)?;
+    Ok((0..n).all(|i| next_attempt(&stored, &gaps, n, i, method.attempts()).is_none()))
+}
+
+/// What a set holds of an evaluation: its stored trials and the attempt indices that
+/// were gaps (no throw); both empty for a set that does not exist.
+fn attempts_made(
+    store: &dyn Storage,
+    set: &str,
+) -> Result<(Vec<StoredTrial>, Vec<usize>), AppError> {
+    let Some(stored) = store.trials(set).map_err(AppError::from)? else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let gaps = store
         .trial_gaps(set)
         .map_err(AppError::from)?
         .into_iter()
         .map(|g| g.0)
         .collect();
-    Ok((0..n).all(|i| next_attempt(&stored, &gaps, n, i, method.attempts()).is_none()))
+    Ok((stored, gaps))
 }
 
 /// The targets of an evaluation that are not finished yet, as (trial set, target
@@ -191,16 +200,7 @@ pub fn pending_targets(
     for &method in &methods {
         for &seed in &seeds {
             let set = trial_set_name(&args.model, args.tag.as_deref(), method, seed);
-            let Some(stored) = store.trials(&set).map_err(AppError::from)? else {
-                pending.extend((0..args.n).map(|i| (set.clone(), i)));
-                continue;
-            };
-            let gaps: Vec<usize> = store
-                .trial_gaps(&set)
-                .map_err(AppError::from)?
-                .into_iter()
-                .map(|g| g.0)
-                .collect();
+            let (stored, gaps) = attempts_made(store, &set)?;
             pending.extend(
                 (0..args.n)
                     .filter(|&i| {
@@ -322,16 +322,7 @@ pub fn evaluate(
                 if !args.shard.contains(i) {
                     continue;
                 }
-                let stored = store
-                    .trials(&set)
-                    .map_err(AppError::from)?
-                    .unwrap_or_default();
-                let gaps: Vec<usize> = store
-                    .trial_gaps(&set)
-                    .map_err(AppError::from)?
-                    .into_iter()
-                    .map(|g| g.0)
-                    .collect();
+                let (stored, gaps) = attempts_made(&*store, &set)?;
                 let Some(attempt) = next_attempt(&stored, &gaps, n, i, method.attempts()) else {
                     bar.inc(1);
                     continue;

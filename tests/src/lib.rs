@@ -183,5 +183,20 @@ pub fn stored_throws(data: &Path, store: Option<&str>, dataset: &str) -> Vec<Val
     rows
 }
 
+/// `dammp trials NAME` of a data directory (and `store`) as JSON: every trial's
+/// target, landing, error and seed, and the set's counts; the set must hold trials.
+pub fn stored_trials(data: &Path, store: Option<&str>, name: &str) -> Value {
+    let mut args = vec!["trials", name];
+    if let Some(s) = store {
+        args.extend(["--store", s]);
+    }
+    let v = dammp().data(data).json().args(&args).run().success().json();
+    assert!(
+        v["rows"].as_array().is_some_and(|r| !r.is_empty()),
+        "no trials in {name}: {v}"
+    );
+    v
+}
+
 pub mod postgres;
 pub mod server;

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use dammp_tests::postgres::{fresh_database, TestDatabase};
-use dammp_tests::{dammp, stored_throws, Run};
+use dammp_tests::{dammp, stored_throws, stored_trials, Run};
 use serde_json::Value;
 
 /// The node is shared: one test at a time.
@@ -27,19 +27,6 @@ fn cluster(test: &str) -> Option<(PathBuf, TestDatabase)> {
     };
     let db = fresh_database(test)?;
     Some((PathBuf::from(conf), db))
-}
-
-/// `dammp slurm plan ... --wait` on the cluster `conf`.
-fn slurm_plan(conf: &Path, data: &Path, url: &str, plan: &[&str], tasks: usize) -> Run {
-    let tasks = tasks.to_string();
-    dammp()
-        .env("SLURM_CONF", conf.as_os_str())
-        .data(data)
-        .json()
-        .args(&["--store", url, "slurm", "plan"])
-        .args(plan)
-        .args(&["--tasks", &tasks, "--wait"])
-        .run()
 }
 
 /// The reference rows: one unsharded run into a fresh SQLite data directory.
@@ -107,7 +94,7 @@ fn a_four_task_array_into_postgres_stores_the_rows_of_one_sqlite_run() {
     let plan = ["--dataset", "d", "--n", "24", "--seed", "7"];
     let expected = reference(root.path(), &[&["plan"][..], &plan].concat());
     let data = root.path().join("shared");
-    let run = slurm_plan(&conf, &data, &db.url, &plan, 4).success();
+    let run = slurm_run(&conf, &data, &db.url, "plan", &plan, 4).success();
     let v = run.json();
     assert_eq!(v["tasks"], 4, "{run}");
     assert!(
@@ -137,7 +124,7 @@ fn a_killed_task_and_a_stopped_node_end_in_a_complete_dataset() {
     let data = root.path().join("shared");
     let submitter = {
         let (conf, data, url) = (conf.clone(), data.clone(), db.url.clone());
-        std::thread::spawn(move || slurm_plan(&conf, &data, &url, &plan, 4))
+        std::thread::spawn(move || slurm_run(&conf, &data, &url, "plan", &plan, 4))
     };
     // SIGKILL task 1 once it is planning.
     let task = ["plan", "--shard", "1/4"];
@@ -180,16 +167,6 @@ fn a_killed_task_and_a_stopped_node_end_in_a_complete_dataset() {
     let sample = ["plan", "--dataset", "d", "--n", "40", "--seed", "11"];
     let expected = reference(root.path(), &sample);
     assert_eq!(&stored[..40], &expected[..]);
-}
-
-/// `dammp trials NAME` of a data directory (and store) as JSON: every trial's target,
-/// landing, error and seed, and the set's counts.
-fn stored_trials(data: &Path, store: Option<&str>, name: &str) -> Value {
-    let mut args = vec!["trials", name];
-    if let Some(s) = store {
-        args.extend(["--store", s]);
-    }
-    dammp().data(data).json().args(&args).run().success().json()
 }
 
 /// `dammp slurm KIND ... --wait` on the cluster `conf`.

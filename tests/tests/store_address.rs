@@ -7,7 +7,7 @@
 
 use dammp_tests::postgres::fresh_database;
 use dammp_tests::server::Server;
-use dammp_tests::{dammp, stored_throws};
+use dammp_tests::{dammp, stored_throws, stored_trials};
 use serde_json::Value;
 
 /// A planning throw: needs no trained model.
@@ -168,19 +168,6 @@ fn on_postgres_a_throw_through_one_server_is_seen_by_another() {
     assert_eq!(one.json()["method"], "planning");
 }
 
-/// `dammp trials NAME` of a data directory as JSON.
-fn trials_of(data: &std::path::Path, name: &str) -> Value {
-    let v = dammp()
-        .data(data)
-        .json()
-        .args(&["trials", name])
-        .run()
-        .success()
-        .json();
-    assert!(v["rows"].as_array().is_some_and(|r| !r.is_empty()), "{v}");
-    v
-}
-
 #[test]
 fn collection_and_evaluation_shards_store_the_trials_of_one_run() {
     let root = tempfile::tempdir().unwrap();
@@ -238,10 +225,13 @@ fn collection_and_evaluation_shards_store_the_trials_of_one_run() {
     }
     // The first shard makes the ten pilots, the others find them stored.
     assert_eq!(added, 12, "the shards' shares overlap or leave gaps");
-    assert_eq!(trials_of(&sharded, "t"), trials_of(&whole, "t"));
     assert_eq!(
-        trials_of(&sharded, "m.eval.planning2.s5"),
-        trials_of(&whole, "m.eval.planning2.s5")
+        stored_trials(&sharded, None, "t"),
+        stored_trials(&whole, None, "t")
+    );
+    assert_eq!(
+        stored_trials(&sharded, None, "m.eval.planning2.s5"),
+        stored_trials(&whole, None, "m.eval.planning2.s5")
     );
     // Everything stored: an unsharded run computes nothing and reports the same.
     let again = dammp()

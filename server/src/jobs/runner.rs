@@ -69,10 +69,12 @@ impl Tracker {
         Ok(())
     }
 
-    /// Folds one output line of a stage into the job's progress.
-    fn line(&mut self, stage: &Stage, index: usize, count: usize, line: &Value) {
+    /// Folds one output line of a stage into the job's progress; true when the line
+    /// must be stored at once (where a Slurm array is: a restarted server follows it
+    /// again from the record, and a cancel cancels it).
+    fn line(&mut self, stage: &Stage, index: usize, count: usize, line: &Value) -> bool {
         let Some(event) = ProgressEvent::read(line) else {
-            return;
+            return false;
         };
         let p = &mut self.job.progress;
         let fallback = stage.total.map(|t| t as u64);
@@ -126,7 +128,7 @@ impl Tracker {
                     count(|s| !SlurmTask::is_active_state(s)),
                 ));
                 p.slurm = Some(array);
-                return;
+                return true;
             }
             ProgressEvent::Stage { message } => {
                 // A new step of a multi-step command: its own progress follows.
@@ -140,6 +142,7 @@ impl Tracker {
             _ => 0.0,
         };
         p.fraction = (index as f64 + within) / count as f64;
+        false
     }
 }
 
@@ -173,12 +176,7 @@ pub(super) async fn run(
     };
     t.job.losses = Vec::new();
     t.set_status(JobStatus::Running, None)?;
-    let mut stages = spec.stages();
-    if let Some(array) = attach {
-        for stage in stages.iter_mut().filter(|s| s.name == "slurm") {
-            stage.args.extend(["--attach".to_string(), array.clone()]);
-        }
-    }
+    let stages = spec.stages_following(attach.as_deref());
     let mut results = Vec::new();
     for (i, stage) in stages.iter().enumerate() {
         t.job.progress = JobProgress {
@@ -263,11 +261,8 @@ async fn run_stage(
             line = lines.next_line() => match line {
                 Ok(Some(line)) => {
                     if let Ok(v) = serde_json::from_str::<Value>(&line) {
-                        t.line(stage, index, count, &v);
-                        // Where a Slurm array is, at once: a restarted server follows
-                        // it again from the record, and a cancel cancels it.
-                        let slurm = v["event"] == "slurm";
-                        t.publish(slurm)?;
+                        let now = t.line(stage, index, count, &v);
+                        t.publish(now)?;
                         last = Some(v);
                     }
                 }

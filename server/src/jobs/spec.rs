@@ -45,7 +45,12 @@ pub trait JobPlan {
     /// Every check of the parameters, first failure reported.
     fn validate(&self) -> Result<(), String>;
     /// The stages, in order (on Slurm when the job says so).
-    fn stages(&self) -> Vec<Stage>;
+    fn stages(&self) -> Vec<Stage> {
+        self.stages_following(None)
+    }
+    /// The stages; a job on Slurm follows the array `attach` (one it had submitted
+    /// before the server restarted) instead of submitting one.
+    fn stages_following(&self, attach: Option<&str>) -> Vec<Stage>;
 }
 
 /// The stages as this server's own processes would run them.
@@ -71,7 +76,7 @@ fn check_executor(spec: &JobSpec) -> Result<(), String> {
 /// A stage that runs on Slurm: `dammp slurm <stage's command> ... --tasks N --wait`,
 /// following the array to its end (`--attach JOB` when a restarted server follows an
 /// array it had submitted).
-pub fn on_slurm(stage: Stage, tasks: usize, attach: Option<&str>) -> Stage {
+fn on_slurm(stage: Stage, tasks: usize, attach: Option<&str>) -> Stage {
     let mut args = vec![s("slurm")];
     args.extend(stage.args);
     args.extend([s("--tasks"), s(tasks), s("--wait")]);
@@ -183,12 +188,12 @@ impl JobPlan for JobSpec {
         }
     }
 
-    fn stages(&self) -> Vec<Stage> {
+    fn stages_following(&self, attach: Option<&str>) -> Vec<Stage> {
         let stages = self.local_stages();
         match self.executor() {
             (Executor::Slurm, Some(tasks)) => stages
                 .into_iter()
-                .map(|stage| on_slurm(stage, tasks, None))
+                .map(|stage| on_slurm(stage, tasks, attach))
                 .collect(),
             _ => stages,
         }

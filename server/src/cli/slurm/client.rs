@@ -26,10 +26,15 @@ fn quoted(s: &str) -> String {
     format!("'{}'", s.replace('\'', r"'\''"))
 }
 
+/// A task's log file name; with `%A` and `%a` it is the pattern Slurm fills in.
+fn log_name(kind: &str, name: &str, job: &str, task: &str) -> String {
+    format!("{kind}-{name}-{job}_{task}.log")
+}
+
 /// Where task `task` of job `job` writes its log.
 pub fn log_path(home: &DataHome, kind: &str, name: &str, job: &str, task: usize) -> PathBuf {
     home.join("slurm")
-        .join(format!("{kind}-{name}-{job}_{task}.log"))
+        .join(log_name(kind, name, job, &task.to_string()))
 }
 
 /// Writes an array's batch script into `DATA/slurm/` (readable by its owner only: it
@@ -60,7 +65,7 @@ pub fn write_script(
          #SBATCH --array=0-{last}\n\
          #SBATCH --cpus-per-task={cpus}\n\
          #SBATCH --requeue\n\
-         #SBATCH --output={out}/{kind}-{name}-%A_%a.log\n",
+         #SBATCH --output={out}/{log}\n",
         share = if sharded {
             format!(": task K does shard K/{n}")
         } else {
@@ -69,6 +74,7 @@ pub fn write_script(
         last = n - 1,
         cpus = array.cpus_per_task,
         out = dir.display(),
+        log = log_name(kind, name, "%A", "%a"),
     );
     if let Some(p) = &array.partition {
         text += &format!("#SBATCH --partition={p}\n");
@@ -183,11 +189,6 @@ pub fn submit(
     Ok(id)
 }
 
-/// Whether a Slurm job state is one a task leaves by itself.
-pub fn active(state: &str) -> bool {
-    SlurmTask::is_active_state(state)
-}
-
 /// The tasks of `squeue -r -o "%i %T"` lines (`123_4 RUNNING`; a job that is no
 /// array is task 0), by task index.
 fn tasks_of(listing: &str) -> Vec<SlurmTask> {
@@ -245,7 +246,7 @@ pub fn wait_for(job: &str, mut tick: impl FnMut(&[SlurmTask])) -> Result<(), App
             tick(&tasks);
             last_tick = Some(Instant::now());
         }
-        if !tasks.iter().any(|t| active(&t.state)) {
+        if !tasks.iter().any(SlurmTask::is_active) {
             tick(&tasks);
             return Ok(());
         }
@@ -266,7 +267,7 @@ mod tests {
             "COMPLETING",
             "REQUEUED",
         ] {
-            assert!(active(s), "{s}");
+            assert!(SlurmTask::is_active_state(s), "{s}");
         }
         for s in [
             "COMPLETED",
@@ -276,7 +277,7 @@ mod tests {
             "NODE_FAIL",
             "TIMEOUT",
         ] {
-            assert!(!active(s), "{s}");
+            assert!(!SlurmTask::is_active_state(s), "{s}");
         }
     }
 

@@ -71,6 +71,17 @@ pub enum SlurmCommand {
     },
 }
 
+impl SlurmCommand {
+    fn array(&self) -> &ArrayArgs {
+        match self {
+            SlurmCommand::Plan { array, .. }
+            | SlurmCommand::Collect { array, .. }
+            | SlurmCommand::Evaluate { array, .. }
+            | SlurmCommand::Reproduce { array, .. } => array,
+        }
+    }
+}
+
 /// How the job array is submitted.
 #[derive(Debug, Args)]
 pub struct ArrayArgs {
@@ -137,18 +148,17 @@ impl ArrayArgs {
 
 /// `dammp slurm ...`.
 pub fn run(home: &DataHome, as_json: bool, command: SlurmCommand) -> Result<Report, AppError> {
+    command.array().check()?;
     let home = home
         .absolute()
         .map_err(|e| AppError::from_source(ErrorKind::Io, e))?;
     match command {
         SlurmCommand::Plan { plan, array } => {
-            array.check()?;
             let work = work::plan(&plan)?;
             let (out, text) = run_array(&home, as_json, &work, &array)?;
             Ok(report(out, text))
         }
         SlurmCommand::Collect { collect, array } => {
-            array.check()?;
             let work = work::collect(&collect)?;
             let (mut out, text) = run_array(&home, as_json, &work, &array)?;
             if out.missing == Some(0) {
@@ -163,7 +173,6 @@ pub fn run(home: &DataHome, as_json: bool, command: SlurmCommand) -> Result<Repo
             Ok(report(out, text))
         }
         SlurmCommand::Evaluate { evaluate, array } => {
-            array.check()?;
             let work = work::evaluate(&evaluate)?;
             let (mut out, text) = run_array(&home, as_json, &work, &array)?;
             if out.missing == Some(0) {
@@ -175,7 +184,6 @@ pub fn run(home: &DataHome, as_json: bool, command: SlurmCommand) -> Result<Repo
             Ok(report(out, text))
         }
         SlurmCommand::Reproduce { reproduce, array } => {
-            array.check()?;
             run_reproduce(&home, as_json, reproduce, &array)
         }
     }

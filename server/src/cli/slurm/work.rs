@@ -67,9 +67,9 @@ pub fn plan_words(r: &PlanRequest) -> Vec<String> {
 
 /// Throws of dataset `name` among its first `n` that are not stored.
 fn missing_throws(store: &dyn Storage, name: &str, n: usize) -> Result<Vec<usize>, AppError> {
-    // A dataset not created yet has every throw to plan; one planned larger before
-    // holds more than `n`.
-    let stored = store.stored_indices(name).unwrap_or_default();
+    // A dataset not created yet has every throw to plan (no stored index); one
+    // planned larger before holds more than `n`.
+    let stored = store.stored_indices(name)?;
     Ok((0..n).filter(|i| !stored.contains(i)).collect())
 }
 
@@ -129,10 +129,7 @@ pub fn collect_words(r: &CollectRequest) -> Vec<String> {
 
 pub fn collect(r: &CollectRequest) -> Result<Work<'_>, AppError> {
     refuse_shard(&r.shard)?;
-    dammp_app::request::check_name("trials", &r.trials)?;
-    if r.n == 0 || r.n > 100_000 {
-        return Err(AppError::invalid("--n must be in 1..=100000"));
-    }
+    r.check()?;
     Ok(Work {
         kind: "collect",
         name: r.trials.clone(),
@@ -140,7 +137,7 @@ pub fn collect(r: &CollectRequest) -> Result<Work<'_>, AppError> {
         lines: vec![collect_words(r)],
         total: r.n,
         pending: Box::new(move |store| {
-            let stored = store.trial_indices(&r.trials).unwrap_or_default();
+            let stored = store.trial_indices(&r.trials)?;
             Ok((0..r.n).filter(|i| !stored.contains(i)).collect())
         }),
     })
