@@ -1,6 +1,8 @@
 //! Database schema, versioned with SQLite's `user_version`.
 
-use rusqlite::Connection;
+use std::time::{Duration, Instant};
+
+use rusqlite::{Connection, ErrorCode};
 
 /// Each entry upgrades the schema by one version.
 const MIGRATIONS: &[&str] = &[
@@ -146,6 +148,49 @@ const MIGRATIONS: &[&str] = &[
     ALTER TABLE jobs ADD COLUMN heavy INTEGER NOT NULL DEFAULT 0;
     ALTER TABLE throw_trials ADD COLUMN made_by TEXT;",
 ];
+
+/// Puts the database file in WAL mode, waiting up to `budget` for other connections.
+///
+/// The switch needs the file's exclusive lock, and SQLite takes it without calling the
+/// busy handler: when several processes open a new database at once, all but one would
+/// fail at once with "database is locked". So the mode is read first (WAL is a property
+/// of the file: once set, every later open reads it and takes no lock), and a refused
+/// switch is retried with a growing pause until another opener has made it or the
+/// budget is spent.
+pub fn use_wal(conn: &Connection, budget: Duration) -> rusqlite::Result<()> {
+    let start = Instant::now();
+    let mut pause = Duration::from_millis(1);
+    loop {
+        let mode: String = conn.query_row("PRAGMA journal_mode", [], |r| r.get(0))?;
+        if mode.eq_ignore_ascii_case("wal") {
+            return Ok(());
+        }
+        match conn.query_row("PRAGMA journal_mode = WAL", [], |r| r.get::<_, String>(0)) {
+            Ok(mode) if mode.eq_ignore_ascii_case("wal") => return Ok(()),
+            Ok(_) => {}
+            Err(e) if is_busy(&e) => {}
+            Err(e) => return Err(e),
+        }
+        if start.elapsed() >= budget {
+            return Err(rusqlite::Error::SqliteFailure(
+                rusqlite::ffi::Error::new(rusqlite::ffi::SQLITE_BUSY),
+                Some(format!(
+                    "could not switch the database to WAL mode within {budget:?}: \
+                     other connections kept it locked"
+                )),
+            ));
+        }
+        std::thread::sleep(pause);
+        pause = (pause * 2).min(Duration::from_millis(50));
+    }
+}
+
+fn is_busy(e: &rusqlite::Error) -> bool {
+    matches!(
+        e.sqlite_error_code(),
+        Some(ErrorCode::DatabaseBusy | ErrorCode::DatabaseLocked)
+    )
+}
 
 /// Brings the schema up to date. Safe when several processes open a new database at
 /// once: each step takes the write lock first (`BEGIN IMMEDIATE`, waiting through the

@@ -50,17 +50,21 @@ fn killed_plan_resumes_to_exactly_n_identical_throws() {
     let data = dir.path().to_str().unwrap();
 
     // Interrupted run on two threads: killed once some batches are committed.
+    let log = dir.path().join("interrupted.stderr");
     let mut child = Command::new(dammp_bin())
         .args(plan_args("resumed", data))
         .env("RAYON_NUM_THREADS", "2")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
         .unwrap();
     let start = Instant::now();
     while accepted("resumed", data) < 12 {
         if let Some(status) = child.try_wait().unwrap() {
-            panic!("dammp plan exited early with {status}");
+            panic!(
+                "dammp plan exited early with {status}: {}",
+                std::fs::read_to_string(&log).unwrap_or_default()
+            );
         }
         assert!(
             start.elapsed() < Duration::from_secs(20),

@@ -30,6 +30,7 @@ use serde::Serialize;
 use serde_json::{json, Value};
 
 use super::bench_serve::{agent, percentile, start_server};
+use super::bench_soak_memory::memory_trend;
 use super::output::{AppError, Report};
 use dammp_app::ErrorKind;
 
@@ -363,7 +364,7 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
                         .expect("samples")
                         .push((t0.elapsed().as_secs_f64(), rss, fds));
                 }
-                std::thread::sleep(Duration::from_millis(500));
+                std::thread::sleep(Duration::from_millis(250));
             }
         })
     };
@@ -439,6 +440,7 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
         _ => (0, 0),
     };
     let (rss_growth_kb, fd_growth) = growth(settle, last);
+    let trend = memory_trend(&samples, wall);
     let (rss_late_growth_kb, _) = growth(half, last);
     let rss_max = samples.iter().map(|s| s.1).max().unwrap_or(0);
     let fd_max = samples.iter().map(|s| s.2).max().unwrap_or(0);
@@ -462,11 +464,11 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
             phase1_p95 <= 2000.0,
         ),
         ("open files flat (<= 8 more)", fd_growth <= 8),
-        // Allocator arenas and caches fill during the first half; a leak keeps
-        // growing through the second.
+        // Allocator arenas and caches fill in steps; a leak grows all the way.
         (
-            "memory flat over the second half (<= 10 % or 16 MB more)",
-            (rss_late_growth_kb as f64) <= (0.1 * rss_half as f64).max(16.0 * 1024.0),
+            "memory flat: no growth through all three windows after the warm-up \
+             (each step <= 5 % or 8 MB)",
+            !trend.sustained_growth,
         ),
     ];
     let passed = checks.iter().all(|(_, ok)| *ok);
@@ -478,7 +480,9 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
         "trials_stored": trials.len(), "trials_lost": lost,
         "memory_kb": {"after_warmup": rss_start, "half_way": rss_half,
                       "end": last.map(|s| s.1), "max": rss_max, "growth": rss_growth_kb,
-                      "second_half_growth": rss_late_growth_kb},
+                      "second_half_growth": rss_late_growth_kb,
+                      "window_peaks": trend.window_peaks_kb,
+                      "step_allowance": trend.step_allowance_kb},
         "open_fds": {"after_warmup": settle.map(|s| s.2), "end": last.map(|s| s.2),
                      "max": fd_max, "growth": fd_growth},
         "samples": samples.len(),
@@ -511,11 +515,12 @@ pub fn run(args: BenchSoakArgs, as_json: bool) -> Result<Report, AppError> {
         );
     }
     text += &format!(
-        "memory {} -> {} -> {} kB at 10 / 50 / 100 % (max {rss_max}), open files {} -> {} \
-         (max {fd_max})\n",
+        "memory {} -> {} -> {} kB at 10 / 50 / 100 % (max {rss_max}; window peaks {:?}), \
+         open files {} -> {} (max {fd_max})\n",
         rss_start,
         rss_half,
         last.map_or(0, |s| s.1),
+        trend.window_peaks_kb,
         settle.map_or(0, |s| s.2),
         last.map_or(0, |s| s.2)
     );

@@ -6,6 +6,7 @@ mod bench_plan;
 mod bench_serve;
 mod bench_slurm;
 mod bench_soak;
+mod bench_soak_memory;
 mod bench_store;
 mod calibrate;
 mod collect;
