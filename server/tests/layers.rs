@@ -13,6 +13,7 @@ const LAYERS: &[(&str, &str, usize)] = &[
     ("shared", "dammp-shared", 0),
     ("learn", "dammp-learn", 1),
     ("store", "dammp-store", 1),
+    ("vision", "dammp-vision", 1),
     ("web", "dammp-web", 1),
     ("core", "dammp-core", 2),
     ("app", "dammp-app", 3),

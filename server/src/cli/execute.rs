@@ -38,6 +38,9 @@ pub enum BenchCommand {
     /// Rows per second that N concurrent writers store into the store `--store`
     /// names (SQLite or PostgreSQL), each with its own connection.
     Store(super::bench_store::BenchStoreArgs),
+    /// The camera step: time to detect the ring in one 640x480 frame, and the errors
+    /// on rendered placements and flights against their truth.
+    Detect(super::bench_detect::BenchDetectArgs),
     /// Simulated throws per second and steps per second of the `sim` backend.
     Sim {
         /// Number of built throws to time (targets spread over 1.5-2.0 m).
@@ -148,6 +151,7 @@ pub fn bench(home: &DataHome, command: BenchCommand, as_json: bool) -> Result<Re
         BenchCommand::Learn(args) => return super::bench_learn::run(args),
         BenchCommand::Serve(args) => return super::bench_serve::run(args, as_json),
         BenchCommand::Soak(args) => return super::bench_soak::run(args, as_json),
+        BenchCommand::Detect(args) => return super::bench_detect::run(args),
     };
     if throws == 0 || throws > 1000 {
         return Err(AppError::invalid("--throws must be in 1..=1000"));

@@ -1,6 +1,7 @@
 //! The `dammp` command line. Global flags (`--data`, `--store`, `--json`) are accepted before or
 //! after the subcommand.
 
+mod bench_detect;
 mod bench_learn;
 mod bench_plan;
 mod bench_serve;
@@ -11,6 +12,7 @@ mod bench_store;
 mod calibrate;
 mod collect;
 mod datasets;
+mod detect_landing;
 pub(crate) mod eval_ae;
 pub(crate) mod evaluate;
 pub(crate) mod execute;
@@ -77,6 +79,11 @@ pub enum Command {
     ExportTrajectory(export::ExportArgs),
     /// Store the landing a camera measured for an exported throw run on a real arm.
     ImportLanding(import::ImportArgs),
+    /// The ring's landing and the peg from camera frames: one frame of a ring lying in
+    /// a known plane (`--plane-z`), or a flight's frames (`--fps`, optional 16-bit
+    /// depth) whose track crosses the peg-top plane z = 0.1 m. Exit code 0 whether or
+    /// not a ring is found (`reason` says why not); non-zero only for bad input.
+    DetectLanding(detect_landing::DetectLandingArgs),
     /// List the trials of a trial set (executed throws with their measured landings).
     Trials { name: String },
     /// Plan a dataset of throws (resumes an interrupted one).
@@ -176,6 +183,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Robot { command } => robot::run(command),
         Command::ExportTrajectory(args) => export::run(&home, args),
         Command::ImportLanding(args) => import::run(&home, args),
+        Command::DetectLanding(args) => detect_landing::run(args),
         Command::Trials { name } => import::list_trials(&home, &name),
         Command::Plan(args) => plan::run(&home, cli.json, args),
         Command::Datasets => datasets::list(&home),
