@@ -276,6 +276,39 @@ fn coverage(cam: &Camera, e: &Edge, centre: Vector2<f64>, h: f64) -> f64 {
     bins.iter().filter(|&&b| b).count() as f64 / 36.0
 }
 
+/// A ring in flight may tilt: its level solution's centre and normal refined against
+/// both edges (radii `r_in`, `r_out`), and the height and uncertainties with them.
+fn refine_tilt(
+    cam: &Camera,
+    ring: &mut RingSighting,
+    (inner, outer): (&Edge, &Edge),
+    (r_in, r_out): (f64, f64),
+    along_per_m: f64,
+) {
+    let start = CirclePose {
+        centre: ring.centre,
+        normal: nalgebra::Vector3::z(),
+    };
+    let edges = [(&inner.points[..], r_in), (&outer.points[..], r_out)];
+    let Some(r) = refine(cam, &edges, start) else {
+        return;
+    };
+    if (r.pose.centre - ring.centre).norm() >= 0.15 || r.pose.normal.z <= 0.9 {
+        return;
+    }
+    ring.centre = r.pose.centre;
+    ring.size_height_m = r.pose.centre.z;
+    // The silhouettes of a torus are not quite circles: a floor of 3 mm on the fit's
+    // own figure.
+    ring.size_height_sigma_m = r.centre_cov[(2, 2)].sqrt().max(0.003);
+    ring.sigma_m = ring
+        .ray_sigma_m
+        .hypot(along_per_m * ring.size_height_sigma_m);
+    ring.centre_px = cam
+        .project(&ring.centre)
+        .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
+}
+
 /// Finds the ring (and the peg) in one frame.
 pub fn detect_frame(cam: &Camera, rgb: &RgbImage, g: &Geometry, plane: Plane) -> FrameDetection {
     let peg = find_peg(cam, rgb, g);
@@ -300,7 +333,9 @@ pub fn detect_frame(cam: &Camera, rgb: &RgbImage, g: &Geometry, plane: Plane) ->
         g.ring_radius_m + g.tube_radius_m,
     );
     let ratio = r_out / r_in;
-    let mut best: Option<(f64, RingSighting)> = None;
+    // The best pair by confidence: (confidence, sighting, inner, outer, how far the
+    // centre moves across per metre of height error).
+    let mut best: Option<(f64, RingSighting, &Edge, &Edge, f64)> = None;
     let mut wrong_height: Option<f64> = None;
     for (i, a) in found.iter().enumerate() {
         for b in found.iter().skip(i + 1) {
@@ -349,37 +384,16 @@ pub fn detect_frame(cam: &Camera, rgb: &RgbImage, g: &Geometry, plane: Plane) ->
                 + (0.5 * disagreement).powi(2)
                 + (0.25 * fp).powi(2);
             let ray_sigma_m = across2.sqrt() * scale.max(1e-3);
-            let along = |hs: f64| (c0 - foot).norm() / (zc - h0) * hs;
-            let mut sigma_m = match plane {
+            let sigma_m = match plane {
                 Plane::Known(_) => ray_sigma_m,
-                Plane::Free => ray_sigma_m.hypot(along(height_sigma)),
+                Plane::Free => ray_sigma_m.hypot((c0 - foot).norm() / (zc - h0) * height_sigma),
             };
             let ellipse_centre =
                 (inner.ellipse.centre * w_in + outer.ellipse.centre * w_out) / (w_in + w_out);
             let offset = cam
                 .on_plane(ellipse_centre, h0)
                 .map_or(f64::NAN, |p| (p - c0).norm() * scale);
-            let mut centre = Point3::new(centre_xy.x, centre_xy.y, z);
-            let (mut height, mut height_sigma) = (height, height_sigma);
-            if plane == Plane::Free {
-                // In flight the ring may tilt: refine the level solution's centre and
-                // normal against both edges.
-                let start = CirclePose {
-                    centre,
-                    normal: nalgebra::Vector3::z(),
-                };
-                let edges = [(&inner.points[..], r_in), (&outer.points[..], r_out)];
-                if let Some(r) = refine(cam, &edges, start) {
-                    if (r.pose.centre - centre).norm() < 0.15 && r.pose.normal.z > 0.9 {
-                        centre = r.pose.centre;
-                        height = centre.z;
-                        // The silhouettes of a torus are not quite circles: a floor
-                        // of 3 mm on the fit's own figure.
-                        height_sigma = r.centre_cov[(2, 2)].sqrt().max(0.003);
-                        sigma_m = ray_sigma_m.hypot(along(height_sigma));
-                    }
-                }
-            }
+            let centre = Point3::new(centre_xy.x, centre_xy.y, z);
             let sighting = RingSighting {
                 centre,
                 sigma_m,
@@ -394,12 +408,16 @@ pub fn detect_frame(cam: &Camera, rgb: &RgbImage, g: &Geometry, plane: Plane) ->
                     .unwrap_or(Vector2::new(f64::NAN, f64::NAN)),
                 ellipse_centre_offset_m: offset,
             };
-            if best.as_ref().is_none_or(|(c, _)| confidence > *c) {
-                best = Some((confidence, sighting));
+            if best.as_ref().is_none_or(|b| confidence > b.0) {
+                let along_per_m = (c0 - foot).norm() / (zc - h0);
+                best = Some((confidence, sighting, inner, outer, along_per_m));
             }
         }
     }
-    if let Some((_, ring)) = best {
+    if let Some((_, mut ring, inner, outer, along_per_m)) = best {
+        if plane == Plane::Free {
+            refine_tilt(cam, &mut ring, (inner, outer), (r_in, r_out), along_per_m);
+        }
         return FrameDetection {
             ring: Some(ring),
             peg,

@@ -17,6 +17,19 @@ pub struct CirclePose {
     pub normal: Vector3<f64>,
 }
 
+/// Two unit vectors that, with the unit normal `n`, make a right-handed orthonormal
+/// frame of a circle's plane.
+pub fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let n = n.normalize();
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = (helper - n * n.dot(&helper)).normalize();
+    (u, n.cross(&u))
+}
+
 /// The conic (normalized image coordinates) a circle of `radius` at `pose` projects to.
 pub fn image_conic(cam: &Camera, pose: &CirclePose, radius: f64) -> Option<Matrix3<f64>> {
     let rot = cam.world_from_camera.rotation.inverse();
@@ -24,14 +37,7 @@ pub fn image_conic(cam: &Camera, pose: &CirclePose, radius: f64) -> Option<Matri
         .world_from_camera
         .inverse_transform_point(&pose.centre)
         .coords;
-    let n = rot * pose.normal.normalize();
-    let helper = if n.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let u = (helper - n * n.dot(&helper)).normalize();
-    let v = n.cross(&u);
+    let (u, v) = plane_basis(&(rot * pose.normal));
     // (cos, sin, 1) on the circle maps to the image point H (cos, sin, 1).
     let h = Matrix3::from_columns(&[u * radius, v * radius, c]);
     let hi = h.try_inverse()?;
@@ -164,8 +170,7 @@ mod tests {
 
     fn circle_points(cam: &Camera, pose: &CirclePose, radius: f64, n: usize) -> Vec<Vector2<f64>> {
         let nrm = pose.normal.normalize();
-        let u = (Vector3::x() - nrm * nrm.x).normalize();
-        let v = nrm.cross(&u);
+        let (u, v) = plane_basis(&nrm);
         (0..n)
             .filter_map(|i| {
                 let a = i as f64 / n as f64 * std::f64::consts::TAU;

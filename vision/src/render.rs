@@ -239,13 +239,7 @@ fn cylinder(
 /// The torus of the ring by sphere tracing its distance function in the ring's frame.
 fn torus(o: &Point3<f64>, d: &Vector3<f64>, pose: &RingPose, g: &Geometry) -> Option<Hit> {
     let n = pose.normal.normalize();
-    let u = if n.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let u = (u - n * n.dot(&u)).normalize();
-    let v = n.cross(&u);
+    let (u, v) = crate::pose::plane_basis(&n);
     let to_local = |p: Vector3<f64>| Vector3::new(p.dot(&u), p.dot(&v), p.dot(&n));
     let lo = to_local(o - pose.centre);
     let ld = to_local(*d);

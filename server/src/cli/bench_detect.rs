@@ -6,10 +6,12 @@
 use std::time::Instant;
 
 use clap::Args;
+use dammp_core::config::Setup;
+use dammp_shared::stats::median;
 use dammp_vision::accuracy::{flights, placements, single_frame, tracks};
 use dammp_vision::detect::{detect_frame, Plane};
 use dammp_vision::render::{render, Look, RingPose, Scene};
-use dammp_vision::{Camera, Geometry};
+use dammp_vision::Camera;
 use nalgebra::{Point3, Vector2};
 use serde_json::json;
 
@@ -52,7 +54,7 @@ pub fn run(args: BenchDetectArgs) -> Result<Report, AppError> {
             "--frames must be in 3..=240 and --fps in (0, 1000]",
         ));
     }
-    let g = Geometry::default();
+    let g = super::detect_landing::geometry(&Setup::load_default()?.scene);
     let look = Look::default();
     // One 640x480 frame: a ring near the peg, clutter, noise.
     let vga = Camera::vga();
@@ -71,8 +73,7 @@ pub fn run(args: BenchDetectArgs) -> Result<Report, AppError> {
         times.push(t.elapsed().as_secs_f64() * 1e3);
         found += usize::from(d.ring.is_some());
     }
-    times.sort_by(f64::total_cmp);
-    let median_ms = times[times.len() / 2];
+    let median_ms = median(&times);
 
     let cam = Camera::workbench();
     let t = Instant::now();
