@@ -95,7 +95,10 @@ pub fn collect(
     store
         .create_or_resume_trials(&args.trials, &settings, args.n)
         .map_err(AppError::from)?;
-    let done = store.trial_indices(&args.trials).map_err(AppError::from)?;
+    let mut done = store.trial_indices(&args.trials).map_err(AppError::from)?;
+    // A trial whose landing the camera did not find is not made up nor tried again.
+    let unseen = store.trial_gaps(&args.trials).map_err(AppError::from)?;
+    done.extend(unseen.iter().map(|(i, _)| *i));
     let todo: Vec<usize> = (0..args.n)
         .filter(|&i| (i < PILOT_TRIALS || args.shard.contains(i)) && !done.contains(&i))
         .collect();
@@ -127,9 +130,17 @@ pub fn collect(
         let (request, _) =
             dammp_core::motion::request_from_params(setup, &plan.params, plan.state.target_xy);
         let seed = dammp_core::protocol::execution_seed(args.seed, i);
-        let e = parts
-            .execute(exec.as_ref(), &request, seed, args.drag)
-            .map_err(|e| AppError::new(e.kind, format!("trial {i}: {}", e.message)))?;
+        let e = match parts.execute(exec.as_ref(), &request, seed, args.drag) {
+            Ok(e) => e,
+            Err(e) if e.kind == ErrorKind::NotSeen => {
+                store
+                    .record_trial_gap(&args.trials, i, &e.message)
+                    .map_err(AppError::from)?;
+                bar.inc(1);
+                continue;
+            }
+            Err(e) => return Err(AppError::new(e.kind, format!("trial {i}: {}", e.message))),
+        };
         successes += usize::from(e.success);
         store
             .insert_trials(

@@ -25,6 +25,9 @@ pub enum ErrorKind {
     NoSolution,
     /// A backend could not execute a motion.
     Execution,
+    /// The throw was executed but its landing was not measured: the camera did not
+    /// find the ring.
+    NotSeen,
     /// Training or sampling failed.
     Learning,
     /// The scene, robot or backend configuration is wrong.
@@ -59,6 +62,7 @@ impl ErrorKind {
             ErrorKind::Planning => "planning",
             ErrorKind::NoSolution => "no_solution",
             ErrorKind::Execution => "execution",
+            ErrorKind::NotSeen => "not_seen",
             ErrorKind::Learning => "learning",
             ErrorKind::Config => "config",
             ErrorKind::Io => "io",

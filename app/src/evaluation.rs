@@ -355,7 +355,18 @@ pub fn evaluate(
                     };
                     let index = a * n + i;
                     let exec_seed = execution_seed(seed, index);
-                    let e = parts.execute(exec, &thrown.request, exec_seed, args.drag)?;
+                    // A throw whose landing the camera did not find is a stored gap
+                    // too: a miss with its reason, never a made-up landing.
+                    let e = match parts.execute(exec, &thrown.request, exec_seed, args.drag) {
+                        Ok(e) => e,
+                        Err(e) if e.kind == ErrorKind::NotSeen => {
+                            store
+                                .record_trial_gap(&set, index, &e.message)
+                                .map_err(AppError::from)?;
+                            break;
+                        }
+                        Err(e) => return Err(e),
+                    };
                     let trial = StoredTrial {
                         index,
                         backend: e.backend.name().to_string(),

@@ -20,7 +20,7 @@ use dammp_core::generator::{GeneratedThrow, Generator, GeneratorConfig, Generato
 use dammp_core::planning::{PipelineConfig, Planner};
 use dammp_core::simulation::{
     Drag, Execution, ExecutionBackend, KinematicBackend, RealityBackend, SimBackend, SimConfig,
-    ThrowRequest,
+    SimulationError, ThrowRequest,
 };
 use dammp_shared::vocab::Backend;
 
@@ -83,6 +83,9 @@ impl PlannerParts {
             .execute(backend, request, seed, drag)
             .map_err(|e| match e {
                 ExecuteError::Unsafe(v) => AppError::from_source(ErrorKind::UnsafeTrajectory, v),
+                ExecuteError::Backend(b @ SimulationError::NotSeen { .. }) => {
+                    AppError::from_source(ErrorKind::NotSeen, b)
+                }
                 ExecuteError::Backend(b) => AppError::from_source(ErrorKind::Execution, b),
             })
     }

@@ -22,7 +22,7 @@ pub enum Need {
 pub const OPEN_READS: &[&str] = &["/api/health", "/api/session", "/api/openapi.json"];
 
 /// Whether a path of the API matches a pattern with `{param}` segments.
-fn matches(pattern: &str, path: &str) -> bool {
+pub fn matches(pattern: &str, path: &str) -> bool {
     let mut p = pattern.split('/');
     let mut q = path.split('/');
     loop {
@@ -45,6 +45,7 @@ pub const CHANGES: &[(&str, &str, Role)] = &[
     ("POST", "/api/throws", Role::Operator),
     ("POST", "/api/execute", Role::Operator),
     ("POST", "/api/trials/{id}/landing", Role::Operator),
+    ("POST", "/api/trials/{id}/landing/frames", Role::Operator),
     ("POST", "/api/models/{name}/adapt", Role::Operator),
     ("POST", "/api/jobs", Role::Researcher),
     ("POST", "/api/jobs/{id}/cancel", Role::Operator),

@@ -555,6 +555,10 @@ pub struct TrialSummary {
     pub attempts: Vec<Attempt>,
     /// A landing measured outside the program (camera), when one was imported.
     pub measured_landing: Option<[f64; 2]>,
+    /// The measured landing's standard uncertainty, m, when a camera's detection gave
+    /// it (`POST /api/trials/{id}/landing/frames`).
+    #[serde(default)]
+    pub measured_sigma_m: Option<f64>,
     /// Who threw it (the caller's user name; `local` without tokens).
     #[serde(default)]
     pub made_by: Option<String>,

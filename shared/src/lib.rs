@@ -19,6 +19,7 @@ pub mod planning;
 pub mod reproduce;
 pub mod robot;
 pub mod scene;
+pub mod sightings;
 pub mod stats;
 pub mod target;
 pub mod task;

@@ -147,6 +147,9 @@ const MIGRATIONS: &[&str] = &[
     "ALTER TABLE jobs ADD COLUMN owner TEXT;
     ALTER TABLE jobs ADD COLUMN heavy INTEGER NOT NULL DEFAULT 0;
     ALTER TABLE throw_trials ADD COLUMN made_by TEXT;",
+    // 6: a measured landing's standard uncertainty (m), when a camera's detection gave
+    // it.
+    "ALTER TABLE throw_trials ADD COLUMN measured_sigma_m REAL;",
 ];
 
 /// Puts the database file in WAL mode, waiting up to `budget` for other connections.

@@ -52,7 +52,7 @@ fn vocabulary<T: Vocabulary>(r: &Row<'_>, column: usize) -> rusqlite::Result<T> 
 }
 
 const COLUMNS: &str = "id, created_at, method, backend, drag, seed, model, target_x, target_y, \
-                       landing_x, landing_y, error_m, success, resamples, attempts_json, measured_x, measured_y, made_by";
+                       landing_x, landing_y, error_m, success, resamples, attempts_json, measured_x, measured_y, made_by, measured_sigma_m";
 
 fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
     let attempts: String = r.get(14)?;
@@ -76,6 +76,7 @@ fn record_from_row(r: &Row<'_>) -> rusqlite::Result<ThrowTrialRecord> {
             rusqlite::Error::FromSqlConversionFailure(14, rusqlite::types::Type::Text, Box::new(e))
         })?,
         measured_landing: measured_x.zip(measured_y).map(|(x, y)| [x, y]),
+        measured_sigma_m: r.get(18)?,
         made_by: r.get(17)?,
     })
 }
@@ -99,8 +100,15 @@ pub trait ThrowTrialStore {
     /// Deletes a stored throw; false when there is no such throw.
     fn delete_throw_trial(&self, id: i64) -> Result<bool, StoreError>;
 
-    /// Attaches a measured landing to a throw; false when there is no such throw.
-    fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError>;
+    /// Attaches a measured landing to a throw, with its standard uncertainty (m) when
+    /// the measurement gave one (a camera's detection); false when there is no such
+    /// throw.
+    fn set_measured_landing(
+        &self,
+        id: i64,
+        landing: [f64; 2],
+        sigma_m: Option<f64>,
+    ) -> Result<bool, StoreError>;
 }
 
 impl ThrowTrialStore for Store {
@@ -136,7 +144,7 @@ impl ThrowTrialStore for Store {
             .query_row(
                 &format!("SELECT {COLUMNS}, detail_json FROM throw_trials WHERE id = ?1"),
                 params![id],
-                |r| Ok((record_from_row(r)?, r.get::<_, String>(18)?)),
+                |r| Ok((record_from_row(r)?, r.get::<_, String>(19)?)),
             )
             .optional()?;
         row.map(|(rec, detail)| {
@@ -181,10 +189,16 @@ impl ThrowTrialStore for Store {
         Ok(n == 1)
     }
 
-    fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
+    fn set_measured_landing(
+        &self,
+        id: i64,
+        landing: [f64; 2],
+        sigma_m: Option<f64>,
+    ) -> Result<bool, StoreError> {
         let n = self.conn().execute(
-            "UPDATE throw_trials SET measured_x = ?1, measured_y = ?2 WHERE id = ?3",
-            params![landing[0], landing[1], id],
+            "UPDATE throw_trials SET measured_x = ?1, measured_y = ?2, measured_sigma_m = ?3
+             WHERE id = ?4",
+            params![landing[0], landing[1], sigma_m, id],
         )?;
         Ok(n == 1)
     }
@@ -249,12 +263,15 @@ mod tests {
         assert_eq!(rec.method, Method::Planning);
         assert_eq!(rec.attempts[0].landing, [1.75, 0.01]);
         assert!(rec.measured_landing.is_none());
-        assert!(store.set_measured_landing(a, [1.7, 0.02]).unwrap());
-        assert!(!store.set_measured_landing(999, [1.7, 0.02]).unwrap());
+        assert!(store
+            .set_measured_landing(a, [1.7, 0.02], Some(0.004))
+            .unwrap());
+        assert!(!store.set_measured_landing(999, [1.7, 0.02], None).unwrap());
         assert!(store.delete_throw_trial(c).unwrap());
         assert!(!store.delete_throw_trial(c).unwrap());
         assert!(store.throw_trial(c).unwrap().is_none());
         let (rec, _) = store.throw_trial(a).unwrap().unwrap();
         assert_eq!(rec.measured_landing, Some([1.7, 0.02]));
+        assert_eq!(rec.measured_sigma_m, Some(0.004));
     }
 }

@@ -1008,11 +1008,28 @@ fn throw_trials_filter_page_and_take_a_measured_landing(store: &mut dyn Storage,
     assert_eq!((rec_c.model.as_deref(), rec_c.made_by), (Some("m"), None));
     assert_eq!(store.throw_trial(a).unwrap().unwrap().0.model, None);
 
-    assert!(store.set_measured_landing(a, [1.7, 0.02]).unwrap());
-    assert!(!store.set_measured_landing(c + 1000, [1.7, 0.02]).unwrap());
+    assert!(store.set_measured_landing(a, [1.7, 0.02], None).unwrap());
+    assert!(!store
+        .set_measured_landing(c + 1000, [1.7, 0.02], None)
+        .unwrap());
+    let rec_a = store.throw_trial(a).unwrap().unwrap().0;
     assert_eq!(
-        store.throw_trial(a).unwrap().unwrap().0.measured_landing,
-        Some([1.7, 0.02])
+        (rec_a.measured_landing, rec_a.measured_sigma_m),
+        (Some([1.7, 0.02]), None)
+    );
+    // A camera's detection brings its uncertainty; a later typed-in landing clears it.
+    assert!(store
+        .set_measured_landing(a, [1.71, 0.03], Some(0.004))
+        .unwrap());
+    let rec_a = store.throw_trial(a).unwrap().unwrap().0;
+    assert_eq!(
+        (rec_a.measured_landing, rec_a.measured_sigma_m),
+        (Some([1.71, 0.03]), Some(0.004))
+    );
+    assert!(store.set_measured_landing(a, [1.7, 0.02], None).unwrap());
+    assert_eq!(
+        store.throw_trial(a).unwrap().unwrap().0.measured_sigma_m,
+        None
     );
     assert!(store.delete_throw_trial(c).unwrap());
     assert!(!store.delete_throw_trial(c).unwrap());

@@ -361,6 +361,18 @@ impl Server {
         Self::answer(req.send(body))
     }
 
+    /// POSTs `body` with its `content_type`, with the server's token when it has one.
+    pub fn post_typed(&self, path: &str, content_type: &str, body: &[u8]) -> Answer {
+        let mut req = self
+            .agent
+            .post(format!("{}{path}", self.url))
+            .header("content-type", content_type);
+        if let Some(t) = &self.token {
+            req = req.header("authorization", format!("Bearer {t}"));
+        }
+        Self::answer(req.send(body))
+    }
+
     pub fn post(&self, path: &str, body: &Value) -> Answer {
         self.post_raw(path, body.to_string().as_bytes())
     }

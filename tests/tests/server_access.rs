@@ -15,6 +15,7 @@ const EXPECTED: &[(&str, &str, &str)] = &[
     ("post", "/api/throws", "operator"),
     ("post", "/api/execute", "operator"),
     ("post", "/api/trials/{id}/landing", "operator"),
+    ("post", "/api/trials/{id}/landing/frames", "operator"),
     ("post", "/api/models/{name}/adapt", "operator"),
     ("post", "/api/jobs", "researcher"),
     ("post", "/api/jobs/{id}/cancel", "operator"),

@@ -72,6 +72,10 @@ pub struct Landing {
     /// Each frame's detection (for overlays).
     #[serde(skip)]
     pub frames: Vec<FrameDetection>,
+    /// The fitted track (track mode): the ring's centre from the first frame it was
+    /// seen in to the crossing, every half frame interval (for overlays).
+    #[serde(skip)]
+    pub track: Vec<Point3<f64>>,
 }
 
 /// Input that cannot be used.
@@ -162,6 +166,7 @@ pub fn landing_from_frames(req: &LandingRequest) -> Result<Landing, LandingError
             reason: d.reason.clone(),
             mode: "plane",
             frames: vec![d],
+            track: Vec::new(),
         });
     }
     let fps = req.fps.expect("checked");
@@ -204,13 +209,14 @@ pub fn landing_from_frames(req: &LandingRequest) -> Result<Landing, LandingError
     }
     let target = target(&frames);
     let n_seen = obs.len();
-    let answer = |ring, reason: Option<String>, frames| Landing {
+    let answer = |ring, reason: Option<String>, frames, track| Landing {
         ring,
         target: target.clone(),
         reason,
         mode: "track",
         frames_with_ring: n_seen,
         frames,
+        track,
     };
     if obs.len() < 3 {
         return Ok(answer(
@@ -221,11 +227,12 @@ pub fn landing_from_frames(req: &LandingRequest) -> Result<Landing, LandingError
                 frames.len()
             )),
             frames,
+            Vec::new(),
         ));
     }
-    match crossing(&obs, g.peg_height_m) {
-        Ok(ring) => Ok(answer(Some(ring), None, frames)),
-        Err(reason) => Ok(answer(None, Some(reason), frames)),
+    match crossing(&obs, g.peg_height_m, 0.5 / fps) {
+        Ok((ring, track)) => Ok(answer(Some(ring), None, frames, track)),
+        Err(reason) => Ok(answer(None, Some(reason), frames, Vec::new())),
     }
 }
 
@@ -295,8 +302,13 @@ const ACCEL_PRIOR_SIGMA: f64 = 4.0;
 /// there on are not the flight.
 const LANDED_BELOW_M: f64 = 0.04;
 
-/// Fits `p(t) = a + b t + c t^2` and answers its descending crossing of z = `h`.
-fn crossing(obs: &[Observation], h: f64) -> Result<RingLanding, String> {
+/// Fits `p(t) = a + b t + c t^2` and answers its descending crossing of z = `h`, with
+/// the track from the first observation to the crossing every `step` seconds.
+fn crossing(
+    obs: &[Observation],
+    h: f64,
+    step: f64,
+) -> Result<(RingLanding, Vec<Point3<f64>>), String> {
     let (params, cov) = fit_track(obs)?;
     let at = |t: f64, axis: usize| params[axis] + params[3 + axis] * t + params[6 + axis] * t * t;
     let vel = |t: f64, axis: usize| params[3 + axis] + 2.0 * params[6 + axis] * t;
@@ -341,13 +353,21 @@ fn crossing(obs: &[Observation], h: f64) -> Result<RingLanding, String> {
     let sigma = (0.5 * (var(0) + var(1)) + vxy2 * sigma_t2).sqrt();
     let confidence = obs.iter().map(|o| o.confidence).sum::<f64>() / obs.len() as f64
         * (obs.len() as f64 / 6.0).min(1.0);
-    Ok(RingLanding {
+    let samples = (((t - t0) / step).ceil().max(0.0) as usize).min(10_000);
+    let track = (0..=samples)
+        .map(|k| {
+            let tk = (t0 + k as f64 * step).min(t);
+            Point3::new(at(tk, 0), at(tk, 1), at(tk, 2))
+        })
+        .collect();
+    let ring = RingLanding {
         x: at(t, 0),
         y: at(t, 1),
         z: h,
         sigma_m: sigma,
         confidence,
-    })
+    };
+    Ok((ring, track))
 }
 
 /// Weighted least squares of the quadratic track: three rows per frame (the offset

@@ -473,17 +473,46 @@ impl Renderer {
         }
     }
 
-    /// The pixel box the ring can cover (its bounding cube projected, with a margin),
-    /// or `None` when none of it is in front of the camera or in the frame.
-    fn ring_box(&self, pose: &RingPose) -> Option<(usize, usize, usize, usize)> {
-        let r = self.geometry.ring_radius_m + self.geometry.tube_radius_m;
+    /// The same renderer with the peg standing at `peg` instead: only the pixels round
+    /// the old and the new peg are traced again, so one renderer of the floor and its
+    /// clutter serves every target.
+    pub fn with_peg(&self, peg: Option<Vector2<f64>>) -> Self {
+        let mut r = self.clone();
+        let boxes: Vec<_> = [self.scene.peg, peg]
+            .into_iter()
+            .flatten()
+            .filter_map(|p| r.peg_box(p))
+            .collect();
+        r.scene.peg = peg;
+        let ss = r.look.supersample.max(1);
+        for b in boxes {
+            trace_box(
+                &r.cam,
+                &r.scene,
+                &r.geometry,
+                &r.marks,
+                ss,
+                b,
+                &mut r.background,
+            );
+        }
+        r
+    }
+
+    /// The pixel box of a world box (centre, half sizes) projected, with a margin, or
+    /// `None` when any corner is behind the camera or none of it is in the frame.
+    fn pixel_box(
+        &self,
+        centre: Point3<f64>,
+        half: Vector3<f64>,
+    ) -> Option<(usize, usize, usize, usize)> {
         let (mut lo, mut hi) = (
             Vector2::new(f64::MAX, f64::MAX),
             Vector2::new(f64::MIN, f64::MIN),
         );
         for k in 0..8 {
-            let s = |bit: i32| if k & bit == 0 { -r } else { r };
-            let p = pose.centre + Vector3::new(s(1), s(2), s(4));
+            let s = |bit: i32, h: f64| if k & bit == 0 { -h } else { h };
+            let p = centre + Vector3::new(s(1, half.x), s(2, half.y), s(4, half.z));
             let px = self.cam.project(&p)?;
             lo = lo.inf(&px);
             hi = hi.sup(&px);
@@ -494,6 +523,21 @@ impl Renderer {
         let y0 = (lo.y - 3.0).floor().clamp(0.0, h) as usize;
         let y1 = (hi.y + 4.0).ceil().clamp(0.0, h) as usize;
         (x0 < x1 && y0 < y1).then_some((x0, x1, y0, y1))
+    }
+
+    /// The pixel box the ring can cover (its bounding cube projected, with a margin).
+    fn ring_box(&self, pose: &RingPose) -> Option<(usize, usize, usize, usize)> {
+        let r = self.geometry.ring_radius_m + self.geometry.tube_radius_m;
+        self.pixel_box(pose.centre, Vector3::new(r, r, r))
+    }
+
+    /// The pixel box of the peg standing at `peg`.
+    fn peg_box(&self, peg: Vector2<f64>) -> Option<(usize, usize, usize, usize)> {
+        let (r, h) = (self.geometry.peg_radius_m, self.geometry.peg_height_m);
+        self.pixel_box(
+            Point3::new(peg.x, peg.y, h / 2.0),
+            Vector3::new(r, r, h / 2.0),
+        )
     }
 
     /// One frame with the ring at `ring` (or none), its noise drawn from `seed`.

@@ -16,6 +16,7 @@
 //! A call is a pure function of (request, seed, drag): the same inputs give the same
 //! output bit for bit.
 
+mod camera;
 mod export;
 mod kinematic;
 mod reality;
@@ -27,6 +28,7 @@ mod sim_config;
 mod stability;
 pub mod test_throws;
 
+pub use camera::vision_geometry;
 pub use export::{
     document_request, export_document, read_document, validate_document, ExportError,
     ExportedThrow, PlannedRelease, Pose, RingSpec, TcpSpec, FORMAT_V1, ROBOT_URDF,
@@ -121,6 +123,10 @@ pub enum SimulationError {
     BadTarget { x: f64, y: f64 },
     #[error("the ring never reached the peg-top plane nor the floor within {flight_s} s")]
     NoLanding { flight_s: f64 },
+    /// The landing camera did not find the ring (`reality`): the throw has no
+    /// measured landing.
+    #[error("the camera did not find the ring: {reason}")]
+    NotSeen { reason: String },
     #[error("the simulation diverged at step {step}: {what}")]
     Diverged { step: usize, what: String },
 }

@@ -10,10 +10,15 @@
 //!   against it), plus a random jitter; the pads' friction varies from throw to throw,
 //!   and the ring slides against them as they open (rapier's contact);
 //! - the air: quadratic drag and a small random wind;
-//! - the camera: a fixed calibration offset and measurement noise.
+//! - the camera ([`super::camera`]): the landing is what the paper's camera step
+//!   finds in rendered frames of the flight's end (edges, ellipse fits, the track
+//!   through the peg-top plane), seen through a camera whose calibrated pose is a few
+//!   centimetres off; a ring the detector cannot find is a throw without a landing
+//!   ([`SimulationError::NotSeen`]).
 //!
 //! Most of the deviation is therefore a deterministic function of the motion; only
-//! the latency jitter, the pad friction, the wind and the camera noise are dice.
+//! the latency jitter, the pad friction, the wind and the camera's frames (their
+//! phase and sensor noise) are dice.
 //!
 //! The values live in `assets/config/reality.toml` (versioned, with the calibration
 //! run in its comments); this module is the only reader, and none of them is exposed:
@@ -32,7 +37,8 @@ use serde::Deserialize;
 
 use dammp_shared::JointTrajectory;
 
-use super::kinematic::ring_state_in_grasp;
+use super::camera::{CameraConfig, LandingCamera, Measured};
+use super::kinematic::{flight_config, ring_state_in_grasp};
 use super::ring::DragLaw;
 use super::servo::ServoModel;
 use super::sim::Gaps;
@@ -60,7 +66,7 @@ struct RealityConfig {
     servo: ServoModel,
     gripper: GripperGap,
     air: AirGap,
-    camera: CameraGap,
+    camera: CameraConfig,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -82,13 +88,6 @@ struct AirGap {
     wind_sigma_m_per_s: f64,
 }
 
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CameraGap {
-    offset_xy_m: [f64; 2],
-    noise_sigma_m: f64,
-}
-
 impl RealityConfig {
     fn load(path: &Path) -> Result<Self, RealityConfigError> {
         let text = std::fs::read_to_string(path).map_err(|e| RealityConfigError::Read {
@@ -105,7 +104,7 @@ impl RealityConfig {
 
     fn validate(&self) -> Result<(), RealityConfigError> {
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
-        let checks: [(&'static str, bool); 7] = [
+        let checks: [(&'static str, bool); 6] = [
             ("version", self.version >= 1),
             ("servo", self.servo.is_valid()),
             (
@@ -127,11 +126,7 @@ impl RealityConfig {
                     && nonneg(self.air.angular_quadratic_per_rad)
                     && nonneg(self.air.wind_sigma_m_per_s),
             ),
-            (
-                "camera.offset_xy_m",
-                self.camera.offset_xy_m.iter().all(|v| v.is_finite()),
-            ),
-            ("camera.noise_sigma_m", nonneg(self.camera.noise_sigma_m)),
+            ("camera", self.camera.is_valid()),
         ];
         match checks.iter().find(|(_, ok)| !ok) {
             Some((field, _)) => Err(RealityConfigError::Invalid { field }),
@@ -152,6 +147,7 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
 pub struct RealityBackend {
     sim: SimBackend,
     config: RealityConfig,
+    camera: LandingCamera,
 }
 
 impl RealityBackend {
@@ -163,7 +159,12 @@ impl RealityBackend {
     /// Reads a reality config from `path` (the calibration command's `--config`).
     pub fn load_file(sim: SimBackend, path: &Path) -> Result<Self, RealityConfigError> {
         let config = RealityConfig::load(path)?;
-        Ok(Self { sim, config })
+        let camera = LandingCamera::new(&config.camera, &sim.scene);
+        Ok(Self {
+            sim,
+            config,
+            camera,
+        })
     }
 
     /// The config's version (reports name it; it reveals no gap).
@@ -218,6 +219,7 @@ impl RealityBackend {
                 angular_b: c.air.angular_quadratic_per_rad,
                 wind_m_per_s: wind,
             },
+            film_after_crossing_s: (c.camera.frames_after() as f64 + 1.0) / c.camera.fps(),
         }
     }
 
@@ -251,21 +253,28 @@ impl ExecutionBackend for RealityBackend {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let gaps = self.gaps(request, &mut rng);
         let (mut out, _) = self.sim.run(request, &gaps)?;
-        // The camera sees the whole path through its calibration offset and this
-        // throw's measurement noise.
-        let c = &self.config.camera;
-        let shift = [
-            c.offset_xy_m[0] + c.noise_sigma_m * normal(&mut rng),
-            c.offset_xy_m[1] + c.noise_sigma_m * normal(&mut rng),
-        ];
+        // The camera films the flight's end; its detection is the landing.
+        let dt = flight_config(&self.sim.scene, 1).dt_s;
+        let truth = out.landing;
+        let measured = self.camera.measure(
+            &out.flight_path,
+            &out.ring_axes,
+            dt,
+            truth.time_after_release_s,
+            request.target,
+            &mut rng,
+        );
+        let xy = match measured {
+            Measured::Landing { xy, .. } => xy,
+            Measured::NotSeen(reason) => return Err(SimulationError::NotSeen { reason }),
+        };
+        // The path as the lab sees it: through the camera's error at the landing.
+        let shift = [xy[0] - truth.xy[0], xy[1] - truth.xy[1]];
         for p in &mut out.flight_path {
             p[0] += shift[0];
             p[1] += shift[1];
         }
-        out.landing = Landing {
-            xy: [out.landing.xy[0] + shift[0], out.landing.xy[1] + shift[1]],
-            ..out.landing
-        };
+        out.landing = Landing { xy, ..truth };
         let parts = out.into_parts(Backend::Reality, seed, Drag::On);
         Ok(finish(&self.sim.scene, parts, request))
     }

@@ -51,6 +51,9 @@ pub(crate) struct Gaps {
     pub release_delay_steps: usize,
     pub finger_friction: f64,
     pub air: DragLaw,
+    /// How long the flight goes on being simulated after the crossing of the peg-top
+    /// plane (a camera filming it), s.
+    pub film_after_crossing_s: f64,
 }
 
 impl Gaps {
@@ -64,6 +67,7 @@ impl Gaps {
                 Drag::Off => DragLaw::NONE,
                 Drag::On => DragLaw::damping(config.air.drag_d),
             },
+            film_after_crossing_s: 0.0,
         }
     }
 }
@@ -147,6 +151,8 @@ impl ExecutionBackend for SimBackend {
 pub(crate) struct RunOutput {
     pub executed: JointTrajectory,
     pub flight_path: Vec<[f64; 3]>,
+    /// The ring's axis (its plane's normal) at each point of the flight path.
+    pub ring_axes: Vec<[f64; 3]>,
     pub release: ReleaseState,
     pub landing: super::Landing,
 }
@@ -218,6 +224,9 @@ impl<'a> Run<'a> {
         let mut executed = JointTrajectory::with_capacity(traj.rate_hz, n);
         executed.push(traj.q[0], traj.qd[0]);
         let mut path = Vec::new();
+        let mut axes = Vec::new();
+        let mut crossed_at: Option<usize> = None;
+        let film_steps = (self.gaps.film_after_crossing_s / flight.dt_s).ceil() as usize;
         let mut release = None;
         let mut steps = 0;
         let driven = self.gaps.drive.as_ref().unwrap_or(traj);
@@ -228,6 +237,7 @@ impl<'a> Run<'a> {
                 self.open_gripper();
                 let ring = self.ring_state();
                 path.push(to_array(&ring.position));
+                axes.push(self.ring_axis());
                 release = Some(ReleaseState {
                     position_m: to_array(&ring.position),
                     velocity_m_per_s: to_array(&ring.velocity),
@@ -249,7 +259,19 @@ impl<'a> Run<'a> {
             }
             if k >= open_at {
                 path.push(to_array(&self.ring_state().position));
-                if k + 1 >= n && landed(&path, &flight) {
+                axes.push(self.ring_axis());
+                if crossed_at.is_none() && landed(&path, &flight) {
+                    crossed_at = Some(path.len());
+                }
+                // Without a camera the flight ends at the crossing (or on the floor);
+                // a camera films it a little longer.
+                let done = if film_steps == 0 {
+                    landed(&path, &flight)
+                } else {
+                    crossed_at.is_some_and(|c| path.len() >= c + film_steps)
+                        || path.last().is_some_and(|p| p[2] < flight.floor_contact_z_m)
+                };
+                if k + 1 >= n && done {
                     break;
                 }
             }
@@ -271,6 +293,7 @@ impl<'a> Run<'a> {
             RunOutput {
                 executed,
                 flight_path: path,
+                ring_axes: axes,
                 release,
                 landing,
             },
@@ -359,6 +382,13 @@ impl<'a> Run<'a> {
             velocity: vec_from_rapier(body.linvel()),
             angular_velocity: vec_from_rapier(body.angvel()),
         }
+    }
+
+    /// The ring's axis in the world: its body's z.
+    fn ring_axis(&self) -> [f64; 3] {
+        let body = &self.world.bodies[self.ring.body];
+        let z = pose_from_rapier(body.position()) * ::nalgebra::Vector3::z();
+        [z.x, z.y, z.z]
     }
 
     fn joint_state(&self) -> (JointVector, JointVector) {

@@ -51,24 +51,34 @@ pub async fn refuse(req: Request, refusal: Response) -> Response {
     refusal
 }
 
-/// Reads a request's whole body (at most [`super::BODY_LIMIT_BYTES`]) before its
-/// handler runs. A handler that answers without reading the body (a job's cancel or
-/// resume, a refused path) would otherwise leave it on a kept-alive connection, which
-/// the server then closes under the client's next request. A longer body is answered
-/// 413 with the error shape.
+/// Reads a request's whole body (at most [`body_limit`] bytes) before its handler
+/// runs. A handler that answers without reading the body (a job's cancel or resume, a
+/// refused path) would otherwise leave it on a kept-alive connection, which the server
+/// then closes under the client's next request. A longer body is answered 413 with
+/// the error shape.
 pub async fn read_body(req: Request, next: Next) -> Response {
+    let limit = body_limit(req.method(), req.uri().path());
     let (parts, body) = req.into_parts();
-    match axum::body::to_bytes(body, super::BODY_LIMIT_BYTES).await {
+    match axum::body::to_bytes(body, limit).await {
         Ok(bytes) => next.run(Request::from_parts(parts, bytes.into())).await,
         Err(_) => ApiError::new(
             StatusCode::PAYLOAD_TOO_LARGE,
             "payload_too_large",
-            format!(
-                "the request body is longer than {} bytes",
-                super::BODY_LIMIT_BYTES
-            ),
+            format!("the request body is longer than {limit} bytes"),
         )
         .into_response(),
+    }
+}
+
+/// The largest body a request may send: [`super::BODY_LIMIT_BYTES`], and for a
+/// trial's camera frames [`super::frames::FRAMES_BODY_LIMIT_BYTES`].
+pub fn body_limit(method: &axum::http::Method, path: &str) -> usize {
+    let frames = method == axum::http::Method::POST
+        && dammp_shared::access::matches("/api/trials/{id}/landing/frames", path);
+    if frames {
+        super::frames::FRAMES_BODY_LIMIT_BYTES
+    } else {
+        super::BODY_LIMIT_BYTES
     }
 }
 
@@ -214,6 +224,7 @@ impl From<AppError> for ApiError {
             ErrorKind::Planning | ErrorKind::NoSolution => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "planning", m)
             }
+            ErrorKind::NotSeen => ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "not_seen", m),
             ErrorKind::Fault(f) => ApiError::storage(f, &m),
             ErrorKind::ModelDamaged => {
                 ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "model_damaged", m)

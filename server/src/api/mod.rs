@@ -12,6 +12,7 @@
 pub mod auth;
 mod datasets;
 pub mod error;
+pub mod frames;
 pub mod host;
 mod jobs;
 mod latents;
@@ -169,6 +170,15 @@ pub fn api_router() -> (Router<SharedState>, utoipa::openapi::OpenApi) {
         .routes(routes!(jobs::resume_job))
         .routes(routes!(jobs::job_events))
         .routes(routes!(reports::list_reports))
+        .routes(routes!(frames::get_frames))
+        .routes(routes!(frames::get_frame))
+        .merge(
+            // Frames are large: this route alone takes a body of up to
+            // `FRAMES_BODY_LIMIT_BYTES`.
+            OpenApiRouter::new()
+                .routes(routes!(frames::import_frames))
+                .layer(DefaultBodyLimit::max(frames::FRAMES_BODY_LIMIT_BYTES)),
+        )
         .split_for_parts()
 }
 

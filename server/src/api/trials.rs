@@ -110,9 +110,12 @@ pub async fn delete_trial(
     Path(id): Path<i64>,
 ) -> Result<axum::http::StatusCode, ApiError> {
     let stores = state.stores.clone();
+    let data = state.data_dir.clone();
     state
         .blocking(move || {
             if stores.get()?.delete_throw_trial(id)? {
+                // Its camera frames go with it.
+                let _ = std::fs::remove_dir_all(super::frames::frames_dir(&data, id));
                 Ok(axum::http::StatusCode::NO_CONTENT)
             } else {
                 Err(ApiError::not_found(format!("no trial with id {id}")))
@@ -183,7 +186,7 @@ pub async fn import_landing(
     state
         .blocking(move || {
             let store = stores.get()?;
-            if !store.set_measured_landing(id, [body.x, body.y])? {
+            if !store.set_measured_landing(id, [body.x, body.y], None)? {
                 return Err(ApiError::not_found(format!("no trial with id {id}")));
             }
             let (t, _) = load(&stores, id)?;

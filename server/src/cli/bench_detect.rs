@@ -54,7 +54,7 @@ pub fn run(args: BenchDetectArgs) -> Result<Report, AppError> {
             "--frames must be in 3..=240 and --fps in (0, 1000]",
         ));
     }
-    let g = super::detect_landing::geometry(&Setup::load_default()?.scene);
+    let g = dammp_core::simulation::vision_geometry(&Setup::load_default()?.scene);
     let look = Look::default();
     // One 640x480 frame: a ring near the peg, clutter, noise.
     let vga = Camera::vga();

@@ -6,21 +6,11 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use dammp_vision::image::{self, DynamicImage};
 use dammp_vision::landing::{landing_from_frames, FrameInput, LandingRequest};
-use dammp_vision::{Camera, Geometry};
+use dammp_vision::Camera;
 
 use super::output::{AppError, Report};
 use dammp_core::config::Setup;
-use dammp_shared::scene::SceneConfig;
-
-/// The ring and peg the detector looks for: the scene's own (`assets/config/scene.toml`).
-pub fn geometry(scene: &SceneConfig) -> Geometry {
-    Geometry {
-        ring_radius_m: scene.ring.radius_m,
-        tube_radius_m: scene.ring.tube_radius_m,
-        peg_radius_m: scene.peg.radius_m,
-        peg_height_m: scene.peg.height_m,
-    }
-}
+use dammp_core::simulation::vision_geometry;
 
 #[derive(Debug, Args)]
 pub struct DetectLandingArgs {
@@ -92,7 +82,7 @@ pub fn run(args: DetectLandingArgs) -> Result<Report, AppError> {
         frames,
         plane_z: args.plane_z,
         fps: args.fps,
-        geometry: geometry(&Setup::load_default()?.scene),
+        geometry: vision_geometry(&Setup::load_default()?.scene),
     };
     let landing = landing_from_frames(&request).map_err(|e| AppError::invalid(e.to_string()))?;
     let mut text = match &landing.ring {

@@ -46,6 +46,7 @@ pub fn exit_code(kind: ErrorKind) -> i32 {
         | ErrorKind::Planning
         | ErrorKind::NoSolution
         | ErrorKind::Execution
+        | ErrorKind::NotSeen
         | ErrorKind::Learning
         | ErrorKind::Config
         | ErrorKind::Io

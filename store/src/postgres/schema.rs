@@ -161,6 +161,9 @@ const MIGRATIONS: &[&str] = &[
         PRIMARY KEY (model, dataset)
     );
     "#,
+    // 2: a measured landing's standard uncertainty (m), when a camera's detection gave
+    // it.
+    "ALTER TABLE throw_trials ADD COLUMN measured_sigma_m DOUBLE PRECISION;",
 ];
 
 /// The schema version this build writes and reads.

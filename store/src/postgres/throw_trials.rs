@@ -11,7 +11,7 @@ use crate::{NewThrowTrial, StoreError, ThrowTrialFilter, ThrowTrialRecord};
 
 const COLUMNS: &str = "id, created_at, method, backend, drag, seed, model, target_x, target_y, \
                        landing_x, landing_y, error_m, success, resamples, attempts_json, \
-                       measured_x, measured_y, made_by";
+                       measured_x, measured_y, made_by, measured_sigma_m";
 
 /// A vocabulary column: its stored name read back as the value (another name is a
 /// damaged row).
@@ -43,6 +43,7 @@ fn record_from_row(r: &Row) -> Result<ThrowTrialRecord, StoreError> {
         attempts: serde_json::from_str(r.try_get(14)?)
             .map_err(|e| StoreError::Corrupt(format!("throw {id}'s attempts: {e}")))?,
         measured_landing: measured_x.zip(measured_y).map(|(x, y)| [x, y]),
+        measured_sigma_m: r.try_get(18)?,
         made_by: r.try_get(17)?,
     })
 }
@@ -85,7 +86,7 @@ impl ThrowTrialStore for PgStore {
                 &[&id],
             )?;
             let Some(r) = row else { return Ok(None) };
-            let detail = serde_json::from_str(r.try_get(18)?)
+            let detail = serde_json::from_str(r.try_get(19)?)
                 .map_err(|e| StoreError::Corrupt(e.to_string()))?;
             Ok(Some((record_from_row(&r)?, detail)))
         })
@@ -132,11 +133,17 @@ impl ThrowTrialStore for PgStore {
         })
     }
 
-    fn set_measured_landing(&self, id: i64, landing: [f64; 2]) -> Result<bool, StoreError> {
+    fn set_measured_landing(
+        &self,
+        id: i64,
+        landing: [f64; 2],
+        sigma_m: Option<f64>,
+    ) -> Result<bool, StoreError> {
         blocking(|| {
             let n = self.db().execute(
-                "UPDATE throw_trials SET measured_x = $1, measured_y = $2 WHERE id = $3",
-                &[&landing[0], &landing[1], &id],
+                "UPDATE throw_trials SET measured_x = $1, measured_y = $2, measured_sigma_m = $3
+                 WHERE id = $4",
+                &[&landing[0], &landing[1], &sigma_m, &id],
             )?;
             Ok(n == 1)
         })
