@@ -11,6 +11,11 @@ use dammp_learn::{
 };
 use dammp_shared::vocab::Preset;
 
+/// The held-out rows early stopping leaves out: about 1 % of planned throws (those
+/// whose RRT took a detour) lie far off the manifold of the rest and would otherwise
+/// decide which epoch is kept; twice their share is left out.
+pub const VAL_TRIM: f64 = 0.02;
+
 /// Autoencoder settings of a preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AeSettings {
@@ -18,6 +23,11 @@ pub struct AeSettings {
     pub training: TrainConfig,
     /// Fraction of the dataset held out for early stopping and the metrics.
     pub val_fraction: f64,
+    /// Share of the held-out rows with the largest errors that early stopping and the
+    /// rate decay leave out (`dammp_learn::manifold::trimmed_mean`); models stored
+    /// before it existed read every row.
+    #[serde(default)]
+    pub val_trim: f64,
     /// Layout of the vectors the autoencoder learns (VMP unless the smoothness ablation
     /// asks for waypoints).
     #[serde(default)]
@@ -62,6 +72,7 @@ impl AeSettings {
                 cosine_final_fraction: None,
             },
             val_fraction: 0.1,
+            val_trim: VAL_TRIM,
             parameterization: Parameterization::Vmp,
         }
     }

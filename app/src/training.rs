@@ -284,7 +284,9 @@ pub fn train_ae(
         })
         .map_err(AppError::from)?;
     let ae = Autoencoder::new(&settings.autoencoder, args.seed, DType::F32).map_err(learn_err)?;
-    let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows).map_err(learn_err)?;
+    let objective = AeObjective::new(&ae, &norm, &train_rows, &val_rows)
+        .and_then(|o| o.with_val_trim(settings.val_trim))
+        .map_err(learn_err)?;
     if settings.autoencoder.linear_skip {
         ae.init_principal_axes(&objective.train)
             .map_err(learn_err)?;

@@ -399,6 +399,32 @@ impl FusedAutoencoder {
         })
     }
 
+    /// Each row's mean squared reconstruction error of `x` (rows x input width).
+    pub fn row_errors(
+        &self,
+        params: &ParamSet,
+        x: &[f32],
+        bufs: &mut AeBuffers,
+    ) -> Result<Vec<f64>, LearningError> {
+        let d = self.input_dim;
+        let rows = x.len() / d;
+        with_params(params, |values| {
+            self.forward(values, x, rows, bufs);
+            bufs.dec
+                .output()
+                .chunks(d)
+                .zip(x.chunks(d))
+                .map(|(y, t)| {
+                    y.iter()
+                        .zip(t)
+                        .map(|(a, b)| ((a - b) as f64).powi(2))
+                        .sum::<f64>()
+                        / d as f64
+                })
+                .collect()
+        })
+    }
+
     /// The same loss and its gradient with respect to every variable (`grads`, one
     /// buffer per variable in the set's order).
     pub fn loss_and_grads(

@@ -47,6 +47,9 @@ pub struct AeObjective<'a> {
     pub ae: &'a Autoencoder,
     pub train: Tensor,
     pub val: Option<Tensor>,
+    /// The share of held-out rows with the largest errors the stopping rule leaves out
+    /// ([`trimmed_mean`]); 0 reads every row.
+    pub val_trim: f64,
     /// The fused path (f32 models): the rows as flat values and reused buffers.
     fused: Option<FusedData>,
 }
@@ -97,9 +100,38 @@ impl<'a> AeObjective<'a> {
             ae,
             train,
             val,
+            val_trim: 0.0,
             fused,
         })
     }
+
+    /// The same objective whose held-out loss leaves out the `trim` share of rows with
+    /// the largest errors.
+    pub fn with_val_trim(mut self, trim: f64) -> Result<Self, LearningError> {
+        if !(0.0..0.5).contains(&trim) {
+            return Err(LearningError::Setting(format!(
+                "held-out trim {trim} must be in [0, 0.5)"
+            )));
+        }
+        self.val_trim = trim;
+        Ok(self)
+    }
+}
+
+/// The mean of `values` without the `trim` share of the largest (`floor(n trim)` of
+/// them, never all).
+///
+/// Held-out rows of planned throws are heavy-tailed: about 1 % of them (throws whose
+/// RRT took a detour) lie far off the manifold of the rest, up to 76 standard
+/// deviations, and carry over 90 % of a plain mean squared error. With a plain mean a
+/// handful of them decides which epoch is kept and when the rate decays; the trimmed
+/// mean reads the manifold the other 98 % lie on.
+pub fn trimmed_mean(values: &[f64], trim: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let drop = ((v.len() as f64 * trim).floor() as usize).min(v.len().saturating_sub(1));
+    let kept = &v[..v.len() - drop];
+    kept.iter().sum::<f64>() / kept.len().max(1) as f64
 }
 
 impl Objective for AeObjective<'_> {
@@ -135,18 +167,21 @@ impl Objective for AeObjective<'_> {
         let Some(val) = &self.val else {
             return Ok(None);
         };
-        if let Some(f) = &self.fused {
+        let rows = if let Some(f) = &self.fused {
             let mut work = f.work.lock().unwrap_or_else(|e| e.into_inner());
-            let loss = with_f32(&[val], |v| f.net.loss(&self.ae.params, v[0], &mut work.1))??;
-            return Ok(Some(loss));
-        }
-        let (enc, dec) = self.ae.inference();
-        let rec = dec.forward(&enc.forward(val)?)?;
-        let mse = (rec - val)?
-            .sqr()?
-            .mean_all()?
-            .to_dtype(candle_core::DType::F64)?;
-        Ok(Some(mse.to_scalar::<f64>()?))
+            with_f32(&[val], |v| {
+                f.net.row_errors(&self.ae.params, v[0], &mut work.1)
+            })??
+        } else {
+            let (enc, dec) = self.ae.inference();
+            let rec = dec.forward(&enc.forward(val)?)?;
+            (rec - val)?
+                .sqr()?
+                .mean(1)?
+                .to_dtype(candle_core::DType::F64)?
+                .to_vec1::<f64>()?
+        };
+        Ok(Some(trimmed_mean(&rows, self.val_trim)))
     }
 }
 

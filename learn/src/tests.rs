@@ -363,7 +363,8 @@ fn early_stopping_keeps_the_best_held_out_weights() {
     let mut config = quick_train(1e-2, 2000, 24);
     config.patience = Some(20);
     let dir = tmp_dir("early");
-    let mut vals = Vec::new();
+    // The starting point is a candidate too.
+    let mut vals = vec![obj.validation_loss().unwrap().unwrap()];
     let out = train(
         &obj,
         &config,
@@ -382,6 +383,71 @@ fn early_stopping_keeps_the_best_held_out_weights() {
     // The variables now hold the best epoch's weights.
     let now = obj.validation_loss().unwrap().unwrap();
     assert_eq!(now, best);
+}
+
+#[test]
+fn a_start_that_training_cannot_better_is_kept() {
+    // A rate far too high: every epoch is worse on the held-out rows than the start.
+    let rows = manifold_rows(40, 5);
+    let norm = Normalizer::fit(&rows).unwrap();
+    let ae = Autoencoder::new(&small_ae_config(), 7, DType::F32).unwrap();
+    let obj = AeObjective::new(&ae, &norm, &rows[..30], &rows[30..]).unwrap();
+    let start = obj.validation_loss().unwrap().unwrap();
+    let mut config = quick_train(3.0, 200, 30);
+    config.patience = Some(5);
+    let dir = tmp_dir("start");
+    let mut vals = Vec::new();
+    let out = train(
+        &obj,
+        &config,
+        &CheckpointDir(dir.path().into()),
+        None,
+        &mut |r, _| {
+            vals.push(r.val_loss.unwrap());
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert!(vals.iter().all(|v| *v > start), "{start} vs {vals:?}");
+    assert_eq!((out.state.best_epoch, out.state.epochs_done), (0, 5));
+    assert_eq!(out.state.best_val, Some(start));
+    assert_eq!(obj.validation_loss().unwrap().unwrap(), start);
+}
+
+#[test]
+fn the_trimmed_held_out_loss_leaves_out_the_worst_rows() {
+    assert_eq!(manifold::trimmed_mean(&[1.0, 2.0, 3.0, 100.0], 0.25), 2.0);
+    assert_eq!(manifold::trimmed_mean(&[1.0, 2.0, 3.0, 100.0], 0.2), 26.5);
+    assert_eq!(manifold::trimmed_mean(&[5.0], 0.4), 5.0);
+    assert_eq!(manifold::trimmed_mean(&[4.0, 2.0], 0.0), 3.0);
+    // One far-off row among nine on the manifold: with a tenth trimmed the held-out
+    // loss is the nine rows' alone.
+    let rows = manifold_rows(40, 6);
+    let norm = Normalizer::fit(&rows).unwrap();
+    let ae = Autoencoder::new(&small_ae_config(), 7, DType::F32).unwrap();
+    let mut val = rows[30..39].to_vec();
+    let clean = AeObjective::new(&ae, &norm, &rows[..30], &val).unwrap();
+    let clean_loss = clean.validation_loss().unwrap().unwrap();
+    val.push(rows[39].iter().map(|v| v * 40.0).collect());
+    let plain = AeObjective::new(&ae, &norm, &rows[..30], &val).unwrap();
+    let trimmed = AeObjective::new(&ae, &norm, &rows[..30], &val)
+        .unwrap()
+        .with_val_trim(0.1)
+        .unwrap();
+    let plain_loss = plain.validation_loss().unwrap().unwrap();
+    let trimmed_loss = trimmed.validation_loss().unwrap().unwrap();
+    assert!(
+        plain_loss > 10.0 * clean_loss,
+        "{plain_loss} vs {clean_loss}"
+    );
+    assert!(
+        (trimmed_loss - clean_loss).abs() < 1e-9 * clean_loss.max(1e-12),
+        "{trimmed_loss} vs {clean_loss}"
+    );
+    assert!(AeObjective::new(&ae, &norm, &rows, &val)
+        .unwrap()
+        .with_val_trim(0.5)
+        .is_err());
 }
 
 #[test]

@@ -156,10 +156,10 @@ fn the_rate_halves_after_each_stall_of_patience_epochs_and_survives_resume() {
     };
     train(&objective, &config, &dir, Some(5), &mut record).unwrap();
     train(&objective, &config, &dir, None, &mut record).unwrap();
-    // Epoch 1 sets the best; epochs 2-4 stall -> 0.05 from epoch 5; 5-7 -> 0.025 from
-    // epoch 8; 8-10 -> clamped at 0.02 from epoch 11.
+    // The start sets the best; epochs 1-3 stall -> 0.05 from epoch 4; 4-6 -> 0.025 from
+    // epoch 7; 7-9 -> clamped at 0.02 from epoch 10.
     let expected = [
-        0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.025, 0.025, 0.025, 0.02, 0.02,
+        0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.025, 0.025, 0.025, 0.02, 0.02, 0.02,
     ];
     assert_eq!(rates.len(), 12);
     for (got, want) in rates.iter().zip(expected) {

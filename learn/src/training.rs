@@ -273,6 +273,16 @@ pub fn train(
     }
     let resumed_from_epoch = state.epochs_done;
     let start = Instant::now();
+    // The starting point is a candidate too: a model started at a good fit (the
+    // autoencoder's linear path at the principal axes) keeps it unless training
+    // betters it on the held-out rows.
+    if state.epochs_done == 0 && state.best_val.is_none() {
+        if let Some(val) = objective.validation_loss()? {
+            state.best_val = Some(val);
+            state.best_epoch = 0;
+            params.save(&dir.best())?;
+        }
+    }
     let mut epochs_run = 0;
     let finished = |s: &TrainState| s.stopped_early || s.epochs_done >= config.max_epochs;
     while !finished(&state) && stop_after.is_none_or(|n| epochs_run < n) {
