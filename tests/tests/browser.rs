@@ -394,6 +394,71 @@ fn landing_count_expr(n: usize) -> String {
     format!("document.getElementById('landing-count').textContent === '{n} landings'")
 }
 
+/// Plain HTTP POST on localhost with the test's token: (status, body).
+fn http_post(port: u16, path: &str, content_type: &str, body: &[u8]) -> (u16, String) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).expect("connect");
+    s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+    let auth = TOKEN
+        .get()
+        .map(|t| format!("Authorization: Bearer {t}\r\n"))
+        .unwrap_or_default();
+    write!(
+        s,
+        "POST {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n{auth}Content-Type: {content_type}\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+        body.len()
+    )
+    .unwrap();
+    s.write_all(body).unwrap();
+    let mut buf = String::new();
+    s.read_to_string(&mut buf).unwrap();
+    let status = buf.split_whitespace().nth(1).unwrap().parse().unwrap();
+    (
+        status,
+        buf.split("\r\n\r\n").nth(1).unwrap_or("").to_string(),
+    )
+}
+
+/// A multipart body of one rendered frame of a ring resting 3 cm beside the peg at
+/// `target`, the workbench camera and its plane (a lab's camera step of one trial).
+fn frames_upload(target: [f64; 2], boundary: &str) -> Vec<u8> {
+    use dammp_vision::render::{render, Look, RingPose, Scene};
+    use dammp_vision::{Camera, Geometry};
+    let (cam, g) = (Camera::workbench(), Geometry::default());
+    let scene = Scene {
+        ring: Some(RingPose::flat(nalgebra::Point3::new(
+            target[0] + 0.03,
+            target[1],
+            g.tube_radius_m,
+        ))),
+        disc: None,
+        peg: Some(nalgebra::Vector2::new(target[0], target[1])),
+        clutter: Some(2),
+    };
+    let mut png = std::io::Cursor::new(Vec::new());
+    dammp_vision::image::DynamicImage::ImageRgb8(render(&cam, &scene, &g, &Look::default()).rgb)
+        .write_to(&mut png, dammp_vision::image::ImageFormat::Png)
+        .unwrap();
+    let mut body = Vec::new();
+    let text = |name: &str, value: &str| {
+        format!(
+            "--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"\r\n\r\n{value}\r\n"
+        )
+    };
+    body.extend_from_slice(
+        text("camera", &serde_json::to_string(&cam.to_file()).unwrap()).as_bytes(),
+    );
+    body.extend_from_slice(text("plane_z", "0.005").as_bytes());
+    body.extend_from_slice(
+        format!(
+            "--{boundary}\r\nContent-Disposition: form-data; name=\"frame\"; filename=\"0.png\"\r\nContent-Type: image/png\r\n\r\n"
+        )
+        .as_bytes(),
+    );
+    body.extend_from_slice(&png.into_inner());
+    body.extend_from_slice(format!("\r\n--{boundary}--\r\n").as_bytes());
+    body
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn web_workbench_in_headless_chromium() {
     let t_start = Instant::now();
@@ -572,6 +637,11 @@ async fn web_workbench_in_headless_chromium() {
         info.contains("error") && info.contains("cm"),
         "trial info: {info}"
     );
+    // A trial without camera frames shows none.
+    assert_eq!(
+        js(&c, "return document.getElementById('frames-panel').hidden;").await,
+        json!(true)
+    );
 
     // A batch of three throws to random targets fills the landings view.
     js(&c, "document.getElementById('batch-n').value = '3'; document.getElementById('batch-btn').click(); return true;").await;
@@ -603,6 +673,18 @@ async fn web_workbench_in_headless_chromium() {
     let oldest = trials["trials"].as_array().unwrap().last().unwrap()["id"]
         .as_i64()
         .unwrap();
+    // Its landing measured by the camera step from a frame, which the 3D view then
+    // shows beside the replay.
+    let target = &trials["trials"].as_array().unwrap().last().unwrap()["target"];
+    let target = [target[0].as_f64().unwrap(), target[1].as_f64().unwrap()];
+    let boundary = "dammp-browser-frames";
+    let (status, answer) = http_post(
+        port,
+        &format!("/api/trials/{oldest}/landing/frames"),
+        &format!("multipart/form-data; boundary={boundary}"),
+        &frames_upload(target, boundary),
+    );
+    assert_eq!(status, 200, "frames upload: {answer}");
     let p = wait_for(
         &c,
         &format!("window.dammp.landing_on_screen({oldest}).length === 2 && Array.from(window.dammp.landing_on_screen({oldest}))"),
@@ -635,6 +717,64 @@ async fn web_workbench_in_headless_chromium() {
         &c,
         &format!("document.getElementById('trial-info').textContent.startsWith('trial {oldest} ')"),
         20,
+    )
+    .await;
+    // The trial's frame with the detected ring's edges and the peg drawn over it.
+    wait_for(
+        &c,
+        "(() => { const img = document.getElementById('frame-img'); \
+         return !document.getElementById('frames-panel').hidden && img.src.startsWith('blob:') \
+         && img.complete && img.naturalWidth === 1280; })()",
+        30,
+    )
+    .await;
+    assert_eq!(
+        js(
+            &c,
+            "return [document.querySelectorAll('#frame-overlay ellipse.edge').length, \
+             document.querySelectorAll('#frame-overlay .peg').length];"
+        )
+        .await,
+        json!([2, 1])
+    );
+    let caption = text(&c, "frame-text").await;
+    assert!(
+        caption.starts_with("frame 1 of 1 · ring found") && caption.contains("landing ("),
+        "frames caption: {caption}"
+    );
+    let info = text(&c, "trial-info").await;
+    assert!(
+        info.contains("measured (") && info.contains(" mm"),
+        "trial info: {info}"
+    );
+    js(
+        &c,
+        "document.getElementById('frames-panel').scrollIntoView(); return true;",
+    )
+    .await;
+    screenshot(&c, "scene-frames").await;
+    // A click shows the frame large, another puts it back.
+    js(
+        &c,
+        "document.getElementById('frame-host').click(); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        "document.getElementById('frame-host').getBoundingClientRect().width > 800",
+        5,
+    )
+    .await;
+    screenshot(&c, "scene-frame-large").await;
+    js(
+        &c,
+        "document.getElementById('frame-host').click(); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        "document.getElementById('frame-host').getBoundingClientRect().width < 400",
+        5,
     )
     .await;
     // Keyboard: 3 opens the trajectory plots of the same selection.

@@ -86,10 +86,7 @@ pub fn caption(d: &FramesDetection, k: usize) -> String {
     let n = d.frames.len();
     let seen = match d.frames.get(k) {
         Some(f) if f.ring.is_some() => "ring found".to_string(),
-        Some(f) => format!(
-            "no ring: {}",
-            f.reason.as_deref().unwrap_or("not found")
-        ),
+        Some(f) => format!("no ring: {}", f.reason.as_deref().unwrap_or("not found")),
         None => String::new(),
     };
     let landing = match &d.ring {
@@ -202,7 +199,10 @@ mod tests {
     fn the_caption_says_what_the_frame_and_the_frames_show() {
         let d = detection();
         let c = caption(&d, 2);
-        assert!(c.starts_with("frame 3 of 3 · no ring: no ring-coloured pixels"), "{c}");
+        assert!(
+            c.starts_with("frame 3 of 3 · no ring: no ring-coloured pixels"),
+            "{c}"
+        );
         assert!(c.contains("landing (1.712, -0.004) m ± 2.1 mm"), "{c}");
         let none = FramesDetection {
             ring: None,

@@ -10,6 +10,7 @@ pub mod api;
 pub mod camera;
 pub mod chart;
 pub mod colormap;
+pub mod frame_overlay;
 pub mod job_form;
 pub mod landing;
 pub mod latent;

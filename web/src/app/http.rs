@@ -64,6 +64,33 @@ pub async fn get_with_status<T: DeserializeOwned>(url: &str) -> Result<T, (u16, 
     parse(url, &text).map_err(|e| (0, e))
 }
 
+/// GETs a binary answer (an image) and answers an object URL of it for an `<img>`
+/// (the fetch carries the tab's token, which an `<img src>` could not).
+pub async fn get_object_url(url: &str) -> Result<String, String> {
+    let init = RequestInit::new();
+    init.set_method("GET");
+    let req = Request::new_with_str_and_init(url, &init).map_err(|e| format!("{e:?}"))?;
+    if let Some(t) = super::token::token() {
+        req.headers()
+            .set("Authorization", &format!("Bearer {t}"))
+            .ok();
+    }
+    let resp: Response = JsFuture::from(window().fetch_with_request(&req))
+        .await
+        .map_err(|_| format!("GET {url}: the server cannot be reached"))?
+        .dyn_into()
+        .map_err(|_| "fetch gave no response".to_string())?;
+    if !resp.ok() {
+        return Err(format!("GET {url}: status {}", resp.status()));
+    }
+    let blob: web_sys::Blob = JsFuture::from(resp.blob().map_err(|e| format!("{e:?}"))?)
+        .await
+        .map_err(|e| format!("{e:?}"))?
+        .dyn_into()
+        .map_err(|_| "the answer is not a blob".to_string())?;
+    web_sys::Url::create_object_url_with_blob(&blob).map_err(|e| format!("{e:?}"))
+}
+
 pub async fn post<T: DeserializeOwned>(url: &str, body: &serde_json::Value) -> Result<T, String> {
     let text = send("POST", url, Some(body.to_string())).await?;
     parse(url, &text)

@@ -8,6 +8,7 @@
 mod adapt_panel;
 mod browser_view;
 mod dom;
+mod frames_view;
 mod gpu;
 mod http;
 mod jobs_view;
@@ -144,6 +145,7 @@ async fn boot() -> Result<(), String> {
         })
     });
     scene_view::install();
+    frames_view::install();
     throw_panel::install();
     latent_view::install();
     landing_view::install();

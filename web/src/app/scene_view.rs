@@ -316,6 +316,18 @@ fn describe_trial(t: &Trial) -> String {
         s.target[1],
         s.error_m * 100.0
     );
+    if let Some(m) = s.measured_landing {
+        let error = (m[0] - s.target[0]).hypot(m[1] - s.target[1]);
+        text.push_str(&format!(
+            "\nmeasured ({:.3}, {:.3}) m{} · error {:.1} cm",
+            m[0],
+            m[1],
+            s.measured_sigma_m
+                .map(|sd| format!(" ± {:.1} mm", sd * 1e3))
+                .unwrap_or_default(),
+            error * 100.0
+        ));
+    }
     if let Some(g) = &t.detail.generator {
         text.push_str(&format!(
             "\ncandidates: {} drawn, {} refused by the safety check",
@@ -353,6 +365,7 @@ pub fn show_trial(t: &Trial) {
         a.scene.playback = Some(p);
     });
     dom::set_text("trial-info", &text);
+    super::frames_view::load(t.summary.id);
     super::selection_loaded();
 }
 
@@ -376,6 +389,7 @@ pub fn load_dataset_throw(dataset: String, index: i64) {
         );
         match http::get::<DatasetThrow>(&url).await {
             Ok(t) => {
+                super::frames_view::hide();
                 let tr = t.trajectory.clone();
                 with(|a| {
                     let flight = ballistic_flight(&a.robot, &a.scene_config, &tr);
