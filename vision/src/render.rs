@@ -405,8 +405,23 @@ fn sharp_pixel(
 }
 
 /// Traces the pixels of the box `[x0, x1) x [y0, y1)` into `sharp`, rows in parallel.
-#[allow(clippy::too_many_arguments)]
 fn trace_box(
+    cam: &Camera,
+    scene: &Scene,
+    g: &Geometry,
+    marks: &[Mark],
+    ss: u32,
+    b: (usize, usize, usize, usize),
+    sharp: &mut Sharp,
+) {
+    let full = (0, 0, cam.width as usize);
+    trace_box_into(cam, scene, g, marks, ss, b, sharp, full);
+}
+
+/// [`trace_box`] into a part of the frame: `sharp` holds the pixels from column `ox`
+/// and row `oy` on, `w` wide.
+#[allow(clippy::too_many_arguments)]
+fn trace_box_into(
     cam: &Camera,
     scene: &Scene,
     g: &Geometry,
@@ -414,8 +429,8 @@ fn trace_box(
     ss: u32,
     (x0, x1, y0, y1): (usize, usize, usize, usize),
     sharp: &mut Sharp,
+    (ox, oy, w): (usize, usize, usize),
 ) {
-    let w = cam.width as usize;
     let rows: Vec<Vec<([f64; 3], f32)>> = (y0..y1)
         .into_par_iter()
         .map(|y| {
@@ -426,12 +441,37 @@ fn trace_box(
         .collect();
     for (row, y) in rows.iter().zip(y0..y1) {
         for (px, x) in row.iter().zip(x0..x1) {
+            let i = (y - oy) * w + (x - ox);
             for c in 0..3 {
-                sharp.planes[c][y * w + x] = px.0[c];
+                sharp.planes[c][i] = px.0[c];
             }
-            sharp.depth[y * w + x] = px.1;
+            sharp.depth[i] = px.1;
         }
     }
+}
+
+/// How far (pixels) the blur of `sigma` reaches.
+fn blur_radius(sigma: f64) -> usize {
+    if sigma <= 0.0 {
+        0
+    } else {
+        (3.0 * sigma).ceil() as usize
+    }
+}
+
+/// The box `b` grown by `by` pixels on every side, within a `w` x `h` frame.
+fn grow(
+    (x0, x1, y0, y1): (usize, usize, usize, usize),
+    by: usize,
+    w: usize,
+    h: usize,
+) -> (usize, usize, usize, usize) {
+    (
+        x0.saturating_sub(by),
+        (x1 + by).min(w),
+        y0.saturating_sub(by),
+        (y1 + by).min(h),
+    )
 }
 
 /// Renders many frames of one static scene (floor, clutter, peg, decoys) with a ring
@@ -445,6 +485,9 @@ pub struct Renderer {
     look: Look,
     marks: Vec<Mark>,
     background: Sharp,
+    /// The background's colour planes blurred: a frame's blur changes only the pixels
+    /// the blur reaches from the ring.
+    blurred: [Vec<f64>; 3],
 }
 
 impl Renderer {
@@ -463,6 +506,7 @@ impl Renderer {
         let ss = look.supersample.max(1);
         let full = (0, cam.width as usize, 0, cam.height as usize);
         trace_box(cam, &still, g, &marks, ss, full, &mut background);
+        let blurred = blur_planes(&background.planes, cam, look.blur_px);
         Self {
             cam: cam.clone(),
             scene: still,
@@ -470,6 +514,7 @@ impl Renderer {
             look: *look,
             marks,
             background,
+            blurred,
         }
     }
 
@@ -496,6 +541,7 @@ impl Renderer {
                 &mut r.background,
             );
         }
+        r.blurred = blur_planes(&r.background.planes, &r.cam, r.look.blur_px);
         r
     }
 
@@ -541,27 +587,64 @@ impl Renderer {
     }
 
     /// One frame with the ring at `ring` (or none), its noise drawn from `seed`.
+    ///
+    /// Only the pixels the ring can cover are traced, and only those its blur reaches
+    /// are blurred again (from the traced ones and the background round them); every
+    /// other pixel is the blurred background's. The frame is the same, to the bit, as
+    /// tracing and blurring the whole of it.
     pub fn frame(&self, ring: Option<RingPose>, seed: u64) -> Frame {
-        let mut sharp = self.background.clone();
-        if let Some(pose) = ring {
-            if let Some(b) = self.ring_box(&pose) {
-                let scene = Scene {
-                    ring: Some(pose),
-                    ..self.scene.clone()
-                };
-                let ss = self.look.supersample.max(1);
-                trace_box(
-                    &self.cam,
-                    &scene,
-                    &self.geometry,
-                    &self.marks,
-                    ss,
-                    b,
-                    &mut sharp,
-                );
+        let (w, h) = (self.cam.width as usize, self.cam.height as usize);
+        let mut planes = self.blurred.clone();
+        let mut depth = self.background.depth.clone();
+        if let Some((pose, b)) = ring.and_then(|p| Some((p, self.ring_box(&p)?))) {
+            let r = blur_radius(self.look.blur_px);
+            let changed = grow(b, r, w, h);
+            let read = grow(b, 2 * r, w, h);
+            let (sw, sh) = (read.1 - read.0, read.3 - read.2);
+            let cut = |plane: &[f64]| -> Vec<f64> {
+                (read.2..read.3)
+                    .flat_map(|y| plane[y * w + read.0..y * w + read.1].iter().copied())
+                    .collect()
+            };
+            let mut part = Sharp {
+                planes: std::array::from_fn(|c| cut(&self.background.planes[c])),
+                depth: (read.2..read.3)
+                    .flat_map(|y| {
+                        self.background.depth[y * w + read.0..y * w + read.1]
+                            .iter()
+                            .copied()
+                    })
+                    .collect(),
+            };
+            let scene = Scene {
+                ring: Some(pose),
+                ..self.scene.clone()
+            };
+            trace_box_into(
+                &self.cam,
+                &scene,
+                &self.geometry,
+                &self.marks,
+                self.look.supersample.max(1),
+                b,
+                &mut part,
+                (read.0, read.2, sw),
+            );
+            for (c, plane) in planes.iter_mut().enumerate() {
+                blur(&mut part.planes[c], sw, sh, self.look.blur_px);
+                for y in changed.2..changed.3 {
+                    for x in changed.0..changed.1 {
+                        plane[y * w + x] = part.planes[c][(y - read.2) * sw + (x - read.0)];
+                    }
+                }
+            }
+            for y in b.2..b.3 {
+                for x in b.0..b.1 {
+                    depth[y * w + x] = part.depth[(y - read.2) * sw + (x - read.0)];
+                }
             }
         }
-        finish(&self.cam, sharp, &Look { seed, ..self.look })
+        add_noise(&self.cam, planes, depth, &Look { seed, ..self.look })
     }
 }
 
@@ -570,18 +653,21 @@ pub fn render(cam: &Camera, scene: &Scene, g: &Geometry, look: &Look) -> Frame {
     Renderer::new(cam, scene, g, look).frame(scene.ring, look.seed)
 }
 
-/// The camera's blur and noise on the sharp pixels.
-fn finish(cam: &Camera, sharp: Sharp, look: &Look) -> Frame {
+/// The colour planes blurred by the camera's optics.
+fn blur_planes(planes: &[Vec<f64>; 3], cam: &Camera, sigma: f64) -> [Vec<f64>; 3] {
     let (w, h) = (cam.width as usize, cam.height as usize);
-    let Sharp {
-        mut planes,
-        mut depth,
-    } = sharp;
+    std::array::from_fn(|c| {
+        let mut p = planes[c].clone();
+        blur(&mut p, w, h, sigma);
+        p
+    })
+}
+
+/// The sensor's noise on the blurred colour planes and on the depth.
+fn add_noise(cam: &Camera, planes: [Vec<f64>; 3], mut depth: Vec<f32>, look: &Look) -> Frame {
+    let w = cam.width as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(look.seed);
     let noise = Normal::new(0.0, look.noise.max(0.0)).expect("finite noise");
-    for plane in planes.iter_mut() {
-        blur(plane, w, h, look.blur_px);
-    }
     let rgb = RgbImage::from_fn(cam.width, cam.height, |x, y| {
         let i = (y as usize) * w + x as usize;
         let mut px = [0u8; 3];
@@ -605,5 +691,57 @@ fn finish(cam: &Camera, sharp: Sharp, look: &Look) -> Frame {
     Frame {
         rgb,
         depth_m: depth,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference: the whole frame traced with the ring, blurred, then noised.
+    fn whole(r: &Renderer, ring: RingPose, seed: u64) -> Frame {
+        let mut sharp = r.background.clone();
+        let scene = Scene {
+            ring: Some(ring),
+            ..r.scene.clone()
+        };
+        let full = (0, r.cam.width as usize, 0, r.cam.height as usize);
+        trace_box(&r.cam, &scene, &r.geometry, &r.marks, 2, full, &mut sharp);
+        let planes = blur_planes(&sharp.planes, &r.cam, r.look.blur_px);
+        add_noise(&r.cam, planes, sharp.depth, &Look { seed, ..r.look })
+    }
+
+    #[test]
+    fn a_frame_blurred_round_the_ring_only_equals_the_whole_frame_blurred() {
+        let cam = Camera::vga();
+        let g = Geometry::default();
+        let scene = Scene {
+            ring: None,
+            disc: None,
+            peg: Some(Vector2::new(1.8, 0.05)),
+            clutter: Some(9),
+        };
+        let look = Look {
+            blur_px: 1.3,
+            ..Look::default()
+        };
+        let r = Renderer::new(&cam, &scene, &g, &look).with_peg(Some(Vector2::new(1.85, 0.0)));
+        for (k, centre) in [
+            Point3::new(1.8, 0.02, 0.3),
+            // Partly out of the frame: the boxes meet the frame's edge.
+            Point3::new(1.2, 0.0, 0.2),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let pose = RingPose {
+                centre,
+                normal: Vector3::new(0.1, 0.0, 1.0).normalize(),
+            };
+            let fast = r.frame(Some(pose), 40 + k as u64);
+            let slow = whole(&r, pose, 40 + k as u64);
+            assert_eq!(fast.rgb, slow.rgb, "frame {k}");
+            assert_eq!(fast.depth_m, slow.depth_m, "frame {k}");
+        }
     }
 }

@@ -432,7 +432,8 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
          The `reality` backend is `sim` with hidden gaps, each a physical mechanism (joint \
          drives with delay, limited bandwidth, saturation, Stribeck friction, a compliant gear \
          with backlash and the elbow's command filter; a gripper latency that grows with the \
-         ring's load; quadratic drag and wind; a noisy offset camera), mostly functions of the \
+         ring's load; quadratic drag and wind; landings measured by the camera step in rendered \
+         frames from a camera whose calibrated pose is 5 cm off), mostly functions of the \
          motion; it stands in for the physical arm and is calibrated with motion-planning \
          throws only (see its figures under Table I)."
             .to_string(),
