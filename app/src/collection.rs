@@ -74,6 +74,18 @@ impl CollectRequest {
     }
 }
 
+/// The indices of a collection that are done: its stored trials and the throws whose
+/// landing the camera did not find (recorded as gaps, not tried again).
+pub fn done_indices(
+    store: &dyn dammp_store::Storage,
+    trials: &str,
+) -> Result<std::collections::HashSet<usize>, AppError> {
+    let mut done = store.trial_indices(trials).map_err(AppError::from)?;
+    let unseen = store.trial_gaps(trials).map_err(AppError::from)?;
+    done.extend(unseen.iter().map(|(i, _)| *i));
+    Ok(done)
+}
+
 /// Runs what is missing of a collection (`dammp collect`).
 pub fn collect(
     data: &DataHome,
@@ -95,10 +107,8 @@ pub fn collect(
     store
         .create_or_resume_trials(&args.trials, &settings, args.n)
         .map_err(AppError::from)?;
-    let mut done = store.trial_indices(&args.trials).map_err(AppError::from)?;
     // A trial whose landing the camera did not find is not made up nor tried again.
-    let unseen = store.trial_gaps(&args.trials).map_err(AppError::from)?;
-    done.extend(unseen.iter().map(|(i, _)| *i));
+    let done = done_indices(&*store, &args.trials)?;
     let todo: Vec<usize> = (0..args.n)
         .filter(|&i| (i < PILOT_TRIALS || args.shard.contains(i)) && !done.contains(&i))
         .collect();

@@ -53,11 +53,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<EfficiencyBackend, Ap
         vec![Vec::new(); p.efficiency_sizes.len()];
     for &seed in &p.efficiency_seeds {
         let full = format!("{}-{label}-eff{seed}", p.name);
-        let stored = ctx
-            .store()?
-            .trial_set(&full)
-            .map_err(AppError::from)?
-            .map_or(0, |t| t.stored);
+        let stored = dammp_app::collection::done_indices(&*ctx.store()?, &full)?.len();
         if stored < most {
             ctx.step(&format!(
                 "collect {full}: {} {backend} trials",
@@ -132,13 +128,7 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<EfficiencyBackend, Ap
 /// Makes the trial set `name` hold the first `n` trials of `full` (once).
 fn subset(ctx: &mut Ctx, full: &str, name: &str, n: usize) -> Result<(), AppError> {
     let store = ctx.store()?;
-    if store
-        .trial_set(name)
-        .map_err(AppError::from)?
-        .is_some_and(|t| t.stored >= n)
-    {
-        return Ok(());
-    }
+    // The first n trials of the collection (fewer when the camera missed some).
     let trials: Vec<StoredTrial> = store
         .trials(full)
         .map_err(AppError::from)?
@@ -146,6 +136,13 @@ fn subset(ctx: &mut Ctx, full: &str, name: &str, n: usize) -> Result<(), AppErro
         .into_iter()
         .take(n)
         .collect();
+    if store
+        .trial_set(name)
+        .map_err(AppError::from)?
+        .is_some_and(|t| t.stored >= trials.len())
+    {
+        return Ok(());
+    }
     let settings = json!({"first": n, "of": full});
     let mut store = store;
     store

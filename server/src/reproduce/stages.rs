@@ -265,10 +265,7 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let trials = p.trials(&ctx.label(backend.name()));
     copy_autoencoder(ctx, &ae, &model)?;
     let store = ctx.store()?;
-    let stored = store
-        .trial_set(&trials)
-        .map_err(AppError::from)?
-        .map_or(0, |t| t.stored);
+    let stored = dammp_app::collection::done_indices(&*store, &trials)?.len();
     if stored < p.collect_n {
         ctx.step(&format!(
             "collect {trials}: {} {backend} trials with drag",

@@ -137,8 +137,8 @@ pub fn collect(r: &CollectRequest) -> Result<Work<'_>, AppError> {
         lines: vec![collect_words(r)],
         total: r.n,
         pending: Box::new(move |store| {
-            let stored = store.trial_indices(&r.trials)?;
-            Ok((0..r.n).filter(|i| !stored.contains(i)).collect())
+            let done = dammp_app::collection::done_indices(store, &r.trials)?;
+            Ok((0..r.n).filter(|i| !done.contains(i)).collect())
         }),
     })
 }
