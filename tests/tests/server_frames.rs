@@ -114,7 +114,8 @@ fn a_landing_from_frames_is_stored_with_its_uncertainty_and_its_frames_are_serve
     let r = &d["ring"];
     let err = (f(&r["x"]) - ring.x).hypot(f(&r["y"]) - ring.y);
     assert!(err < 0.003, "detected {r}, truth {ring:?}");
-    assert!(f(&d["target"][0]) - target[0] < 0.008, "{d}");
+    let peg = (f(&d["target"][0]) - target[0]).hypot(f(&d["target"][1]) - target[1]);
+    assert!(peg < 0.008, "peg {d}");
     let sigma = f(&r["sigma_m"]);
     assert!(sigma > 0.0 && sigma < 0.01, "{r}");
     let measured = &v["trial"];

@@ -12,12 +12,9 @@ async fn send(method: &str, url: &str, body: Option<String>) -> Result<String, S
     send_status(method, url, body).await.map_err(|(_, e)| e)
 }
 
-/// The answer's text, or its status (0: no answer) with the error in words.
-async fn send_status(
-    method: &str,
-    url: &str,
-    body: Option<String>,
-) -> Result<String, (u16, String)> {
+/// Sends one request with the tab's token (a server with users needs it for reads) and
+/// answers the response, whatever its status; 0 when there is no answer.
+async fn fetch(method: &str, url: &str, body: Option<String>) -> Result<Response, (u16, String)> {
     let init = RequestInit::new();
     init.set_method(method);
     if let Some(b) = &body {
@@ -27,17 +24,25 @@ async fn send_status(
     if body.is_some() {
         req.headers().set("Content-Type", "application/json").ok();
     }
-    // The tab's token goes with every request (a server with users needs it for reads).
     if let Some(t) = super::token::token() {
         req.headers()
             .set("Authorization", &format!("Bearer {t}"))
             .ok();
     }
-    let resp: Response = JsFuture::from(window().fetch_with_request(&req))
+    JsFuture::from(window().fetch_with_request(&req))
         .await
         .map_err(|_| (0, format!("{method} {url}: the server cannot be reached")))?
         .dyn_into()
-        .map_err(|_| (0, "fetch gave no response".to_string()))?;
+        .map_err(|_| (0, "fetch gave no response".to_string()))
+}
+
+/// The answer's text, or its status (0: no answer) with the error in words.
+async fn send_status(
+    method: &str,
+    url: &str,
+    body: Option<String>,
+) -> Result<String, (u16, String)> {
+    let resp = fetch(method, url, body).await?;
     let text = JsFuture::from(resp.text().map_err(|e| (0, format!("{e:?}")))?)
         .await
         .map_err(|e| (0, format!("{e:?}")))?
@@ -67,19 +72,7 @@ pub async fn get_with_status<T: DeserializeOwned>(url: &str) -> Result<T, (u16, 
 /// GETs a binary answer (an image) and answers an object URL of it for an `<img>`
 /// (the fetch carries the tab's token, which an `<img src>` could not).
 pub async fn get_object_url(url: &str) -> Result<String, String> {
-    let init = RequestInit::new();
-    init.set_method("GET");
-    let req = Request::new_with_str_and_init(url, &init).map_err(|e| format!("{e:?}"))?;
-    if let Some(t) = super::token::token() {
-        req.headers()
-            .set("Authorization", &format!("Bearer {t}"))
-            .ok();
-    }
-    let resp: Response = JsFuture::from(window().fetch_with_request(&req))
-        .await
-        .map_err(|_| format!("GET {url}: the server cannot be reached"))?
-        .dyn_into()
-        .map_err(|_| "fetch gave no response".to_string())?;
+    let resp = fetch("GET", url, None).await.map_err(|(_, e)| e)?;
     if !resp.ok() {
         return Err(format!("GET {url}: status {}", resp.status()));
     }
