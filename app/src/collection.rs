@@ -86,6 +86,26 @@ pub fn done_indices(
     Ok(done)
 }
 
+/// What a collection stores with its trial set: everything its trials depend on (the
+/// backend, the air, the seed, the range, the planner's settings, how the trials aim), so
+/// that a set made otherwise is never resumed as this one.
+pub fn trial_set_settings(args: &CollectRequest, pipeline: &PipelineConfig) -> serde_json::Value {
+    json!({"backend": args.backend.name(), "drag": args.drag.name(), "seed": args.seed,
+           "r_min": args.r_min, "r_max": args.r_max, "pipeline": pipeline,
+           "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS, "margin_m": COVER_MARGIN_M},
+           "executes": "vmp"})
+}
+
+/// Whether collection `args` is stored with other settings than `collect` would store
+/// now (another planner, say): resumed, it would mix two collections.
+pub fn changed(store: &dyn dammp_store::Storage, args: &CollectRequest) -> Result<bool, AppError> {
+    let want = trial_set_settings(args, &PipelineConfig::default());
+    Ok(store
+        .trial_set(&args.trials)
+        .map_err(AppError::from)?
+        .is_some_and(|info| info.settings != want))
+}
+
 /// Runs what is missing of a collection (`dammp collect`).
 pub fn collect(
     data: &DataHome,
@@ -99,11 +119,7 @@ pub fn collect(
     let planner = parts.planner(config.clone())?;
     let exec = build_backend(setup, args.backend)?;
     let mut store = dammp_store::open(data).map_err(AppError::from)?;
-    let settings = json!({"backend": exec.name(), "drag": args.drag.name(), "seed": args.seed,
-                          "r_min": args.r_min, "r_max": args.r_max, "pipeline": config,
-                          "aim": {"rule": "cover-landings", "pilot": PILOT_TRIALS,
-                                  "margin_m": COVER_MARGIN_M},
-                          "executes": "vmp"});
+    let settings = trial_set_settings(args, &config);
     store
         .create_or_resume_trials(&args.trials, &settings, args.n)
         .map_err(AppError::from)?;

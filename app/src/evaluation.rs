@@ -19,14 +19,16 @@
 //! which a method produces no throw (planning finds no plan, or every DA-MMP candidate
 //! fails the safety check) counts as a miss and is reported as such.
 
-use serde_json::json;
+use serde_json::{json, Value};
 
 use super::models::GeneratorOptions;
 use super::request::check_name;
 use super::shard::Shard;
 use super::{AppError, ErrorKind, MotionSource, Progress, ThrowService};
 use dammp_core::execution::second_aim;
+use dammp_core::generator::GeneratorConfig;
 use dammp_core::protocol::{attempt_rng, execution_seed};
+use dammp_learn::SamplerConfig;
 use dammp_shared::events::{Advance, ProgressEvent};
 use dammp_shared::stats::{ErrorSummary, Rate};
 use dammp_shared::vocab::{check_range, Backend, Drag, Method};
@@ -79,6 +81,11 @@ pub struct EvaluateRequest {
     /// is computed from what the store holds when it ends.
     #[cfg_attr(feature = "cli", arg(long, default_value_t = Shard::WHOLE))]
     pub shard: Shard,
+    /// Evaluate again, from the start, a trial set stored with other settings than this
+    /// evaluation's (another generator, flow, range or number of candidates) instead of
+    /// refusing to resume it.
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub replace_changed: bool,
 }
 
 pub use dammp_shared::outputs::{NoThrow, SeedResult};
@@ -254,6 +261,12 @@ fn parse_args(args: &EvaluateRequest) -> Result<(Vec<Method>, Vec<u64>), AppErro
     if !(args.angle_max.is_finite() && (0.0..=90.0).contains(&args.angle_max)) {
         return Err(AppError::invalid("--angle-max must be in 0..=90 degrees"));
     }
+    if args.replace_changed && args.shard != Shard::WHOLE {
+        return Err(AppError::invalid(
+            "--replace-changed needs the whole evaluation: a shard would delete the \
+             trials of the others",
+        ));
+    }
     Ok((methods, seeds))
 }
 
@@ -280,6 +293,7 @@ pub fn evaluate(
     } else {
         None
     };
+    let choices = generator.as_ref().map(|g| (g.policy.sampler, g.config));
     let landing_range = trials_landing_range(&*store, &args.model)?;
     let exec = service.backend(args.backend);
     let drag = args.drag.name();
@@ -295,23 +309,13 @@ pub fn evaluate(
         for &seed in &seeds {
             let set = trial_set_name(&args.model, args.tag.as_deref(), method, seed);
             bar.set_message(set.clone());
-            let mut settings = json!({"model": args.model, "method": method.name(), "seed": seed,
-                "backend": exec.name(), "drag": drag, "r_min": args.r_min, "r_max": args.r_max,
-                "attempts": method.attempts()});
-            if args.angle_max > 0.0 {
-                settings["angle_max_deg"] = json!(args.angle_max);
-            }
-            if method == Method::Dammp {
-                // The flow's identity: a retrained flow does not resume old results.
-                let flow = store.flow(&args.model).map_err(AppError::from)?;
-                settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
-                    "config": f.config})));
-                settings["max_samples"] = json!(args.max_samples);
-                let g = generator.as_ref();
-                settings["guidance"] = json!(g.map(|g| g.policy.sampler.guidance_weight));
-                settings["noise_scale"] = json!(g.map(|g| g.policy.sampler.noise_scale));
-                settings["step_size"] = json!(g.map(|g| g.policy.sampler.step_size));
-                settings["generator"] = json!(g.map(|g| g.config));
+            let settings = set_settings(&*store, args, method, seed, choices.as_ref())?;
+            if args.replace_changed && changed(&*store, &set, &settings)? {
+                progress.stage(
+                    "evaluate",
+                    &format!("{set} was made with other settings: evaluate it again"),
+                );
+                store.delete_trial_set(&set).map_err(AppError::from)?;
             }
             store
                 .create_or_resume_trials(&set, &settings, n)
@@ -428,6 +432,98 @@ pub fn evaluate(
     }
     bar.finish_and_clear();
     Ok(results)
+}
+
+/// What an evaluation stores with the trial set of (`method`, `seed`): everything its
+/// trials depend on, so that a set made otherwise is never resumed as this one. For
+/// DA-MMP that includes the flow's identity (a retrained flow does not resume old
+/// results) and the generator's choices (`dammp`: its sampler and configuration).
+fn set_settings(
+    store: &dyn Storage,
+    args: &EvaluateRequest,
+    method: Method,
+    seed: u64,
+    dammp: Option<&(SamplerConfig, GeneratorConfig)>,
+) -> Result<Value, AppError> {
+    let mut settings = json!({"model": args.model, "method": method.name(), "seed": seed,
+        "backend": args.backend.name(), "drag": args.drag.name(), "r_min": args.r_min,
+        "r_max": args.r_max, "attempts": method.attempts()});
+    if args.angle_max > 0.0 {
+        settings["angle_max_deg"] = json!(args.angle_max);
+    }
+    if method == Method::Dammp {
+        let flow = store.flow(&args.model).map_err(AppError::from)?;
+        settings["flow"] = json!(flow.map(|f| json!({"trials": f.trials, "seed": f.seed,
+            "config": f.config})));
+        settings["max_samples"] = json!(args.max_samples);
+        settings["guidance"] = json!(dammp.map(|(s, _)| s.guidance_weight));
+        settings["noise_scale"] = json!(dammp.map(|(s, _)| s.noise_scale));
+        settings["step_size"] = json!(dammp.map(|(s, _)| s.step_size));
+        settings["generator"] = json!(dammp.map(|(_, c)| c));
+    }
+    Ok(settings)
+}
+
+/// Whether trial set `set` is stored with settings other than `settings`.
+fn changed(store: &dyn Storage, set: &str, settings: &Value) -> Result<bool, AppError> {
+    Ok(store
+        .trial_set(set)
+        .map_err(AppError::from)?
+        .is_some_and(|info| &info.settings != settings))
+}
+
+/// The trial sets of this evaluation that are stored with other settings than it would
+/// store now (another generator, flow, range or number of candidates): resumed, they
+/// would mix two evaluations; `replace_changed` evaluates them again.
+pub fn changed_sets(data: &DataHome, args: &EvaluateRequest) -> Result<Vec<String>, AppError> {
+    let (methods, seeds) = parse_args(args)?;
+    let store = dammp_store::open(data).map_err(AppError::from)?;
+    let stored = |m: Method| -> Result<bool, AppError> {
+        for &s in &seeds {
+            let set = trial_set_name(&args.model, args.tag.as_deref(), m, s);
+            if store.trial_set(&set).map_err(AppError::from)?.is_some() {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    };
+    // The generator's choices as `evaluate` loads them, read only when a DA-MMP set is
+    // stored; a model whose flow cannot load has nothing current to compare with.
+    let choices = if methods.contains(&Method::Dammp) && stored(Method::Dammp)? {
+        match crate::models::load_policy(data.dir(), &*store, &args.model) {
+            Ok((mut policy, _)) => {
+                args.generator.apply(&mut policy)?;
+                Some((policy.sampler, args.generator.config(args.max_samples)))
+            }
+            Err(e) if matches!(e.kind, ErrorKind::NotFound | ErrorKind::Unavailable) => None,
+            Err(e) => return Err(e),
+        }
+    } else {
+        None
+    };
+    let mut out = Vec::new();
+    for &method in &methods {
+        for &seed in &seeds {
+            let set = trial_set_name(&args.model, args.tag.as_deref(), method, seed);
+            let settings = set_settings(&*store, args, method, seed, choices.as_ref())?;
+            if changed(&*store, &set, &settings)? {
+                out.push(set);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Deletes the trial sets [`changed_sets`] names, so that the evaluation makes them
+/// again; returns their names. Done once before a sharded evaluation starts (its shards
+/// must not delete each other's trials).
+pub fn discard_changed(data: &DataHome, args: &EvaluateRequest) -> Result<Vec<String>, AppError> {
+    let sets = changed_sets(data, args)?;
+    let store = dammp_store::open(data).map_err(AppError::from)?;
+    for set in &sets {
+        store.delete_trial_set(set).map_err(AppError::from)?;
+    }
+    Ok(sets)
 }
 
 /// The figures of one (method, seed) from its stored trials.

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use dammp_learn::training::PlateauDecay;
 use dammp_learn::{
-    AdamConfig, AutoencoderConfig, FlowConfig, Parameterization, SamplerConfig, TrainConfig,
+    AdamConfig, AutoencoderConfig, FlowConfig, Init, Parameterization, SamplerConfig, TrainConfig,
 };
 use dammp_shared::vocab::Preset;
 
@@ -106,17 +106,25 @@ pub struct FlowSettings {
 
 impl FlowSettings {
     /// paper: [256, 512, 1024, 1024, 512, 256] Swish, Adam lr 3e-4 wd 1e-6, batch 450,
-    /// 20 000 epochs. quick: [256, 512, 512, 256], lr 1e-3, 6000 epochs (one batch of 60
-    /// trials per epoch: 1500 left the flow visibly undertrained).
+    /// 20 000 epochs, the weights started variance-preserving (`Init::Preserving`). From
+    /// PyTorch's default start the signal through the six Swish layers falls to a
+    /// standard deviation near 0.01 and the network stays nearly linear: on 60 `sim`
+    /// trials and the 9 000-throw autoencoder its loss was still falling at 20 000
+    /// epochs (0.64) and the paper's generator hit 1 of 30 targets (median error 38 cm);
+    /// started variance-preserving, 0.22 and 22 of 30 (median 5 cm). quick: [256, 512,
+    /// 512, 256], lr 1e-3, 6000 epochs (one batch of 60 trials per epoch: 1500 left the
+    /// flow visibly undertrained), PyTorch's default start (loss 0.32 on the same
+    /// trials, the paper's generator 9 of 30).
     pub fn preset(preset: Preset, latent_dim: usize, seed: u64) -> Self {
-        let (hidden, lr, max_epochs) = match preset {
-            Preset::Paper => (FlowConfig::default().hidden, 3e-4, 20_000),
-            Preset::Quick => (vec![256, 512, 512, 256], 1e-3, 6000),
+        let (hidden, lr, max_epochs, init) = match preset {
+            Preset::Paper => (FlowConfig::default().hidden, 3e-4, 20_000, Init::Preserving),
+            Preset::Quick => (vec![256, 512, 512, 256], 1e-3, 6000, Init::Torch),
         };
         Self {
             flow: FlowConfig {
                 latent_dim,
                 hidden,
+                init,
                 ..FlowConfig::default()
             },
             training: TrainConfig {

@@ -131,6 +131,10 @@ pub struct TrainFmRequest {
     /// Cosine learning-rate schedule down to this fraction of the initial rate.
     #[cfg_attr(feature = "cli", arg(long))]
     pub cosine_final: Option<f64>,
+    /// How the velocity network's weights start: `torch` (PyTorch's default) or
+    /// `preserving` (variance-preserving through the Swish layers).
+    #[cfg_attr(feature = "cli", arg(long, value_parser = clap::builder::ValueParser::new(str::parse::<dammp_learn::Init>)))]
+    pub init: Option<dammp_learn::Init>,
 }
 
 /// Runs the training loop with a progress bar and the loss curve going to the store
@@ -353,6 +357,9 @@ pub fn flow_settings(args: &TrainFmRequest, latent_dim: usize) -> Result<FlowSet
     }
     if let Some(f) = args.cosine_final {
         settings.training.cosine_final_fraction = Some(f);
+    }
+    if let Some(i) = args.init {
+        settings.flow.init = i;
     }
     Ok(settings)
 }

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::fused::{
     backward, forward, pool, squared_error, with_params, FrozenMlp, MlpSlots, Trace,
 };
-use super::mlp::{Activation, Mlp, ParamSet};
+use super::mlp::{Activation, Init, Mlp, ParamSet};
 use super::LearningError;
 
 /// Architecture of the velocity network and its training-time condition dropout.
@@ -38,6 +38,10 @@ pub struct FlowConfig {
     /// Probability of dropping a training row's condition (classifier-free guidance;
     /// 0.1 is Ho & Salimans' usual choice, the paper gives no figure).
     pub cond_dropout: f64,
+    /// How the weights start (flows stored before this setting started as PyTorch's
+    /// default).
+    #[serde(default)]
+    pub init: Init,
 }
 
 impl Default for FlowConfig {
@@ -48,6 +52,7 @@ impl Default for FlowConfig {
             cond_dim: 2,
             hidden: vec![256, 512, 1024, 1024, 512, 256],
             cond_dropout: 0.1,
+            init: Init::Torch,
         }
     }
 }
@@ -131,7 +136,13 @@ impl VelocityNet {
         let mut dims = vec![config.latent_dim + 1 + config.cond_dim + 1];
         dims.extend(&config.hidden);
         dims.push(config.latent_dim);
-        let net = Mlp::new(&mut params, "velocity", &dims, Activation::Swish)?;
+        let net = Mlp::with_init(
+            &mut params,
+            "velocity",
+            &dims,
+            Activation::Swish,
+            config.init,
+        )?;
         Ok(Self {
             config: config.clone(),
             params,

@@ -34,7 +34,7 @@ pub use adam::{Adam, AdamConfig};
 pub use autoencoder::{Autoencoder, AutoencoderConfig};
 pub use flow::{midpoint_integrate, FlowConfig, GuidedSampler, SamplerConfig, VelocityNet};
 pub use manifold::{split_rows, AeObjective, ReconstructionMetrics};
-pub use mlp::{Activation, Mlp, ParamSet};
+pub use mlp::{Activation, Init, Mlp, ParamSet};
 pub use normalization::Normalizer;
 pub use parameterization::Parameterization;
 pub use policy::{encode_latents, FlowObjective, LatentPolicy};

@@ -42,6 +42,57 @@ impl Activation {
     }
 }
 
+impl Activation {
+    /// E[act(x)²] for x ~ N(0, 1): how much of a unit-variance input's second moment a
+    /// layer's activation passes on (Swish 0.3557, measured over 2e7 draws; leaky ReLU
+    /// (1 + slope²) / 2).
+    pub fn second_moment(self) -> f64 {
+        match self {
+            Activation::LeakyRelu { slope } => 0.5 * (1.0 + slope * slope),
+            Activation::Swish => 0.3557,
+        }
+    }
+}
+
+/// How an [`Mlp`]'s weights start.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Init {
+    /// PyTorch's `nn.Linear` default: weight and bias uniform in ±1/sqrt(fan_in). Each
+    /// layer keeps about a third of its input's variance, less the activation's share:
+    /// through the paper's six Swish layers a unit input reaches the last hidden layer
+    /// at a standard deviation near 0.01, where the network is nearly linear.
+    #[default]
+    Torch,
+    /// Variance-preserving: weights uniform with variance 1/fan_in on the first layer
+    /// and 1/(fan_in E[act(x)²]) after an activation, biases zero, so that every
+    /// layer's pre-activations keep a standard deviation of about one.
+    Preserving,
+}
+
+impl Init {
+    /// Its name on the command line and in stored settings.
+    pub fn name(self) -> &'static str {
+        match self {
+            Init::Torch => "torch",
+            Init::Preserving => "preserving",
+        }
+    }
+}
+
+impl std::str::FromStr for Init {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "torch" => Ok(Init::Torch),
+            "preserving" => Ok(Init::Preserving),
+            other => Err(format!(
+                "unknown initialisation `{other}` (torch, preserving)"
+            )),
+        }
+    }
+}
+
 /// The trainable variables of a model, by name, in creation order.
 #[derive(Debug, Clone)]
 pub struct ParamSet {
@@ -202,6 +253,17 @@ impl Mlp {
         dims: &[usize],
         activation: Activation,
     ) -> Result<Self, LearningError> {
+        Self::with_init(params, prefix, dims, activation, Init::Torch)
+    }
+
+    /// [`Mlp::new`] with the weights started as `init` says.
+    pub fn with_init(
+        params: &mut ParamSet,
+        prefix: &str,
+        dims: &[usize],
+        activation: Activation,
+        init: Init,
+    ) -> Result<Self, LearningError> {
         if dims.len() < 2 || dims.contains(&0) {
             return Err(LearningError::Architecture(format!(
                 "layer sizes {dims:?} need at least two positive entries"
@@ -210,9 +272,24 @@ impl Mlp {
         let mut layers = Vec::with_capacity(dims.len() - 1);
         for (i, pair) in dims.windows(2).enumerate() {
             let (fan_in, fan_out) = (pair[0], pair[1]);
-            let bound = 1.0 / (fan_in as f64).sqrt();
-            let w = params.uniform(format!("{prefix}.l{i}.weight"), &[fan_out, fan_in], bound)?;
-            let b = params.uniform(format!("{prefix}.l{i}.bias"), &[fan_out], bound)?;
+            let (w_bound, b_bound) = match init {
+                Init::Torch => {
+                    let bound = 1.0 / (fan_in as f64).sqrt();
+                    (bound, bound)
+                }
+                Init::Preserving => {
+                    // A layer after an activation sees E[act²] of a unit variance.
+                    let moment = if i == 0 {
+                        1.0
+                    } else {
+                        activation.second_moment()
+                    };
+                    // Uniform in ±b has variance b²/3.
+                    ((3.0 / (fan_in as f64 * moment)).sqrt(), 0.0)
+                }
+            };
+            let w = params.uniform(format!("{prefix}.l{i}.weight"), &[fan_out, fan_in], w_bound)?;
+            let b = params.uniform(format!("{prefix}.l{i}.bias"), &[fan_out], b_bound)?;
             layers.push(Linear::new(
                 w.as_tensor().clone(),
                 Some(b.as_tensor().clone()),

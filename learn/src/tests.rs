@@ -231,6 +231,7 @@ fn flow_learns_a_conditional_gaussian() {
         cond_dim: 2,
         hidden: vec![64, 64, 64],
         cond_dropout: 0.1,
+        init: Init::Torch,
     };
     let net = VelocityNet::new(&config, 4, DType::F32).unwrap();
     let obj = FlowObjective::new(&net, &identity, &identity, &z, &c).unwrap();
@@ -488,4 +489,79 @@ fn bad_settings_are_refused() {
         Err(LearningError::Setting(_))
     ));
     let _ = Var::from_tensor(&Tensor::zeros(1, DType::F32, &Device::Cpu).unwrap()).unwrap();
+}
+
+/// Standard deviation of each layer's pre-activations of the paper's velocity network
+/// for unit-normal inputs.
+fn layer_spreads(init: Init) -> Vec<f64> {
+    let dims = [68, 256, 512, 1024, 1024, 512, 256, 64];
+    let mut params = ParamSet::new(3, DType::F64);
+    let net = Mlp::with_init(&mut params, "v", &dims, Activation::Swish, init).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let x: Vec<f64> = (0..256 * 68)
+        .map(|_| f64::from(standard_normal(&mut rng)))
+        .collect();
+    let mut h = Tensor::from_vec(x, (256, 68), &Device::Cpu).unwrap();
+    let mut out = Vec::new();
+    let layers = net.layer_tensors();
+    for (i, (w, b)) in layers.iter().enumerate() {
+        let mut a = h.matmul(&w.t().unwrap()).unwrap();
+        if let Some(b) = b {
+            a = a.broadcast_add(b).unwrap();
+        }
+        let v: Vec<f64> = a.flatten_all().unwrap().to_vec1().unwrap();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+        out.push(var.sqrt());
+        h = if i + 1 < layers.len() {
+            candle_nn::ops::silu(&a).unwrap()
+        } else {
+            a
+        };
+    }
+    out
+}
+
+#[test]
+fn preserving_init_keeps_the_velocity_networks_signal_where_torch_init_loses_it() {
+    let torch = layer_spreads(Init::Torch);
+    let kept = layer_spreads(Init::Preserving);
+    // PyTorch's default: each layer keeps about a third of the variance, less the
+    // activation's share; the middle layers are down near 0.01.
+    assert!(torch[3] < 0.03 && torch[4] < 0.03, "{torch:?}");
+    // Variance-preserving: every layer between 0.7 and 3.
+    assert!(kept.iter().all(|&s| (0.7..3.0).contains(&s)), "{kept:?}");
+    // Its biases start at zero; the torch ones do not.
+    let mut params = ParamSet::new(3, DType::F64);
+    let net = Mlp::with_init(
+        &mut params,
+        "v",
+        &[4, 8, 2],
+        Activation::Swish,
+        Init::Preserving,
+    )
+    .unwrap();
+    for (_, b) in net.layer_tensors() {
+        let b: Vec<f64> = b.unwrap().to_vec1().unwrap();
+        assert!(b.iter().all(|&x| x == 0.0));
+    }
+}
+
+#[test]
+fn init_names_round_trip_and_old_flow_settings_read_as_torch() {
+    for init in [Init::Torch, Init::Preserving] {
+        assert_eq!(init.name().parse::<Init>().unwrap(), init);
+        assert_eq!(
+            serde_json::to_value(init).unwrap(),
+            serde_json::json!(init.name())
+        );
+    }
+    assert!("he"
+        .parse::<Init>()
+        .unwrap_err()
+        .contains("torch, preserving"));
+    let mut old = serde_json::to_value(FlowConfig::default()).unwrap();
+    old.as_object_mut().unwrap().remove("init");
+    let read: FlowConfig = serde_json::from_value(old).unwrap();
+    assert_eq!(read.init, Init::Torch);
 }

@@ -101,6 +101,7 @@ fn fused_flow_matching_gradients_equal_autograd_with_the_same_draws() {
         cond_dim: 2,
         hidden: vec![96, 160, 64],
         cond_dropout: 0.3,
+        init: Init::Torch,
     };
     let net = VelocityNet::new(&config, 5, DType::F32).unwrap();
     let cond: Vec<f32> = random(200, 2, 2).flatten_all().unwrap().to_vec1().unwrap();
@@ -150,6 +151,7 @@ fn fused_guided_sampling_equals_the_network_run_through_candle() {
         cond_dim: 2,
         hidden: vec![64, 96],
         cond_dropout: 0.1,
+        init: Init::Torch,
     };
     let net = VelocityNet::new(&config, 11, DType::F32).unwrap();
     let mlp = net.inference();

@@ -293,4 +293,74 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
     let (ok, settled) = dammp(data, &["reproduce", "--preset", "quick"]);
     assert!(ok, "{settled}");
     assert_eq!(settled["computed_steps"], 0, "{settled}");
+
+    // An evaluation stored with other generator settings than the code's (a looser
+    // tolerance) is evaluated again, and only it.
+    let set = "quick-sim.eval.search.dammp.s1";
+    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
+    let changed = db
+        .execute(
+            "UPDATE trial_sets SET settings_json = json_set(settings_json,
+                 '$.generator.tolerance_m', 0.5) WHERE name = ?1",
+            [set],
+        )
+        .unwrap();
+    assert_eq!(changed, 1);
+    drop(db);
+    let run = dammp_tests::dammp()
+        .data(data)
+        .json()
+        .args(&["reproduce", "--preset", "quick", "--only", "table1"])
+        .run();
+    assert!(run.ok(), "{}", run.stdout);
+    let redone = run.json();
+    assert_eq!(redone["computed_steps"], 1, "{redone}");
+    assert!(
+        run.stdout
+            .contains(&format!("made again with the settings of now: {set}")),
+        "{}",
+        run.stdout
+    );
+    assert_eq!(redone["results"]["table1"], results["table1"], "{redone}");
+
+    // A collection stored with other settings (another seed) is collected again, with
+    // its subsets and every flow that learned from them; nothing else.
+    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
+    let changed = db
+        .execute(
+            "UPDATE trial_sets SET settings_json = json_set(settings_json, '$.seed', 7)
+             WHERE name = 'quick-sim-eff1'",
+            [],
+        )
+        .unwrap();
+    assert_eq!(changed, 1);
+    drop(db);
+    let run = dammp_tests::dammp()
+        .data(data)
+        .json()
+        .args(&["reproduce", "--preset", "quick", "--only", "efficiency"])
+        .run();
+    assert!(run.ok(), "{}", run.stdout);
+    for step in [
+        "discard quick-sim-eff1: it was collected with other settings",
+        "collect quick-sim-eff1: ",
+        "train the flow of quick-sim-eff1-n4 ",
+        "train the flow of quick-sim-eff1-n8 ",
+    ] {
+        assert!(run.stdout.contains(step), "{step}: {}", run.stdout);
+    }
+    // Its steps (the report at the end names every part's models) touch no reality set.
+    for line in run.stdout.lines() {
+        let v: Value = serde_json::from_str(line).unwrap();
+        if v["event"] == "stage" {
+            assert!(
+                !v["message"].as_str().unwrap().contains("reality"),
+                "{line}"
+            );
+        }
+    }
+    assert_eq!(run.json()["computed_steps"], 12, "{}", run.stdout);
+    let (ok, settled) = dammp(data, &["reproduce", "--preset", "quick"]);
+    assert!(ok, "{settled}");
+    assert_eq!(settled["computed_steps"], 0, "{settled}");
 }

@@ -16,7 +16,7 @@ use serde_json::json;
 use super::cells::rate_of;
 use super::stages::{self, Ctx, Evaluation};
 use super::{method_summary, plots, DAMMP_TAG};
-use dammp_app::collection::{collect, CollectRequest};
+use dammp_app::collection::CollectRequest;
 use dammp_app::AppError;
 use dammp_learn::Parameterization;
 use dammp_shared::reproduce::{
@@ -53,27 +53,19 @@ fn backend_rows(ctx: &mut Ctx, backend: Backend) -> Result<EfficiencyBackend, Ap
         vec![Vec::new(); p.efficiency_sizes.len()];
     for &seed in &p.efficiency_seeds {
         let full = format!("{}-{label}-eff{seed}", p.name);
-        let stored = dammp_app::collection::done_indices(&*ctx.store()?, &full)?.len();
-        if stored < most {
-            ctx.step(&format!(
-                "collect {full}: {} {backend} trials",
-                most - stored
-            ));
-            collect(
-                ctx.data,
-                ctx.progress(),
-                &CollectRequest {
-                    trials: full.clone(),
-                    backend,
-                    drag: Drag::EXECUTED,
-                    n: most,
-                    r_min: EVALUATION_RANGE_M.0,
-                    r_max: EVALUATION_RANGE_M.1,
-                    seed: collect_seed(seed),
-                    shard: dammp_app::shard::Shard::WHOLE,
-                },
-            )?;
-        }
+        stages::collection(
+            ctx,
+            &CollectRequest {
+                trials: full.clone(),
+                backend,
+                drag: Drag::EXECUTED,
+                n: most,
+                r_min: EVALUATION_RANGE_M.0,
+                r_max: EVALUATION_RANGE_M.1,
+                seed: collect_seed(seed),
+                shard: dammp_app::shard::Shard::WHOLE,
+            },
+        )?;
         for (k, &n) in p.efficiency_sizes.iter().enumerate() {
             let name = format!("{full}-n{n}");
             subset(ctx, &full, &name, n)?;

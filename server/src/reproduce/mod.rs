@@ -466,6 +466,17 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
                 .to_string(),
         );
     }
+    if p.flow_schedule == Preset::Paper {
+        n.push(
+            "The DA-MMP flows are the paper's network and schedule ([256, 512, 1024, 1024, 512, \
+             256] Swish, Adam 3e-4, weight decay 1e-6, batch 450, 20 000 epochs) with its weights \
+             started variance-preserving instead of PyTorch's default, under which the six Swish \
+             layers carry the signal at a standard deviation near 0.01 and the flow ends \
+             undertrained (on 60 `sim` trials: loss 0.64 against 0.22, the paper's generator 1 \
+             against 22 of 30 targets)."
+                .to_string(),
+        );
+    }
     if let Some(e) = p.flow_epochs {
         n.push(format!(
             "Flows train {e} epochs, not the `{}` schedule's budget.",

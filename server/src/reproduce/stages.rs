@@ -263,29 +263,21 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
     let ae = autoencoder(ctx, p.policy_rows, Parameterization::Vmp)?;
     let model = p.policy_model(&ctx.label(backend.name()));
     let trials = p.trials(&ctx.label(backend.name()));
+    collection(
+        ctx,
+        &CollectRequest {
+            trials: trials.clone(),
+            backend,
+            drag: Drag::EXECUTED,
+            n: p.collect_n,
+            r_min: EVALUATION_RANGE_M.0,
+            r_max: EVALUATION_RANGE_M.1,
+            seed: p.collect_seed,
+            shard: Shard::WHOLE,
+        },
+    )?;
     copy_autoencoder(ctx, &ae, &model)?;
     let store = ctx.store()?;
-    let stored = dammp_app::collection::done_indices(&*store, &trials)?.len();
-    if stored < p.collect_n {
-        ctx.step(&format!(
-            "collect {trials}: {} {backend} trials with drag",
-            p.collect_n - stored
-        ));
-        collect(
-            ctx.data,
-            ctx.progress(),
-            &CollectRequest {
-                trials: trials.clone(),
-                backend,
-                drag: Drag::EXECUTED,
-                n: p.collect_n,
-                r_min: EVALUATION_RANGE_M.0,
-                r_max: EVALUATION_RANGE_M.1,
-                seed: p.collect_seed,
-                shard: Shard::WHOLE,
-            },
-        )?;
-    }
     let request = flow_request(ctx, &model, &trials, p.flow_schedule, p.model_seed);
     if !flow_current(ctx, &request)? {
         // Evaluations of a replaced flow are stale: start them over.
@@ -294,6 +286,46 @@ pub fn policy(ctx: &mut Ctx, backend: Backend) -> Result<String, AppError> {
         train_fm(ctx.data, ctx.progress(), &request)?;
     }
     Ok(model)
+}
+
+/// Makes collection `request` hold its trials (collecting what is missing). A collection
+/// stored with other settings than `collect` would store now (another planner, say) is
+/// deleted and collected again, with every model whose flow learned from it or from a
+/// subset of it (`NAME-nK`, the efficiency study's) and those subsets.
+pub fn collection(ctx: &mut Ctx, request: &CollectRequest) -> Result<(), AppError> {
+    let trials = &request.trials;
+    if dammp_app::collection::changed(&*ctx.store()?, request)? {
+        ctx.step(&format!(
+            "discard {trials}: it was collected with other settings"
+        ));
+        let store = ctx.store()?;
+        let mut sets = store
+            .trial_sets_with_prefix(&format!("{trials}-n"))
+            .map_err(AppError::from)?;
+        sets.push(trials.clone());
+        for model in store.model_names().map_err(AppError::from)? {
+            let learned = store
+                .flow(&model)
+                .map_err(AppError::from)?
+                .is_some_and(|f| sets.contains(&f.trials));
+            if learned {
+                discard_model(ctx, &model)?;
+            }
+        }
+        for set in &sets {
+            store.delete_trial_set(set).map_err(AppError::from)?;
+        }
+    }
+    let stored = dammp_app::collection::done_indices(&*ctx.store()?, trials)?.len();
+    if stored < request.n {
+        ctx.step(&format!(
+            "collect {trials}: {} {} trials with drag",
+            request.n - stored,
+            request.backend
+        ));
+        collect(ctx.data, ctx.progress(), request)?;
+    }
+    Ok(())
 }
 
 /// How a reproduction trains `model`'s flow on `trials`: a schedule's defaults (the
@@ -318,6 +350,7 @@ pub fn flow_request(
         condition_scale: None,
         fill_batch: None,
         cosine_final: None,
+        init: None,
     }
 }
 
@@ -406,10 +439,46 @@ pub struct Evaluation<'a> {
     pub paper_generator: bool,
 }
 
-/// Runs an evaluation; announces a step only when some trial set is incomplete.
+/// Runs an evaluation; announces a step only when some trial set is incomplete or was
+/// made with other settings than the code's now (another generator, say), which is
+/// evaluated again from the start.
 pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppError> {
+    let request = EvaluateRequest {
+        model: e.model.into(),
+        methods: e.methods.to_vec(),
+        backend: e.backend,
+        drag: Drag::EXECUTED,
+        n: e.targets,
+        seeds: e.seeds.to_vec(),
+        r_min: e.r.0,
+        r_max: e.r.1,
+        angle_max: 0.0,
+        max_samples: ctx.preset.max_samples,
+        generator: GeneratorOptions {
+            aim: if e.paper_generator {
+                dammp_core::generator::Aim::Condition
+            } else {
+                dammp_core::generator::Aim::Release
+            },
+            selection: if e.paper_generator {
+                dammp_core::generator::Selection::First
+            } else {
+                dammp_core::generator::Selection::Search
+            },
+            guidance: None,
+            batches: dammp_core::generator::GeneratorConfig::default().max_batches,
+            tolerance: dammp_core::generator::GeneratorConfig::default().tolerance_m,
+            // The paper's generator samples with the paper's step.
+            step_size: e.paper_generator.then_some(0.001),
+            noise_scale: None,
+        },
+        tag: e.tag.map(str::to_string),
+        shard: Shard::WHOLE,
+        replace_changed: true,
+    };
+    let changed = evaluation::changed_sets(ctx.data, &request)?;
     let store = ctx.store()?;
-    let mut incomplete = false;
+    let mut incomplete = !changed.is_empty();
     for &m in e.methods {
         for &s in e.seeds {
             let set = evaluation::trial_set_name(e.model, e.tag, m, s);
@@ -421,7 +490,7 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
     drop(store);
     if incomplete {
         ctx.step(&format!(
-            "evaluate {} on {} ({} x {} targets{})",
+            "evaluate {} on {} ({} x {} targets{}{})",
             e.methods
                 .iter()
                 .map(|m| m.name())
@@ -430,43 +499,16 @@ pub fn evaluate(ctx: &mut Ctx, e: &Evaluation) -> Result<Vec<SeedResult>, AppErr
             e.backend,
             e.seeds.len(),
             e.targets,
-            e.tag.map(|t| format!(", {t}")).unwrap_or_default()
+            e.tag.map(|t| format!(", {t}")).unwrap_or_default(),
+            if changed.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; made again with the settings of now: {}",
+                    changed.join(", ")
+                )
+            }
         ));
     }
-    evaluation::evaluate(
-        ctx.data,
-        ctx.progress(),
-        &EvaluateRequest {
-            model: e.model.into(),
-            methods: e.methods.to_vec(),
-            backend: e.backend,
-            drag: Drag::EXECUTED,
-            n: e.targets,
-            seeds: e.seeds.to_vec(),
-            r_min: e.r.0,
-            r_max: e.r.1,
-            angle_max: 0.0,
-            max_samples: ctx.preset.max_samples,
-            generator: GeneratorOptions {
-                aim: if e.paper_generator {
-                    dammp_core::generator::Aim::Condition
-                } else {
-                    dammp_core::generator::Aim::Release
-                },
-                selection: if e.paper_generator {
-                    dammp_core::generator::Selection::First
-                } else {
-                    dammp_core::generator::Selection::Search
-                },
-                guidance: None,
-                batches: dammp_core::generator::GeneratorConfig::default().max_batches,
-                tolerance: dammp_core::generator::GeneratorConfig::default().tolerance_m,
-                // The paper's generator samples with the paper's step.
-                step_size: e.paper_generator.then_some(0.001),
-                noise_scale: None,
-            },
-            tag: e.tag.map(str::to_string),
-            shard: Shard::WHOLE,
-        },
-    )
+    evaluation::evaluate(ctx.data, ctx.progress(), &request)
 }

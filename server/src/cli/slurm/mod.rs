@@ -173,6 +173,16 @@ pub fn run(home: &DataHome, as_json: bool, command: SlurmCommand) -> Result<Repo
             Ok(report(out, text))
         }
         SlurmCommand::Evaluate { evaluate, array } => {
+            // Sets stored with other settings are deleted here, once, before the tasks
+            // (which run without the flag) start on them.
+            if evaluate.replace_changed {
+                for set in dammp_app::evaluation::discard_changed(&home, &evaluate)? {
+                    Progress::for_json(as_json).stage(
+                        "slurm",
+                        &format!("{set} was made with other settings: evaluate it again"),
+                    );
+                }
+            }
             let work = work::evaluate(&evaluate)?;
             let (mut out, text) = run_array(&home, as_json, &work, &array)?;
             if out.missing == Some(0) {
