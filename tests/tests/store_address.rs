@@ -242,6 +242,33 @@ fn collection_and_evaluation_shards_store_the_trials_of_one_run() {
         .success()
         .json();
     assert_eq!(again["results"], results["results"]);
+    // Evaluating changed sets again needs the whole evaluation: with a shard it is
+    // refused and deletes nothing; whole, on unchanged sets, it evaluates nothing again.
+    let refused = dammp()
+        .data(&sharded)
+        .json()
+        .args(&evaluate)
+        .args(&["--replace-changed", "--shard", "0/3"])
+        .run();
+    assert!(!refused.ok());
+    assert_eq!(
+        refused.json()["error"]["kind"],
+        "invalid_input",
+        "{refused}"
+    );
+    assert_eq!(
+        stored_trials(&sharded, None, "m.eval.planning2.s5"),
+        stored_trials(&whole, None, "m.eval.planning2.s5")
+    );
+    let kept = dammp()
+        .data(&sharded)
+        .json()
+        .args(&evaluate)
+        .args(&["--replace-changed"])
+        .run()
+        .success();
+    assert!(!kept.stdout.contains("other settings"), "{kept}");
+    assert_eq!(kept.json()["results"], results["results"]);
     let rerun = dammp()
         .data(&sharded)
         .json()
