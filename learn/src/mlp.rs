@@ -3,9 +3,10 @@
 //! A [`ParamSet`] owns every trainable variable of a model under a dotted name
 //! (`encoder.l0.weight`), in creation order, so that checkpoints are safetensors files
 //! keyed by those names and an optimizer can walk the same list. Weights are
-//! initialised from a seeded ChaCha stream with PyTorch's `nn.Linear` default
-//! (weight and bias uniform in ±1/sqrt(fan_in)), so a training run is reproducible from
-//! its seed (candle's own initialisers draw from an unseeded generator).
+//! initialised from a seeded ChaCha stream, by default with PyTorch's `nn.Linear` start
+//! (weight and bias uniform in ±1/sqrt(fan_in)) or variance-preserving ([`Init`]), so a
+//! training run is reproducible from its seed (candle's own initialisers draw from an
+//! unseeded generator).
 //!
 //! An [`Mlp`] is a chain of affine layers with an activation after every layer but the
 //! last. [`Mlp::detached`] gives a copy whose weights share storage with the variables
@@ -44,8 +45,8 @@ impl Activation {
 
 impl Activation {
     /// E[act(x)²] for x ~ N(0, 1): how much of a unit-variance input's second moment a
-    /// layer's activation passes on (Swish 0.3557, measured over 2e7 draws; leaky ReLU
-    /// (1 + slope²) / 2).
+    /// layer's activation passes on (Swish 0.3557; leaky ReLU
+    /// (1 + slope²) / 2). A unit test checks both against a Monte Carlo estimate.
     pub fn second_moment(self) -> f64 {
         match self {
             Activation::LeakyRelu { slope } => 0.5 * (1.0 + slope * slope),

@@ -548,6 +548,25 @@ fn preserving_init_keeps_the_velocity_networks_signal_where_torch_init_loses_it(
 }
 
 #[test]
+fn the_activations_second_moments_match_a_monte_carlo_estimate() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let n = 1_000_000;
+    let (mut silu, mut leaky) = (0.0, 0.0);
+    for _ in 0..n {
+        let x = f64::from(standard_normal(&mut rng));
+        silu += (x / (1.0 + (-x).exp())).powi(2);
+        leaky += x.max(0.01 * x).powi(2);
+    }
+    let (silu, leaky) = (silu / n as f64, leaky / n as f64);
+    assert!(
+        (silu - Activation::Swish.second_moment()).abs() < 2e-3,
+        "{silu}"
+    );
+    let l = Activation::LeakyRelu { slope: 0.01 }.second_moment();
+    assert!((leaky - l).abs() < 3e-3, "{leaky} vs {l}");
+}
+
+#[test]
 fn init_names_round_trip_and_old_flow_settings_read_as_torch() {
     for init in [Init::Torch, Init::Preserving] {
         assert_eq!(init.name().parse::<Init>().unwrap(), init);

@@ -26,6 +26,26 @@ fn hits_from_trials(data: &Path, set: &str, n: usize) -> usize {
     hit.values().filter(|h| **h).count()
 }
 
+/// Runs one UPDATE on the data directory's database; it must change exactly one row.
+fn edit_one_row(data: &Path, sql: &str, params: &[&str]) {
+    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
+    let changed = db
+        .execute(sql, rusqlite::params_from_iter(params.iter()))
+        .unwrap();
+    assert_eq!(changed, 1, "{sql}");
+}
+
+/// `dammp --json reproduce --preset quick --only PART`, which must succeed.
+fn reproduce_only(data: &Path, part: &str) -> dammp_tests::Run {
+    let run = dammp_tests::dammp()
+        .data(data)
+        .json()
+        .args(&["reproduce", "--preset", "quick", "--only", part])
+        .run();
+    assert!(run.ok(), "{}", run.stdout);
+    run
+}
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
@@ -260,23 +280,14 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
 
     // A model made with other settings than the code's is made again, and only it: the
     // smallest Table II autoencoder stored as one from before decoupled weight decay.
-    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
-    let changed = db
-        .execute(
-            "UPDATE models SET config_json = json_set(config_json,
-                 '$.settings.training.adam.decoupled_decay', json('false'))
-             WHERE name = 'quick-ae40'",
-            [],
-        )
-        .unwrap();
-    assert_eq!(changed, 1);
-    drop(db);
-    let run = dammp_tests::dammp()
-        .data(data)
-        .json()
-        .args(&["reproduce", "--preset", "quick", "--only", "table2"])
-        .run();
-    assert!(run.ok(), "{}", run.stdout);
+    edit_one_row(
+        data,
+        "UPDATE models SET config_json = json_set(config_json,
+             '$.settings.training.adam.decoupled_decay', json('false'))
+         WHERE name = 'quick-ae40'",
+        &[],
+    );
+    let run = reproduce_only(data, "table2");
     let redone = run.json();
     assert_eq!(redone["computed_steps"], 2, "{redone}");
     assert!(
@@ -297,22 +308,13 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
     // An evaluation stored with other generator settings than the code's (a looser
     // tolerance) is evaluated again, and only it.
     let set = "quick-sim.eval.search.dammp.s1";
-    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
-    let changed = db
-        .execute(
-            "UPDATE trial_sets SET settings_json = json_set(settings_json,
-                 '$.generator.tolerance_m', 0.5) WHERE name = ?1",
-            [set],
-        )
-        .unwrap();
-    assert_eq!(changed, 1);
-    drop(db);
-    let run = dammp_tests::dammp()
-        .data(data)
-        .json()
-        .args(&["reproduce", "--preset", "quick", "--only", "table1"])
-        .run();
-    assert!(run.ok(), "{}", run.stdout);
+    edit_one_row(
+        data,
+        "UPDATE trial_sets SET settings_json = json_set(settings_json,
+             '$.generator.tolerance_m', 0.5) WHERE name = ?1",
+        &[set],
+    );
+    let run = reproduce_only(data, "table1");
     let redone = run.json();
     assert_eq!(redone["computed_steps"], 1, "{redone}");
     assert!(
@@ -325,22 +327,13 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
 
     // A collection stored with other settings (another seed) is collected again, with
     // its subsets and every flow that learned from them; nothing else.
-    let db = rusqlite::Connection::open(data.join("dammp.sqlite")).unwrap();
-    let changed = db
-        .execute(
-            "UPDATE trial_sets SET settings_json = json_set(settings_json, '$.seed', 7)
-             WHERE name = 'quick-sim-eff1'",
-            [],
-        )
-        .unwrap();
-    assert_eq!(changed, 1);
-    drop(db);
-    let run = dammp_tests::dammp()
-        .data(data)
-        .json()
-        .args(&["reproduce", "--preset", "quick", "--only", "efficiency"])
-        .run();
-    assert!(run.ok(), "{}", run.stdout);
+    edit_one_row(
+        data,
+        "UPDATE trial_sets SET settings_json = json_set(settings_json, '$.seed', 7)
+         WHERE name = 'quick-sim-eff1'",
+        &[],
+    );
+    let run = reproduce_only(data, "efficiency");
     for step in [
         "discard quick-sim-eff1: it was collected with other settings",
         "collect quick-sim-eff1: ",
