@@ -71,8 +71,9 @@ fn errors_are_json_objects_with_non_zero_exit() {
 
 #[test]
 fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
-    // A short run: 3 plans, 2 repeats, 2 baseline targets (the full run is the
-    // `reality_calibration` test and the command's defaults).
+    // A short run: 3 plans of each of two plan seeds, each seed's first repeated twice,
+    // 2 baseline targets (the full run is the `reality_calibration` test and the
+    // command's defaults).
     let args = [
         "calibrate-reality",
         "--json",
@@ -80,6 +81,8 @@ fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
         "3",
         "--repeats",
         "2",
+        "--seed",
+        "1,2",
         "--seeds",
         "1",
         "--targets",
@@ -92,7 +95,13 @@ fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
         let x = v["spreads"][key].as_f64().unwrap();
         assert!(x.is_finite() && x >= 0.0, "{key} {x}");
     }
-    assert_eq!(v["spreads"]["plan_errors_m"].as_array().unwrap().len(), 3);
+    assert_eq!(v["spreads"]["config"]["seeds"], serde_json::json!([1, 2]));
+    let seen = |key: &str| v["spreads"][key].as_array().unwrap().len();
+    let not_seen = v["spreads"]["not_seen"].as_u64().unwrap() as usize;
+    assert_eq!(
+        seen("plan_errors_m") + seen("repeat_errors_m") + not_seen,
+        10
+    );
     assert_eq!(v["ranges"]["plan_spread_m"]["min"], 0.12);
     assert!(v["in_range"].is_boolean());
     let b = &v["baselines"];
@@ -103,9 +112,15 @@ fn calibrate_reality_prints_the_spreads_their_ranges_and_the_baselines() {
     }
     assert!(b["planning"].as_f64() <= b["planning2"].as_f64());
     // Bad input: a clear error, exit code 2.
-    let (code, v) = json(&["calibrate-reality", "--json", "--plans", "1"]);
-    assert_eq!(code, 2);
-    assert_eq!(v["error"]["kind"], "invalid_input");
+    for bad in [
+        &["--plans", "1"][..],
+        &["--seed", "1,1"],
+        &["--seed", "one"],
+    ] {
+        let (code, v) = json(&[&["calibrate-reality", "--json"][..], bad].concat());
+        assert_eq!(code, 2, "{bad:?}");
+        assert_eq!(v["error"]["kind"], "invalid_input", "{bad:?}");
+    }
 }
 
 #[test]

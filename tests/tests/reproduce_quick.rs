@@ -122,7 +122,16 @@ fn quick_reproduction_reports_numbers_recomputable_from_the_store() {
         // One attempt per target for the single-attempt methods.
         let p1 = &t["methods"]["planning"]["per_seed"][0];
         assert!(p1["executed"].as_u64().unwrap() <= p1["targets"].as_u64().unwrap());
+        // The preset's one seed set is its seeds: the same rows.
+        let sets = t["seed_sets"].as_array().unwrap();
+        assert_eq!(sets.len(), 1);
+        assert_eq!(sets[0]["seeds"], results["settings"]["seeds"]);
+        assert_eq!(sets[0]["methods"], t["methods"]);
     }
+    // The stand-in's calibration: thirty plans over three plan seeds.
+    let c = &results["table1"]["reality"]["calibration"];
+    assert_eq!(c["plans"], 30, "{c}");
+    assert_eq!(c["plan_seeds"], serde_json::json!([1, 2, 3]), "{c}");
 
     // Tables II / III: the autoencoders' held-out metrics, re-measured by eval-ae.
     let heldout = results["settings"]["heldout_n"].as_u64().unwrap();

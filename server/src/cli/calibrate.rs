@@ -22,15 +22,15 @@ pub struct CalibrateArgs {
     /// Target distance of the spreads, m.
     #[arg(long, default_value_t = 1.8)]
     pub r: f64,
-    /// Plans to the target, each executed once.
+    /// Plans to the target per plan seed, each executed once.
     #[arg(long, default_value_t = 10)]
     pub plans: usize,
-    /// Executions of the first plan.
+    /// Executions of each plan seed's first plan.
     #[arg(long, default_value_t = 10)]
     pub repeats: usize,
-    /// Seed of the plans (their attempt streams) and executions.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Seeds of the plans (their attempt streams) and executions, comma-separated.
+    #[arg(long, default_value = "1,2,3")]
+    pub seed: String,
     /// Seeds of the baselines' Table I protocol (empty: skip the baselines).
     #[arg(long, default_value = "1,2,3")]
     pub seeds: String,
@@ -60,6 +60,14 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     } else {
         parse_seeds(&args.seeds)?
     };
+    let plan_seeds = parse_seeds(&args.seed)
+        .map_err(|_| AppError::invalid(format!("--seed: not a list of seeds: `{}`", args.seed)))?;
+    let distinct: std::collections::BTreeSet<u64> = plan_seeds.iter().copied().collect();
+    if distinct.len() != plan_seeds.len() || plan_seeds.len() > 100 {
+        return Err(AppError::invalid(
+            "--seed must list at most 100 distinct plan seeds",
+        ));
+    }
     let parts = PlannerParts::load()?;
     let (setup, sim) = (&parts.setup, &parts.sim);
     let planner = parts.default_planner()?;
@@ -70,7 +78,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     let reality = RealityBackend::load_file(sim.clone(), &path)
         .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
 
-    let total = args.plans + args.repeats + seeds.len() * args.targets;
+    let total = (args.plans + args.repeats) * plan_seeds.len() + seeds.len() * args.targets;
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
     if as_json {
         bar.set_draw_target(ProgressDrawTarget::hidden());
@@ -83,7 +91,7 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
         r_m: args.r,
         plans: args.plans,
         repeats: args.repeats,
-        seed: args.seed,
+        seeds: plan_seeds,
     };
     let spreads = cal::spreads(setup, &planner, &reality, config, &mut || bar.inc(1))
         .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
@@ -100,12 +108,20 @@ pub fn run(as_json: bool, args: CalibrateArgs) -> Result<Report, AppError> {
     bar.finish_and_clear();
 
     let mut text = format!(
-        "reality config version {} ({} plans to r = {} m, the first repeated {} times)\n",
+        "reality config version {} ({} plans to r = {} m of plan seeds {}, each seed's first \
+         repeated {} times)\n",
         reality.version(),
-        args.plans,
+        spreads.config.total_plans(),
         args.r,
+        args.seed,
         args.repeats
     );
+    if spreads.no_plan + spreads.not_seen > 0 {
+        text += &format!(
+            "  skipped: {} plans not found, {} landings the camera did not see\n",
+            spreads.no_plan, spreads.not_seen
+        );
+    }
     let row = |name: &str, v: f64, r: cal::Range| {
         format!(
             "  {name:<22} {:>6.1} cm   target {:.0}-{:.0} cm  {}\n",

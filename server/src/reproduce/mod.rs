@@ -31,7 +31,7 @@ pub use dammp_shared::reproduce::ReproducePreset;
 use dammp_shared::reproduce::{
     AeRow, Generalization, GeneralizationAt, Hardware, MethodSummary, NotRun, PartRun, RangeCount,
     RealityCalibration, ReproduceResults, Scatter, ScatterBackend, SeedSummary, Smoother, Table1,
-    Table1Backend, Table1Methods, Table2Row, Table3Compared, Table3Row,
+    Table1Backend, Table1Methods, Table1SeedSet, Table2Row, Table3Compared, Table3Row,
 };
 use stages::{Ctx, Evaluation};
 
@@ -151,8 +151,40 @@ fn method_summary(results: &[SeedResult], method: Method) -> MethodSummary {
     }
 }
 
-fn table1(ctx: &mut Ctx) -> Result<Table1, AppError> {
+/// The seeds Table I evaluates: the preset's seeds, then those of its seed sets.
+fn table1_seeds(p: &ReproducePreset) -> Vec<u64> {
+    let mut seeds = p.seeds.clone();
+    for &s in p.seed_sets.iter().flatten() {
+        if !seeds.contains(&s) {
+            seeds.push(s);
+        }
+    }
+    seeds
+}
+
+/// Table I's rows from the results of `seeds` only.
+fn table1_methods(results: &[SeedResult], paper: &[SeedResult], seeds: &[u64]) -> Table1Methods {
+    let of = |r: &[SeedResult]| -> Vec<SeedResult> {
+        r.iter()
+            .filter(|x| seeds.contains(&x.seed))
+            .cloned()
+            .collect()
+    };
+    let (results, paper) = (of(results), of(paper));
+    Table1Methods {
+        planning: method_summary(&results, Method::Planning),
+        planning2: method_summary(&results, Method::Planning2),
+        residual: method_summary(&results, Method::Residual),
+        dammp: method_summary(&results, Method::Dammp),
+        dammp_paper: method_summary(&paper, Method::Dammp),
+    }
+}
+
+/// Table I on both backends; `previous` is the report's earlier Table I, whose
+/// `reality` calibration figures are kept when they were measured the same way.
+fn table1(ctx: &mut Ctx, previous: Option<&Table1>) -> Result<Table1, AppError> {
     let p = ctx.preset;
+    let seeds = table1_seeds(p);
     let mut out = Table1::default();
     for backend in [Backend::Sim, Backend::Reality] {
         let model = stages::policy(ctx, backend)?;
@@ -165,7 +197,7 @@ fn table1(ctx: &mut Ctx) -> Result<Table1, AppError> {
                     backend,
                     methods,
                     targets: p.targets,
-                    seeds: &p.seeds,
+                    seeds: &seeds,
                     r: dammp_shared::vocab::EVALUATION_RANGE_M,
                     tag,
                     paper_generator,
@@ -180,56 +212,77 @@ fn table1(ctx: &mut Ctx) -> Result<Table1, AppError> {
         )?;
         results.extend(run(ctx, &[Method::Dammp], Some(DAMMP_TAG), false)?);
         let paper = run(ctx, &[Method::Dammp], Some(PAPER_GENERATOR_TAG), true)?;
-        let methods = Table1Methods {
-            planning: method_summary(&results, Method::Planning),
-            planning2: method_summary(&results, Method::Planning2),
-            residual: method_summary(&results, Method::Residual),
-            dammp: method_summary(&results, Method::Dammp),
-            dammp_paper: method_summary(&paper, Method::Dammp),
-        };
         let row = Table1Backend {
             trials: p.trials(&ctx.label(backend.name())),
             model,
             drag: dammp_shared::vocab::Drag::EXECUTED,
             targets_per_seed: p.targets,
             seeds: p.seeds.clone(),
-            methods,
+            methods: table1_methods(&results, &paper, &p.seeds),
             calibration: None,
+            seed_sets: p
+                .seed_sets
+                .iter()
+                .map(|set| Table1SeedSet {
+                    seeds: set.clone(),
+                    methods: table1_methods(&results, &paper, set),
+                })
+                .collect(),
         };
         match backend {
             Backend::Reality => out.reality = row,
             _ => out.sim = row,
         }
     }
-    out.reality.calibration = Some(reality_calibration(ctx.reality_version)?);
+    let config = dammp_core::reality_calibration::SpreadConfig::default();
+    let kept = previous
+        .and_then(|t| t.reality.calibration.clone())
+        .filter(|c| calibration_matches(c, ctx.reality_version, &config));
+    out.reality.calibration = Some(match kept {
+        Some(c) => c,
+        None => reality_calibration(ctx.reality_version, config)?,
+    });
     Ok(out)
 }
 
-/// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads;
-/// about a second, deterministic, so not a step).
-fn reality_calibration(version: u32) -> Result<RealityCalibration, AppError> {
+/// Whether stored calibration figures were measured on this `reality` version with
+/// `config`.
+fn calibration_matches(
+    c: &RealityCalibration,
+    version: u32,
+    config: &dammp_core::reality_calibration::SpreadConfig,
+) -> bool {
+    c.version == version
+        && c.r_m == config.r_m
+        && c.plans == config.total_plans()
+        && c.repeats == config.repeats
+        && c.plan_seeds == config.seeds
+        && c.ranges == dammp_core::reality_calibration::RANGES
+}
+
+/// The `reality` stand-in's calibration figures (`dammp calibrate-reality`'s spreads:
+/// deterministic, about a minute, kept in the report rather than stored as a step).
+fn reality_calibration(
+    version: u32,
+    config: dammp_core::reality_calibration::SpreadConfig,
+) -> Result<RealityCalibration, AppError> {
     let parts = dammp_app::PlannerParts::load()?;
     let setup = &parts.setup;
     let planner = parts.default_planner()?;
     let reality =
         dammp_core::simulation::RealityBackend::load(parts.sim.clone(), &setup.assets_dir)
             .map_err(|e| AppError::from_source(ErrorKind::Config, e))?;
-    let s = dammp_core::reality_calibration::spreads(
-        setup,
-        &planner,
-        &reality,
-        Default::default(),
-        &mut || {},
-    )
-    .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
+    let s = dammp_core::reality_calibration::spreads(setup, &planner, &reality, config, &mut || {})
+        .map_err(|e| AppError::new(ErrorKind::Execution, e))?;
     Ok(RealityCalibration {
         version,
         bias_m: s.bias_m,
         plan_spread_m: s.plan_spread_m,
         repeat_spread_m: s.repeat_spread_m,
         r_m: s.config.r_m,
-        plans: s.config.plans,
+        plans: s.config.total_plans(),
         repeats: s.config.repeats,
+        plan_seeds: s.config.seeds.clone(),
         ranges: dammp_core::reality_calibration::RANGES,
     })
 }
@@ -535,7 +588,7 @@ pub fn run(
         let before = ctx.computed;
         let start = Instant::now();
         match part {
-            Part::Table1 => results.table1 = Some(table1(&mut ctx)?),
+            Part::Table1 => results.table1 = Some(table1(&mut ctx, results.table1.as_ref())?),
             Part::Table2 => results.table2 = Some(table2(&mut ctx)?),
             Part::Table3 => results.table3 = Some(table3(&mut ctx)?),
             Part::Scatter => results.scatter = Some(scatter(&mut ctx)?),

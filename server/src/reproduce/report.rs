@@ -13,8 +13,8 @@ use dammp_app::AppError;
 use dammp_app::ErrorKind;
 use dammp_shared::reproduce::{
     Ablation, Generalization, GeneralizationAt, MethodSummary, RangeCount, ReproducePreset,
-    ReproduceResults, SampleScore, Scatter, Smoother, Table1, Table1Backend, Table1Row, Table2Row,
-    Table3Row,
+    ReproduceResults, SampleScore, Scatter, Smoother, Table1, Table1Backend, Table1Methods,
+    Table1Row, Table2Row, Table3Row,
 };
 use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
 use dammp_shared::vocab::EVALUATION_RANGE_M;
@@ -340,12 +340,17 @@ fn table1(
         let _ = writeln!(
             md,
             "\nThe `reality` stand-in: config version {}, calibrated on motion-planning throws \
-             only (`dammp calibrate-reality`): {} plans to r = {} m give a bias of {} cm and a \
-             spread across plans of {} cm RMS, and one plan repeated {} times spreads {} cm \
+             only (`dammp calibrate-reality`): {} plans to r = {} m{} give a bias of {} cm and \
+             a spread across plans of {} cm RMS, and one plan repeated {} times spreads {} cm \
              (targets 5-15, 12-15 and 2-4 cm).",
             c.version,
             c.plans,
             js(&c.r_m),
+            if c.plan_seeds.len() > 1 {
+                format!(" (plan seeds {})", seed_list(&c.plan_seeds))
+            } else {
+                String::new()
+            },
             cm(Some(c.bias_m)),
             cm(Some(c.plan_spread_m)),
             c.repeats,
@@ -410,14 +415,77 @@ fn table1(
     .map_err(plot_err)?;
     let _ = writeln!(md, "\n![Table I](figures/table1.png)\n");
     landing_errors(md, &backends);
+    seed_sets(md, t1);
+    let sets = t1.sim.seed_sets.len().min(t1.reality.seed_sets.len());
+    if sets > 1 {
+        for (a, b) in t1.sim.seed_sets.iter().zip(&t1.reality.seed_sets) {
+            let label = format!(" on seeds {}", seed_list(&a.seeds));
+            table1_claims(&a.methods, &b.methods, &label, claims);
+        }
+    } else {
+        table1_claims(&t1.sim.methods, &t1.reality.methods, "", claims);
+    }
+    Ok(())
+}
+
+/// The seeds as `1, 2, 3`.
+fn seed_list(seeds: &[u64]) -> String {
+    seeds
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Table I's rows set by set (when the preset has more than one seed set).
+fn seed_sets(md: &mut String, t1: &Table1) {
+    let (sim, reality) = (&t1.sim.seed_sets, &t1.reality.seed_sets);
+    if sim.len() < 2 || sim.len() != reality.len() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "### Table I on each seed set
+
+The same protocol on {} sets of seeds ({} targets \
+         per seed), each a new draw of targets and attempt streams; the paper's claims below \
+         are checked on each set.\n",
+        sim.len(),
+        t1.sim.targets_per_seed
+    );
+    let mut head = "| method |".to_string();
+    let mut rule = "|---|".to_string();
+    for (b, sets) in [("sim", sim), ("reality", reality)] {
+        for set in sets.iter() {
+            head += &format!(" {b}, seeds {} |", seed_list(&set.seeds));
+            rule += "---|";
+        }
+    }
+    let _ = writeln!(md, "{head}\n{rule}");
+    for (m, label) in METHOD_LABELS {
+        let mut row = format!("| {label} |");
+        for set in sim.iter().chain(reality.iter()) {
+            row += &format!(" {} |", rate_cell(set.methods.get(m)));
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    md.push('\n');
+}
+
+/// The paper's three Table I claims on one set of rows; `label` names the seeds.
+fn table1_claims(
+    sim: &Table1Methods,
+    reality: &Table1Methods,
+    label: &str,
+    claims: &mut Vec<(String, Decision)>,
+) {
     use dammp_shared::vocab::Method;
-    let summary = |t: &Table1Backend, m: Method| t.methods.get(Table1Row::Method(m)).clone();
-    let rate = |t: &Table1Backend, m: Method| rate_of(&summary(t, m));
-    let (sim, reality) = (&t1.sim, &t1.reality);
+    let summary = |t: &Table1Methods, m: Method| t.get(Table1Row::Method(m)).clone();
+    let rate = |t: &Table1Methods, m: Method| rate_of(&summary(t, m));
     let (res, pl) = (rate(sim, Method::Residual), rate(sim, Method::Planning));
     claims.push((
         format!(
-            "sim: residual correction high (>= 50 %), motion planning near zero (<= 20 %) \
+            "sim: residual correction high (>= 50 %), motion planning near zero (<= 20 %){label} \
              ({} vs {})",
             pct(Some(res.rate)),
             pct(Some(pl.rate))
@@ -445,7 +513,7 @@ fn table1(
         .collect();
     claims.push((
         format!(
-            "reality: DA-MMP clearly best ({} vs best baseline {})",
+            "reality: DA-MMP clearly best{label} ({} vs best baseline {})",
             pct(Some(d.rate)),
             pct(Some(best_other))
         ),
@@ -466,13 +534,12 @@ fn table1(
     };
     claims.push((
         format!(
-            "reality: residual correction no better than two plain attempts ({} vs {})",
+            "reality: residual correction no better than two plain attempts{label} ({} vs {})",
             pct(Some(res.rate)),
             pct(Some(p2.rate))
         ),
         test,
     ));
-    Ok(())
 }
 
 /// Centimetres with one decimal, or a dash.
@@ -994,6 +1061,55 @@ mod tests {
             rows.iter().all(|r| r.contains("| does not hold |")),
             "{rows:?}"
         );
+    }
+
+    #[test]
+    fn each_seed_set_has_its_row_of_rates_and_its_own_claims() {
+        let (all, none) = ([true; 30], [false; 30]);
+        let mut third = [false; 30];
+        third[..10].fill(true);
+        // Set 1-3 as in the clear case above; on set 4-6 residual correction beats two
+        // plain attempts (30 against 10 of 30).
+        let good = results([&none, &none, &all, &all], [&none, &third, &none, &all]);
+        let bad = results([&none, &none, &all, &all], [&none, &third, &all, &all]);
+        let set = |of: &ReproduceResults, seeds: Vec<u64>, reality: bool| {
+            let t = of.table1.as_ref().unwrap();
+            let methods = if reality { &t.reality } else { &t.sim }.methods.clone();
+            dammp_shared::reproduce::Table1SeedSet { seeds, methods }
+        };
+        let mut r = good.clone();
+        let t1 = r.table1.as_mut().unwrap();
+        for (backend, reality) in [(&mut t1.sim, false), (&mut t1.reality, true)] {
+            backend.seed_sets = vec![
+                set(&good, vec![1, 2, 3], reality),
+                set(&bad, vec![4, 5, 6], reality),
+            ];
+        }
+        let rows = claim_rows(&r);
+        assert_eq!(rows.len(), 6, "{rows:?}");
+        let on = |seeds: &str, what: &str| {
+            rows.iter()
+                .find(|l| l.contains(what) && l.contains(&format!("on seeds {seeds} (")))
+                .unwrap_or_else(|| panic!("no claim {what} on {seeds}: {rows:?}"))
+                .clone()
+        };
+        assert!(on("1, 2, 3", "no better than").contains("| holds |"));
+        assert!(on("4, 5, 6", "no better than").contains("| does not hold |"));
+        assert!(on("1, 2, 3", "DA-MMP clearly best").contains("| holds |"));
+        // DA-MMP ties residual correction's 30/30 there.
+        assert!(!on("4, 5, 6", "DA-MMP clearly best").contains("| holds |"));
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), &r).unwrap();
+        let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+        assert!(md.contains("### Table I on each seed set"), "{md}");
+        let residual = md
+            .lines()
+            .skip_while(|l| !l.starts_with("### Table I on each seed set"))
+            .find(|l| l.starts_with("| Residual correction |"))
+            .expect("a residual row per set");
+        // sim 1-3, sim 4-6, reality 1-3, reality 4-6.
+        assert_eq!(residual.matches("(30/30").count(), 3, "{residual}");
+        assert_eq!(residual.matches("(0/30").count(), 1, "{residual}");
     }
 
     #[test]

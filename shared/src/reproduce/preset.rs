@@ -46,6 +46,10 @@ pub struct ReproducePreset {
     /// Table I: targets per seed and the seeds.
     pub targets: usize,
     pub seeds: Vec<u64>,
+    /// Table I once more on each of these sets of seeds, reported set by set, so that
+    /// its claims are checked on more than one draw of targets (none: `seeds` only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seed_sets: Vec<Vec<u64>>,
     /// DA-MMP candidates per target at most.
     pub max_samples: usize,
     /// Landing scatter: motion-planning throws to r = 1.8 m per backend.
@@ -107,6 +111,7 @@ impl ReproducePreset {
             model_seed: 1,
             targets: 10,
             seeds: vec![1, 2, 3],
+            seed_sets: vec![vec![1, 2, 3], vec![4, 5, 6], vec![7, 8, 9]],
             max_samples: 16,
             scatter_throws: 10,
             generalization_targets: 10,
@@ -148,6 +153,7 @@ impl ReproducePreset {
             model_seed: 1,
             targets: 3,
             seeds: vec![1],
+            seed_sets: vec![vec![1]],
             max_samples: 4,
             scatter_throws: 3,
             generalization_targets: 2,

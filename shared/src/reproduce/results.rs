@@ -209,6 +209,17 @@ pub struct Table1Backend {
     /// The `reality` stand-in's calibration figures (`reality` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<RealityCalibration>,
+    /// The same rows on each of the preset's seed sets (none: only `seeds`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seed_sets: Vec<Table1SeedSet>,
+}
+
+/// Table I's rows on one set of seeds.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Table1SeedSet {
+    pub seeds: Vec<u64>,
+    pub methods: Table1Methods,
 }
 
 /// Table I's rows.
@@ -294,8 +305,13 @@ pub struct RealityCalibration {
     pub repeat_spread_m: f64,
     /// Target distance of the plans, m.
     pub r_m: f64,
+    /// Plans in all (`plans_per_seed` of each plan seed).
     pub plans: usize,
+    /// Executions of each plan seed's first plan.
     pub repeats: usize,
+    /// The plan seeds (empty in reports made before there were several: seed 1).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub plan_seeds: Vec<u64>,
     pub ranges: CalibrationRanges,
 }
 
