@@ -8,8 +8,9 @@
 //! by default, ten of each of three plan seeds; [`RANGES`]): a bias (length of the mean
 //! landing error) of 5-15 cm, a spread across plans (RMS distance of the errors from
 //! their mean) of 12-15 cm, and a spread of one plan repeated of 2-4 cm. They should
-//! hold on plan seeds the stand-in was not tuned on as well. With those, Table I's baselines on `reality` should land
-//! near the paper's 13.3 % (one attempt) and 23.3 % (two), with residual correction
+//! hold on plan seeds the stand-in was not tuned on as well. With those, Table I's
+//! baselines on `reality` should land near the paper's 13.3 % (one attempt) and 23.3 %
+//! (two), with residual correction
 //! (6.7 % in the paper) no better than two attempts; [`baselines`] measures them with
 //! exactly the Table I protocol ([`crate::protocol`]).
 

@@ -1,7 +1,8 @@
 //! Calibration check of the `reality` stand-in against the paper's real-arm figures,
 //! with motion-planning throws only: thirty plans to r = 1.8 m (ten of each of three
-//! plan seeds) executed once each, and each seed's first plan repeated ten times ([`dammp_core::reality_calibration`], the same
-//! measurement `dammp calibrate-reality` prints). Fails when a figure leaves its range:
+//! plan seeds) executed once each, and each seed's first plan repeated ten times
+//! ([`dammp_core::reality_calibration`], the same measurement `dammp calibrate-reality`
+//! prints). Fails when a figure leaves its range:
 //! bias 5-15 cm, spread across plans 12-15 cm, the same plan repeated 2-4 cm.
 
 use dammp_core::collision::{CollisionConfig, CollisionModel};

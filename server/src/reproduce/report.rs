@@ -14,7 +14,7 @@ use dammp_app::ErrorKind;
 use dammp_shared::reproduce::{
     Ablation, Generalization, GeneralizationAt, MethodSummary, RangeCount, ReproducePreset,
     ReproduceResults, SampleScore, Scatter, Smoother, Table1, Table1Backend, Table1Methods,
-    Table1Row, Table2Row, Table3Row,
+    Table1Row, Table1SeedSet, Table2Row, Table3Row,
 };
 use dammp_shared::stats::{self, Decision, Estimate, Rate, Verdict};
 use dammp_shared::vocab::EVALUATION_RANGE_M;
@@ -415,17 +415,23 @@ fn table1(
     .map_err(plot_err)?;
     let _ = writeln!(md, "\n![Table I](figures/table1.png)\n");
     landing_errors(md, &backends);
-    seed_sets(md, t1);
-    let sets = t1.sim.seed_sets.len().min(t1.reality.seed_sets.len());
-    if sets > 1 {
-        for (a, b) in t1.sim.seed_sets.iter().zip(&t1.reality.seed_sets) {
-            let label = format!(" on seeds {}", seed_list(&a.seeds));
-            table1_claims(&a.methods, &b.methods, &label, claims);
+    match seed_sets(t1) {
+        Some((sim, reality)) => {
+            seed_set_table(md, t1.sim.targets_per_seed, sim, reality);
+            for (a, b) in sim.iter().zip(reality) {
+                let label = format!(" on seeds {}", seed_list(&a.seeds));
+                table1_claims(&a.methods, &b.methods, &label, claims);
+            }
         }
-    } else {
-        table1_claims(&t1.sim.methods, &t1.reality.methods, "", claims);
+        None => table1_claims(&t1.sim.methods, &t1.reality.methods, "", claims),
     }
     Ok(())
+}
+
+/// Both backends' seed sets, when there are more than one and as many on each.
+fn seed_sets(t1: &Table1) -> Option<(&[Table1SeedSet], &[Table1SeedSet])> {
+    let (sim, reality) = (&t1.sim.seed_sets, &t1.reality.seed_sets);
+    (sim.len() > 1 && sim.len() == reality.len()).then_some((sim, reality))
 }
 
 /// The seeds as `1, 2, 3`.
@@ -437,26 +443,25 @@ fn seed_list(seeds: &[u64]) -> String {
         .join(", ")
 }
 
-/// Table I's rows set by set (when the preset has more than one seed set).
-fn seed_sets(md: &mut String, t1: &Table1) {
-    let (sim, reality) = (&t1.sim.seed_sets, &t1.reality.seed_sets);
-    if sim.len() < 2 || sim.len() != reality.len() {
-        return;
-    }
+/// Table I's rows set by set.
+fn seed_set_table(
+    md: &mut String,
+    targets_per_seed: usize,
+    sim: &[Table1SeedSet],
+    reality: &[Table1SeedSet],
+) {
     let _ = writeln!(
         md,
-        "### Table I on each seed set
-
-The same protocol on {} sets of seeds ({} targets \
+        "### Table I on each seed set\n\nThe same protocol on {} sets of seeds ({} targets \
          per seed), each a new draw of targets and attempt streams; the paper's claims below \
          are checked on each set.\n",
         sim.len(),
-        t1.sim.targets_per_seed
+        targets_per_seed
     );
     let mut head = "| method |".to_string();
     let mut rule = "|---|".to_string();
     for (b, sets) in [("sim", sim), ("reality", reality)] {
-        for set in sets.iter() {
+        for set in sets {
             head += &format!(" {b}, seeds {} |", seed_list(&set.seeds));
             rule += "---|";
         }

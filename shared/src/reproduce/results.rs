@@ -305,7 +305,7 @@ pub struct RealityCalibration {
     pub repeat_spread_m: f64,
     /// Target distance of the plans, m.
     pub r_m: f64,
-    /// Plans in all (`plans_per_seed` of each plan seed).
+    /// Plans in all, over every plan seed.
     pub plans: usize,
     /// Executions of each plan seed's first plan.
     pub repeats: usize,
