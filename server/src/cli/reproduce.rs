@@ -1,4 +1,4 @@
-//! `dammp reproduce --preset quick|paper [--only table1,...] [--out DIR]`: the paper's
+//! `dammp reproduce --preset quick|paper [--only table1,...] [--out DIR] [--render-only]`: the paper's
 //! Tables I-III, the autoencoder ablation, the landing scatter and the generalization
 //! test, as a report directory (see [`crate::reproduce`]).
 
@@ -32,6 +32,10 @@ pub struct ReproduceArgs {
     /// (listed as not run; a later run without the limit adds them).
     #[arg(long)]
     pub max_train_rows: Option<usize>,
+    /// Only rewrite `report.md` and the figures from the `results.json` in the report
+    /// directory, with this build's layout: computes nothing and reads no data.
+    #[arg(long, conflicts_with_all = ["only", "flow_epochs", "max_train_rows"])]
+    pub render_only: bool,
 }
 
 impl ReproduceArgs {
@@ -75,6 +79,9 @@ impl ReproduceArgs {
         if let Some(m) = self.max_train_rows {
             w.extend(["--max-train-rows".into(), m.to_string()]);
         }
+        if self.render_only {
+            w.push("--render-only".into());
+        }
         w
     }
 }
@@ -96,7 +103,11 @@ pub fn run(data: &DataHome, as_json: bool, args: ReproduceArgs) -> Result<Report
     if let Some(m) = args.max_train_rows {
         command += &format!(" --max-train-rows {m}");
     }
-    let results = reproduce::run(data, as_json, &preset, &parts, &out, &command)?;
+    let results = if args.render_only {
+        reproduce::render(&preset, &out)?
+    } else {
+        reproduce::run(data, as_json, &preset, &parts, &out, &command)?
+    };
     let steps = results.computed_steps.unwrap_or(0);
     let mut text = format!(
         "report written to {} ({} parts, {} steps computed)",

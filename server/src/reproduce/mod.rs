@@ -545,6 +545,40 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
     n
 }
 
+/// Rewrites `report.md` and the figures in `out` from the `results.json` there, with
+/// this build's report layout, computing nothing (no data directory is read). The
+/// ablation's Fig. 7, drawn from stored samples, is left as it is.
+pub fn render(preset: &ReproducePreset, out: &Path) -> Result<ReproduceResults, AppError> {
+    let results_path = out.join("results.json");
+    let text = std::fs::read_to_string(&results_path).map_err(|e| {
+        AppError::new(
+            ErrorKind::NotFound,
+            format!(
+                "{}: {e} (a report is rendered from the results of an earlier run)",
+                results_path.display()
+            ),
+        )
+    })?;
+    let value: Value = serde_json::from_str(&text).map_err(|e| {
+        AppError::invalid(format!(
+            "{}: not a results file: {e}",
+            results_path.display()
+        ))
+    })?;
+    let mut results = ReproduceResults::from_value_lenient(&value);
+    if results.preset != preset.name {
+        return Err(AppError::invalid(format!(
+            "{} holds the results of preset `{}`, not `{}`",
+            results_path.display(),
+            results.preset,
+            preset.name
+        )));
+    }
+    report::write(out, &results)?;
+    results.computed_steps = Some(0);
+    Ok(results)
+}
+
 /// Runs the parts and writes the report into `out`; returns the results object.
 pub fn run(
     data: &DataHome,
@@ -629,4 +663,55 @@ pub fn run(
     report::write(out, &results)?;
     results.computed_steps = Some(ctx.computed);
     Ok(results)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed report (`docs/results/paper`) is what this build writes from its
+    /// `results.json`: a change to the report's layout comes with the report rendered
+    /// again (`dammp reproduce --preset paper --out docs/results/paper --render-only`).
+    #[test]
+    fn the_committed_report_is_what_its_results_render_to() {
+        let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/results/paper");
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::copy(
+            committed.join("results.json"),
+            dir.path().join("results.json"),
+        )
+        .unwrap();
+        let preset = ReproducePreset::by_name(Preset::Paper);
+        let results = render(&preset, dir.path()).unwrap();
+        assert_eq!(results.computed_steps, Some(0));
+        let ours = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+        let theirs = std::fs::read_to_string(committed.join("report.md")).unwrap();
+        if ours != theirs {
+            let line = ours
+                .lines()
+                .zip(theirs.lines())
+                .position(|(a, b)| a != b)
+                .unwrap_or(ours.lines().count().min(theirs.lines().count()));
+            panic!(
+                "docs/results/paper/report.md differs from its rendering at line {}:\n  rendered:  {:?}\n  committed: {:?}",
+                line + 1,
+                ours.lines().nth(line),
+                theirs.lines().nth(line)
+            );
+        }
+        // The wrong preset's results are refused, and nothing is written.
+        let quick = ReproducePreset::by_name(Preset::Quick);
+        let other = tempfile::tempdir().unwrap();
+        std::fs::copy(
+            committed.join("results.json"),
+            other.path().join("results.json"),
+        )
+        .unwrap();
+        let err = render(&quick, other.path()).unwrap_err();
+        assert!(err.to_string().contains("`paper`"), "{err}");
+        assert!(!other.path().join("report.md").exists());
+        // No results: a clear error.
+        let empty = tempfile::tempdir().unwrap();
+        assert!(render(&preset, empty.path()).is_err());
+    }
 }

@@ -341,6 +341,11 @@ fn run_reproduce(
     mut args: ReproduceArgs,
     array: &ArrayArgs,
 ) -> Result<Report, AppError> {
+    if args.render_only {
+        return Err(AppError::invalid(
+            "--render-only computes nothing: run `dammp reproduce --render-only` itself",
+        ));
+    }
     let (preset, parts) = args.prepare()?;
     let out_dir = args
         .out
