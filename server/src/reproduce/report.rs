@@ -71,19 +71,6 @@ fn num(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
 }
 
-/// A non-negative figure to three significant digits, in scientific notation below
-/// 0.001 (a reconstruction error of 2.7e-7 is not "0.0000").
-fn sig3(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        format!("{x}")
-    } else if x.abs() < 1e-3 {
-        format!("{x:.2e}")
-    } else {
-        let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-        format!("{x:.decimals$}")
-    }
-}
-
 /// A value as JSON writes it (`[1,2,3]`, `null`, `1.0`).
 fn js<T: Serialize>(v: &T) -> String {
     serde_json::to_string(v).unwrap_or_default()
@@ -668,12 +655,12 @@ fn table2(
         let _ = match t {
             Table2Row::Trained(a) => writeln!(
                 md,
-                "| {n} | `{}` | {}, {} | {} | {paper_rmse_cell} | {} % | {paper_lre_cell} | {} |",
+                "| {n} | `{}` | {}, {} | {} | {paper_rmse_cell} | {:.2} % | {paper_lre_cell} | {} |",
                 a.model,
                 js(&a.hidden),
                 js(&a.latent_dim),
-                sig3(a.rmse_normalized),
-                sig3(a.lre_percent),
+                num(Some(a.rmse_normalized), 4),
+                a.lre_percent,
                 js(&a.epochs)
             ),
             Table2Row::NotRun(r) => writeln!(
@@ -718,12 +705,7 @@ fn table2(
         ],
     )
     .map_err(plot_err)?;
-    let _ = writeln!(
-        md,
-        "\nThe autoencoders compute in float32 (relative rounding 6e-8): an RMSE of a few \
-         1e-7 on the normalized parameters is a reconstruction exact to that precision, and \
-         two such figures do not rank the models.\n\n![Table II](figures/table2.png)\n"
-    );
+    let _ = writeln!(md, "\n![Table II](figures/table2.png)\n");
     Ok(())
 }
 
@@ -978,16 +960,6 @@ fn generalization(md: &mut String, g: &Generalization) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn small_figures_keep_three_significant_digits() {
-        assert_eq!(sig3(0.0713), "0.0713");
-        assert_eq!(sig3(0.2014), "0.201");
-        assert_eq!(sig3(12.44), "12.4");
-        assert_eq!(sig3(1.49e-4), "1.49e-4");
-        assert_eq!(sig3(2.876e-7), "2.88e-7");
-        assert_eq!(sig3(0.0), "0");
-    }
 
     /// A Table I method summary as `reproduce` writes it: pooled count and per-target
     /// outcomes over one seed.
