@@ -79,9 +79,6 @@ impl ReproduceArgs {
         if let Some(m) = self.max_train_rows {
             w.extend(["--max-train-rows".into(), m.to_string()]);
         }
-        if self.render_only {
-            w.push("--render-only".into());
-        }
         w
     }
 }

@@ -545,27 +545,29 @@ fn notes(p: &ReproducePreset) -> Vec<String> {
     n
 }
 
+/// The results in a `results.json`, read leniently (a part that no longer reads is
+/// left out, see [`ReproduceResults::from_value_lenient`]).
+fn read_results(path: &Path) -> Result<ReproduceResults, AppError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        AppError::new(
+            ErrorKind::NotFound,
+            format!(
+                "{}: {e} (a report is rendered from the results of an earlier run)",
+                path.display()
+            ),
+        )
+    })?;
+    let value: Value = serde_json::from_str(&text)
+        .map_err(|e| AppError::invalid(format!("{}: not a results file: {e}", path.display())))?;
+    Ok(ReproduceResults::from_value_lenient(&value))
+}
+
 /// Rewrites `report.md` and the figures in `out` from the `results.json` there, with
 /// this build's report layout, computing nothing (no data directory is read). The
 /// ablation's Fig. 7, drawn from stored samples, is left as it is.
 pub fn render(preset: &ReproducePreset, out: &Path) -> Result<ReproduceResults, AppError> {
     let results_path = out.join("results.json");
-    let text = std::fs::read_to_string(&results_path).map_err(|e| {
-        AppError::new(
-            ErrorKind::NotFound,
-            format!(
-                "{}: {e} (a report is rendered from the results of an earlier run)",
-                results_path.display()
-            ),
-        )
-    })?;
-    let value: Value = serde_json::from_str(&text).map_err(|e| {
-        AppError::invalid(format!(
-            "{}: not a results file: {e}",
-            results_path.display()
-        ))
-    })?;
-    let mut results = ReproduceResults::from_value_lenient(&value);
+    let mut results = read_results(&results_path)?;
     if results.preset != preset.name {
         return Err(AppError::invalid(format!(
             "{} holds the results of preset `{}`, not `{}`",
@@ -593,10 +595,8 @@ pub fn run(
     let results_path = out.join("results.json");
     // The parts an earlier run computed (an older report's unknown keys, such as a
     // local data directory, are dropped: the report names no local paths).
-    let mut results = std::fs::read_to_string(&results_path)
+    let mut results = read_results(&results_path)
         .ok()
-        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-        .map(|v| ReproduceResults::from_value_lenient(&v))
         .filter(|r| r.preset == preset.name)
         .unwrap_or_default();
     results.preset = preset.name.clone();
